@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.18)
+project(coremorph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(COREMORPH_PYTHON "Build the _native Python module" ON)
+option(COREMORPH_TESTS "Build the GoogleTest suite" ON)
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# The library: every source is listed by hand (no GLOB), CGAL stays inside native/src.
+add_library(coremorph_core STATIC
+  native/src/polygon_morph.cpp
+  native/src/detail/polygon_core.cpp
+  native/src/detail/segment_grid.cpp
+  native/src/detail/part_tracks.cpp
+  native/src/detail/vertex_track.cpp
+)
+target_include_directories(coremorph_core
+  PUBLIC native/include
+  PRIVATE native/src)
+target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL)
+target_compile_options(coremorph_core PRIVATE -Wall -Wextra)
+
+if(COREMORPH_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_native
+    native/python/module.cpp
+    native/python/bind_polygon_morph.cpp)
+  target_link_libraries(_native PRIVATE coremorph_core)
+  set_target_properties(_native PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/addon/coremorph)
+endif()
+
+if(COREMORPH_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_executable(coremorph_tests
+    native/tests/test_polygon_morph.cpp)
+  target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
+  include(GoogleTest)
+  gtest_discover_tests(coremorph_tests)
+endif()

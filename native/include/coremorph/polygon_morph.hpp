@@ -1,0 +1,70 @@
+#pragma once
+// 2D core-based growth morph between two simple polygons (report §4.1–4.2, Fig. 4.5, 4.9).
+//
+// The morph is a superpolygon of K vertices. Every vertex has a vertex path; sampling the
+// paths at t gives one frame. Frame(0) traces the source A, frame(1) the target B. The parts
+// of A outside the core C = A∩B are absorbed into C while the parts of B outside A grow out
+// of it, all at once.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coremorph/vec2.hpp"
+
+namespace coremorph {
+
+enum class GrowthMethod { Perimeter, Midpoint, Projection };
+enum class Interpolation { Linear, Spline };
+
+/// Parses "perimeter" | "midpoint" | "projection"; throws InputError otherwise.
+GrowthMethod parse_growth_method(const std::string& name);
+/// Parses "linear" | "spline"; throws InputError otherwise.
+Interpolation parse_interpolation(const std::string& name);
+
+struct PolygonMorphOptions {
+  GrowthMethod method = GrowthMethod::Perimeter;
+  /// Equidistant resampling: every edge is split into equal pieces no longer than this.
+  /// Corners are kept, so the ends of the morph stay exact. 0 disables it.
+  double spacing = 0.0;
+};
+
+/// What the decomposition found, for reports and tests.
+struct PolygonMorphInfo {
+  int core_components = 0;  ///< components of A∩B; the largest one is the morph's core
+  int absorbed_parts = 0;   ///< parts of A outside the core
+  int grown_parts = 0;      ///< parts of B outside the core
+  bool contained = false;   ///< one shape contains the other: no intersection vertices
+};
+
+class VertexTracks;  // detail: the compact vertex paths
+
+/// The result of morph_polygons: K vertex paths in superpolygon order (counter-clockwise).
+class PolygonMorph {
+ public:
+  PolygonMorph(std::shared_ptr<const VertexTracks> tracks, PolygonMorphInfo info);
+
+  std::size_t vertex_count() const;
+  const PolygonMorphInfo& info() const { return info_; }
+
+  /// Frame at time t in [0,1] (clamped): out is K×2, row-major.
+  /// Every vertex moves at constant speed along its path.
+  void evaluate(double t, Interpolation interpolation, double* out) const;
+
+  /// Vertex paths in CSR form: offsets (K+1), points (P×2, row-major).
+  /// Perimeter paths follow the part's perimeter, so P can grow quadratically with part size.
+  void paths(std::vector<std::int64_t>& offsets, std::vector<double>& points) const;
+
+ private:
+  std::shared_ptr<const VertexTracks> tracks_;
+  PolygonMorphInfo info_;
+};
+
+/// Builds the growth morph from source polygon A to target polygon B.
+/// A, B: #A×2 and #B×2 vertex positions of simple polygons, either orientation.
+/// Throws InputError for bad input (non-finite, < 3 distinct vertices, self-intersecting,
+/// zero area, no overlap, A equal to B).
+PolygonMorph morph_polygons(const std::vector<Vec2>& A, const std::vector<Vec2>& B,
+                            const PolygonMorphOptions& options = {});
+
+}  // namespace coremorph

@@ -1,0 +1,221 @@
+// The 2D growth morph: validation, the core, the walk along the core's boundary that finds
+// the parts and their chains, and the merge into one superpolygon (report Fig. 4.5, 4.9).
+//
+// Merge. The superpolygon walks the boundary of the core C counter-clockwise. Each run of
+// core edges that lies on ∂B only is the inner chain C_in of a part of A; each run on ∂A only
+// is C_in of a part of B; runs on both stay fixed. Each part's tracks replace its C_in run.
+// At t = 0 the walk is ∂A (parts of A at their outer chains, parts of B collapsed onto their
+// inner chains, which lie on ∂A); at t = 1 it is ∂B. This is the Weiler–Atherton traversal of
+// Fig. 4.9 written around the core, and it needs no search for the next part.
+//
+// Several core components. With a disconnected core no single cyclic order serves ∂A and ∂B
+// at once (a part then has 4+ intersection vertices). The largest component is the core; the
+// smaller ones are absorbed together with the parts of A and regrown with the parts of B. Each
+// part is then a disk bounded by one outer and one inner chain (report §4.1 assumes exactly
+// this: "without loss of generality, the core C consists of a single object").
+#include "coremorph/polygon_morph.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "coremorph/errors.hpp"
+#include "detail/part_tracks.hpp"
+#include "detail/polygon_core.hpp"
+#include "detail/segment_grid.hpp"
+#include "detail/vertex_track.hpp"
+
+namespace coremorph {
+namespace {
+
+using detail::SegmentGrid;
+
+double signed_area(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) a += cross(p[i], p[(i + 1) % n]);
+  return 0.5 * a;
+}
+
+// Finite values, ≥ 3 distinct vertices, simple, non-zero area; returned counter-clockwise
+// without consecutive repeats. These checks are the preconditions of CGAL's Booleans.
+std::vector<Vec2> validated(const std::vector<Vec2>& in, const std::string& which) {
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (!std::isfinite(in[i].x) || !std::isfinite(in[i].y)) {
+      std::ostringstream msg;
+      msg << which << " polygon has a non-finite coordinate at vertex " << i;
+      throw InputError(msg.str());
+    }
+  std::vector<Vec2> p;
+  for (const Vec2& v : in)
+    if (p.empty() || v.x != p.back().x || v.y != p.back().y) p.push_back(v);
+  while (p.size() > 1 && p.back().x == p.front().x && p.back().y == p.front().y) p.pop_back();
+  if (p.size() < 3) {
+    std::ostringstream msg;
+    msg << which << " polygon has fewer than 3 distinct vertices (" << p.size() << ")";
+    throw InputError(msg.str());
+  }
+  bool collinear = true;
+  for (const Vec2& v : p) collinear = collinear && cross(p[1] - p[0], v - p[0]) == 0.0;
+  if (collinear) throw InputError(which + " polygon has zero area: all its vertices are collinear");
+  detail::check_simple(p, which);
+  double area = signed_area(p);
+  if (area < 0) std::reverse(p.begin(), p.end());
+  return p;
+}
+
+std::vector<Vec2> resampled(const std::vector<Vec2>& p, double h) {
+  if (h <= 0) return p;
+  std::vector<Vec2> out;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+    Vec2 a = p[i], b = p[(i + 1) % n];
+    int pieces = std::max(1, int(std::ceil(distance(a, b) / h - 1e-9)));
+    for (int k = 0; k < pieces; ++k) out.push_back(lerp(a, b, double(k) / pieces));
+  }
+  return out;
+}
+
+// The chain of polygon `poly` from position `from` forward to position `to` (positions from
+// detail::polygon_position), with the exact end points x and y. from == to: the whole loop.
+std::vector<Vec2> chain(const std::vector<Vec2>& poly, double from, double to, Vec2 x, Vec2 y) {
+  const double n = double(poly.size());
+  double span = std::fmod(to - from + n, n);
+  if (span <= 0) span = n;
+  std::vector<Vec2> out{x};
+  for (std::size_t v = std::size_t(std::floor(from)) + 1;; ++v) {
+    if (double(v) - from >= span) break;  // v - from > 0 grows by one per vertex
+    out.push_back(poly[v % poly.size()]);
+  }
+  out.push_back(y);
+  return out;
+}
+
+enum class EdgeSide { Shared, OnBOnly, OnAOnly };
+
+struct Inputs {
+  const std::vector<Vec2>& A;
+  const std::vector<Vec2>& B;
+  SegmentGrid ga, gb;
+  double tol;
+};
+
+}  // namespace
+
+GrowthMethod parse_growth_method(const std::string& name) {
+  if (name == "perimeter") return GrowthMethod::Perimeter;
+  if (name == "midpoint") return GrowthMethod::Midpoint;
+  if (name == "projection") return GrowthMethod::Projection;
+  throw InputError("unknown growth method '" + name + "' (expected perimeter, midpoint or projection)");
+}
+
+Interpolation parse_interpolation(const std::string& name) {
+  if (name == "linear") return Interpolation::Linear;
+  if (name == "spline") return Interpolation::Spline;
+  throw InputError("unknown interpolation '" + name + "' (expected linear or spline)");
+}
+
+PolygonMorph::PolygonMorph(std::shared_ptr<const VertexTracks> tracks, PolygonMorphInfo info)
+    : tracks_(std::move(tracks)), info_(info) {}
+
+std::size_t PolygonMorph::vertex_count() const { return tracks_->tracks.size(); }
+
+void PolygonMorph::evaluate(double t, Interpolation interpolation, double* out) const {
+  const auto& tr = tracks_->tracks;
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    Vec2 p = tracks_->evaluate(tr[k], t, interpolation);
+    out[2 * k] = p.x, out[2 * k + 1] = p.y;
+  }
+}
+
+void PolygonMorph::paths(std::vector<std::int64_t>& offsets, std::vector<double>& points) const {
+  offsets.assign(1, 0);
+  points.clear();
+  std::vector<Vec2> buf;
+  for (const Track& t : tracks_->tracks) {
+    buf.clear();
+    tracks_->path_points(t, buf);
+    for (Vec2 p : buf) points.push_back(p.x), points.push_back(p.y);
+    offsets.push_back(offsets.back() + std::int64_t(buf.size()));
+  }
+}
+
+PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<Vec2>& target,
+                            const PolygonMorphOptions& options) {
+  if (!(options.spacing >= 0) || !std::isfinite(options.spacing))
+    throw InputError("spacing must be a finite number ≥ 0");
+  const std::vector<Vec2> A = resampled(validated(source, "source"), options.spacing);
+  const std::vector<Vec2> B = resampled(validated(target, "target"), options.spacing);
+
+  auto cores = detail::intersect(A, B);
+  if (cores.empty()) throw InputError("source and target do not overlap");
+  PolygonMorphInfo info;
+  info.core_components = int(cores.size());
+  const std::vector<Vec2>& C = *std::max_element(cores.begin(), cores.end(), [](auto& a, auto& b) {
+    return signed_area(a) < signed_area(b);
+  });
+
+  double diag = 0;
+  {
+    Vec2 lo = A[0], hi = A[0];
+    for (const auto* p : {&A, &B})
+      for (Vec2 v : *p) lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)}, hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+    diag = distance(lo, hi);
+  }
+  Inputs in{A, B, SegmentGrid(A), SegmentGrid(B), 1e-10 * diag};
+
+  // Classify every core edge by the input boundaries it lies on (its midpoint decides).
+  const std::size_t m = C.size();
+  std::vector<EdgeSide> side(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    Vec2 mid = lerp(C[i], C[(i + 1) % m], 0.5);
+    bool on_a = in.ga.nearest_within(mid, in.tol).edge >= 0;
+    bool on_b = in.gb.nearest_within(mid, in.tol).edge >= 0;
+    side[i] = on_a && on_b ? EdgeSide::Shared : on_a ? EdgeSide::OnAOnly : EdgeSide::OnBOnly;
+  }
+
+  auto vt = std::make_shared<VertexTracks>();
+  std::size_t start = m;
+  for (std::size_t i = 0; i < m; ++i)
+    if (side[i] != side[(i + m - 1) % m]) { start = i; break; }
+
+  if (start == m) {
+    // No intersection vertices: one shape holds the other, or they are the same shape.
+    if (side[0] == EdgeSide::Shared)
+      throw InputError("source and target are the same shape: nothing to morph");
+    info.contained = true;
+    if (side[0] == EdgeSide::OnBOnly) {  // B inside A: A shrinks onto B
+      info.absorbed_parts = 1;
+      vt->tracks = detail::absorb_loop(A, C);
+    } else {  // A inside B: B grows out of A
+      info.grown_parts = 1;
+      for (const Track& t : detail::absorb_loop(B, C)) vt->tracks.push_back(t.reversed());
+    }
+    return PolygonMorph(vt, info);
+  }
+
+  // Walk the runs of equal side, starting at a change of side.
+  for (std::size_t done = 0; done < m;) {
+    std::size_t i = (start + done) % m, len = 1;
+    while (len < m - done && side[(i + len) % m] == side[i]) ++len;
+    const Vec2 x = C[i], y = C[(i + len) % m];
+    vt->tracks.push_back(Track::fixed(x));
+    if (side[i] == EdgeSide::Shared) {
+      for (std::size_t k = 1; k < len; ++k) vt->tracks.push_back(Track::fixed(C[(i + k) % m]));
+    } else {
+      const bool absorbed = side[i] == EdgeSide::OnBOnly;
+      const auto& outer_poly = absorbed ? in.A : in.B;
+      const auto& grid = absorbed ? in.ga : in.gb;
+      double px = detail::polygon_position(grid, outer_poly, x, in.tol);
+      double py = detail::polygon_position(grid, outer_poly, y, in.tol);
+      std::vector<Vec2> O = chain(outer_poly, px, py, x, y);
+      std::vector<Vec2> I(len + 1);
+      for (std::size_t k = 0; k <= len; ++k) I[k] = C[(i + k) % m];
+      std::vector<Track> part = detail::absorb_part(O, I, options.method, *vt);
+      for (const Track& t : part) vt->tracks.push_back(absorbed ? t : t.reversed());
+      ++(absorbed ? info.absorbed_parts : info.grown_parts);
+    }
+    done += len;
+  }
+  return PolygonMorph(vt, info);
+}
+
+}  // namespace coremorph
