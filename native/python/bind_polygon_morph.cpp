@@ -49,7 +49,7 @@ void bind_polygon_morph(py::module_& m) {
         double* o = out.mutable_data();
         {
           py::gil_scoped_release release;
-          for (py::ssize_t k = 0; k < T; ++k) pm.evaluate(ts[k], mode, o + k * K * 2);
+          pm.sample(ts, std::size_t(T), mode, o);
         }
         return out;
       }, py::arg("times"), py::arg("interpolation") = "linear",

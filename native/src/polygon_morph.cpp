@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 #include "coremorph/errors.hpp"
 #include "detail/part_tracks.hpp"
@@ -119,11 +120,20 @@ PolygonMorph::PolygonMorph(std::shared_ptr<const VertexTracks> tracks, PolygonMo
 std::size_t PolygonMorph::vertex_count() const { return tracks_->tracks.size(); }
 
 void PolygonMorph::evaluate(double t, Interpolation interpolation, double* out) const {
-  const auto& tr = tracks_->tracks;
-  for (std::size_t k = 0; k < tr.size(); ++k) {
-    Vec2 p = tracks_->evaluate(tr[k], t, interpolation);
-    out[2 * k] = p.x, out[2 * k + 1] = p.y;
-  }
+  tracks_->evaluate_all(t, interpolation, out);
+}
+
+void PolygonMorph::sample(const double* times, std::size_t count, Interpolation interpolation,
+                          double* out) const {
+  const std::size_t K = vertex_count();
+  auto run = [&](std::size_t begin, std::size_t step) {
+    for (std::size_t k = begin; k < count; k += step) evaluate(times[k], interpolation, out + 2 * K * k);
+  };
+  // Frames are independent: two threads on this two-core target once the work is worth it.
+  if (count < 2 || count * K < 20000) return run(0, 1);
+  std::thread helper(run, 1, 2);
+  run(0, 2);
+  helper.join();
 }
 
 void PolygonMorph::paths(std::vector<std::int64_t>& offsets, std::vector<double>& points) const {
@@ -189,6 +199,7 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
       info.grown_parts = 1;
       for (const Track& t : detail::absorb_loop(B, C)) vt->tracks.push_back(t.reversed());
     }
+    vt->finalize();
     return PolygonMorph(vt, info);
   }
 
@@ -215,6 +226,7 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
     }
     done += len;
   }
+  vt->finalize();
   return PolygonMorph(vt, info);
 }
 

@@ -50,6 +50,8 @@ class PolygonMorph {
   /// Frame at time t in [0,1] (clamped): out is K×2, row-major.
   /// Every vertex moves at constant speed along its path.
   void evaluate(double t, Interpolation interpolation, double* out) const;
+  /// Frames at `count` times: out is count×K×2, row-major.
+  void sample(const double* times, std::size_t count, Interpolation interpolation, double* out) const;
 
   /// Vertex paths in CSR form: offsets (K+1), points (P×2, row-major).
   /// Perimeter paths follow the part's perimeter, so P can grow quadratically with part size.

@@ -62,11 +62,38 @@ struct PathView {
 
 }  // namespace
 
-Vec2 VertexTracks::evaluate(const Track& tr, double t, Interpolation interpolation) const {
+void VertexTracks::finalize() {
+  for (Track& tr : tracks) {
+    if (tr.spine < 0) continue;
+    const detail::Polyline& sp = spines[tr.spine];
+    tr.sa = sp.point_at(tr.a), tr.sb = sp.point_at(tr.b);
+    tr.lh = distance(tr.head, tr.sa), tr.ls = std::abs(tr.b - tr.a), tr.lt = distance(tr.sb, tr.tail);
+  }
+}
+
+void VertexTracks::evaluate_all(double t, Interpolation interpolation, double* out) const {
+  std::size_t hint = 0;
+  int last_spine = -1;
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    const Track& tr = tracks[k];
+    if (tr.spine != last_spine) hint = 0, last_spine = tr.spine;
+    Vec2 p = evaluate(tr, t, interpolation, hint);
+    out[2 * k] = p.x, out[2 * k + 1] = p.y;
+  }
+}
+
+Vec2 VertexTracks::evaluate(const Track& tr, double t, Interpolation interpolation,
+                            std::size_t& hint) const {
   t = std::clamp(t, 0.0, 1.0);
   if (t <= 0.0) return tr.head;
   if (t >= 1.0) return tr.tail;
   if (tr.spine < 0 && interpolation == Interpolation::Linear) return lerp(tr.head, tr.tail, t);
+  if (interpolation == Interpolation::Linear) {
+    double s = t * (tr.lh + tr.ls + tr.lt);
+    if (s < tr.lh) return lerp(tr.head, tr.sa, s / tr.lh);
+    if (s >= tr.lh + tr.ls) return tr.lt > 0 ? lerp(tr.sb, tr.tail, (s - tr.lh - tr.ls) / tr.lt) : tr.tail;
+    return spines[tr.spine].point_at(tr.b >= tr.a ? tr.a + (s - tr.lh) : tr.a - (s - tr.lh), hint);
+  }
 
   PathView path(tr, *this);
   // Locate arc length t·L on the path: the head piece, the spine interval, or the tail piece.
@@ -74,8 +101,7 @@ Vec2 VertexTracks::evaluate(const Track& tr, double t, Interpolation interpolati
   double u = t;
   if (path.spine) {
     const detail::Polyline& sp = *path.spine;
-    Vec2 sa = sp.point_at(tr.a), sb = sp.point_at(tr.b);
-    double lh = distance(tr.head, sa), ls = std::abs(tr.b - tr.a), lt = distance(sb, tr.tail);
+    const double lh = tr.lh, ls = tr.ls, lt = tr.lt;
     double s = t * (lh + ls + lt);
     std::ptrdiff_t n = std::ptrdiff_t(path.size());
     if (s < lh) {
@@ -84,9 +110,8 @@ Vec2 VertexTracks::evaluate(const Track& tr, double t, Interpolation interpolati
       seg = n - 2, u = lt > 0 ? (s - lh - ls) / lt : 1.0;
     } else {
       double pos = path.forward ? tr.a + (s - lh) : tr.a - (s - lh);
-      if (interpolation == Interpolation::Linear) return sp.point_at(pos);
       // Which interior segment: k counts the spine vertices passed so far.
-      std::size_t i = sp.segment_at(pos);  // pos lies in spine segment [i, i+1]
+      std::size_t i = sp.segment_near(pos, hint);  // pos lies in spine segment [i, i+1]
       std::ptrdiff_t k;
       if (path.forward) k = std::ptrdiff_t(i + 1) - std::ptrdiff_t(path.first);
       else k = std::ptrdiff_t(path.first + path.count) - std::ptrdiff_t(i + 1);
@@ -96,7 +121,6 @@ Vec2 VertexTracks::evaluate(const Track& tr, double t, Interpolation interpolati
       double len = distance(p1, p2);
       u = len > 0 ? std::clamp(distance(p1, sp.point_at(pos)) / len, 0.0, 1.0) : 0.0;
     }
-    if (interpolation == Interpolation::Linear) return lerp(path[seg], path[seg + 1], u);
   }
   return catmull_rom(path[seg - 1], path[seg], path[seg + 1], path[seg + 2], u);
 }

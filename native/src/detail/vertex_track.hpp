@@ -16,6 +16,10 @@ struct Track {
   int spine = -1;     ///< index into VertexTracks::spines, or -1 for a straight path
   double a = 0, b = 0;  ///< arc-length interval on the spine, walked from a to b
 
+  // Derived by VertexTracks::finalize(): the spine's end points and the three piece lengths.
+  Vec2 sa, sb;
+  double lh = 0, ls = 0, lt = 0;
+
   /// The same path walked backwards (a growing part is an absorbed part in reverse time).
   Track reversed() const { return {tail, head, spine, b, a}; }
   static Track fixed(Vec2 p) { return {p, p, -1, 0, 0}; }
@@ -27,8 +31,13 @@ class VertexTracks {
   std::vector<detail::Polyline> spines;
   std::vector<Track> tracks;  ///< superpolygon order
 
-  /// Position of track k at t in [0,1], at constant speed along its path.
-  Vec2 evaluate(const Track& track, double t, Interpolation interpolation) const;
+  /// Caches each track's derived fields; call once after the tracks are built.
+  void finalize();
+  /// Position of a track at t in [0,1], at constant speed along its path. `hint` speeds up
+  /// runs of tracks on one spine (any value is correct).
+  Vec2 evaluate(const Track& track, double t, Interpolation interpolation, std::size_t& hint) const;
+  /// All tracks at time t: out is K×2.
+  void evaluate_all(double t, Interpolation interpolation, double* out) const;
   /// The path's points, consecutive duplicates removed.
   void path_points(const Track& track, std::vector<Vec2>& out) const;
 };
