@@ -1,0 +1,72 @@
+"""Command line: `python3 -m coremorph grow2d SOURCE TARGET --method M --frames N --out OUT.json`.
+
+Bad input exits with status 2 and a one-line error on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from . import __version__
+from .api import INTERPOLATIONS, METHODS_2D, morph_polygons
+
+
+def _grow2d(args) -> int:
+    from .io.polygons import read_polygon, write_frames_json
+
+    if args.frames < 2:
+        raise ValueError(f"--frames must be at least 2, got {args.frames}")
+    source = read_polygon(args.source)
+    target = read_polygon(args.target)
+    morph = morph_polygons(source, target, method=args.method, spacing=args.spacing,
+                           interpolation=args.interpolation)
+    times = np.linspace(0.0, 1.0, args.frames)
+    frames = morph.sample(times)
+    write_frames_json(args.out, args.method, times, frames)
+    if args.svg:
+        from .io.svg import write_filmstrip
+
+        write_filmstrip(args.svg, frames, times, source, target)
+    info = morph.info
+    print(f"{args.out}: {args.frames} frames of {morph.vertex_count} vertices "
+          f"({info['absorbed_parts']} parts absorbed, {info['grown_parts']} grown, "
+          f"{info['core_components']} core component(s))", file=sys.stderr)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="coremorph", description="Core-based growth morphs.")
+    parser.add_argument("--version", action="version", version=f"coremorph {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    g2 = sub.add_parser("grow2d", help="2D growth morph between two polygons",
+                        description="Grow polygon SOURCE into polygon TARGET. Inputs: JSON "
+                        "({\"points\": [[x,y],...]} or [[x,y],...]), text ('x y' per line) or SVG "
+                        "(first closed path or polygon).")
+    g2.add_argument("source")
+    g2.add_argument("target")
+    g2.add_argument("--method", choices=METHODS_2D, default="perimeter")
+    g2.add_argument("--frames", type=int, default=30, help="frames from t=0 to t=1 inclusive")
+    g2.add_argument("--out", required=True, help="output JSON with times and frames")
+    g2.add_argument("--spacing", type=float, default=None, help="equidistant resampling spacing")
+    g2.add_argument("--interpolation", choices=INTERPOLATIONS, default="linear")
+    g2.add_argument("--svg", default=None, help="also write a filmstrip of the frames")
+    g2.set_defaults(run=_grow2d)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.run(args)
+    except (ValueError, OSError) as exc:
+        print(f"coremorph {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Blender-facing code: the only modules that import bpy."""

@@ -1,0 +1,99 @@
+"""The Growth Morph operator: two selected shapes in, one animated object out."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import bpy
+
+from .. import api
+from . import bake, properties, shapes2d
+
+AUTO_KEY_LIMIT = 120
+
+
+def _inputs(context):
+    target = context.active_object
+    others = [o for o in context.selected_objects if o is not target]
+    if target is None or not target.select_get() or len(others) != 1:
+        raise ValueError("select exactly two objects: the source, then the target (active)")
+    return others[0], target
+
+
+@properties.grow_settings
+class COREMORPH_OT_grow(bpy.types.Operator):
+    """Grow the selected shape into the active one: parts outside the common core are absorbed into it or grow out of it"""
+
+    bl_idname = "coremorph.grow"
+    bl_label = "Growth Morph"
+    bl_options = {"REGISTER", "UNDO"}
+    __annotations__ = {}
+
+    @classmethod
+    def poll(cls, context):
+        return context.mode == "OBJECT" and context.active_object is not None and len(context.selected_objects) == 2
+
+    def invoke(self, context, event):
+        settings = context.scene.coremorph_grow
+        for prop in settings.bl_rna.properties:
+            if prop.identifier != "rna_type" and not self.properties.is_property_set(prop.identifier):
+                setattr(self, prop.identifier, getattr(settings, prop.identifier))
+        return self.execute(context)
+
+    def execute(self, context):
+        wm = context.window_manager
+        wm.progress_begin(0, 100)
+        try:
+            return self._run(context, wm)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
+
+    def _frame_range(self, scene):
+        if self.use_scene_range:
+            return scene.frame_start, scene.frame_end
+        return self.frame_start, self.frame_end
+
+    def _run(self, context, wm):
+        source, target = _inputs(context)
+        frame_start, frame_end = self._frame_range(context.scene)
+        if frame_end <= frame_start:
+            raise ValueError(f"the frame range {frame_start}–{frame_end} is empty")
+        depsgraph = context.evaluated_depsgraph_get()
+        a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
+        wm.progress_update(20)
+        morph = api.morph_polygons(a, b, method=self.method, interpolation=self.interpolation,
+                                   spacing=self.spacing if self.spacing > 0 else None)
+        wm.progress_update(60)
+        keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)
+        times = np.linspace(0.0, 1.0, keys + 1)
+        frames3d = plane.to_3d(morph.sample(times))
+        wm.progress_update(80)
+        # Nothing in the file has changed so far: a failure above leaves the scene as it was.
+        collection = target.users_collection[0] if target.users_collection else context.scene.collection
+        obj = bake.bake_polygon_morph(f"{source.name}→{target.name}", frames3d, times, frame_start,
+                                      frame_end, collection, material=target.active_material)
+        obj["coremorph_method"] = self.method
+        if self.hide_inputs:
+            for o in (source, target):
+                o.hide_set(True)
+                o.hide_render = True
+        for o in context.selected_objects:
+            o.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        for w in warnings:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"{obj.name}: {morph.vertex_count} vertices, {keys} shape keys "
+                              f"({morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown)")
+        return {"FINISHED"}
+
+
+def menu_entry(self, context):
+    self.layout.separator()
+    self.layout.operator(COREMORPH_OT_grow.bl_idname, icon="MOD_SIMPLEDEFORM")
+
+
+CLASSES = (COREMORPH_OT_grow,)

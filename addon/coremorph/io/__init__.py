@@ -1,0 +1,1 @@
+"""File formats, kept apart from both the geometry and Blender (no bpy here)."""

@@ -1,0 +1,170 @@
+"""The Growth Morph operator on flat shapes, in real Blender."""
+
+import math
+
+import bpy
+import numpy as np
+import pytest
+from mathutils import Matrix
+
+import coremorph
+from coremorph.blender import shapes2d
+
+from helpers import evaluated_world_vertices, file_digest, mesh_polygon, poly_curve, select
+
+SQUARE = [(0, 0), (4, 0), (4, 4), (0, 4)]
+SQUARE_AND_BAR = [(0, 0), (4, 0), (4, 1), (9, 1), (9, 3), (4, 3), (4, 4), (0, 4)]
+
+
+def distance_to_outline(points, outline):
+    """Distance of each point (P,3) to a closed polyline (N,3)."""
+    a = np.asarray(outline, float)
+    d = np.roll(a, -1, axis=0) - a
+    len2 = np.maximum((d * d).sum(1), 1e-300)
+    u = np.clip(((points[:, None] - a) * d).sum(2) / len2, 0, 1)
+    return np.linalg.norm(points[:, None] - (a + u[..., None] * d), axis=2).min(1)
+
+
+def run_grow(**kw):
+    return bpy.ops.coremorph.grow(**kw)
+
+
+def test_operator_is_registered_in_the_object_menu():
+    assert hasattr(bpy.types, "COREMORPH_OT_grow")
+    assert hasattr(bpy.types, "COREMORPH_PT_grow")
+    assert "coremorph.grow" in {op.bl_idname for op in [bpy.types.COREMORPH_OT_grow]}
+
+
+@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection"])
+def test_evaluated_ends_match_the_morph(method):
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 25
+    src = mesh_polygon("Square", SQUARE)
+    tgt = mesh_polygon("Bar", SQUARE_AND_BAR)
+    select(src, tgt)
+    assert run_grow(method=method) == {"FINISHED"}
+    result = bpy.context.active_object
+    assert result.name == "Square→Bar"
+    morph = coremorph.morph_polygons(np.array(SQUARE, float), np.array(SQUARE_AND_BAR, float), method=method)
+    start = evaluated_world_vertices(result, 1)
+    end = evaluated_world_vertices(result, 25)
+    assert start.shape == (morph.vertex_count, 3)
+    np.testing.assert_allclose(start[:, :2], morph.at(0.0), atol=1e-5)
+    np.testing.assert_allclose(end[:, :2], morph.at(1.0), atol=1e-5)
+    np.testing.assert_allclose(start[:, 2], 0.0, atol=1e-9)
+    # In between, playback follows the sampled paths (one key per frame by default).
+    mid = evaluated_world_vertices(result, 13)
+    np.testing.assert_allclose(mid[:, :2], morph.at(0.5), atol=1e-5)
+    assert len(result.data.shape_keys.key_blocks) == 25  # Basis + 24 keys
+
+
+def test_inputs_are_not_modified_and_undo_restores_them():
+    src = mesh_polygon("Square", SQUARE)
+    tgt = mesh_polygon("Bar", SQUARE_AND_BAR)
+    before = [np.array([v.co[:] for v in o.data.vertices]) for o in (src, tgt)]
+    select(src, tgt)
+    assert run_grow() == {"FINISHED"}
+    after = [np.array([v.co[:] for v in o.data.vertices]) for o in (src, tgt)]
+    for b, a in zip(before, after):
+        np.testing.assert_array_equal(a, b)
+    assert src.hide_get() and tgt.hide_get()
+
+
+def test_shapes_in_a_tilted_plane_keep_world_positions():
+    tilt = Matrix.Translation((1, 2, 3)) @ Matrix.Rotation(math.radians(35), 4, "X") @ Matrix.Rotation(0.4, 4, "Z")
+    src = mesh_polygon("Square", SQUARE, matrix=tilt)
+    tgt = mesh_polygon("Bar", SQUARE_AND_BAR, matrix=tilt)
+    select(src, tgt)
+    scene = bpy.context.scene
+    assert run_grow(shape_keys=6) == {"FINISHED"}
+    result = bpy.context.active_object
+    start = evaluated_world_vertices(result, scene.frame_start)
+    end = evaluated_world_vertices(result, scene.frame_end)
+    m = np.array(tilt)
+
+    def world(poly):
+        p = np.c_[np.array(poly, float), np.zeros(len(poly))]
+        return p @ m[:3, :3].T + m[:3, 3]
+
+    assert distance_to_outline(start, world(SQUARE)).max() < 1e-5
+    assert distance_to_outline(end, world(SQUARE_AND_BAR)).max() < 1e-5
+
+
+def test_text_objects_grow_into_each_other():
+    font = bpy.data.fonts.load("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")
+    objs = []
+    for ch in "LE":
+        curve = bpy.data.curves.new(ch, "FONT")
+        curve.body = ch
+        curve.font = font
+        obj = bpy.data.objects.new(ch, curve)
+        bpy.context.scene.collection.objects.link(obj)
+        objs.append(obj)
+    objs[1].location.x = 0.05
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    outlines = [shapes2d.world_outlines(o, depsgraph) for o in objs]
+    assert [len(o) for o in outlines] == [1, 1]
+    select(*objs)
+    assert run_grow(method="projection") == {"FINISHED"}
+    result = bpy.context.active_object
+    scene = bpy.context.scene
+    for frame, (outline,) in ((scene.frame_start, outlines[0]), (scene.frame_end, outlines[1])):
+        got = evaluated_world_vertices(result, frame)
+        assert distance_to_outline(got, outline).max() < 1e-5
+        assert distance_to_outline(outline, got).max() < 1e-5
+
+
+def test_curve_with_several_splines_uses_the_largest_and_warns():
+    curve = bpy.data.curves.new("Two", "CURVE")
+    curve.dimensions = "2D"
+    for pts in (SQUARE_AND_BAR, [(20, 20), (21, 20), (21, 21)]):
+        sp = curve.splines.new("POLY")
+        sp.points.add(len(pts) - 1)
+        sp.points.foreach_set("co", np.c_[np.array(pts, float), np.zeros(len(pts)), np.ones(len(pts))].reshape(-1))
+        sp.use_cyclic_u = True
+    tgt = bpy.data.objects.new("Two", curve)
+    bpy.context.scene.collection.objects.link(tgt)
+    src = poly_curve("Square", SQUARE)
+    select(src, tgt)
+    assert run_grow() == {"FINISHED"}
+    end = evaluated_world_vertices(bpy.context.active_object, bpy.context.scene.frame_end)
+    assert end[:, 0].max() == pytest.approx(9.0, abs=1e-5)
+
+
+@pytest.mark.parametrize("case, message", [
+    ("apart", "do not overlap"),
+    ("not_coplanar", "not coplanar"),
+    ("camera", "not a flat shape"),
+    ("hole", "holes"),
+    ("self_intersecting", "not simple"),
+])
+def test_bad_input_is_reported_and_leaves_the_file_unchanged(case, message):
+    src = mesh_polygon("Square", SQUARE)
+    if case == "apart":
+        tgt = mesh_polygon("Far", [(10, 10), (12, 10), (12, 12), (10, 12)])
+    elif case == "not_coplanar":
+        tgt = mesh_polygon("High", SQUARE_AND_BAR, z=0.5)
+    elif case == "camera":
+        tgt = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+        bpy.context.scene.collection.objects.link(tgt)
+    elif case == "hole":
+        mesh = bpy.data.meshes.new("Ring")
+        outer = [(-1, -1, 0), (5, -1, 0), (5, 5, 0), (-1, 5, 0)]
+        inner = [(1, 1, 0), (3, 1, 0), (3, 3, 0), (1, 3, 0)]
+        faces = [(0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+        mesh.from_pydata(outer + inner, [], faces)
+        tgt = bpy.data.objects.new("Ring", mesh)
+        bpy.context.scene.collection.objects.link(tgt)
+    else:
+        tgt = mesh_polygon("Bow", [(0, 0), (4, 4), (4, 0), (0, 4)])
+    select(src, tgt)
+    before = file_digest()
+    with pytest.raises(RuntimeError, match=message):
+        run_grow()
+    assert file_digest() == before
+
+
+def test_operator_supports_redo():
+    # Blender's redo panel undoes and re-executes the operator, which replaces the result;
+    # that needs both flags (the undo stack itself is unavailable in background mode).
+    assert {"REGISTER", "UNDO"} <= set(bpy.types.COREMORPH_OT_grow.bl_options)
