@@ -1,0 +1,83 @@
+"""The demo, run by scripts/demo.sh in background Blender.
+
+A letter C (DejaVu Serif) grows into a G with each of the three growth methods, one row per
+method. Saves OUT/demo_2d.blend and renders a Cycles contact sheet OUT/demo_2d.png.
+"""
+
+import argparse
+import os
+import sys
+
+import bpy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
+sys.path.insert(0, HERE)
+
+import coremorph  # noqa: E402
+import render_sheet  # noqa: E402
+
+FONT = "/usr/share/fonts/truetype/dejavu/DejaVuSerif.ttf"
+METHODS = ("perimeter", "midpoint", "projection")
+ROW = 1.05
+
+
+def text_object(body, font, y, material, name):
+    curve = bpy.data.curves.new(name, "FONT")
+    curve.body = body
+    curve.font = font
+    obj = bpy.data.objects.new(name, curve)
+    obj.location.y = y
+    bpy.context.scene.collection.objects.link(obj)
+    if material is not None:
+        curve.materials.append(material)
+    return obj
+
+
+def build_scene():
+    bpy.ops.wm.read_homefile(use_empty=True)
+    coremorph.register()
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 48
+    font = bpy.data.fonts.load(FONT)
+    blue = render_sheet.emission_material("Growth", (0.08, 0.25, 0.75))
+    grey = render_sheet.emission_material("Label", (0.45, 0.45, 0.45))
+    for row, method in enumerate(METHODS):
+        y = -row * ROW
+        source = text_object("C", font, y, None, f"C_{method}")
+        target = text_object("G", font, y, blue, f"G_{method}")
+        for o in bpy.context.view_layer.objects:
+            o.select_set(False)
+        source.select_set(True)
+        target.select_set(True)
+        bpy.context.view_layer.objects.active = target
+        result = bpy.ops.coremorph.grow(method=method, hide_inputs=True)
+        if result != {"FINISHED"}:
+            raise SystemExit(f"growth morph failed for {method}")
+        label = text_object(method, font, y + 0.25, grey, f"label_{method}")
+        label.data.size = 0.16
+        label.location.x = -0.75
+    return scene
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--out", default="out")
+    parser.add_argument("--frames", type=int, default=8, help="frames in the contact sheet")
+    args = parser.parse_args(argv)
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+
+    scene = build_scene()
+    render_sheet.white_world(scene)
+    render_sheet.top_camera(scene, center=(-0.05, 0.35 - ROW), ortho_scale=3.3)
+    render_sheet.setup_cycles(scene, width=180, height=330)
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "demo_2d.blend"))
+    step = (scene.frame_end - scene.frame_start) / (args.frames - 1)
+    frames = [round(scene.frame_start + k * step) for k in range(args.frames)]
+    render_sheet.render_contact_sheet(scene, frames, os.path.join(out, "demo_2d.png"),
+                                      os.path.join(out, "frames_2d"))
+
+
+main()

@@ -1,0 +1,76 @@
+"""Contact sheets in background Blender: render chosen frames with Cycles, tile them into a PNG."""
+
+import os
+
+import bpy
+import numpy as np
+
+
+def setup_cycles(scene, width, height, samples=8):
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = samples
+    scene.cycles.use_denoising = False  # Debian's Blender has no OpenImageDenoise
+    scene.render.resolution_x, scene.render.resolution_y = width, height
+    scene.render.resolution_percentage = 100
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.image_settings.color_mode = "RGBA"
+    scene.render.film_transparent = False
+
+
+def white_world(scene, strength=1.0):
+    world = scene.world or bpy.data.worlds.new("World")
+    scene.world = world
+    world.use_nodes = True
+    bg = world.node_tree.nodes.get("Background")
+    bg.inputs[0].default_value = (1, 1, 1, 1)
+    bg.inputs[1].default_value = strength
+    scene.view_settings.view_transform = "Standard"
+
+
+def emission_material(name, rgb):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    nodes.clear()
+    out = nodes.new("ShaderNodeOutputMaterial")
+    em = nodes.new("ShaderNodeEmission")
+    em.inputs[0].default_value = (*rgb, 1)
+    mat.node_tree.links.new(em.outputs[0], out.inputs[0])
+    return mat
+
+
+def top_camera(scene, center, ortho_scale):
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type = "ORTHO"
+    cam.data.ortho_scale = ortho_scale
+    cam.location = (center[0], center[1], 10.0)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    return cam
+
+
+def render_contact_sheet(scene, frames, path, tmp_dir):
+    """Renders each frame and writes them side by side to `path` (PNG)."""
+    os.makedirs(tmp_dir, exist_ok=True)
+    tiles = []
+    for k, frame in enumerate(frames):
+        scene.frame_set(int(frame))
+        scene.render.filepath = os.path.join(tmp_dir, f"frame_{k:02d}.png")
+        bpy.ops.render.render(write_still=True)
+        img = bpy.data.images.load(scene.render.filepath)
+        w, h = img.size
+        px = np.empty(w * h * 4, np.float32)
+        img.pixels.foreach_get(px)
+        tiles.append(px.reshape(h, w, 4))
+        bpy.data.images.remove(img)
+    sep = np.zeros((tiles[0].shape[0], 2, 4), np.float32)
+    sep[..., 3] = 1
+    row = np.concatenate([t if i == 0 else np.concatenate([sep, t], 1) for i, t in enumerate(tiles)], axis=1)
+    h, w = row.shape[:2]
+    sheet = bpy.data.images.new("contact_sheet", w, h, alpha=True)
+    sheet.pixels.foreach_set(row.reshape(-1))
+    sheet.filepath_raw = path
+    sheet.file_format = "PNG"
+    sheet.save()
+    bpy.data.images.remove(sheet)

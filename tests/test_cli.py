@@ -1,0 +1,88 @@
+"""`python3 -m coremorph grow2d` end to end, as a subprocess."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from pairs2d import rect
+from polygon_metrics import hausdorff
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def run_cli(*args):
+    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "addon"))
+    return subprocess.run([sys.executable, "-m", "coremorph", *args], capture_output=True, text=True, env=env)
+
+
+SQUARE = rect(0, 0, 4, 4)
+BAR = np.array([[0, 0], [4, 0], [4, 1], [9, 1], [9, 3], [4, 3], [4, 4], [0, 4]], float)
+
+
+@pytest.fixture
+def inputs(tmp_path):
+    src = tmp_path / "square.json"
+    src.write_text(json.dumps({"points": SQUARE.tolist()}))
+    tgt = tmp_path / "bar.txt"
+    tgt.write_text("# x y per line\n" + "\n".join(f"{x},{y}" for x, y in BAR) + "\n")
+    return src, tgt
+
+
+@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection"])
+def test_grow2d_writes_frames_from_source_to_target(tmp_path, inputs, method):
+    src, tgt = inputs
+    out, svg = tmp_path / "morph.json", tmp_path / "strip.svg"
+    r = run_cli("grow2d", str(src), str(tgt), "--method", method, "--frames", "5", "--out", str(out), "--svg", str(svg))
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    assert doc["method"] == method and doc["times"] == [0.0, 0.25, 0.5, 0.75, 1.0]
+    frames = np.array(doc["frames"])
+    assert frames.shape[0] == 5 and frames.shape[2] == 2
+    assert hausdorff(frames[0], SQUARE) < 1e-9 and hausdorff(frames[-1], BAR) < 1e-9
+    assert svg.read_text().count("<path") >= 5
+
+
+def test_grow2d_reads_svg_paths_with_curves(tmp_path):
+    svg = tmp_path / "blob.svg"
+    svg.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path d="M 1 -1 C 3 -1 3 -3 1 -3 q -2 0 -2 1 z"/></svg>')
+    src = tmp_path / "sq.json"
+    src.write_text(json.dumps(rect(0, 0, 2, 2).tolist()))
+    out = tmp_path / "o.json"
+    r = run_cli("grow2d", str(src), str(svg), "--frames", "3", "--out", str(out), "--interpolation", "spline", "--spacing", "0.2")
+    assert r.returncode == 0, r.stderr
+    assert len(json.loads(out.read_text())["frames"]) == 3
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda p: p.write_text("{not json"), "invalid JSON"),
+    (lambda p: p.write_text('{"pts": []}'), 'no "points" key'),
+    (lambda p: p.write_text("1 2 3\n"), "expected 'x y'"),
+    (lambda p: p.write_text(json.dumps([[10, 10], [11, 10], [11, 11]])), "do not overlap"),
+    (lambda p: p.write_text(json.dumps([[0, 0], [2, 2], [2, 0], [0, 2]])), "not simple"),
+])
+def test_bad_input_exits_2_with_one_line(tmp_path, inputs, make, message):
+    src, _ = inputs
+    bad = tmp_path / "bad.txt"
+    make(bad)
+    r = run_cli("grow2d", str(src), str(bad), "--out", str(tmp_path / "o.json"))
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], r.stderr
+    assert not (tmp_path / "o.json").exists()
+
+
+def test_missing_file_and_bad_frames(tmp_path, inputs):
+    src, tgt = inputs
+    r = run_cli("grow2d", str(src), str(tmp_path / "nope.json"), "--out", str(tmp_path / "o.json"))
+    assert r.returncode == 2 and "no such file" in r.stderr
+    r = run_cli("grow2d", str(src), str(tgt), "--frames", "1", "--out", str(tmp_path / "o.json"))
+    assert r.returncode == 2 and "--frames must be at least 2" in r.stderr
+
+
+def test_help_lists_grow2d():
+    r = run_cli("--help")
+    assert r.returncode == 0 and "grow2d" in r.stdout
