@@ -40,12 +40,7 @@ struct PathView {
     if (tr.spine < 0) return;
     spine = &vt.spines[tr.spine];
     forward = tr.b >= tr.a;
-    double lo = std::min(tr.a, tr.b), hi = std::max(tr.a, tr.b);
-    double eps = 1e-12 * (1.0 + spine->length());
-    auto b = std::upper_bound(spine->cum.begin(), spine->cum.end(), lo + eps);
-    auto e = std::lower_bound(spine->cum.begin(), spine->cum.end(), hi - eps);
-    first = std::size_t(b - spine->cum.begin());
-    count = e > b ? std::size_t(e - b) : 0;
+    first = tr.first, count = tr.count;
   }
   std::size_t size() const { return spine ? count + 4 : 2; }
   Vec2 operator[](std::ptrdiff_t k) const {
@@ -53,8 +48,8 @@ struct PathView {
     k = std::clamp<std::ptrdiff_t>(k, 0, n - 1);
     if (k == 0) return tr.head;
     if (k == n - 1) return tr.tail;
-    if (k == 1) return spine->point_at(tr.a);
-    if (k == n - 2) return spine->point_at(tr.b);
+    if (k == 1) return tr.sa;
+    if (k == n - 2) return tr.sb;
     std::size_t j = std::size_t(k - 2);
     return spine->pts[forward ? first + j : first + count - 1 - j];
   }
@@ -68,6 +63,12 @@ void VertexTracks::finalize() {
     const detail::Polyline& sp = spines[tr.spine];
     tr.sa = sp.point_at(tr.a), tr.sb = sp.point_at(tr.b);
     tr.lh = distance(tr.head, tr.sa), tr.ls = std::abs(tr.b - tr.a), tr.lt = distance(tr.sb, tr.tail);
+    double lo = std::min(tr.a, tr.b), hi = std::max(tr.a, tr.b);
+    double eps = 1e-12 * (1.0 + sp.length());
+    auto b = std::upper_bound(sp.cum.begin(), sp.cum.end(), lo + eps);
+    auto e = std::lower_bound(sp.cum.begin(), sp.cum.end(), hi - eps);
+    tr.first = std::uint32_t(b - sp.cum.begin());
+    tr.count = e > b ? std::uint32_t(e - b) : 0;
   }
 }
 
@@ -119,7 +120,7 @@ Vec2 VertexTracks::evaluate(const Track& tr, double t, Interpolation interpolati
       seg = 1 + k;
       Vec2 p1 = path[seg], p2 = path[seg + 1];
       double len = distance(p1, p2);
-      u = len > 0 ? std::clamp(distance(p1, sp.point_at(pos)) / len, 0.0, 1.0) : 0.0;
+      u = len > 0 ? std::clamp(distance(p1, sp.point_on_segment(i, pos)) / len, 0.0, 1.0) : 0.0;
     }
   }
   return catmull_rom(path[seg - 1], path[seg], path[seg + 1], path[seg + 2], u);

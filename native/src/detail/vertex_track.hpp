@@ -19,6 +19,7 @@ struct Track {
   // Derived by VertexTracks::finalize(): the spine's end points and the three piece lengths.
   Vec2 sa, sb;
   double lh = 0, ls = 0, lt = 0;
+  std::uint32_t first = 0, count = 0;  ///< spine vertices strictly inside the interval
 
   /// The same path walked backwards (a growing part is an absorbed part in reverse time).
   Track reversed() const { return {tail, head, spine, b, a}; }
