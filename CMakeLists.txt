@@ -22,6 +22,9 @@ add_library(coremorph_core STATIC
   native/src/detail/segment_grid.cpp
   native/src/detail/part_tracks.cpp
   native/src/detail/vertex_track.cpp
+  native/src/mesh_morph.cpp
+  native/src/detail/mesh_cgal.cpp
+  native/src/detail/piece_tracks.cpp
 )
 target_include_directories(coremorph_core
   PUBLIC native/include
@@ -35,7 +38,8 @@ if(COREMORPH_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_native
     native/python/module.cpp
-    native/python/bind_polygon_morph.cpp)
+    native/python/bind_polygon_morph.cpp
+    native/python/bind_mesh_morph.cpp)
   target_link_libraries(_native PRIVATE coremorph_core)
   set_target_properties(_native PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/addon/coremorph)
@@ -45,7 +49,8 @@ if(COREMORPH_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()
   add_executable(coremorph_tests
-    native/tests/test_polygon_morph.cpp)
+    native/tests/test_polygon_morph.cpp
+    native/tests/test_mesh_morph.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(coremorph_tests)

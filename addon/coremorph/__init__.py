@@ -16,9 +16,10 @@ bl_info = {
 
 __version__ = ".".join(map(str, bl_info["version"]))
 
-from .api import PolygonMorph, VertexPaths, morph_polygons  # noqa: E402
+from .api import MeshMorph, MeshPiece, PolygonMorph, VertexPaths, morph_meshes, morph_polygons, read_mesh  # noqa: E402
 
-__all__ = ["PolygonMorph", "VertexPaths", "morph_polygons", "register", "unregister"]
+__all__ = ["MeshMorph", "MeshPiece", "PolygonMorph", "VertexPaths", "morph_meshes", "morph_polygons",
+           "read_mesh", "register", "unregister"]
 
 
 def register():

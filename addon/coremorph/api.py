@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from typing import NamedTuple, Optional
+from typing import Callable, NamedTuple, Optional
 
 import numpy as np
 
 from . import _native
 
 METHODS_2D = ("perimeter", "midpoint", "projection")
+METHODS_3D = ("perimeter", "projection")
 INTERPOLATIONS = ("linear", "spline")
 
 
@@ -99,3 +100,114 @@ def morph_polygons(
         if not np.isfinite(spacing) or spacing <= 0:
             raise ValueError(f"spacing must be a positive number, got {spacing}")
     return PolygonMorph(_native.morph_polygons(a, b, method, spacing), method, interpolation)
+
+
+def _as_mesh(name: str, mesh):
+    try:
+        vertices, triangles = mesh
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a (vertices (V,3), triangles (F,3)) pair") from None
+    v = _as_points(f"{name} vertices", vertices, 3)
+    try:
+        f = np.asarray(triangles)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} triangles must be an (F, 3) array of vertex indices") from None
+    if f.ndim != 2 or f.shape[1] != 3 or (f.size and not np.issubdtype(f.dtype, np.integer)):
+        raise ValueError(f"{name} triangles must be an (F, 3) array of integer vertex indices, got shape {f.shape}")
+    return v, np.ascontiguousarray(f, dtype=np.int64)
+
+
+class MeshPiece:
+    """One mesh of a 3D growth morph: fixed faces, vertices that move along vertex paths.
+
+    visible: (t0, t1), the closed time interval in which the piece is shown.
+    """
+
+    def __init__(self, native, interpolation: str):
+        self._native = native
+        self.interpolation = interpolation
+        self.faces = native.faces  # (F,3) int32
+        self.visible = tuple(native.visible)
+
+    @property
+    def vertex_count(self) -> int:
+        return self._native.vertex_count
+
+    def at(self, t: float) -> np.ndarray:
+        """Vertex positions at time t: (K, 3). Outside `visible` the piece rests at its ends."""
+        return self.sample([t])[0]
+
+    def sample(self, times) -> np.ndarray:
+        """Vertex positions at the given times: (T, K, 3)."""
+        ts = np.asarray(times, dtype=np.float64).reshape(-1)
+        if not np.all(np.isfinite(ts)):
+            raise ValueError("times must be finite numbers")
+        return self._native.sample(ts, self.interpolation)
+
+    def is_visible(self, t: float) -> bool:
+        return self.visible[0] <= t <= self.visible[1]
+
+    def __repr__(self) -> str:
+        return f"<MeshPiece K={self.vertex_count} F={len(self.faces)} visible={self.visible}>"
+
+
+class MeshMorph:
+    """A 3D growth morph: `pieces`, what validation `repairs`ed, and decomposition `info`."""
+
+    def __init__(self, native, method: str, interpolation: str):
+        self.method = method
+        self.pieces = [MeshPiece(p, interpolation) for p in native.pieces]
+        self.repairs = list(native.repairs)
+        self.info = dict(native.info)
+
+    def visible_pieces(self, t: float):
+        return [p for p in self.pieces if p.is_visible(t)]
+
+    def surface_at(self, t: float):
+        """All pieces visible at t as one triangle soup: (vertices (V,3), triangles (F,3))."""
+        vs, fs, offset = [], [], 0
+        for p in self.visible_pieces(t):
+            vs.append(p.at(t))
+            fs.append(p.faces.astype(np.int64) + offset)
+            offset += p.vertex_count
+        return np.vstack(vs), np.vstack(fs)
+
+    def __repr__(self) -> str:
+        return f"<MeshMorph {self.method} pieces={len(self.pieces)} {self.info}>"
+
+
+def morph_meshes(
+    source,
+    target,
+    method: str = "perimeter",
+    edge_length: Optional[float] = None,
+    interpolation: str = "linear",
+    progress: Optional[Callable[[float], None]] = None,
+) -> MeshMorph:
+    """Growth morph from closed triangle mesh `source` to `target`, each a (V,3), (F,3) pair.
+
+    method: "perimeter" (two pieces that swap at t=½) | "projection" (one supermesh).
+    edge_length: optional isotropic remeshing of both inputs first.
+    progress: called with a fraction in [0, 1] while the native code runs (GIL released).
+    Raises ValueError naming the problem for bad input; safe repairs are listed in .repairs.
+    """
+    _check_choice("3D growth method", method, METHODS_3D)
+    _check_choice("interpolation", interpolation, INTERPOLATIONS)
+    a = _as_mesh("source", source)
+    b = _as_mesh("target", target)
+    if edge_length is not None:
+        edge_length = float(edge_length)
+        if not np.isfinite(edge_length) or edge_length <= 0:
+            raise ValueError(f"edge_length must be a positive number, got {edge_length}")
+    native = _native.morph_meshes(a, b, method, edge_length, progress)
+    return MeshMorph(native, method, interpolation)
+
+
+def read_mesh(path: str):
+    """A triangle mesh from OFF, OBJ, PLY or STL: (vertices (V,3), triangles (F,3))."""
+    import os
+
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    v, f = _native.read_mesh(path)
+    return v, f.astype(np.int64)

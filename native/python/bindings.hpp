@@ -14,5 +14,6 @@ using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecas
 void check_shape(const DoubleArray& a, py::ssize_t cols, const std::string& what);
 
 void bind_polygon_morph(py::module_& m);
+void bind_mesh_morph(py::module_& m);
 
 }  // namespace coremorph

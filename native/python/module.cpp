@@ -12,4 +12,5 @@ PYBIND11_MODULE(_native, m) {
   // (pybind11's default translation), so nothing escapes to abort the host.
   py::register_exception<coremorph::InputError>(m, "InputError", PyExc_ValueError);
   coremorph::bind_polygon_morph(m);
+  coremorph::bind_mesh_morph(m);
 }

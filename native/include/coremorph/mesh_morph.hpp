@@ -1,0 +1,96 @@
+#pragma once
+// 3D core-based growth morph between two closed triangle meshes (report §4.3, app. B.3–B.5).
+//
+// The result is a list of pieces. Each piece is a fixed triangle mesh whose vertices move along
+// vertex paths, and it is visible during a time interval. Frame(0) is A, frame(1) is B.
+//
+// Perimeter growing has two pieces. One mesh cannot carry the connectivity change of
+// Fig. 4.12, so the swap happens between pieces:
+//   piece 0 = A (corefined), visible [0, ½]: every part surface of A collapses along BFS
+//             parents onto the intersection chains;
+//   piece 1 = B (corefined), visible [½, 1]: every part surface of B grows out of the chains.
+// At t = ½ both are collapsed onto the chains, so the swap shows no jump. Shared (coplanar)
+// faces and the chains stay fixed.
+//
+// Projection growing uses the same two pieces with straight paths. Each part's C_out and C_in
+// vertices are matched through Voronoi cells in a plane fitted to the part's chains; piece 0
+// moves A's vertices halfway to their partners on B during [0, ½], piece 1 brings B's from
+// halfway during [½, 1]. (One supermesh with one path per vertex, as in the report, cannot
+// reproduce C_in exactly at the ends; see mesh_morph.cpp.)
+//
+// Containment: one mesh lies inside the other, so there are no chains. Then each vertex of A
+// moves halfway to its closest point on B during [0, ½], and each vertex of B comes from
+// halfway to its closest point on A during [½, 1].
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coremorph/polygon_morph.hpp"
+
+namespace coremorph {
+
+using Vec3 = std::array<double, 3>;
+using Tri = std::array<int, 3>;
+
+/// V: #V×3 vertex positions; F: #F×3 vertex indices (counter-clockwise seen from outside).
+struct TriangleMesh {
+  std::vector<Vec3> vertices;
+  std::vector<Tri> faces;
+};
+
+struct MeshMorphOptions {
+  GrowthMethod method = GrowthMethod::Perimeter;  ///< Perimeter or Projection
+  double edge_length = 0.0;  ///< > 0: isotropic remeshing of both inputs to this edge length
+  std::function<void(double)> progress;  ///< called with a fraction in [0,1]; may be empty
+};
+
+struct MeshMorphInfo {
+  int chains_vertices = 0;   ///< vertices on intersection chains (in A's corefined copy)
+  int absorbed_parts = 0;    ///< surface components of A outside B
+  int grown_parts = 0;       ///< surface components of B outside A
+  bool contained = false;
+};
+
+class PieceTracks;  // detail
+
+/// One visible mesh of the morph: fixed faces, moving vertices, a visibility interval.
+class MeshPiece {
+ public:
+  MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceTracks> tracks);
+  const std::vector<Tri>& faces() const { return faces_; }
+  double visible_from() const { return t0_; }
+  double visible_to() const { return t1_; }
+  std::size_t vertex_count() const;
+  /// Vertex positions at global time t (clamped to the piece's interval): out is K×3.
+  void evaluate(double t, Interpolation interpolation, double* out) const;
+
+ private:
+  std::vector<Tri> faces_;
+  double t0_, t1_;
+  std::shared_ptr<const PieceTracks> tracks_;
+};
+
+struct MeshMorph {
+  std::vector<MeshPiece> pieces;
+  std::vector<std::string> repairs;  ///< what validation repaired, e.g. face orientation
+  MeshMorphInfo info;
+};
+
+/// Builds the growth morph from closed mesh A to closed mesh B. Throws InputError for bad
+/// input: empty, non-finite, degenerate faces, open, non-manifold, self-intersecting,
+/// non-orientable, not overlapping, or touching with a zero-volume core.
+MeshMorph morph_meshes(const TriangleMesh& A, const TriangleMesh& B, const MeshMorphOptions& options = {});
+
+/// Closest point on a triangle soup's surface for each query (degenerate faces are skipped).
+std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
+
+/// Pairs of faces that intersect, counting neither faces that share a vertex nor collapsed
+/// (zero-area) faces. The faces must form a combinatorial 2-manifold; positions may fold.
+std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
+
+/// Reads OFF, OBJ, PLY or STL as a triangle soup (polygons are fan-triangulated).
+TriangleMesh read_mesh(const std::string& path);
+
+}  // namespace coremorph

@@ -1,0 +1,154 @@
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+#include <optional>
+
+#include "bindings.hpp"
+#include "coremorph/errors.hpp"
+#include "coremorph/mesh_morph.hpp"
+
+namespace coremorph {
+namespace {
+
+using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+
+TriangleMesh to_mesh(const py::tuple& vf, const std::string& what) {
+  if (vf.size() != 2) throw InputError(what + " must be a (vertices, triangles) pair");
+  DoubleArray V;
+  IndexArray F;
+  try {
+    V = vf[0].cast<DoubleArray>();
+    F = vf[1].cast<IndexArray>();
+  } catch (const py::cast_error&) {
+    throw InputError(what + " must be a pair of numeric arrays: vertices (V,3), triangles (F,3)");
+  }
+  check_shape(V, 3, what + " vertices");
+  if (F.ndim() != 2 || F.shape(1) != 3) throw InputError(what + " triangles must be an (F, 3) array of vertex indices");
+  TriangleMesh m;
+  auto v = V.unchecked<2>();
+  for (py::ssize_t i = 0; i < V.shape(0); ++i) m.vertices.push_back({v(i, 0), v(i, 1), v(i, 2)});
+  auto f = F.unchecked<2>();
+  for (py::ssize_t i = 0; i < F.shape(0); ++i) {
+    Tri t;
+    for (int k = 0; k < 3; ++k) {
+      std::int64_t idx = f(i, k);
+      if (idx < 0 || idx >= V.shape(0))
+        throw InputError(what + ": triangle " + std::to_string(i) + " refers to vertex " + std::to_string(idx) +
+                         ", but there are " + std::to_string(V.shape(0)) + " vertices");
+      t[k] = int(idx);
+    }
+    m.faces.push_back(t);
+  }
+  return m;
+}
+
+py::array_t<std::int32_t> faces_array(const std::vector<Tri>& faces) {
+  py::array_t<std::int32_t> out({py::ssize_t(faces.size()), py::ssize_t(3)});
+  auto o = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) o(py::ssize_t(i), k) = faces[i][k];
+  return out;
+}
+
+}  // namespace
+
+void bind_mesh_morph(py::module_& m) {
+  py::class_<MeshPiece>(m, "MeshPiece", "One mesh of a 3D growth morph: fixed faces, moving vertices.")
+      .def_property_readonly("faces", [](const MeshPiece& p) { return faces_array(p.faces()); })
+      .def_property_readonly("visible", [](const MeshPiece& p) { return py::make_tuple(p.visible_from(), p.visible_to()); })
+      .def_property_readonly("vertex_count", &MeshPiece::vertex_count)
+      .def("sample", [](const MeshPiece& p, const DoubleArray& times, const std::string& interp) {
+        if (times.ndim() != 1) throw InputError("times must be a 1-D array");
+        Interpolation mode = parse_interpolation(interp);
+        const py::ssize_t T = times.shape(0), K = py::ssize_t(p.vertex_count());
+        py::array_t<double> out({T, K, py::ssize_t(3)});
+        const double* ts = times.data();
+        double* o = out.mutable_data();
+        {
+          py::gil_scoped_release release;
+          for (py::ssize_t k = 0; k < T; ++k) p.evaluate(ts[k], mode, o + k * K * 3);
+        }
+        return out;
+      }, py::arg("times"), py::arg("interpolation") = "linear");
+
+  py::class_<MeshMorph>(m, "MeshMorph", "A 3D growth morph: pieces, repairs, info.")
+      .def_readonly("pieces", &MeshMorph::pieces)
+      .def_readonly("repairs", &MeshMorph::repairs)
+      .def_property_readonly("info", [](const MeshMorph& mm) {
+        py::dict d;
+        d["chain_vertices"] = mm.info.chains_vertices;
+        d["absorbed_parts"] = mm.info.absorbed_parts;
+        d["grown_parts"] = mm.info.grown_parts;
+        d["contained"] = mm.info.contained;
+        return d;
+      });
+
+  m.def("morph_meshes", [](const py::tuple& source, const py::tuple& target, const std::string& method,
+                           std::optional<double> edge_length, std::optional<py::function> progress) {
+    MeshMorphOptions opt;
+    opt.method = parse_growth_method(method);
+    if (edge_length && !(*edge_length > 0)) throw InputError("edge_length must be a positive number");
+    opt.edge_length = edge_length.value_or(0.0);
+    TriangleMesh a = to_mesh(source, "source"), b = to_mesh(target, "target");
+    // The callback runs with the GIL re-acquired; a Python error in it stops further calls
+    // and is raised once the native work has unwound cleanly.
+    std::optional<py::error_already_set> callback_error;
+    if (progress) {
+      opt.progress = [&](double f) {
+        py::gil_scoped_acquire gil;
+        if (callback_error) return;
+        try {
+          (*progress)(f);
+        } catch (py::error_already_set& e) {
+          callback_error = std::move(e);
+        }
+      };
+    }
+    MeshMorph result;
+    {
+      py::gil_scoped_release release;
+      result = morph_meshes(a, b, opt);
+    }
+    if (callback_error) throw std::move(*callback_error);
+    return result;
+  }, py::arg("source"), py::arg("target"), py::arg("method") = "perimeter", py::arg("edge_length") = py::none(),
+     py::arg("progress") = py::none(), "Growth morph between closed triangle meshes (V,F) pairs.");
+
+  m.def("closest_points", [](const py::tuple& mesh, const DoubleArray& queries) {
+    TriangleMesh tm = to_mesh(mesh, "mesh");
+    check_shape(queries, 3, "queries");
+    std::vector<Vec3> q(std::size_t(queries.shape(0)));
+    auto r = queries.unchecked<2>();
+    for (py::ssize_t i = 0; i < queries.shape(0); ++i) q[std::size_t(i)] = {r(i, 0), r(i, 1), r(i, 2)};
+    std::vector<Vec3> out;
+    {
+      py::gil_scoped_release release;
+      out = closest_points(tm, q);
+    }
+    py::array_t<double> arr({py::ssize_t(out.size()), py::ssize_t(3)});
+    std::memcpy(arr.mutable_data(), out.data(), out.size() * sizeof(Vec3));
+    return arr;
+  }, py::arg("mesh"), py::arg("queries"), "Closest points (Q,3) on a (V,F) surface.");
+
+  m.def("self_intersecting_pairs", [](const py::tuple& mesh) {
+    TriangleMesh tm = to_mesh(mesh, "mesh");
+    py::gil_scoped_release release;
+    return self_intersecting_pairs(tm);
+  }, py::arg("mesh"), "Intersecting face pairs, without adjacent or collapsed faces.");
+
+  m.def("read_mesh", [](const std::string& path) {
+    TriangleMesh mesh;
+    {
+      py::gil_scoped_release release;
+      mesh = read_mesh(path);
+    }
+    py::array_t<double> V({py::ssize_t(mesh.vertices.size()), py::ssize_t(3)});
+    auto v = V.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+      for (int k = 0; k < 3; ++k) v(py::ssize_t(i), k) = mesh.vertices[i][k];
+    return py::make_tuple(V, faces_array(mesh.faces));
+  }, py::arg("path"), "Reads OFF, OBJ, PLY or STL: (vertices (V,3), triangles (F,3)).");
+}
+
+}  // namespace coremorph

@@ -1,0 +1,332 @@
+// CGAL steps of the 3D morph: validation and repair, corefinement with chain tracking,
+// side classification, closest points, 2D nearest sites and file reading. This is the one
+// CGAL-heavy translation unit of the 3D morph.
+#include "detail/mesh_cgal.hpp"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "coremorph/errors.hpp"
+
+namespace coremorph::detail {
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using face_descriptor = boost::graph_traits<Mesh>::face_descriptor;
+using edge_descriptor = boost::graph_traits<Mesh>::edge_descriptor;
+
+std::string count(std::size_t n, const char* what) {
+  std::ostringstream s;
+  s << n << " " << what << (n == 1 ? "" : "s");
+  return s.str();
+}
+
+Mesh to_mesh(const TriangleMesh& m) {
+  std::vector<Point> pts;
+  pts.reserve(m.vertices.size());
+  for (const Vec3& v : m.vertices) pts.emplace_back(v[0], v[1], v[2]);
+  std::vector<std::vector<std::size_t>> polys;
+  polys.reserve(m.faces.size());
+  for (const Tri& f : m.faces) polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(pts, polys, mesh);
+  return mesh;
+}
+
+TriangleMesh to_soup(const Mesh& mesh) {
+  TriangleMesh out;
+  std::vector<int> index(mesh.number_of_vertices() + mesh.number_of_removed_vertices(), -1);
+  for (auto v : mesh.vertices()) {
+    index[v.idx()] = int(out.vertices.size());
+    const Point& p = mesh.point(v);
+    out.vertices.push_back({p.x(), p.y(), p.z()});
+  }
+  for (auto f : mesh.faces()) {
+    Tri t{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) t[std::min(k++, 2)] = index[v.idx()];
+    out.faces.push_back(t);
+  }
+  return out;
+}
+
+// The soup-level checks, in the order that makes each message meaningful.
+void check_soup(const TriangleMesh& m, const std::string& which) {
+  if (m.vertices.empty() || m.faces.empty()) throw InputError(which + " mesh is empty");
+  for (std::size_t i = 0; i < m.vertices.size(); ++i)
+    for (double c : m.vertices[i])
+      if (!std::isfinite(c)) {
+        std::ostringstream s;
+        s << which << " mesh has a non-finite coordinate at vertex " << i;
+        throw InputError(s.str());
+      }
+  const int n = int(m.vertices.size());
+  std::size_t degenerate = 0;
+  for (std::size_t k = 0; k < m.faces.size(); ++k) {
+    const Tri& f = m.faces[k];
+    for (int i : f)
+      if (i < 0 || i >= n) {
+        std::ostringstream s;
+        s << which << " mesh: face " << k << " refers to vertex " << i << ", but there are " << n << " vertices";
+        throw InputError(s.str());
+      }
+    const Vec3 &a = m.vertices[f[0]], &b = m.vertices[f[1]], &c = m.vertices[f[2]];
+    double ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+    double vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+    double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || (cx == 0 && cy == 0 && cz == 0)) ++degenerate;
+  }
+  if (degenerate) throw InputError(which + " mesh has " + count(degenerate, "degenerate face") + " (zero area)");
+
+  std::map<std::pair<int, int>, std::pair<int, int>> edges;  // (lo,hi) -> (uses lo→hi, uses hi→lo)
+  for (const Tri& f : m.faces)
+    for (int e = 0; e < 3; ++e) {
+      int a = f[e], b = f[(e + 1) % 3];
+      auto& use = edges[{std::min(a, b), std::max(a, b)}];
+      (a < b ? use.first : use.second)++;
+    }
+  std::size_t boundary = 0, nonmanifold = 0;
+  for (const auto& [key, use] : edges) {
+    int total = use.first + use.second;
+    if (total == 1) ++boundary;
+    if (total > 2) ++nonmanifold;
+  }
+  if (boundary) throw InputError(which + " mesh is not closed: " + count(boundary, "boundary edge"));
+  if (nonmanifold)
+    throw InputError(which + " mesh is not 2-manifold: " + count(nonmanifold, "edge") + " shared by more than two faces");
+}
+
+std::size_t misoriented_edges(const TriangleMesh& m) {
+  std::map<std::pair<int, int>, int> directed;
+  for (const Tri& f : m.faces)
+    for (int e = 0; e < 3; ++e) directed[{f[e], f[(e + 1) % 3]}]++;
+  std::size_t bad = 0;  // an edge walked twice in one direction: its two faces disagree
+  for (const auto& [key, n] : directed) bad += n > 1;
+  return bad;
+}
+
+struct ProgressVisitor : PMP::Corefinement::Default_visitor<Mesh> {
+  const std::function<void(double)>* progress = nullptr;
+  mutable std::size_t faces_total = 1, faces_done = 0;
+  void report(double f) const {
+    if (progress && *progress) (*progress)(std::clamp(f, 0.0, 1.0));
+  }
+  void progress_filtering_intersections(double d) const { report(0.4 * d); }
+  void start_triangulating_faces(std::size_t n) const { faces_total = std::max<std::size_t>(n, 1), faces_done = 0; }
+  void triangulating_faces_step() const {
+    if (++faces_done % 256 == 0) report(0.4 + 0.5 * double(faces_done) / double(faces_total));
+  }
+  void end_triangulating_faces() const { report(0.9); }
+};
+
+std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<edge_descriptor, bool>& ecm,
+                                     const Mesh& other, std::vector<int>& patch) {
+  auto fcc = const_cast<Mesh&>(mesh).add_property_map<face_descriptor, std::size_t>("f:cc", 0).first;
+  std::size_t ncc = PMP::connected_components(mesh, fcc, CGAL::parameters::edge_is_constrained_map(ecm));
+  CGAL::Side_of_triangle_mesh<Mesh, K> side(other);
+  // A patch on the other surface (coplanar overlap) is "shared": its centroid, rounded to
+  // double, can fall a hair to either side, so it is caught by distance before the side test.
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+  CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(faces(other).first, faces(other).second, other);
+  tree.accelerate_distance_queries();
+  CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(other);
+  double diag = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                          CGAL::square(box.zmax() - box.zmin()));
+  const double tol2 = CGAL::square(1e-10 * diag);
+  std::vector<int> label(ncc, 2);
+  std::vector<FaceSide> out(mesh.number_of_faces());
+  patch.assign(mesh.number_of_faces(), 0);
+  std::size_t k = 0;
+  for (auto f : mesh.faces()) {
+    std::size_t c = fcc[f];
+    if (label[c] == 2) {
+      auto h = mesh.halfedge(f);
+      Point centroid = CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                                      mesh.point(mesh.target(mesh.next(h))));
+      if (tree.squared_distance(centroid) <= tol2) {
+        label[c] = kShared;
+      } else {
+        auto s = side(centroid);
+        label[c] = s == CGAL::ON_BOUNDED_SIDE ? kInside : s == CGAL::ON_UNBOUNDED_SIDE ? kOutside : kShared;
+      }
+    }
+    patch[k] = int(c);
+    out[k++] = FaceSide(label[c]);
+  }
+  const_cast<Mesh&>(mesh).remove_property_map(fcc);
+  return out;
+}
+
+}  // namespace
+
+TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, double edge_length,
+                           std::vector<std::string>& repairs) {
+  check_soup(in, which);
+  std::vector<Point> pts;
+  for (const Vec3& v : in.vertices) pts.emplace_back(v[0], v[1], v[2]);
+  std::vector<std::vector<std::size_t>> polys;
+  for (const Tri& f : in.faces) polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+
+  if (std::size_t bad = misoriented_edges(in)) {
+    // Safe repair: flip faces until every edge is used once in each direction. It fails
+    // (needs to split vertices) only on non-orientable input, which is refused.
+    std::size_t n_before = pts.size();
+    if (!PMP::orient_polygon_soup(pts, polys) || pts.size() != n_before)
+      throw InputError(which + " mesh is not orientable: its faces cannot be oriented consistently");
+    repairs.push_back(which + " mesh: made face orientation consistent (" + count(bad, "edge") + " had clashing faces)");
+  }
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polys))
+    throw InputError(which + " mesh is not 2-manifold: some vertex's faces do not form one fan");
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(pts, polys, mesh);
+
+  if (PMP::does_self_intersect(mesh)) {
+    std::vector<std::pair<face_descriptor, face_descriptor>> pairs;
+    PMP::self_intersections(mesh, std::back_inserter(pairs));
+    throw InputError(which + " mesh self-intersects: " + count(pairs.size(), "pair") +
+                     " of faces intersect (repair it first, for example with a voxel remesh)");
+  }
+  if (!PMP::does_bound_a_volume(mesh)) {
+    PMP::orient_to_bound_a_volume(mesh);
+    repairs.push_back(which + " mesh: reoriented its shells to bound a volume");
+  }
+  if (!PMP::is_outward_oriented(mesh)) {
+    PMP::reverse_face_orientations(mesh);
+    repairs.push_back(which + " mesh: flipped its faces to point outward");
+  }
+  if (edge_length > 0) {
+    PMP::isotropic_remeshing(faces(mesh), edge_length, mesh, CGAL::parameters::number_of_iterations(3));
+    mesh.collect_garbage();
+  }
+  return to_soup(mesh);
+}
+
+CorefinedPair corefine_pair(const TriangleMesh& A, const TriangleMesh& B,
+                            const std::function<void(double)>& progress) {
+  Mesh a = to_mesh(A), b = to_mesh(B);
+  auto ecm_a = a.add_property_map<edge_descriptor, bool>("e:chain", false).first;
+  auto ecm_b = b.add_property_map<edge_descriptor, bool>("e:chain", false).first;
+  ProgressVisitor visitor;
+  visitor.progress = &progress;
+  // Preconditions (closed, manifold, outward, no self-intersection) hold: prepared_mesh.
+  PMP::corefine(a, b, CGAL::parameters::edge_is_constrained_map(ecm_a).visitor(visitor),
+                CGAL::parameters::edge_is_constrained_map(ecm_b));
+  CorefinedPair out;
+  out.side_a = classify_faces(a, ecm_a, b, out.patch_a);
+  out.side_b = classify_faces(b, ecm_b, a, out.patch_b);
+  auto chains = [](const Mesh& m, const Mesh::Property_map<edge_descriptor, bool>& ecm) {
+    std::vector<char> flag(m.number_of_vertices(), 0);
+    for (auto e : m.edges())
+      if (ecm[e]) flag[m.source(m.halfedge(e)).idx()] = flag[m.target(m.halfedge(e)).idx()] = 1;
+    return flag;
+  };
+  out.chain_a = chains(a, ecm_a);
+  out.chain_b = chains(b, ecm_b);
+  out.A = to_soup(a);
+  out.B = to_soup(b);
+  if (progress) progress(1.0);
+  return out;
+}
+
+std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>& queries) {
+  // A soup of triangles, so that folded or collapsed frames can be measured too.
+  std::vector<K::Triangle_3> tris;
+  for (const Tri& f : m.faces) {
+    K::Triangle_3 t(Point(m.vertices[f[0]][0], m.vertices[f[0]][1], m.vertices[f[0]][2]),
+                    Point(m.vertices[f[1]][0], m.vertices[f[1]][1], m.vertices[f[1]][2]),
+                    Point(m.vertices[f[2]][0], m.vertices[f[2]][1], m.vertices[f[2]][2]));
+    if (!t.is_degenerate()) tris.push_back(t);
+  }
+  if (tris.empty()) throw InputError("mesh has no non-degenerate faces to measure against");
+  using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<K::Triangle_3>::const_iterator>;
+  CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(tris.cbegin(), tris.cend());
+  tree.accelerate_distance_queries();
+  std::vector<Vec3> out;
+  out.reserve(queries.size());
+  for (const Vec3& q : queries) {
+    Point p = tree.closest_point(Point(q[0], q[1], q[2]));
+    out.push_back({p.x(), p.y(), p.z()});
+  }
+  return out;
+}
+
+std::size_t self_intersecting_pairs(const TriangleMesh& m) {
+  Mesh mesh = to_mesh(m);
+  std::vector<std::pair<face_descriptor, face_descriptor>> pairs;
+  PMP::self_intersections(mesh, std::back_inserter(pairs));
+  auto degenerate = [&](face_descriptor f) {
+    auto h = mesh.halfedge(f);
+    return CGAL::collinear(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)), mesh.point(mesh.target(mesh.next(h))));
+  };
+  auto share_vertex = [&](face_descriptor f, face_descriptor g) {
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+      for (auto w : CGAL::vertices_around_face(mesh.halfedge(g), mesh))
+        if (v == w) return true;
+    return false;
+  };
+  std::size_t n = 0;
+  for (auto [f, g] : pairs) n += !degenerate(f) && !degenerate(g) && !share_vertex(f, g);
+  return n;
+}
+
+std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector<Vec2>& queries) {
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+  using Tds = CGAL::Triangulation_data_structure_2<Vb>;
+  using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
+  std::vector<std::pair<K::Point_2, int>> pts;
+  for (std::size_t i = 0; i < sites.size(); ++i) pts.emplace_back(K::Point_2(sites[i].x, sites[i].y), int(i));
+  Delaunay dt(pts.begin(), pts.end());
+  std::vector<int> out;
+  out.reserve(queries.size());
+  for (const Vec2& q : queries) {
+    auto v = dt.nearest_vertex(K::Point_2(q.x, q.y));
+    out.push_back(v == nullptr ? -1 : v->info());
+  }
+  return out;
+}
+
+TriangleMesh read_soup(const std::string& path) {
+  std::vector<Point> pts;
+  std::vector<std::vector<std::size_t>> polys;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path, pts, polys);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": cannot read mesh (" + e.what() + ")");
+  }
+  if (!ok) throw InputError(path + ": cannot read mesh (unknown format or malformed file)");
+  TriangleMesh out;
+  for (const Point& p : pts) out.vertices.push_back({p.x(), p.y(), p.z()});
+  for (const auto& poly : polys) {
+    if (poly.size() < 3) throw InputError(path + ": a face has fewer than 3 vertices");
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k)
+      out.faces.push_back({int(poly[0]), int(poly[k]), int(poly[k + 1])});
+  }
+  return out;
+}
+
+}  // namespace coremorph::detail

@@ -1,0 +1,45 @@
+#pragma once
+// The CGAL-backed steps of the 3D morph. Only plain arrays cross this header.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "coremorph/mesh_morph.hpp"
+
+namespace coremorph::detail {
+
+/// Validates a mesh before any CGAL algorithm sees it, applies the safe repairs (consistent,
+/// outward orientation) and optionally remeshes. Throws InputError naming `which`.
+/// Guards: finite coordinates, index range and non-degenerate faces guard the soup-to-mesh
+/// conversion; closed + manifold + oriented guard Polygon_mesh_processing's preconditions
+/// (does_self_intersect, is_outward_oriented, corefine); no self-intersection guards corefine.
+TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, double edge_length,
+                           std::vector<std::string>& repairs);
+
+/// Side of a corefined face relative to the other mesh.
+enum FaceSide : signed char { kInside = -1, kShared = 0, kOutside = 1 };
+
+struct CorefinedPair {
+  TriangleMesh A, B;                 ///< corefined copies: chains are edges of both
+  std::vector<char> chain_a, chain_b;  ///< per vertex: lies on an intersection edge
+  std::vector<FaceSide> side_a, side_b;  ///< per face: inside / outside the other mesh
+  std::vector<int> patch_a, patch_b;     ///< per face: surface patch between chains
+};
+
+/// Corefines A and B (both prepared) and classifies every face. progress gets [0,1].
+CorefinedPair corefine_pair(const TriangleMesh& A, const TriangleMesh& B,
+                            const std::function<void(double)>& progress);
+
+/// Closest points on a triangle soup for each query (AABB tree; degenerate faces skipped).
+std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
+
+/// See coremorph::self_intersecting_pairs.
+std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
+
+/// For each query point, the index of the nearest site (2D Delaunay nearest_vertex).
+std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector<Vec2>& queries);
+
+/// Triangle soup from a file, via CGAL's polygon soup readers.
+TriangleMesh read_soup(const std::string& path);
+
+}  // namespace coremorph::detail

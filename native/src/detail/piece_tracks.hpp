@@ -1,0 +1,36 @@
+#pragma once
+// Vertex paths of one 3D piece. A vertex is fixed, follows a tree path toward a chain root
+// (Perimeter growing: BFS parents), or moves straight to a target point.
+#include <cstdint>
+#include <vector>
+
+#include "coremorph/mesh_morph.hpp"
+
+namespace coremorph {
+
+class PieceTracks {
+ public:
+  enum Mode : std::uint8_t { kFixed, kTree, kStraight };
+
+  std::vector<Vec3> pos;         ///< each vertex's own position (its end of the path)
+  std::vector<Mode> mode;
+  std::vector<int> parent;       ///< kTree: next vertex toward the root (-1 at a root)
+  std::vector<Vec3> target;      ///< kStraight: the other end of the path
+  std::vector<char> grows;       ///< per vertex: 0 starts at pos and ends at the root/target; 1 reverse
+  double t0 = 0, t1 = 1;         ///< global time interval that maps to the path
+
+  /// Builds the derived tables (arc lengths to the roots, ancestor jumps). Call once.
+  void finalize();
+  /// Positions at global time t: out is K×3.
+  void evaluate(double t, Interpolation interpolation, double* out) const;
+
+ private:
+  Vec3 along_tree(int v, double s, Interpolation interpolation) const;
+  int ancestor(int v, int k) const;
+
+  std::vector<double> up_;        ///< arc length from a vertex to its root
+  std::vector<int> depth_;
+  std::vector<std::vector<int>> jump_;  ///< jump_[k][v]: the 2^k-th ancestor, -1 past the root
+};
+
+}  // namespace coremorph

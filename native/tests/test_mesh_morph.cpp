@@ -1,0 +1,113 @@
+#include "coremorph/mesh_morph.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coremorph/errors.hpp"
+
+using namespace coremorph;
+
+namespace {
+
+TriangleMesh box(double x0, double y0, double z0, double x1, double y1, double z1) {
+  TriangleMesh m;
+  m.vertices = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0},
+                {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
+  m.faces = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+             {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  return m;
+}
+
+std::vector<Vec3> frame(const MeshPiece& p, double t) {
+  std::vector<double> buf(3 * p.vertex_count());
+  p.evaluate(t, Interpolation::Linear, buf.data());
+  std::vector<Vec3> out(p.vertex_count());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = {buf[3 * k], buf[3 * k + 1], buf[3 * k + 2]};
+  return out;
+}
+
+bool inside_box(const Vec3& p, const TriangleMesh& b, double tol) {
+  Vec3 lo = b.vertices[0], hi = b.vertices[6];
+  for (int k = 0; k < 3; ++k)
+    if (p[k] < lo[k] - tol || p[k] > hi[k] + tol) return false;
+  return true;
+}
+
+void expect_error(const TriangleMesh& a, const TriangleMesh& b, const std::string& needle) {
+  try {
+    morph_meshes(a, b);
+    ADD_FAILURE() << "no error; expected: " << needle;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(MeshMorph, PerimeterEndsAreExactAndPiecesSwapHalfway) {
+  TriangleMesh a = box(0, 0, 0, 2, 2, 2), b = box(1, 0.5, 0.5, 3, 1.5, 1.5);
+  MeshMorph m = morph_meshes(a, b);
+  ASSERT_EQ(m.pieces.size(), 2u);
+  EXPECT_EQ(m.pieces[0].visible_from(), 0.0);
+  EXPECT_EQ(m.pieces[0].visible_to(), 0.5);
+  EXPECT_EQ(m.pieces[1].visible_from(), 0.5);
+  EXPECT_GT(m.info.chains_vertices, 0);
+  // At t = 0 piece 0 lies on A's surface; at t = 1 piece 1 on B's; both end on the boxes.
+  for (const Vec3& p : frame(m.pieces[0], 0.0)) EXPECT_TRUE(inside_box(p, a, 1e-12));
+  for (const Vec3& p : frame(m.pieces[1], 1.0)) EXPECT_TRUE(inside_box(p, b, 1e-12));
+  // Halfway, both pieces have collapsed onto the chains, which lie in both boxes.
+  for (int k : {0, 1})
+    for (const Vec3& p : frame(m.pieces[k], 0.5)) {
+      EXPECT_TRUE(inside_box(p, a, 1e-9));
+      EXPECT_TRUE(inside_box(p, b, 1e-9));
+    }
+}
+
+TEST(MeshMorph, ProjectionPiecesMeetHalfwayWithExactEnds) {
+  TriangleMesh a = box(0, 0, 0, 2, 2, 2), b = box(1, 0.5, 0.5, 3, 1.5, 1.5);
+  MeshMorph m = morph_meshes(a, b, {GrowthMethod::Projection, 0.0, {}});
+  ASSERT_EQ(m.pieces.size(), 2u);
+  EXPECT_EQ(m.pieces[1].visible_to(), 1.0);
+  auto start = frame(m.pieces[0], 0.0), end = frame(m.pieces[1], 1.0);
+  for (const Vec3& p : start) EXPECT_TRUE(inside_box(p, a, 1e-12));
+  for (const Vec3& p : end) EXPECT_TRUE(inside_box(p, b, 1e-12));
+}
+
+TEST(MeshMorph, NestedBoxesMeetHalfway) {
+  TriangleMesh outer = box(-2, -2, -2, 2, 2, 2), inner = box(-1, -1, -1, 1, 1, 1);
+  MeshMorph m = morph_meshes(inner, outer);
+  EXPECT_TRUE(m.info.contained);
+  auto end = frame(m.pieces[1], 1.0);
+  for (std::size_t k = 0; k < end.size(); ++k) EXPECT_TRUE(inside_box(end[k], outer, 1e-12));
+}
+
+TEST(MeshMorph, MisorientedInputIsRepairedAndReported) {
+  TriangleMesh a = box(0, 0, 0, 2, 2, 2), b = box(1, 0.5, 0.5, 3, 1.5, 1.5);
+  std::swap(a.faces[3][1], a.faces[3][2]);  // one face flipped
+  MeshMorph m = morph_meshes(a, b);
+  ASSERT_FALSE(m.repairs.empty());
+  EXPECT_NE(m.repairs[0].find("orientation"), std::string::npos);
+  TriangleMesh inward = box(1, 0.5, 0.5, 3, 1.5, 1.5);
+  for (Tri& f : inward.faces) std::swap(f[1], f[2]);
+  MeshMorph m2 = morph_meshes(box(0, 0, 0, 2, 2, 2), inward);
+  ASSERT_FALSE(m2.repairs.empty());
+  EXPECT_NE(m2.repairs.back().find("outward"), std::string::npos);
+}
+
+TEST(MeshMorph, BadInputIsRefusedWithCounts) {
+  TriangleMesh a = box(0, 0, 0, 2, 2, 2);
+  TriangleMesh open = a;
+  open.faces.pop_back();
+  expect_error(open, a, "not closed: 3 boundary edges");
+  expect_error(a, box(5, 5, 5, 6, 6, 6), "do not overlap");
+  expect_error(a, box(2, 0, 0, 3, 2, 2), "zero volume");  // touching face to face
+  expect_error(a, a, "same shape");
+  expect_error(TriangleMesh{}, a, "source mesh is empty");
+  TriangleMesh nan = a;
+  nan.vertices[2][1] = NAN;
+  expect_error(nan, a, "non-finite coordinate at vertex 2");
+  TriangleMesh degenerate = a;
+  degenerate.faces[0] = {0, 0, 1};
+  expect_error(a, degenerate, "degenerate face");
+}
