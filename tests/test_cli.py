@@ -86,3 +86,29 @@ def test_missing_file_and_bad_frames(tmp_path, inputs):
 def test_help_lists_grow2d():
     r = run_cli("--help")
     assert r.returncode == 0 and "grow2d" in r.stdout
+
+
+def test_grow3d_writes_obj_frames_and_a_manifest(tmp_path):
+    from coremorph import primitives
+    from coremorph.io.meshes import write_obj
+
+    a, b = primitives.uv_sphere(1.0, rings=10, segments=20), primitives.uv_sphere(0.8, center=(1.0, 0, 0), rings=10, segments=20)
+    write_obj(str(tmp_path / "a.obj"), *a)
+    write_obj(str(tmp_path / "b.obj"), *b)
+    out = tmp_path / "frames"
+    r = run_cli("grow3d", str(tmp_path / "a.obj"), str(tmp_path / "b.obj"), "--frames", "4", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "grow3d: 100%" in r.stderr
+    assert sorted(p.name for p in out.iterdir()) == [f"frame_{k:04d}.obj" for k in range(4)] + ["morph.json"]
+    doc = json.loads((out / "morph.json").read_text())
+    assert [p["visible"] for p in doc["pieces"]] == [[0.0, 0.5], [0.5, 1.0]]
+    first = np.array([list(map(float, l.split()[1:])) for l in (out / "frame_0000.obj").read_text().splitlines() if l.startswith("v ")])
+    assert len(first) >= len(a[0])
+
+
+def test_grow3d_bad_mesh_exits_2_with_one_line(tmp_path, shared_data):
+    r = run_cli("grow3d", os.path.join(shared_data, "meshes", "head.off"), os.path.join(shared_data, "meshes", "eight.off"),
+                "--out", str(tmp_path / "o"))
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "not closed" in lines[0], r.stderr

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 
 from . import __version__
-from .api import INTERPOLATIONS, METHODS_2D, morph_polygons
+from .api import INTERPOLATIONS, METHODS_2D, METHODS_3D, morph_meshes, morph_polygons, read_mesh
 
 
 def _grow2d(args) -> int:
@@ -37,6 +37,46 @@ def _grow2d(args) -> int:
     return 0
 
 
+class _ProgressLine:
+    """A progress line on stderr, redrawn in place."""
+
+    def __init__(self, label: str):
+        self.label = label
+        self.last = -1
+
+    def __call__(self, fraction: float) -> None:
+        pct = int(100 * fraction)
+        if pct != self.last:
+            self.last = pct
+            sys.stderr.write(f"\r{self.label}: {pct:3d}%")
+            sys.stderr.flush()
+
+    def done(self) -> None:
+        if self.last >= 0:  # only end a line that was drawn, so errors stay on one line
+            sys.stderr.write("\n")
+
+
+def _grow3d(args) -> int:
+    from .io.meshes import write_mesh_frames
+
+    if args.frames < 2:
+        raise ValueError(f"--frames must be at least 2, got {args.frames}")
+    source, target = read_mesh(args.source), read_mesh(args.target)
+    bar = _ProgressLine("grow3d")
+    try:
+        morph = morph_meshes(source, target, method=args.method, edge_length=args.edge_length,
+                             interpolation=args.interpolation, progress=bar)
+    finally:
+        bar.done()
+    times = np.linspace(0.0, 1.0, args.frames)
+    write_mesh_frames(args.out, morph, times)
+    for r in morph.repairs:
+        print(f"repaired: {r}", file=sys.stderr)
+    print(f"{args.out}: {args.frames} frames, {len(morph.pieces)} pieces "
+          f"({morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown)", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="coremorph", description="Core-based growth morphs.")
     parser.add_argument("--version", action="version", version=f"coremorph {__version__}")
@@ -55,6 +95,18 @@ def build_parser() -> argparse.ArgumentParser:
     g2.add_argument("--interpolation", choices=INTERPOLATIONS, default="linear")
     g2.add_argument("--svg", default=None, help="also write a filmstrip of the frames")
     g2.set_defaults(run=_grow2d)
+
+    g3 = sub.add_parser("grow3d", help="3D growth morph between two closed triangle meshes",
+                        description="Grow closed mesh SOURCE into closed mesh TARGET (OBJ, OFF, PLY or STL). "
+                        "Writes DIR/frame_0000.obj … (the surface visible at each time) and DIR/morph.json.")
+    g3.add_argument("source")
+    g3.add_argument("target")
+    g3.add_argument("--method", choices=METHODS_3D, default="perimeter")
+    g3.add_argument("--frames", type=int, default=24)
+    g3.add_argument("--out", required=True, help="output directory")
+    g3.add_argument("--edge-length", type=float, default=None, help="isotropic remeshing edge length")
+    g3.add_argument("--interpolation", choices=INTERPOLATIONS, default="linear")
+    g3.set_defaults(run=_grow3d)
     return parser
 
 

@@ -38,6 +38,21 @@ def hausdorff(mesh_a, mesh_b, samples: int = 20000) -> float:
     return float(max(da, db))
 
 
+def points_inside(mesh, points) -> np.ndarray:
+    """For each point (P,3): strictly inside the closed mesh (V,F)."""
+    v, f = mesh
+    return _native.points_inside((np.asarray(v, float), np.asarray(f, np.int64)), np.asarray(points, float))
+
+
+def share_outside_union(points, mesh_a, mesh_b, tol: float) -> float:
+    """Share of points more than tol outside the solid A∪B."""
+    pts = np.asarray(points, float)
+    inside = points_inside(mesh_a, pts) | points_inside(mesh_b, pts)
+    near = (np.linalg.norm(closest_points(mesh_a, pts) - pts, axis=1) <= tol) | \
+           (np.linalg.norm(closest_points(mesh_b, pts) - pts, axis=1) <= tol)
+    return float(np.mean(~(inside | near)))
+
+
 def self_intersecting_pairs(vertices, triangles) -> int:
     """Intersecting face pairs, counting neither adjacent nor collapsed faces."""
     return int(_native.self_intersecting_pairs((np.asarray(vertices, float), np.asarray(triangles, np.int64))))

@@ -131,6 +131,22 @@ void bind_mesh_morph(py::module_& m) {
     return arr;
   }, py::arg("mesh"), py::arg("queries"), "Closest points (Q,3) on a (V,F) surface.");
 
+  m.def("points_inside", [](const py::tuple& mesh, const DoubleArray& queries) {
+    TriangleMesh tm = to_mesh(mesh, "mesh");
+    check_shape(queries, 3, "queries");
+    std::vector<Vec3> q(std::size_t(queries.shape(0)));
+    auto r = queries.unchecked<2>();
+    for (py::ssize_t i = 0; i < queries.shape(0); ++i) q[std::size_t(i)] = {r(i, 0), r(i, 1), r(i, 2)};
+    std::vector<char> inside;
+    {
+      py::gil_scoped_release release;
+      inside = points_inside(tm, q);
+    }
+    py::array_t<bool> out(py::ssize_t(inside.size()));
+    for (std::size_t i = 0; i < inside.size(); ++i) out.mutable_data()[i] = inside[i];
+    return out;
+  }, py::arg("mesh"), py::arg("queries"), "Whether each point (Q,3) is strictly inside the closed mesh.");
+
   m.def("self_intersecting_pairs", [](const py::tuple& mesh) {
     TriangleMesh tm = to_mesh(mesh, "mesh");
     py::gil_scoped_release release;

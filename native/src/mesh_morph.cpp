@@ -310,6 +310,11 @@ std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec
 
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh) { return detail::self_intersecting_pairs(mesh); }
 
+std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {
+  std::vector<std::string> repairs;
+  return detail::points_inside(detail::prepared_mesh(mesh, "mesh", 0.0, repairs), queries);
+}
+
 MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, const MeshMorphOptions& options) {
   if (options.method == GrowthMethod::Midpoint)
     throw InputError("midpoint growing is 2D only (report §4.3.1); use perimeter or projection");

@@ -1,9 +1,12 @@
-"""Writes a growth morph into Blender: a new object with shape keys and value keyframes.
+"""Writes growth morphs into Blender: new objects with shape keys and keyframes.
 
-Shape keys: Basis is frame(0); key i ("grow 0.25" …) is the frame at t_i = i/N. Key i is
-keyed 0 → 1 → 0 at the frames of t_{i-1}, t_i, t_{i+1} with linear interpolation, so that
-between two keys the shape blends linearly from one sampled frame to the next. At the start
-frame every key is 0 (the source); at the end frame the last key is 1 (the target).
+Shape keys: Basis is the first sampled frame; key i is the frame at time t_i. Key i is keyed
+0 → 1 → 0 at the scene frames of t_{i-1}, t_i, t_{i+1} with linear interpolation, so that
+between two keys the shape blends linearly from one sampled frame to the next. At the first
+frame every key is 0 (the Basis); at the last the last key is 1.
+
+3D pieces are shown only during their time interval: hide_viewport and hide_render are keyed
+with constant interpolation.
 """
 
 from __future__ import annotations
@@ -15,23 +18,32 @@ import bpy
 from . import compat
 
 
-def _new_polygon_mesh(name: str, co: np.ndarray):
+def _new_mesh(name: str, co: np.ndarray, triangles=None):
+    """A mesh of one n-gon through co (triangles=None) or of the given (F,3) triangles."""
     mesh = bpy.data.meshes.new(name)
     k = len(co)
     mesh.vertices.add(k)
-    mesh.vertices.foreach_set("co", co.reshape(-1))
-    mesh.loops.add(k)
-    mesh.loops.foreach_set("vertex_index", np.arange(k, dtype=np.int32))
-    mesh.polygons.add(1)
-    mesh.polygons.foreach_set("loop_start", np.array([0], np.int32))
-    mesh.polygons.foreach_set("loop_total", np.array([k], np.int32))
+    mesh.vertices.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
+    if triangles is None:
+        loops = np.arange(k, dtype=np.int32)
+        starts, totals = np.array([0], np.int32), np.array([k], np.int32)
+    else:
+        tri = np.asarray(triangles, np.int32)
+        loops = tri.reshape(-1)
+        starts = np.arange(0, 3 * len(tri), 3, dtype=np.int32)
+        totals = np.full(len(tri), 3, np.int32)
+    mesh.loops.add(len(loops))
+    mesh.loops.foreach_set("vertex_index", loops)
+    mesh.polygons.add(len(starts))
+    mesh.polygons.foreach_set("loop_start", starts)
+    mesh.polygons.foreach_set("loop_total", totals)
     mesh.update(calc_edges=True)
     return mesh
 
 
-def key_frames(frame_start: int, frame_end: int, count: int) -> np.ndarray:
-    """Scene frames of t_0 … t_N for N = count shape keys."""
-    return frame_start + (frame_end - frame_start) * np.linspace(0.0, 1.0, count + 1)
+def scene_frames(frame_start: int, frame_end: int, times) -> np.ndarray:
+    """Scene frames of morph times in [0, 1]."""
+    return frame_start + (frame_end - frame_start) * np.asarray(times, float)
 
 
 def write_value_keys(key, names, frames) -> None:
@@ -50,23 +62,45 @@ def write_value_keys(key, names, frames) -> None:
         fc.update()
 
 
+def write_visibility_keys(obj, frame_show: float, frame_hide: float, frame_start: float, frame_end: float) -> None:
+    """Shows obj from frame_show to frame_hide (inclusive), hidden elsewhere in the range."""
+    for path in ("hide_viewport", "hide_render"):
+        fc = compat.ensure_fcurve(obj, path, action_name=f"{obj.name}Visibility")
+        pts = []
+        if frame_show > frame_start:
+            pts += [(frame_start, 1.0), (frame_show, 0.0)]
+        else:
+            pts += [(frame_start, 0.0)]
+        if frame_hide < frame_end:
+            pts += [(min(frame_hide + 1, frame_end), 1.0)]
+        fc.keyframe_points.add(len(pts))
+        fc.keyframe_points.foreach_set("co", np.array(pts, float).reshape(-1))
+        for kp in fc.keyframe_points:
+            kp.interpolation = "CONSTANT"
+        fc.update()
+
+
+def _animate(obj, frames3d: np.ndarray, frames: np.ndarray) -> None:
+    obj.shape_key_add(name="Basis", from_mix=False)
+    names = []
+    for k, co in enumerate(frames3d[1:], 1):
+        kb = obj.shape_key_add(name=f"grow {k:03d}", from_mix=False)
+        kb.data.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
+        names.append(kb.name)
+    key = obj.data.shape_keys
+    key.use_relative = True
+    write_value_keys(key, names, frames)
+
+
 def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame_start: int,
                        frame_end: int, collection, material=None):
-    """A new object whose shape keys play frames3d (T,K,3) at times (T,), T = keys + 1."""
-    mesh = _new_polygon_mesh(name, frames3d[0])
+    """A new object whose shape keys play frames3d (T,K,3) at times (T,)."""
+    mesh = _new_mesh(name, frames3d[0])
     obj = bpy.data.objects.new(name, mesh)
     try:
         if material is not None:
             mesh.materials.append(material)
-        obj.shape_key_add(name="Basis", from_mix=False)
-        names = []
-        for t, co in zip(times[1:], frames3d[1:]):
-            kb = obj.shape_key_add(name=f"grow {t:.3f}", from_mix=False)
-            kb.data.foreach_set("co", co.reshape(-1))
-            names.append(kb.name)
-        key = mesh.shape_keys
-        key.use_relative = True
-        write_value_keys(key, names, key_frames(frame_start, frame_end, len(names)))
+        _animate(obj, frames3d, scene_frames(frame_start, frame_end, times))
         collection.objects.link(obj)
     except Exception:
         remove_object(obj)
@@ -74,13 +108,48 @@ def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame
     return obj
 
 
+def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_end: int, collection,
+                    material=None, progress=None):
+    """One object per piece of a 3D morph, with shape keys, value and visibility keyframes."""
+    objects = []
+    try:
+        for index, piece in enumerate(morph.pieces):
+            t0, t1 = piece.visible
+            count = max(1, int(round(key_count * (t1 - t0))))
+            times = np.linspace(t0, t1, count + 1)
+            frames3d = piece.sample(times)
+            mesh = _new_mesh(f"{name} {index}", frames3d[0], piece.faces)
+            mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
+            obj = bpy.data.objects.new(f"{name} {index}", mesh)
+            objects.append(obj)
+            if material is not None:
+                mesh.materials.append(material)
+            frames = scene_frames(frame_start, frame_end, times)
+            _animate(obj, frames3d, frames)
+            if (t0, t1) != (0.0, 1.0):
+                write_visibility_keys(obj, frames[0], frames[-1], frame_start, frame_end)
+            obj["coremorph_visible"] = [t0, t1]
+            collection.objects.link(obj)
+            if progress:
+                progress((index + 1) / len(morph.pieces))
+    except Exception:
+        for obj in objects:
+            remove_object(obj)
+        raise
+    return objects
+
+
 def remove_object(obj) -> None:
-    """Removes an object this module created, with its mesh, key and action."""
+    """Removes an object this module created, with its mesh, key and actions."""
     mesh = obj.data
     key = mesh.shape_keys if mesh is not None else None
-    action = key.animation_data.action if key is not None and key.animation_data else None
+    actions = []
+    for holder in (key, obj):
+        if holder is not None and holder.animation_data and holder.animation_data.action:
+            actions.append(holder.animation_data.action)
     bpy.data.objects.remove(obj)
     if mesh is not None and mesh.users == 0:
         bpy.data.meshes.remove(mesh)
-    if action is not None and action.users == 0:
-        bpy.data.actions.remove(action)
+    for action in actions:
+        if action.users == 0:
+            bpy.data.actions.remove(action)

@@ -7,7 +7,7 @@ import numpy as np
 import bpy
 
 from .. import api
-from . import bake, properties, shapes2d
+from . import bake, properties, shapes2d, solids
 
 AUTO_KEY_LIMIT = 120
 
@@ -62,6 +62,9 @@ class COREMORPH_OT_grow(bpy.types.Operator):
         if frame_end <= frame_start:
             raise ValueError(f"the frame range {frame_start}–{frame_end} is empty")
         depsgraph = context.evaluated_depsgraph_get()
+        meshes = solids.solid_inputs(source, target, depsgraph)
+        if meshes is not None:
+            return self._run_3d(context, wm, source, target, meshes, frame_start, frame_end)
         a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
         wm.progress_update(20)
         morph = api.morph_polygons(a, b, method=self.method, interpolation=self.interpolation,
@@ -76,19 +79,43 @@ class COREMORPH_OT_grow(bpy.types.Operator):
         obj = bake.bake_polygon_morph(f"{source.name}→{target.name}", frames3d, times, frame_start,
                                       frame_end, collection, material=target.active_material)
         obj["coremorph_method"] = self.method
+        self._finish(context, source, target, [obj])
+        for w in warnings:
+            self.report({"WARNING"}, w)
+        self.report({"INFO"}, f"{obj.name}: {morph.vertex_count} vertices, {keys} shape keys "
+                              f"({morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown)")
+        return {"FINISHED"}
+
+    def _run_3d(self, context, wm, source, target, meshes, frame_start, frame_end):
+        if self.method not in api.METHODS_3D:
+            raise ValueError(f"{self.method} growing is 2D only; use perimeter or projection for meshes")
+        morph = api.morph_meshes(meshes[0], meshes[1], method=self.method, interpolation=self.interpolation,
+                                 edge_length=self.spacing if self.spacing > 0 else None,
+                                 progress=lambda f: wm.progress_update(10 + 70 * f))
+        keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)
+        collection = target.users_collection[0] if target.users_collection else context.scene.collection
+        objects = bake.bake_mesh_morph(f"{source.name}→{target.name}", morph, keys, frame_start, frame_end,
+                                       collection, material=target.active_material,
+                                       progress=lambda f: wm.progress_update(80 + 20 * f))
+        for obj in objects:
+            obj["coremorph_method"] = self.method
+        self._finish(context, source, target, objects)
+        for r in morph.repairs:
+            self.report({"WARNING"}, f"repaired: {r}")
+        self.report({"INFO"}, f"{source.name}→{target.name}: {len(objects)} pieces, "
+                              f"{morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown")
+        return {"FINISHED"}
+
+    def _finish(self, context, source, target, objects):
         if self.hide_inputs:
             for o in (source, target):
                 o.hide_set(True)
                 o.hide_render = True
         for o in context.selected_objects:
             o.select_set(False)
-        obj.select_set(True)
-        context.view_layer.objects.active = obj
-        for w in warnings:
-            self.report({"WARNING"}, w)
-        self.report({"INFO"}, f"{obj.name}: {morph.vertex_count} vertices, {keys} shape keys "
-                              f"({morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown)")
-        return {"FINISHED"}
+        for obj in objects:
+            obj.select_set(True)
+        context.view_layer.objects.active = objects[-1]
 
 
 def menu_entry(self, context):

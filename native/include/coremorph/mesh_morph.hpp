@@ -86,6 +86,9 @@ MeshMorph morph_meshes(const TriangleMesh& A, const TriangleMesh& B, const MeshM
 /// Closest point on a triangle soup's surface for each query (degenerate faces are skipped).
 std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
 
+/// For each query point: strictly inside the closed mesh (Side_of_triangle_mesh).
+std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
+
 /// Pairs of faces that intersect, counting neither faces that share a vertex nor collapsed
 /// (zero-area) faces. The faces must form a combinatorial 2-manifold; positions may fold.
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh);

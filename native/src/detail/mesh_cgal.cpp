@@ -274,6 +274,15 @@ std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>&
   return out;
 }
 
+std::vector<char> points_inside(const TriangleMesh& m, const std::vector<Vec3>& queries) {
+  Mesh mesh = to_mesh(m);
+  CGAL::Side_of_triangle_mesh<Mesh, K> side(mesh);
+  std::vector<char> out;
+  out.reserve(queries.size());
+  for (const Vec3& q : queries) out.push_back(side(Point(q[0], q[1], q[2])) == CGAL::ON_BOUNDED_SIDE);
+  return out;
+}
+
 std::size_t self_intersecting_pairs(const TriangleMesh& m) {
   Mesh mesh = to_mesh(m);
   std::vector<std::pair<face_descriptor, face_descriptor>> pairs;

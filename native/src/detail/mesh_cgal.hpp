@@ -33,6 +33,9 @@ CorefinedPair corefine_pair(const TriangleMesh& A, const TriangleMesh& B,
 /// Closest points on a triangle soup for each query (AABB tree; degenerate faces skipped).
 std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
 
+/// See coremorph::points_inside (the mesh must be closed and prepared).
+std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
+
 /// See coremorph::self_intersecting_pairs.
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
 

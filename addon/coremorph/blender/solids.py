@@ -1,0 +1,45 @@
+"""Closed triangle meshes from Blender objects (evaluated, in world space)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def world_triangles(obj, depsgraph):
+    """(vertices (V,3) world space, triangles (F,3)) of the evaluated object, or None if it is
+    not a mesh with faces."""
+    if obj.type != "MESH":
+        return None
+    evaluated = obj.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    try:
+        if mesh is None or not len(mesh.polygons):
+            return None
+        mesh.calc_loop_triangles()
+        co = np.empty(len(mesh.vertices) * 3)
+        mesh.vertices.foreach_get("co", co)
+        tris = np.empty(len(mesh.loop_triangles) * 3, np.int64)
+        mesh.loop_triangles.foreach_get("vertices", tris)
+    finally:
+        evaluated.to_mesh_clear()
+    m = np.array(obj.matrix_world)
+    world = co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
+    return world, tris.reshape(-1, 3)
+
+
+def solid_inputs(source, target, depsgraph):
+    """Both inputs as triangle meshes when both are meshes and one of them is a solid (not
+    flat), else None: then they are flat shapes for the 2D morph. Closedness is checked natively."""
+    from .. import outline
+
+    meshes = [world_triangles(o, depsgraph) for o in (source, target)]
+    if any(m is None for m in meshes):
+        return None
+
+    def flat(points):
+        size = float(np.linalg.norm(points.max(0) - points.min(0))) or 1.0
+        return outline.fit_plane(points).distances(points).max() <= 1e-5 * size
+
+    if all(flat(m[0]) for m in meshes):
+        return None
+    return meshes

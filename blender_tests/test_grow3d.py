@@ -1,0 +1,108 @@
+"""The Growth Morph operator on closed meshes, in real Blender."""
+
+import os
+
+import bpy
+import numpy as np
+import pytest
+from mathutils import Matrix
+
+import coremorph
+from coremorph import primitives
+
+from helpers import evaluated_world_vertices, file_digest, select
+
+SHARED = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "shared", "data", "meshes")
+
+
+def mesh_object(name, mesh, matrix=None):
+    v, f = mesh
+    data = bpy.data.meshes.new(name)
+    data.from_pydata([tuple(p) for p in v], [], [tuple(int(i) for i in t) for t in f])
+    obj = bpy.data.objects.new(name, data)
+    bpy.context.scene.collection.objects.link(obj)
+    if matrix is not None:
+        obj.matrix_world = matrix
+    return obj
+
+
+def world(mesh, matrix):
+    m = np.array(matrix)
+    return mesh[0] @ m[:3, :3].T + m[:3, 3], mesh[1]
+
+
+def visible(obj, frame):
+    bpy.context.scene.frame_set(frame)
+    return not obj.hide_render
+
+
+@pytest.mark.parametrize("method", ["perimeter", "projection"])
+def test_pieces_show_a_at_the_start_and_b_at_the_end_in_world_space(method):
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 21
+    tf = Matrix.Translation((0.5, -1, 2)) @ Matrix.Rotation(0.7, 4, "Y")
+    a_mesh = primitives.uv_sphere(rings=12, segments=24)
+    b_mesh = primitives.sphere_with_horn(rings=12, segments=24)
+    src = mesh_object("Head", a_mesh, tf)
+    tgt = mesh_object("Horned", b_mesh, tf)
+    select(src, tgt)
+    assert bpy.ops.coremorph.grow(method=method) == {"FINISHED"}
+    pieces = sorted((o for o in bpy.data.objects if o.name.startswith("Head→Horned")), key=lambda o: o.name)
+    assert len(pieces) == 2
+    morph = coremorph.morph_meshes(world(a_mesh, tf), world(b_mesh, tf), method=method)
+    # frame_start: piece 0 shows A exactly; frame_end: piece 1 shows B; the other is hidden
+    assert visible(pieces[0], 1) and not visible(pieces[1], 1)
+    assert visible(pieces[1], 21) and not visible(pieces[0], 21)
+    np.testing.assert_allclose(evaluated_world_vertices(pieces[0], 1), morph.pieces[0].at(0.0), atol=1e-5)
+    np.testing.assert_allclose(evaluated_world_vertices(pieces[1], 21), morph.pieces[1].at(1.0), atol=1e-5)
+    # the world-space end frames are the inputs' own surfaces
+    from coremorph.measure import closest_points
+
+    for pts, mesh in ((evaluated_world_vertices(pieces[0], 1), world(a_mesh, tf)),
+                      (evaluated_world_vertices(pieces[1], 21), world(b_mesh, tf))):
+        assert np.linalg.norm(closest_points(mesh, pts) - pts, axis=1).max() < 1e-5
+
+
+def test_modifiers_are_applied_before_the_morph():
+    a = mesh_object("Cube", primitives.box(divisions=2))
+    b = mesh_object("Ball", primitives.uv_sphere(1.2, rings=10, segments=20))
+    mod = a.modifiers.new("sub", "SUBSURF")
+    mod.levels = 1
+    select(a, b)
+    assert bpy.ops.coremorph.grow() == {"FINISHED"}
+    piece0 = bpy.data.objects["Cube→Ball 0"]
+    assert len(piece0.data.vertices) > len(a.data.vertices)  # the subdivided cube, corefined
+
+
+@pytest.mark.parametrize("case, message", [
+    ("open", "not closed"),
+    ("apart", "do not overlap"),
+    ("self_intersecting", "self-intersects"),
+])
+def test_bad_meshes_are_reported_and_leave_the_file_unchanged(case, message):
+    if case == "open":
+        if not os.path.isdir(SHARED):
+            pytest.skip("shared test data not found")
+        src = mesh_object("Head", coremorph.read_mesh(os.path.join(SHARED, "head.off")))
+        tgt = mesh_object("Ball", primitives.uv_sphere(0.3))
+    elif case == "apart":
+        src = mesh_object("A", primitives.uv_sphere(1.0))
+        tgt = mesh_object("B", primitives.uv_sphere(1.0, center=(5, 0, 0)))
+    else:
+        v1, f1 = primitives.box()
+        v2, f2 = primitives.box((0, 0, 0), (2, 2, 2))
+        src = mesh_object("Twin", (np.vstack([v1, v2]), np.vstack([f1, f2 + len(v1)])))
+        tgt = mesh_object("Ball", primitives.uv_sphere(1.0))
+    select(src, tgt)
+    before = file_digest()
+    with pytest.raises(RuntimeError, match=message):
+        bpy.ops.coremorph.grow()
+    assert file_digest() == before
+
+
+def test_midpoint_is_refused_for_meshes():
+    a = mesh_object("A", primitives.uv_sphere(1.0))
+    b = mesh_object("B", primitives.uv_sphere(1.0, center=(0.8, 0, 0)))
+    select(a, b)
+    with pytest.raises(RuntimeError, match="2D only"):
+        bpy.ops.coremorph.grow(method="midpoint")

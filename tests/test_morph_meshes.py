@@ -1,0 +1,168 @@
+"""The 3D growth morph through the Python API: exact ends, in-between figures, bad input."""
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+import coremorph
+from coremorph import measure, primitives
+from pairs3d import built_pairs, shared_pair
+
+METHODS = ("perimeter", "projection")
+OUT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "out")
+
+
+@pytest.fixture(scope="module")
+def pairs(request):
+    p = built_pairs()
+    data = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "shared", "data")
+    if os.path.isdir(data):
+        p["blobby→eight"] = shared_pair(data)
+    return p
+
+
+PAIR_NAMES = sorted(built_pairs()) + ["blobby→eight"]
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("name", PAIR_NAMES)
+def test_frame_0_is_a_and_frame_1_is_b(pairs, name, method):
+    if name not in pairs:
+        pytest.skip("shared test data not found")
+    a, b = pairs[name]
+    morph = coremorph.morph_meshes(a, b, method=method)
+    diag = measure.bbox_diagonal(a, b)
+    assert measure.hausdorff(morph.surface_at(0.0), a, samples=8000) <= 1e-6 * diag
+    assert measure.hausdorff(morph.surface_at(1.0), b, samples=8000) <= 1e-6 * diag
+
+
+def test_in_between_figures_are_reported(pairs):
+    rows = {}
+    for method in METHODS:
+        for name, (a, b) in sorted(pairs.items()):
+            morph = coremorph.morph_meshes(a, b, method=method)
+            tol = 0.005 * measure.bbox_diagonal(a, b)
+            outside, crossings = [], []
+            for t in (0.25, 0.5, 0.75):
+                v, f = morph.surface_at(t)
+                outside.append(measure.share_outside_union(v, a, b, tol))
+                crossings.append(sum(measure.self_intersecting_pairs(p.at(t), p.faces) for p in morph.visible_pieces(t)))
+            rows[f"{method} | {name}"] = {"max_share_outside": max(outside), "self_intersecting_pairs": crossings}
+    os.makedirs(OUT, exist_ok=True)
+    with open(os.path.join(OUT, "metrics_3d.json"), "w") as fh:
+        json.dump(rows, fh, indent=1)
+    print("\nmethod | pair                                   share > 0.5% outside A∪B   self-intersecting pairs at t=¼,½,¾")
+    for key, r in rows.items():
+        print(f"{key:<48} {r['max_share_outside']:>8.2%}   {r['self_intersecting_pairs']}")
+    for r in rows.values():
+        assert 0.0 <= r["max_share_outside"] <= 1.0
+
+
+def test_pieces_swap_halfway_and_meet_at_the_chains():
+    a, b = built_pairs()["sphere→sphere with horn"]
+    morph = coremorph.morph_meshes(a, b)
+    assert [p.visible for p in morph.pieces] == [(0.0, 0.5), (0.5, 1.0)]
+    assert [len(morph.visible_pieces(t)) for t in (0.0, 0.3, 0.5, 0.7, 1.0)] == [1, 1, 2, 1, 1]
+    # at t=½ both pieces are collapsed: every moved vertex sits on a chain vertex of both
+    chain = set(map(tuple, np.round(morph.pieces[0].at(0.5), 12))) & set(map(tuple, np.round(morph.pieces[1].at(0.5), 12)))
+    assert len(chain) >= morph.info["chain_vertices"] * 0.9
+    # the sphere part away from the horn is shared and never moves
+    p0 = morph.pieces[0]
+    still = np.all(p0.at(0.0) == p0.at(0.5), axis=1)
+    assert still.mean() > 0.5
+
+
+def test_progress_is_reported_and_callback_errors_propagate():
+    a, b = built_pairs()["offset tori"]
+    seen = []
+    coremorph.morph_meshes(a, b, progress=seen.append)
+    assert seen and all(0.0 <= f <= 1.0 for f in seen) and seen[-1] == 1.0
+    assert seen == sorted(seen)
+
+    def boom(f):
+        raise KeyError("stop")
+
+    with pytest.raises(KeyError):
+        coremorph.morph_meshes(a, b, progress=boom)
+
+
+def test_cube_shuffled_is_repaired_and_the_repair_is_reported(shared_data):
+    cube = coremorph.read_mesh(os.path.join(shared_data, "meshes", "cube-shuffled.off"))
+    v, f = cube
+    ball = primitives.uv_sphere(0.5 * np.ptp(v, axis=0).max(), center=v.max(0))
+    morph = coremorph.morph_meshes(cube, ball)
+    assert any("orientation" in r for r in morph.repairs)
+    diag = measure.bbox_diagonal(cube, ball)
+    assert measure.hausdorff(morph.surface_at(0.0), cube, samples=4000) <= 1e-6 * diag
+
+
+def test_remeshing_to_an_edge_length():
+    a, b = built_pairs()["offset tori"]
+    morph = coremorph.morph_meshes(a, b, edge_length=0.08)
+    v, f = morph.surface_at(0.0)
+    e = np.linalg.norm(v[f[:, 0]] - v[f[:, 1]], axis=1)
+    assert np.median(e) < 0.12
+    assert measure.hausdorff((v, f), a, samples=4000) < 0.01 * measure.bbox_diagonal(a, b)
+
+
+def _twin_boxes():
+    v1, f1 = primitives.box()
+    v2, f2 = primitives.box((0, 0, 0), (2, 2, 2))
+    return np.vstack([v1, v2]), np.vstack([f1, f2 + len(v1)])
+
+
+def _nonmanifold():
+    v, f = primitives.box(divisions=1)
+    fin = np.array([[0, 1, len(v)]])
+    return np.vstack([v, [[5, 5, 5]]]), np.vstack([f, fin, fin[:, [1, 0, 2]]])
+
+
+BALL = primitives.uv_sphere(1.0, rings=10, segments=20)
+
+
+@pytest.mark.parametrize("source, message", [
+    (lambda d: coremorph.read_mesh(os.path.join(d, "meshes", "head.off")), "source mesh is not closed"),
+    (lambda d: _twin_boxes(), "source mesh self-intersects"),
+    (lambda d: primitives.uv_sphere(1.0, center=(5, 0, 0)), "do not overlap"),
+    (lambda d: _nonmanifold(), "not 2-manifold"),
+    (lambda d: (BALL[0].copy(), np.vstack([BALL[1], [[0, 0, 1]]])), "degenerate face"),
+    (lambda d: (np.where(np.arange(len(BALL[0]))[:, None] == 3, np.nan, BALL[0]), BALL[1]), "non-finite coordinate at vertex 3"),
+    (lambda d: (np.zeros((0, 3)), np.zeros((0, 3), int)), "source mesh is empty"),
+])
+def test_bad_meshes_raise_clear_value_errors(shared_data, source, message):
+    with pytest.raises(ValueError, match=message):
+        coremorph.morph_meshes(source(shared_data), BALL)
+
+
+@pytest.mark.parametrize("other", [
+    primitives.box((1, -1, -1), (3, 1, 1)),       # touch along a face
+    primitives.box((1, 1, -1), (3, 3, 1)),        # touch along an edge
+])
+def test_touching_meshes_are_refused(other):
+    with pytest.raises(ValueError, match="zero volume|do not overlap"):
+        coremorph.morph_meshes(primitives.box(), other)
+    with pytest.raises(ValueError, match="do not overlap"):
+        coremorph.morph_meshes(primitives.box(), primitives.box((1, 1, 1), (3, 3, 3)))  # a point
+
+
+def test_wrong_shapes_and_options():
+    with pytest.raises(ValueError, match="vertices must be an"):
+        coremorph.morph_meshes((np.zeros((4, 2)), np.zeros((1, 3), int)), BALL)
+    with pytest.raises(ValueError, match="integer vertex indices"):
+        coremorph.morph_meshes((BALL[0], BALL[1].astype(float)), BALL)
+    with pytest.raises(ValueError, match="refers to vertex"):
+        coremorph.morph_meshes((BALL[0], BALL[1] + 1000), BALL)
+    with pytest.raises(ValueError, match="unknown 3D growth method"):
+        coremorph.morph_meshes(BALL, BALL, method="midpoint")
+    with pytest.raises(ValueError, match="same shape"):
+        coremorph.morph_meshes(BALL, BALL)
+
+
+def test_inputs_are_not_modified():
+    a, b = built_pairs()["offset tori"]
+    copies = [x.copy() for x in (*a, *b)]
+    coremorph.morph_meshes(a, b, edge_length=0.2)
+    for x, y in zip((*a, *b), copies):
+        np.testing.assert_array_equal(x, y)
