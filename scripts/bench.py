@@ -2,6 +2,8 @@
 """Benchmarks. They print figures and ratios to their targets; tests never assert timings.
 
     scripts/bench.py grow2d     two ~10,000-vertex polygons: morph_polygons + 60 frames
+    scripts/bench.py grow3d     two ~100,000-triangle meshes: morph_meshes vs CGAL's Booleans,
+                                and the time to write the result into Blender
 """
 
 import argparse
@@ -50,13 +52,38 @@ def bench_grow2d(repeat):
                   f"{total * 1e3:>9.1f} {total * 1e3 / target_ms:>8.2f}x")
 
 
+def bench_grow3d(repeat):
+    import re
+    import subprocess
+
+    from coremorph import _native, primitives
+
+    a = primitives.uv_sphere(1.0, rings=158, segments=316)
+    b = primitives.torus(0.9, 0.45, center=(0.5, 0.1, 0.2), rings=316, segments=158)
+    print(f"grow3d: source {len(a[1])} and target {len(b[1])} triangles, best of {repeat}")
+    baseline = min(_native.boolean_operations_seconds(a, b) for _ in range(repeat))
+    print(f"CGAL corefine_and_compute_boolean_operations (4 outputs): {baseline * 1e3:.0f} ms")
+    for method in ("perimeter", "projection"):
+        t = best_of(lambda: coremorph.morph_meshes(a, b, method=method), repeat)
+        print(f"morph_meshes {method:<10}: {t * 1e3:.0f} ms = {t / baseline:.2f}x the Booleans (target <= 1.5x)")
+    script = os.path.join(ROOT, "scripts", "bench_bake_blender.py")
+    run = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python", script],
+                         capture_output=True, text=True)
+    found = re.search(r"BAKE vertices=(\d+) keys_per_piece=(\S+) seconds=([\d.]+)", run.stdout)
+    if not found:
+        print("Blender bake benchmark failed:\n" + run.stdout[-2000:] + run.stderr[-2000:])
+        return
+    v, keys, secs = found.groups()
+    print(f"Blender write: {v} vertices, shape keys per piece {keys}: {float(secs) * 1e3:.0f} ms (target < 1000 ms)")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("bench", choices=["grow2d"])
+    parser.add_argument("bench", choices=["grow2d", "grow3d"])
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}")
-    {"grow2d": bench_grow2d}[args.bench](args.repeat)
+    {"grow2d": bench_grow2d, "grow3d": bench_grow3d}[args.bench](args.repeat)
 
 
 if __name__ == "__main__":

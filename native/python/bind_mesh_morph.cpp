@@ -67,7 +67,7 @@ void bind_mesh_morph(py::module_& m) {
         double* o = out.mutable_data();
         {
           py::gil_scoped_release release;
-          for (py::ssize_t k = 0; k < T; ++k) p.evaluate(ts[k], mode, o + k * K * 3);
+          p.sample(ts, std::size_t(T), mode, o);
         }
         return out;
       }, py::arg("times"), py::arg("interpolation") = "linear");
@@ -152,6 +152,12 @@ void bind_mesh_morph(py::module_& m) {
     py::gil_scoped_release release;
     return self_intersecting_pairs(tm);
   }, py::arg("mesh"), "Intersecting face pairs, without adjacent or collapsed faces.");
+
+  m.def("boolean_operations_seconds", [](const py::tuple& a, const py::tuple& b) {
+    TriangleMesh ma = to_mesh(a, "source"), mb = to_mesh(b, "target");
+    py::gil_scoped_release release;
+    return boolean_operations_seconds(ma, mb);
+  }, py::arg("source"), py::arg("target"), "Benchmark baseline: CGAL's four Boolean operations, seconds.");
 
   m.def("read_mesh", [](const std::string& path) {
     TriangleMesh mesh;

@@ -5,6 +5,11 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <exception>
+#include <thread>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -302,6 +307,20 @@ void MeshPiece::evaluate(double t, Interpolation interpolation, double* out) con
   tracks_->evaluate(t, interpolation, out);
 }
 
+void MeshPiece::sample(const double* times, std::size_t count, Interpolation interpolation, double* out) const {
+  const std::size_t K = vertex_count();
+  auto run = [&](std::size_t begin) {
+    for (std::size_t k = begin; k < count; k += 2) evaluate(times[k], interpolation, out + 3 * K * k);
+  };
+  if (count < 2 || count * K < 20000) {
+    for (std::size_t k = 0; k < count; ++k) evaluate(times[k], interpolation, out + 3 * K * k);
+    return;
+  }
+  std::thread helper(run, 1);
+  run(0);
+  helper.join();
+}
+
 TriangleMesh read_mesh(const std::string& path) { return detail::read_soup(path); }
 
 std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {
@@ -309,6 +328,12 @@ std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec
 }
 
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh) { return detail::self_intersecting_pairs(mesh); }
+
+double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B) {
+  std::vector<std::string> repairs;
+  return detail::boolean_operations_seconds(detail::prepared_mesh(A, "source", 0.0, repairs),
+                                            detail::prepared_mesh(B, "target", 0.0, repairs));
+}
 
 std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {
   std::vector<std::string> repairs;
@@ -326,11 +351,39 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
     });
   };
   MeshMorph out;
-  TriangleMesh A = detail::prepared_mesh(source, "source", options.edge_length, out.repairs);
-  progress(0, 0.1)(0.5);
-  TriangleMesh B = detail::prepared_mesh(target, "target", options.edge_length, out.repairs);
+  // COREMORPH_TIMING=1 prints the time of each stage to stderr (for benchmarks).
+  const bool timing = std::getenv("COREMORPH_TIMING") != nullptr;
+  auto clock = std::chrono::steady_clock::now();
+  auto lap = [&](const char* what) {
+    if (!timing) return;
+    auto now = std::chrono::steady_clock::now();
+    std::fprintf(stderr, "coremorph: %-12s %7.3f s\n", what, std::chrono::duration<double>(now - clock).count());
+    clock = now;
+  };
+  // The inputs are validated on the two cores; source errors are reported first.
+  TriangleMesh A, B;
+  std::vector<std::string> repairs_b;
+  std::exception_ptr failure_b;
+  std::thread helper([&] {
+    try {
+      B = detail::prepared_mesh(target, "target", options.edge_length, repairs_b);
+    } catch (...) {
+      failure_b = std::current_exception();
+    }
+  });
+  try {
+    A = detail::prepared_mesh(source, "source", options.edge_length, out.repairs);
+  } catch (...) {
+    helper.join();
+    throw;
+  }
+  helper.join();
+  if (failure_b) std::rethrow_exception(failure_b);
+  out.repairs.insert(out.repairs.end(), repairs_b.begin(), repairs_b.end());
   progress(0, 0.1)(1.0);
+  lap("validation");
   CorefinedPair cp = detail::corefine_pair(A, B, progress(0.1, 0.8));
+  lap("corefinement");
 
   auto count = [](const std::vector<FaceSide>& side, FaceSide s) { return std::count(side.begin(), side.end(), s); };
   const auto a_in = count(cp.side_a, detail::kInside), b_in = count(cp.side_b, detail::kInside);
@@ -366,6 +419,7 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
     out.pieces.emplace_back(cp.A.faces, 0.0, 0.5, a);
     out.pieces.emplace_back(cp.B.faces, 0.5, 1.0, b);
   }
+  lap("paths");
   if (options.progress) options.progress(1.0);
   return out;
 }

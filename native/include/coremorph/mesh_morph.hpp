@@ -65,6 +65,8 @@ class MeshPiece {
   std::size_t vertex_count() const;
   /// Vertex positions at global time t (clamped to the piece's interval): out is K×3.
   void evaluate(double t, Interpolation interpolation, double* out) const;
+  /// Positions at `count` times: out is count×K×3 (frames are computed on two threads).
+  void sample(const double* times, std::size_t count, Interpolation interpolation, double* out) const;
 
  private:
   std::vector<Tri> faces_;
@@ -92,6 +94,9 @@ std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3
 /// Pairs of faces that intersect, counting neither faces that share a vertex nor collapsed
 /// (zero-area) faces. The faces must form a combinatorial 2-manifold; positions may fold.
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
+
+/// Seconds of CGAL's corefine_and_compute_boolean_operations alone on A, B (benchmarks).
+double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B);
 
 /// Reads OFF, OBJ, PLY or STL as a triangle soup (polygons are fan-triangulated).
 TriangleMesh read_mesh(const std::string& path);

@@ -23,8 +23,14 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <exception>
+#include <memory>
+#include <thread>
+#include <cstdio>
+#include <cstdlib>
+#include <chrono>
 #include <cmath>
-#include <map>
+#include <numeric>
 #include <sstream>
 
 #include "coremorph/errors.hpp"
@@ -102,31 +108,54 @@ void check_soup(const TriangleMesh& m, const std::string& which) {
   }
   if (degenerate) throw InputError(which + " mesh has " + count(degenerate, "degenerate face") + " (zero area)");
 
-  std::map<std::pair<int, int>, std::pair<int, int>> edges;  // (lo,hi) -> (uses lo→hi, uses hi→lo)
+  // Directed edges as sorted 64-bit keys: closedness, manifoldness and orientation in one pass.
+  std::vector<std::uint64_t> keys;
+  keys.reserve(3 * m.faces.size());
   for (const Tri& f : m.faces)
     for (int e = 0; e < 3; ++e) {
-      int a = f[e], b = f[(e + 1) % 3];
-      auto& use = edges[{std::min(a, b), std::max(a, b)}];
-      (a < b ? use.first : use.second)++;
+      std::uint64_t a = std::uint32_t(f[e]), b = std::uint32_t(f[(e + 1) % 3]);
+      keys.push_back(std::min(a, b) << 33 | std::max(a, b) << 1 | (a > b ? 1u : 0u));
     }
+  std::sort(keys.begin(), keys.end());
   std::size_t boundary = 0, nonmanifold = 0;
-  for (const auto& [key, use] : edges) {
-    int total = use.first + use.second;
-    if (total == 1) ++boundary;
-    if (total > 2) ++nonmanifold;
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    while (j < keys.size() && (keys[j] >> 1) == (keys[i] >> 1)) ++j;
+    if (j - i == 1) ++boundary;
+    if (j - i > 2) ++nonmanifold;
+    i = j;
   }
   if (boundary) throw InputError(which + " mesh is not closed: " + count(boundary, "boundary edge"));
   if (nonmanifold)
     throw InputError(which + " mesh is not 2-manifold: " + count(nonmanifold, "edge") + " shared by more than two faces");
 }
 
+// Edges walked twice in one direction: their two faces disagree on orientation.
 std::size_t misoriented_edges(const TriangleMesh& m) {
-  std::map<std::pair<int, int>, int> directed;
+  std::vector<std::uint64_t> directed;
+  directed.reserve(3 * m.faces.size());
   for (const Tri& f : m.faces)
-    for (int e = 0; e < 3; ++e) directed[{f[e], f[(e + 1) % 3]}]++;
-  std::size_t bad = 0;  // an edge walked twice in one direction: its two faces disagree
-  for (const auto& [key, n] : directed) bad += n > 1;
+    for (int e = 0; e < 3; ++e) directed.push_back(std::uint64_t(std::uint32_t(f[e])) << 32 | std::uint32_t(f[(e + 1) % 3]));
+  std::sort(directed.begin(), directed.end());
+  std::size_t bad = 0;
+  for (std::size_t i = 1; i < directed.size(); ++i) bad += directed[i] == directed[i - 1];
   return bad;
+}
+
+// Shells of a closed soup (union-find over face vertices).
+std::size_t shell_count(const TriangleMesh& m) {
+  std::vector<int> up(m.vertices.size());
+  std::iota(up.begin(), up.end(), 0);
+  auto find = [&](int x) {
+    while (up[x] != x) x = up[x] = up[up[x]];
+    return x;
+  };
+  for (const Tri& f : m.faces) up[find(f[1])] = find(f[0]), up[find(f[2])] = find(f[0]);
+  std::size_t n = 0;
+  std::vector<char> used(m.vertices.size(), 0);
+  for (const Tri& f : m.faces) used[f[0]] = 1;
+  for (std::size_t v = 0; v < up.size(); ++v) n += used[v] && find(int(v)) == int(v);
+  return n;
 }
 
 struct ProgressVisitor : PMP::Corefinement::Default_visitor<Mesh> {
@@ -150,13 +179,27 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
   CGAL::Side_of_triangle_mesh<Mesh, K> side(other);
   // A patch on the other surface (coplanar overlap) is "shared": its centroid, rounded to
   // double, can fall a hair to either side, so it is caught by distance before the side test.
+  // Every edge of a coplanar overlap is an intersection edge, so only faces whose three
+  // vertices lie on chains need that test, and the distance tree is built on first need.
   using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
-  CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(faces(other).first, faces(other).second, other);
-  tree.accelerate_distance_queries();
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  std::unique_ptr<Tree> tree;
+  std::vector<char> on_chain(mesh.number_of_vertices(), 0);
+  for (auto e : mesh.edges())
+    if (ecm[e]) on_chain[mesh.source(mesh.halfedge(e)).idx()] = on_chain[mesh.target(mesh.halfedge(e)).idx()] = 1;
   CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(other);
   double diag = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
                           CGAL::square(box.zmax() - box.zmin()));
   const double tol2 = CGAL::square(1e-10 * diag);
+  auto on_other_surface = [&](face_descriptor f, const Point& p) {
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+      if (!on_chain[v.idx()]) return false;
+    if (!tree) {
+      tree = std::make_unique<Tree>(faces(other).first, faces(other).second, other);
+      tree->accelerate_distance_queries();
+    }
+    return tree->squared_distance(p) <= tol2;
+  };
   std::vector<int> label(ncc, 2);
   std::vector<FaceSide> out(mesh.number_of_faces());
   patch.assign(mesh.number_of_faces(), 0);
@@ -167,7 +210,7 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
       auto h = mesh.halfedge(f);
       Point centroid = CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
                                       mesh.point(mesh.target(mesh.next(h))));
-      if (tree.squared_distance(centroid) <= tol2) {
+      if (on_other_surface(f, centroid)) {
         label[c] = kShared;
       } else {
         auto s = side(centroid);
@@ -210,7 +253,8 @@ TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, dou
     throw InputError(which + " mesh self-intersects: " + count(pairs.size(), "pair") +
                      " of faces intersect (repair it first, for example with a voxel remesh)");
   }
-  if (!PMP::does_bound_a_volume(mesh)) {
+  // does_bound_a_volume is costly and only adds to is_outward_oriented for several shells.
+  if (shell_count(in) > 1 && !PMP::does_bound_a_volume(mesh)) {
     PMP::orient_to_bound_a_volume(mesh);
     repairs.push_back(which + " mesh: reoriented its shells to bound a volume");
   }
@@ -233,11 +277,23 @@ CorefinedPair corefine_pair(const TriangleMesh& A, const TriangleMesh& B,
   ProgressVisitor visitor;
   visitor.progress = &progress;
   // Preconditions (closed, manifold, outward, no self-intersection) hold: prepared_mesh.
+  auto t0 = std::chrono::steady_clock::now();
   PMP::corefine(a, b, CGAL::parameters::edge_is_constrained_map(ecm_a).visitor(visitor),
                 CGAL::parameters::edge_is_constrained_map(ecm_b));
+  auto t1 = std::chrono::steady_clock::now();
   CorefinedPair out;
+  // The two classifications only read the other mesh: run them on the two cores.
+  std::exception_ptr failure;
+  std::thread helper([&] {
+    try {
+      out.side_b = classify_faces(b, ecm_b, a, out.patch_b);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
   out.side_a = classify_faces(a, ecm_a, b, out.patch_a);
-  out.side_b = classify_faces(b, ecm_b, a, out.patch_b);
+  helper.join();
+  if (failure) std::rethrow_exception(failure);
   auto chains = [](const Mesh& m, const Mesh::Property_map<edge_descriptor, bool>& ecm) {
     std::vector<char> flag(m.number_of_vertices(), 0);
     for (auto e : m.edges())
@@ -248,6 +304,10 @@ CorefinedPair corefine_pair(const TriangleMesh& A, const TriangleMesh& B,
   out.chain_b = chains(b, ecm_b);
   out.A = to_soup(a);
   out.B = to_soup(b);
+  if (std::getenv("COREMORPH_TIMING"))
+    std::fprintf(stderr, "coremorph:   corefine alone %.3f s, classify and copy %.3f s\n",
+                 std::chrono::duration<double>(t1 - t0).count(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
   if (progress) progress(1.0);
   return out;
 }
@@ -316,6 +376,19 @@ std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector
     out.push_back(v == nullptr ? -1 : v->info());
   }
   return out;
+}
+
+double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B) {
+  Mesh a = to_mesh(A), b = to_mesh(B);
+  Mesh out_union, out_inter, out_ab, out_ba;
+  std::array<boost::optional<Mesh*>, 4> outputs;
+  outputs[PMP::Corefinement::UNION] = &out_union;
+  outputs[PMP::Corefinement::INTERSECTION] = &out_inter;
+  outputs[PMP::Corefinement::TM1_MINUS_TM2] = &out_ab;
+  outputs[PMP::Corefinement::TM2_MINUS_TM1] = &out_ba;
+  auto start = std::chrono::steady_clock::now();
+  PMP::corefine_and_compute_boolean_operations(a, b, outputs);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 TriangleMesh read_soup(const std::string& path) {

@@ -42,6 +42,10 @@ std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
 /// For each query point, the index of the nearest site (2D Delaunay nearest_vertex).
 std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector<Vec2>& queries);
 
+/// Seconds CGAL's corefine_and_compute_boolean_operations takes on A and B (union,
+/// intersection, A−B, B−A), excluding the conversion to CGAL meshes: the benchmark baseline.
+double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B);
+
 /// Triangle soup from a file, via CGAL's polygon soup readers.
 TriangleMesh read_soup(const std::string& path);
 

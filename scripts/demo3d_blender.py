@@ -1,0 +1,98 @@
+"""The 3D part of the demo, run by scripts/demo.sh in background Blender.
+
+A sphere grows a curved horn: Perimeter growing in the top row, Projection growing below.
+The data is built in. Saves OUT/demo_3d.blend and renders the contact sheet OUT/demo_3d.png.
+"""
+
+import argparse
+import math
+import os
+import sys
+
+import bpy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
+sys.path.insert(0, HERE)
+
+import coremorph  # noqa: E402
+import render_sheet  # noqa: E402
+from coremorph import primitives  # noqa: E402
+
+
+def mesh_object(name, mesh, location):
+    v, f = mesh
+    data = bpy.data.meshes.new(name)
+    data.from_pydata([tuple(p) for p in v], [], [tuple(int(i) for i in t) for t in f])
+    obj = bpy.data.objects.new(name, data)
+    obj.location = location
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def principled(name, rgb, roughness=0.45):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    bsdf = mat.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*rgb, 1)
+    bsdf.inputs["Roughness"].default_value = roughness
+    return mat
+
+
+def build_scene():
+    bpy.ops.wm.read_homefile(use_empty=True)
+    coremorph.register()
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 48
+    pairs = [
+        ("perimeter", primitives.uv_sphere(rings=32, segments=64), primitives.sphere_with_horn(rings=32, segments=64), (0, 0, 0)),
+        ("projection", primitives.uv_sphere(rings=32, segments=64), primitives.sphere_with_horn(rings=32, segments=64), (0, 0, -3.6)),
+    ]
+    mat = principled("Horn", (0.75, 0.42, 0.2))
+    for method, a, b, loc in pairs:
+        src = mesh_object(f"Sphere_{method}", a, loc)
+        tgt = mesh_object(f"Horned_{method}", b, loc)
+        tgt.data.materials.append(mat)
+        for o in bpy.context.view_layer.objects:
+            o.select_set(False)
+        src.select_set(True)
+        tgt.select_set(True)
+        bpy.context.view_layer.objects.active = tgt
+        if bpy.ops.coremorph.grow(method=method, hide_inputs=True) != {"FINISHED"}:
+            raise SystemExit(f"3D growth morph failed for {method}")
+    return scene
+
+
+def light_and_camera(scene):
+    render_sheet.white_world(scene, strength=0.6)
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.data.energy = 3.5
+    sun.rotation_euler = (math.radians(40), math.radians(-30), math.radians(20))
+    scene.collection.objects.link(sun)
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type = "ORTHO"
+    cam.data.ortho_scale = 8.0
+    cam.location = (0.35, -12, -1.2)
+    cam.rotation_euler = (math.radians(90), 0, 0)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--out", default="out")
+    parser.add_argument("--frames", type=int, default=8)
+    args = parser.parse_args(argv)
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    scene = build_scene()
+    light_and_camera(scene)
+    render_sheet.setup_cycles(scene, width=200, height=400, samples=12)
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "demo_3d.blend"))
+    step = (scene.frame_end - scene.frame_start) / (args.frames - 1)
+    frames = [round(scene.frame_start + k * step) for k in range(args.frames)]
+    render_sheet.render_contact_sheet(scene, frames, os.path.join(out, "demo_3d.png"), os.path.join(out, "frames_3d"))
+
+
+main()
