@@ -74,6 +74,26 @@ def test_pieces_swap_halfway_and_meet_at_the_chains():
     assert still.mean() > 0.5
 
 
+def test_topological_distance_is_signed_by_side():
+    a, b = built_pairs()["cylinder through cone (two chains)"]
+    morph = coremorph.morph_meshes(a, b)
+    d0 = morph.pieces[0].topological_distance
+    assert d0.shape == (morph.pieces[0].vertex_count,)
+    # the cylinder (radius 0.4) leaves the cone through its base (z=-1) and its side (z=0.2):
+    # outside the cone it is C_out (> 0), inside it is C_in (< 0)
+    v = morph.pieces[0].at(0.0)
+    z = v[:, 2]
+    assert (d0[(z > 0.5) | (z < -1.2)] > 0).all()
+    assert (d0[(z > -0.8) & (z < 0.0)] < 0).all()
+    assert (d0 == 0).sum() >= morph.info["chain_vertices"]
+    # BFS: neighbours differ by at most one step on each side
+    f = morph.pieces[0].faces
+    for i, j in ((0, 1), (1, 2), (2, 0)):
+        di, dj = d0[f[:, i]], d0[f[:, j]]
+        same = np.sign(di) * np.sign(dj) > 0
+        assert np.abs(di - dj)[same].max() <= 1
+
+
 def test_progress_is_reported_and_callback_errors_propagate():
     a, b = built_pairs()["offset tori"]
     seen = []

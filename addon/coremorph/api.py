@@ -133,6 +133,11 @@ class MeshPiece:
     def vertex_count(self) -> int:
         return self._native.vertex_count
 
+    @property
+    def topological_distance(self) -> np.ndarray:
+        """(K,) BFS steps from the chains: > 0 on C_out, < 0 on C_in, 0 on chains (Perimeter)."""
+        return self._native.topological_distance
+
     def at(self, t: float) -> np.ndarray:
         """Vertex positions at time t: (K, 3). Outside `visible` the piece rests at its ends."""
         return self.sample([t])[0]

@@ -58,6 +58,10 @@ void bind_mesh_morph(py::module_& m) {
       .def_property_readonly("faces", [](const MeshPiece& p) { return faces_array(p.faces()); })
       .def_property_readonly("visible", [](const MeshPiece& p) { return py::make_tuple(p.visible_from(), p.visible_to()); })
       .def_property_readonly("vertex_count", &MeshPiece::vertex_count)
+      .def_property_readonly("topological_distance", [](const MeshPiece& p) {
+        const auto& d = p.topological_distance();
+        return py::array_t<std::int32_t>(py::ssize_t(d.size()), d.data());
+      })
       .def("sample", [](const MeshPiece& p, const DoubleArray& times, const std::string& interp) {
         if (times.ndim() != 1) throw InputError("times must be a 1-D array");
         Interpolation mode = parse_interpolation(interp);

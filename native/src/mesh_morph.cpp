@@ -91,6 +91,12 @@ std::shared_ptr<PieceTracks> perimeter_piece(const TriangleMesh& m, const std::v
     }
     std::swap(frontier, next);
   }
+  // Signed distances: a vertex takes the side of any of its non-shared faces.
+  tracks->distance.assign(n, 0);
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    if (side[f] != detail::kShared)
+      for (int v : m.faces[f])
+        if (level[v] > 0) tracks->distance[v] = side[f] == detail::kOutside ? level[v] : -level[v];
   std::vector<Vec3> lost;
   std::vector<int> lost_index;
   for (int v = 0; v < n; ++v)
@@ -302,6 +308,8 @@ MeshPiece::MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_p
     : faces_(std::move(faces)), t0_(t0), t1_(t1), tracks_(std::move(tracks)) {}
 
 std::size_t MeshPiece::vertex_count() const { return tracks_->pos.size(); }
+
+const std::vector<int>& MeshPiece::topological_distance() const { return tracks_->distance; }
 
 void MeshPiece::evaluate(double t, Interpolation interpolation, double* out) const {
   tracks_->evaluate(t, interpolation, out);

@@ -63,6 +63,9 @@ class MeshPiece {
   double visible_from() const { return t0_; }
   double visible_to() const { return t1_; }
   std::size_t vertex_count() const;
+  /// Per vertex, BFS steps from the chains: > 0 on C_out, < 0 on C_in, 0 on chains (report
+  /// Fig. 4.11). Empty for Projection pieces.
+  const std::vector<int>& topological_distance() const;
   /// Vertex positions at global time t (clamped to the piece's interval): out is K×3.
   void evaluate(double t, Interpolation interpolation, double* out) const;
   /// Positions at `count` times: out is count×K×3 (frames are computed on two threads).

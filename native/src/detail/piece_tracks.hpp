@@ -18,6 +18,9 @@ class PieceTracks {
   std::vector<Vec3> target;      ///< kStraight: the other end of the path
   std::vector<char> grows;       ///< per vertex: 0 starts at pos and ends at the root/target; 1 reverse
   double t0 = 0, t1 = 1;         ///< global time interval that maps to the path
+  /// Topological distance (BFS steps from the chains): positive on C_out (outside the other
+  /// mesh), negative on C_in (inside it), 0 on chains and shared faces. Perimeter pieces only.
+  std::vector<int> distance;
 
   /// Builds the derived tables (arc lengths to the roots, ancestor jumps). Call once.
   void finalize();
