@@ -69,7 +69,7 @@ def bench_grow3d(repeat):
     script = os.path.join(ROOT, "scripts", "bench_bake_blender.py")
     run = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python", script],
                          capture_output=True, text=True)
-    found = re.search(r"BAKE vertices=(\d+) keys_per_piece=(\S+) seconds=([\d.]+)", run.stdout)
+    found = re.search(r"BAKE vertices=(\d+) keys_per_piece=(\[[^]]*\]) seconds=([\d.]+)", run.stdout)
     if not found:
         print("Blender bake benchmark failed:\n" + run.stdout[-2000:] + run.stderr[-2000:])
         return

@@ -365,33 +365,11 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
   auto lap = [&](const char* what) {
     if (!timing) return;
     auto now = std::chrono::steady_clock::now();
-    std::fprintf(stderr, "coremorph: %-12s %7.3f s\n", what, std::chrono::duration<double>(now - clock).count());
+    std::fprintf(stderr, "coremorph: %-28s %7.3f s\n", what, std::chrono::duration<double>(now - clock).count());
     clock = now;
   };
-  // The inputs are validated on the two cores; source errors are reported first.
-  TriangleMesh A, B;
-  std::vector<std::string> repairs_b;
-  std::exception_ptr failure_b;
-  std::thread helper([&] {
-    try {
-      B = detail::prepared_mesh(target, "target", options.edge_length, repairs_b);
-    } catch (...) {
-      failure_b = std::current_exception();
-    }
-  });
-  try {
-    A = detail::prepared_mesh(source, "source", options.edge_length, out.repairs);
-  } catch (...) {
-    helper.join();
-    throw;
-  }
-  helper.join();
-  if (failure_b) std::rethrow_exception(failure_b);
-  out.repairs.insert(out.repairs.end(), repairs_b.begin(), repairs_b.end());
-  progress(0, 0.1)(1.0);
-  lap("validation");
-  CorefinedPair cp = detail::corefine_pair(A, B, progress(0.1, 0.8));
-  lap("corefinement");
+  CorefinedPair cp = detail::prepare_and_corefine(source, target, options.edge_length, out.repairs, progress(0.0, 0.8));
+  lap("validation and corefinement");
 
   auto count = [](const std::vector<FaceSide>& side, FaceSide s) { return std::count(side.begin(), side.end(), s); };
   const auto a_in = count(cp.side_a, detail::kInside), b_in = count(cp.side_b, detail::kInside);

@@ -142,6 +142,42 @@ std::size_t misoriented_edges(const TriangleMesh& m) {
   return bad;
 }
 
+// Vertices whose faces form more than one fan (a closed, edge-manifold soup is assumed).
+// Each face corner joins the vertex's two incident edges in that face; a vertex is manifold
+// when all its edge incidences end up in one set.
+std::size_t nonmanifold_vertices(const TriangleMesh& m) {
+  const std::size_t nf = m.faces.size();
+  std::vector<std::uint64_t> inc;  // (vertex << 32 | other end), one per corner side
+  inc.reserve(6 * nf);
+  for (const Tri& f : m.faces)
+    for (int e = 0; e < 3; ++e) {
+      std::uint64_t v = std::uint32_t(f[e]);
+      inc.push_back(v << 32 | std::uint32_t(f[(e + 1) % 3]));
+      inc.push_back(v << 32 | std::uint32_t(f[(e + 2) % 3]));
+    }
+  std::vector<std::uint64_t> keys = inc;
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  auto id = [&](std::uint64_t k) { return int(std::lower_bound(keys.begin(), keys.end(), k) - keys.begin()); };
+  std::vector<int> up(keys.size());
+  std::iota(up.begin(), up.end(), 0);
+  auto find = [&](int x) {
+    while (up[x] != x) x = up[x] = up[up[x]];
+    return x;
+  };
+  for (std::size_t c = 0; c < inc.size(); c += 2) up[find(id(inc[c]))] = find(id(inc[c + 1]));
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    int root = find(int(i));
+    bool split = false;
+    while (j < keys.size() && (keys[j] >> 32) == (keys[i] >> 32)) split |= find(int(j)) != root, ++j;
+    bad += split;
+    i = j;
+  }
+  return bad;
+}
+
 // Shells of a closed soup (union-find over face vertices).
 std::size_t shell_count(const TriangleMesh& m) {
   std::vector<int> up(m.vertices.size());
@@ -164,10 +200,10 @@ struct ProgressVisitor : PMP::Corefinement::Default_visitor<Mesh> {
   void report(double f) const {
     if (progress && *progress) (*progress)(std::clamp(f, 0.0, 1.0));
   }
-  void progress_filtering_intersections(double d) const { report(0.4 * d); }
+  void progress_filtering_intersections(double d) const { report(0.1 + 0.4 * d); }
   void start_triangulating_faces(std::size_t n) const { faces_total = std::max<std::size_t>(n, 1), faces_done = 0; }
   void triangulating_faces_step() const {
-    if (++faces_done % 256 == 0) report(0.4 + 0.5 * double(faces_done) / double(faces_total));
+    if (++faces_done % 256 == 0) report(0.5 + 0.4 * double(faces_done) / double(faces_total));
   }
   void end_triangulating_faces() const { report(0.9); }
 };
@@ -226,8 +262,17 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
 
 }  // namespace
 
+namespace {
+Mesh prepare(const TriangleMesh& in, const std::string& which, double edge_length, std::vector<std::string>& repairs);
+}
+
 TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, double edge_length,
                            std::vector<std::string>& repairs) {
+  return to_soup(prepare(in, which, edge_length, repairs));
+}
+
+namespace {
+Mesh prepare(const TriangleMesh& in, const std::string& which, double edge_length, std::vector<std::string>& repairs) {
   check_soup(in, which);
   std::vector<Point> pts;
   for (const Vec3& v : in.vertices) pts.emplace_back(v[0], v[1], v[2]);
@@ -242,8 +287,8 @@ TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, dou
       throw InputError(which + " mesh is not orientable: its faces cannot be oriented consistently");
     repairs.push_back(which + " mesh: made face orientation consistent (" + count(bad, "edge") + " had clashing faces)");
   }
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polys))
-    throw InputError(which + " mesh is not 2-manifold: some vertex's faces do not form one fan");
+  if (std::size_t bad = nonmanifold_vertices(in))
+    throw InputError(which + " mesh is not 2-manifold: " + count(bad, "vertex") + " where faces meet in more than one fan");
   Mesh mesh;
   PMP::polygon_soup_to_polygon_mesh(pts, polys, mesh);
 
@@ -266,12 +311,33 @@ TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, dou
     PMP::isotropic_remeshing(faces(mesh), edge_length, mesh, CGAL::parameters::number_of_iterations(3));
     mesh.collect_garbage();
   }
-  return to_soup(mesh);
+  return mesh;
 }
+}  // namespace
 
-CorefinedPair corefine_pair(const TriangleMesh& A, const TriangleMesh& B,
-                            const std::function<void(double)>& progress) {
-  Mesh a = to_mesh(A), b = to_mesh(B);
+CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
+                                   std::vector<std::string>& repairs, const std::function<void(double)>& progress) {
+  // The inputs are validated on the two cores; a source error is reported first.
+  Mesh a, b;
+  std::vector<std::string> repairs_b;
+  std::exception_ptr failure_b;
+  std::thread validate_b([&] {
+    try {
+      b = prepare(B, "target", edge_length, repairs_b);
+    } catch (...) {
+      failure_b = std::current_exception();
+    }
+  });
+  try {
+    a = prepare(A, "source", edge_length, repairs);
+  } catch (...) {
+    validate_b.join();
+    throw;
+  }
+  validate_b.join();
+  if (failure_b) std::rethrow_exception(failure_b);
+  repairs.insert(repairs.end(), repairs_b.begin(), repairs_b.end());
+  if (progress) progress(0.1);
   auto ecm_a = a.add_property_map<edge_descriptor, bool>("e:chain", false).first;
   auto ecm_b = b.add_property_map<edge_descriptor, bool>("e:chain", false).first;
   ProgressVisitor visitor;
@@ -371,9 +437,11 @@ std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector
   Delaunay dt(pts.begin(), pts.end());
   std::vector<int> out;
   out.reserve(queries.size());
+  Delaunay::Face_handle hint;  // queries come in mesh order, so the last answer is close by
   for (const Vec2& q : queries) {
-    auto v = dt.nearest_vertex(K::Point_2(q.x, q.y));
+    auto v = dt.nearest_vertex(K::Point_2(q.x, q.y), hint);
     out.push_back(v == nullptr ? -1 : v->info());
+    if (v != nullptr) hint = v->face();
   }
   return out;
 }

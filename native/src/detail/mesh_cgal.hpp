@@ -26,9 +26,10 @@ struct CorefinedPair {
   std::vector<int> patch_a, patch_b;     ///< per face: surface patch between chains
 };
 
-/// Corefines A and B (both prepared) and classifies every face. progress gets [0,1].
-CorefinedPair corefine_pair(const TriangleMesh& A, const TriangleMesh& B,
-                            const std::function<void(double)>& progress);
+/// Validates and repairs A and B (as prepared_mesh does, on two threads), corefines them and
+/// classifies every face. progress gets [0,1].
+CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
+                                   std::vector<std::string>& repairs, const std::function<void(double)>& progress);
 
 /// Closest points on a triangle soup for each query (AABB tree; degenerate faces skipped).
 std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
