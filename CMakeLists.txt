@@ -14,6 +14,7 @@ option(COREMORPH_TESTS "Build the GoogleTest suite" ON)
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # The library: every source is listed by hand (no GLOB), CGAL stays inside native/src.
 add_library(coremorph_core STATIC
@@ -25,11 +26,14 @@ add_library(coremorph_core STATIC
   native/src/mesh_morph.cpp
   native/src/detail/mesh_cgal.cpp
   native/src/detail/piece_tracks.cpp
+  native/src/face_composite.cpp
+  native/src/image_warp.cpp
 )
 target_include_directories(coremorph_core
   PUBLIC native/include
   PRIVATE native/src)
-target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL)
+target_include_directories(coremorph_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} PRIVATE CGAL::CGAL)
 target_compile_options(coremorph_core PRIVATE -Wall -Wextra)
 
 if(COREMORPH_PYTHON)
@@ -39,7 +43,8 @@ if(COREMORPH_PYTHON)
   pybind11_add_module(_native
     native/python/module.cpp
     native/python/bind_polygon_morph.cpp
-    native/python/bind_mesh_morph.cpp)
+    native/python/bind_mesh_morph.cpp
+    native/python/bind_face_composite.cpp)
   target_link_libraries(_native PRIVATE coremorph_core)
   set_target_properties(_native PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/addon/coremorph)
@@ -50,7 +55,8 @@ if(COREMORPH_TESTS)
   enable_testing()
   add_executable(coremorph_tests
     native/tests/test_polygon_morph.cpp
-    native/tests/test_mesh_morph.cpp)
+    native/tests/test_mesh_morph.cpp
+    native/tests/test_face_composite.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(coremorph_tests)

@@ -13,4 +13,5 @@ PYBIND11_MODULE(_native, m) {
   py::register_exception<coremorph::InputError>(m, "InputError", PyExc_ValueError);
   coremorph::bind_polygon_morph(m);
   coremorph::bind_mesh_morph(m);
+  coremorph::bind_face_composite(m);
 }

@@ -1,0 +1,161 @@
+"""Face composites, the plain-Python API (no bpy): templates, validation, the native pipeline."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _native, outline
+
+
+@dataclass(frozen=True)
+class FaceTemplate:
+    """Named landmarks and the feature segments between them (pairs of names)."""
+
+    landmarks: Tuple[str, ...]
+    segments: Tuple[Tuple[str, str], ...]
+
+    def __post_init__(self):
+        seen = set()
+        for name in self.landmarks:
+            if name in seen:
+                raise ValueError(f"template: duplicate landmark name {name!r}")
+            seen.add(name)
+        if not self.segments:
+            raise ValueError("template: no feature segments")
+        for a, b in self.segments:
+            for n in (a, b):
+                if n not in seen:
+                    raise ValueError(f"template: segment uses unknown landmark {n!r}")
+            if a == b:
+                raise ValueError(f"template: segment {a!r}–{b!r} joins a landmark to itself")
+
+    @classmethod
+    def from_dict(cls, doc) -> "FaceTemplate":
+        try:
+            return cls(tuple(doc["landmarks"]), tuple((str(a), str(b)) for a, b in doc["segments"]))
+        except (KeyError, TypeError, ValueError) as exc:
+            if isinstance(exc, ValueError) and str(exc).startswith("template:"):
+                raise
+            raise ValueError('template must be {"landmarks": [names], "segments": [[a, b], ...]}') from None
+
+    def segment_indices(self) -> List[Tuple[int, int]]:
+        index = {n: k for k, n in enumerate(self.landmarks)}
+        return [(index[a], index[b]) for a, b in self.segments]
+
+
+# The report's five segments (§7.2.2) over eyes, eyebrows, nose and mouth.
+DEFAULT_TEMPLATE = FaceTemplate(
+    landmarks=("eye_r_outer", "eye_l_outer", "brow_l_outer", "brow_l_inner", "brow_r_inner", "brow_r_outer",
+               "nose_bridge", "nose_tip", "mouth_r", "mouth_l"),
+    segments=(("eye_r_outer", "eye_l_outer"), ("brow_l_outer", "brow_l_inner"), ("brow_r_inner", "brow_r_outer"),
+              ("nose_bridge", "nose_tip"), ("mouth_r", "mouth_l")),
+)
+
+
+def _corner_uvs(face: dict, n_vertices: int, triangles: np.ndarray, what: str) -> np.ndarray:
+    uvs = face.get("uvs")
+    if uvs is None:
+        raise ValueError(f"{what} has no UVs")
+    uvs = np.asarray(uvs, float)
+    if uvs.shape == (n_vertices, 2):
+        return uvs[triangles]
+    if uvs.shape == (len(triangles), 3, 2):
+        return uvs
+    raise ValueError(f"{what} UVs must be per vertex (V,2) or per corner (F,3,2), got shape {uvs.shape}")
+
+
+def _native_face(face: dict, template: FaceTemplate, what: str, need_image: bool) -> dict:
+    try:
+        v = np.ascontiguousarray(face["vertices"], dtype=np.float64)
+        f = np.ascontiguousarray(face["triangles"], dtype=np.int64)
+    except KeyError as exc:
+        raise ValueError(f"{what} has no {exc.args[0]}") from None
+    if v.ndim != 2 or v.shape[1] != 3 or not np.all(np.isfinite(v)):
+        raise ValueError(f"{what} vertices must be a finite (V, 3) array")
+    if f.ndim != 2 or f.shape[1] != 3 or f.min() < 0 or f.max() >= len(v):
+        raise ValueError(f"{what} triangles must be (F, 3) indices of its vertices")
+    loops, _ = outline.closed_loops(outline.boundary_edges(np.arange(0, 3 * len(f), 3), np.full(len(f), 3), f.reshape(-1)))
+    if len(loops) > 1:
+        raise ValueError(f"{what} has holes in its surface: {len(loops)} boundary loops where one (the face border) is expected")
+    image = face.get("image")
+    if need_image:
+        if image is None:
+            raise ValueError(f"{what} has no image")
+        image = np.asarray(image)
+        if image.dtype != np.uint8 or image.ndim != 3 or image.shape[2] not in (3, 4):
+            raise ValueError(f"{what} image must be an (H, W, 3|4) uint8 array")
+    marks = face.get("landmarks")
+    if not isinstance(marks, dict):
+        raise ValueError(f"{what} landmarks must be a {{name: (x, y, z)}} mapping")
+    rows = []
+    for name in template.landmarks:
+        if name not in marks:
+            raise ValueError(f"{what}: landmark {name!r} is missing")
+        p = np.asarray(marks[name], float)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            raise ValueError(f"{what}: landmark {name!r} must be three finite numbers")
+        rows.append(p)
+    lm = np.array(rows)
+    for a, b in template.segments:
+        if np.linalg.norm(lm[template.landmarks.index(a)] - lm[template.landmarks.index(b)]) == 0:
+            raise ValueError(f"{what}: feature segment {a!r}–{b!r} has zero length")
+    return {"vertices": v, "triangles": f, "corner_uvs": _corner_uvs(face, len(v), f, what),
+            "image": image, "landmarks": lm}
+
+
+class CompositeResult:
+    """The average face: mesh, UVs, texture, and every input remeshed into its topology."""
+
+    def __init__(self, raw: dict, template: FaceTemplate, weights: np.ndarray):
+        self.vertices: np.ndarray = raw["vertices"]
+        self.triangles: np.ndarray = raw["triangles"].astype(np.int64)
+        self.uvs: np.ndarray = raw["corner_uvs"]  # (F,3,2) per corner
+        self.texture: Optional[np.ndarray] = raw["texture"]
+        self.remeshed: np.ndarray = np.stack(raw["remeshed"])  # (n, V, 3)
+        self.aligned_landmarks: np.ndarray = np.stack(raw["aligned_landmarks"])  # (n, L, 3)
+        self.warped_textures: List[np.ndarray] = list(raw["warped_textures"])
+        self.landmarks: Dict[str, np.ndarray] = dict(zip(template.landmarks, raw["landmarks"]))
+        self.placed: np.ndarray = np.asarray(raw["placed"])  # share of supermesh vertices found on each face
+        self.weights = weights
+        self.template = template
+
+    def __repr__(self) -> str:
+        return f"<CompositeResult V={len(self.vertices)} faces={len(self.remeshed)} texture={None if self.texture is None else self.texture.shape}>"
+
+
+def composite(
+    faces: Sequence[dict],
+    reference: int = 0,
+    weights=None,
+    template: Optional[FaceTemplate] = None,
+    supermesh: Optional[dict] = None,
+    progress: Optional[Callable[[float], None]] = None,
+    warp: Tuple[float, float, float] = (0.001, 2.0, 0.5),
+    view_direction=None,
+    texture: bool = True,
+) -> CompositeResult:
+    """Average face of `faces` (report ch. 7): align, project, warp, remesh, average.
+
+    Each face is a dict: vertices (V,3), triangles (F,3), uvs (V,2) or (F,3,2), image
+    (H,W,3|4 uint8), landmarks {name: (3,)}. The supermesh (default: the reference face) is
+    such a dict too; its image may be absent. warp = Beier–Neely (a, b, p), with a relative to
+    the landmarks' extent. Raises ValueError naming the face and the problem.
+    """
+    template = template or DEFAULT_TEMPLATE
+    faces = list(faces)
+    if len(faces) < 2:
+        raise ValueError(f"a composite needs at least 2 faces, got {len(faces)}")
+    if not 0 <= int(reference) < len(faces):
+        raise ValueError(f"reference must be a face index in [0, {len(faces) - 1}], got {reference}")
+    w = np.ones(len(faces)) if weights is None else np.asarray(weights, float)
+    if w.shape != (len(faces),) or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
+        raise ValueError(f"weights must be {len(faces)} finite non-negative numbers, not all zero")
+    native_faces = [_native_face(f, template, f"face {i}", texture) for i, f in enumerate(faces)]
+    native_super = None if supermesh is None else _native_face(supermesh, template, "supermesh", False)
+    view = None if view_direction is None else tuple(float(x) for x in view_direction)
+    raw = _native.composite(native_faces, template.segment_indices(), native_super, int(reference), list(w / w.sum()),
+                            tuple(float(x) for x in warp), view, bool(texture), progress)
+    return CompositeResult(raw, template, w / w.sum())

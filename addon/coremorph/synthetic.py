@@ -1,0 +1,134 @@
+"""Built-in faces for demos, tests and benchmarks, derived from MediaPipe's canonical face
+(data/canonical_face_model.obj, Apache-2.0): varied features, varied UV layouts and
+procedural textures, so that a composite has real work to do."""
+
+from __future__ import annotations
+
+import os
+from functools import lru_cache
+
+import numpy as np
+
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "canonical_face_model.obj")
+
+# Canonical-face vertex index of each default-template landmark.
+LANDMARK_VERTICES = {
+    "eye_r_outer": 33, "eye_l_outer": 263, "brow_l_outer": 300, "brow_l_inner": 336, "brow_r_inner": 107,
+    "brow_r_outer": 70, "nose_bridge": 168, "nose_tip": 4, "mouth_r": 61, "mouth_l": 291,
+}
+
+
+@lru_cache(maxsize=1)
+def _canonical():
+    from .io.textured_obj import read_textured_obj
+
+    d = read_textured_obj(DATA)
+    # The model's UVs are per vertex (vt index == v index): recover them.
+    uv = np.zeros((len(d["vertices"]), 2))
+    uv[d["triangles"].reshape(-1)] = d["corner_uvs"].reshape(-1, 2)
+    return d["vertices"], d["triangles"], uv
+
+
+def subdivide(vertices, triangles, uvs, k: int):
+    """Splits every triangle into k² (edge points shared); UVs are interpolated alike."""
+    v, f, uv = np.asarray(vertices, float), np.asarray(triangles, np.int64), np.asarray(uvs, float)
+    index, pts, tex = {}, list(v), list(uv)
+
+    def vid(face, a, b, i, j):
+        # lattice point i·a/k + j·b/k + (k-i-j)·c/k of face (a,b,c): keyed so that neighbours share it
+        corners = ((i, a), (j, b), (k - i - j, f[face][2]))
+        nz = [(w, x) for w, x in corners if w]
+        if len(nz) == 1:
+            return int(nz[0][1])
+        key = tuple(sorted((int(x), w) for w, x in nz)) if len(nz) == 2 else ("f", face, i, j)
+        if key not in index:
+            w = np.array([c[0] for c in corners], float) / k
+            ids = [int(c[1]) for c in corners]
+            index[key] = len(pts)
+            pts.append(w @ v[ids])
+            tex.append(w @ uv[ids])
+        return index[key]
+
+    out = []
+    for face, (a, b, c) in enumerate(f):
+        grid = {(i, j): vid(face, a, b, i, j) for i in range(k + 1) for j in range(k + 1 - i)}
+        for i in range(k):
+            for j in range(k - i):
+                out.append((grid[(i + 1, j)], grid[(i, j + 1)], grid[(i, j)]))
+                if i + j < k - 1:
+                    out.append((grid[(i + 1, j)], grid[(i + 1, j + 1)], grid[(i, j + 1)]))
+    tris = np.array(out, np.int64)
+    # keep the input's winding
+    n0 = np.cross(v[f[0, 1]] - v[f[0, 0]], v[f[0, 2]] - v[f[0, 0]])
+    p = np.array(pts)
+    n1 = np.cross(p[tris[0, 1]] - p[tris[0, 0]], p[tris[0, 2]] - p[tris[0, 0]])
+    if n0 @ n1 < 0:
+        tris = tris[:, [0, 2, 1]]
+    return p, tris, np.array(tex)
+
+
+def _bumps(points, rng, count, amplitude, width):
+    centres = points[rng.choice(len(points), count, replace=False)]
+    vecs = rng.normal(size=(count, 3)) * amplitude
+    d2 = ((points[:, None, :] - centres[None]) ** 2).sum(-1)
+    return np.exp(-d2 / (2 * width ** 2)) @ vecs
+
+
+def texture_for(uvs_of_landmarks: dict, size: int, rng, tone) -> np.ndarray:
+    """A procedural face texture: skin with soft noise, dark brows and eyes, red lips, drawn at
+    the landmarks' UVs."""
+    yy, xx = np.mgrid[0:size, 0:size] + 0.5
+    img = np.empty((size, size, 3))
+    img[:] = tone
+    noise = rng.normal(size=(size // 16 + 2, size // 16 + 2))
+    coarse = np.kron(noise, np.ones((16, 16)))[:size, :size]
+    img += 6 * coarse[..., None]
+
+    def px(name):
+        u, v = uvs_of_landmarks[name]
+        return u * size, (1 - v) * size
+
+    def stroke(a, b, width, colour, strength=1.0):
+        (x0, y0), (x1, y1) = px(a), px(b)
+        d = np.array([x1 - x0, y1 - y0])
+        L2 = d @ d
+        t = np.clip(((xx - x0) * d[0] + (yy - y0) * d[1]) / L2, 0, 1)
+        dist = np.hypot(xx - (x0 + t * d[0]), yy - (y0 + t * d[1]))
+        a_ = strength * np.exp(-(dist / width) ** 2)[..., None]
+        img[:] = img * (1 - a_) + np.array(colour) * a_
+
+    s = size / 256
+    stroke("brow_l_outer", "brow_l_inner", 3.2 * s, (60, 40, 30))
+    stroke("brow_r_inner", "brow_r_outer", 3.2 * s, (60, 40, 30))
+    for outer, inner_x in (("eye_r_outer", 0.6), ("eye_l_outer", 0.6)):
+        x, y = px(outer)
+        cx = x + (size / 2 - x) * 0.38
+        a_ = 0.9 * np.exp(-(((xx - cx) / (7 * s)) ** 2 + ((yy - y) / (3.2 * s)) ** 2))[..., None]
+        img[:] = img * (1 - a_) + np.array((35, 30, 40)) * a_
+    stroke("mouth_r", "mouth_l", 3.0 * s, (170, 60, 70))
+    x, y = px("nose_tip")
+    a_ = 0.35 * np.exp(-(((xx - x) / (5 * s)) ** 2 + ((yy - y) / (3 * s)) ** 2))[..., None]
+    img[:] = img * (1 - a_) + np.array((150, 90, 80)) * a_
+    return np.clip(img, 0, 255).astype(np.uint8)
+
+
+def face(seed: int, strength: float = 1.0, subdivisions: int = 1, texture_size: int = 256, vary_uvs: bool = True) -> dict:
+    """A derived face: the canonical shape with smooth random feature changes (cm), a UV layout
+    moved by a smooth random warp, and a matching procedural texture."""
+    rng = np.random.default_rng(seed)
+    v, f, uv = _canonical()
+    v = v + strength * _bumps(v, rng, 6, 0.25, 2.5)
+    if subdivisions > 1:
+        v, f, uv = subdivide(v, f, uv, subdivisions)
+    if vary_uvs:
+        centre = np.array([0.5, 0.5])
+        ang, scale = rng.normal(0, 0.05 * strength), 1 + rng.normal(0, 0.04 * strength)
+        rot = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
+        uv = (uv - centre) @ rot.T * scale + centre + rng.normal(0, 0.015 * strength, 2)
+        uv = uv + 0.01 * strength * np.sin(uv[:, ::-1] * 2 * np.pi + rng.uniform(0, 6, 2))
+    names = LANDMARK_VERTICES
+    lm = {n: v[i] for n, i in names.items()}
+    lm_uv = {n: uv[i] for n, i in names.items()}
+    tone = np.array([205, 160, 130]) + rng.normal(0, 12, 3)
+    return {"vertices": v, "triangles": f, "uvs": uv, "landmarks": lm,
+            "image": texture_for(lm_uv, texture_size, rng, tone)}

@@ -1,0 +1,57 @@
+#pragma once
+// Face composites (report ch. 7, Fig. 7.2): align, project, warp, remesh, average mesh and
+// texture. Landmarks arrive in template order; names and files are the Python layer's job.
+#include <array>
+#include <functional>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "coremorph/image_warp.hpp"
+#include "coremorph/mesh_morph.hpp"
+
+namespace coremorph {
+
+using CornerUVs = std::array<Vec2, 3>;
+
+/// One textured face. vertices: #V×3; faces: #F×3; corner_uvs: #F (uv per face corner, v up);
+/// landmarks: #L×3 in template order.
+struct FaceScan {
+  std::vector<Vec3> vertices;
+  std::vector<Tri> faces;
+  std::vector<CornerUVs> corner_uvs;
+  Image image;
+  std::vector<Vec3> landmarks;
+};
+
+struct CompositeOptions {
+  int reference = 0;                 ///< the face whose layout, image size and frame are kept
+  std::vector<double> weights;       ///< empty: equal weights; else one per face, sum > 0
+  WarpParams warp;
+  std::optional<Vec3> view_direction;  ///< toward the viewer; default from the landmarks
+  bool texture = true;
+  std::function<void(double)> progress;
+};
+
+struct CompositeResult {
+  std::vector<Vec3> vertices;                 ///< the average mesh (supermesh topology)
+  std::vector<Tri> faces;
+  std::vector<CornerUVs> corner_uvs;
+  Image texture;                              ///< in the supermesh's UV space
+  std::vector<std::vector<Vec3>> remeshed;    ///< n × #V: every input in supermesh topology
+  std::vector<std::vector<Vec3>> aligned_landmarks;  ///< n × #L, in the reference's frame
+  std::vector<Vec3> landmarks;                ///< the composite's landmarks
+  std::vector<double> placed;                 ///< per input: share of vertices found on it
+  std::vector<Image> warped_textures;  ///< per input, warped into the reference image (the
+                                       ///< composite's UV space when the supermesh is the reference)
+};
+
+/// segments: pairs of landmark indices. supermesh: defaults to the reference face.
+CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
+                          const FaceScan* supermesh, const CompositeOptions& options);
+
+/// Similarity transform (Umeyama) taking `from` onto `to` (≥ 3 non-collinear points):
+/// x ↦ s·R·x + t, returned as a 3×4 row-major matrix [sR | t].
+std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vector<Vec3>& to);
+
+}  // namespace coremorph

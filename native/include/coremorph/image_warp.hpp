@@ -1,0 +1,40 @@
+#pragma once
+// Beier–Neely feature-based warping (report §7.2.2) for points and images.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "coremorph/vec2.hpp"
+
+namespace coremorph {
+
+/// A directed feature segment p → q.
+struct Segment {
+  Vec2 p, q;
+};
+
+/// Weights w = (length^p / (a + dist))^b. `a` is a fraction of the segments' extent, so
+/// the warp does not depend on the units. A small `a` holds points on a segment to it
+/// (feature points land within a pixel); b and p follow Beier and Neely's suggested ranges.
+struct WarpParams {
+  double a = 0.001, b = 2.0, p = 0.5;
+};
+
+/// An image: h rows of w pixels of c channels (uint8), row-major.
+struct Image {
+  int width = 0, height = 0, channels = 0;
+  std::vector<std::uint8_t> pixels;
+};
+
+/// Maps point x from the layout of segments `from` to the layout of segments `to`.
+/// from, to: the same number of corresponding segments (≥ 1).
+Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segment>& to, const WarpParams& params);
+
+/// Reverse-mapping warp: the output (width×height) has its features on `dst`; each output
+/// pixel takes its colour from `src` at the point whose features are `src_segments`.
+/// The displacement field is computed natively on two threads every `field_step` pixels,
+/// upsampled, and applied with cv::remap (bilinear, border replicated).
+Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,
+                 int width, int height, const WarpParams& params, int field_step = 2);
+
+}  // namespace coremorph

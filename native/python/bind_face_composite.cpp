@@ -1,0 +1,177 @@
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstring>
+#include <optional>
+
+#include "bindings.hpp"
+#include "coremorph/errors.hpp"
+#include "coremorph/face_composite.hpp"
+
+namespace coremorph {
+namespace {
+
+using U8Array = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
+using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+
+Image to_image(const U8Array& a, const std::string& what) {
+  if (a.ndim() != 3 || (a.shape(2) != 3 && a.shape(2) != 4) || a.shape(0) < 1 || a.shape(1) < 1)
+    throw InputError(what + " must be an (H, W, 3|4) uint8 array");
+  Image img{int(a.shape(1)), int(a.shape(0)), int(a.shape(2)), {}};
+  img.pixels.assign(a.data(), a.data() + a.size());
+  return img;
+}
+
+py::array_t<std::uint8_t> from_image(const Image& img) {
+  py::array_t<std::uint8_t> out({py::ssize_t(img.height), py::ssize_t(img.width), py::ssize_t(img.channels)});
+  std::memcpy(out.mutable_data(), img.pixels.data(), img.pixels.size());
+  return out;
+}
+
+std::vector<Vec3> to_vec3(const DoubleArray& a, const std::string& what) {
+  check_shape(a, 3, what);
+  std::vector<Vec3> out(std::size_t(a.shape(0)));
+  auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out[std::size_t(i)] = {r(i, 0), r(i, 1), r(i, 2)};
+  return out;
+}
+
+py::array_t<double> from_vec3(const std::vector<Vec3>& v) {
+  py::array_t<double> out({py::ssize_t(v.size()), py::ssize_t(3)});
+  std::memcpy(out.mutable_data(), v.data(), v.size() * sizeof(Vec3));
+  return out;
+}
+
+// A face: dict with vertices (V,3), triangles (F,3), corner_uvs (F,3,2), image, landmarks (L,3).
+FaceScan to_face(const py::dict& d, const std::string& what) {
+  FaceScan f;
+  f.vertices = to_vec3(d["vertices"].cast<DoubleArray>(), what + " vertices");
+  IndexArray tri = d["triangles"].cast<IndexArray>();
+  if (tri.ndim() != 2 || tri.shape(1) != 3) throw InputError(what + " triangles must be an (F, 3) array");
+  auto t = tri.unchecked<2>();
+  for (py::ssize_t i = 0; i < tri.shape(0); ++i) {
+    Tri x;
+    for (int k = 0; k < 3; ++k) {
+      auto idx = t(i, k);
+      if (idx < 0 || idx >= py::ssize_t(f.vertices.size())) throw InputError(what + ": a triangle refers to a missing vertex");
+      x[k] = int(idx);
+    }
+    f.faces.push_back(x);
+  }
+  DoubleArray uv = d["corner_uvs"].cast<DoubleArray>();
+  if (uv.ndim() != 3 || uv.shape(0) != tri.shape(0) || uv.shape(1) != 3 || uv.shape(2) != 2)
+    throw InputError(what + " UVs must be (F, 3, 2) per corner");
+  auto u = uv.unchecked<3>();
+  for (py::ssize_t i = 0; i < uv.shape(0); ++i)
+    f.corner_uvs.push_back({Vec2{u(i, 0, 0), u(i, 0, 1)}, Vec2{u(i, 1, 0), u(i, 1, 1)}, Vec2{u(i, 2, 0), u(i, 2, 1)}});
+  if (d.contains("image") && !d["image"].is_none()) f.image = to_image(d["image"].cast<U8Array>(), what + " image");
+  f.landmarks = to_vec3(d["landmarks"].cast<DoubleArray>(), what + " landmarks");
+  return f;
+}
+
+}  // namespace
+
+void bind_face_composite(py::module_& m) {
+  m.def("composite", [](const py::list& faces, const std::vector<std::pair<int, int>>& segments,
+                        std::optional<py::dict> supermesh, int reference, std::vector<double> weights,
+                        std::array<double, 3> warp, std::optional<std::array<double, 3>> view, bool texture,
+                        std::optional<py::function> progress) {
+    std::vector<FaceScan> scans;
+    for (std::size_t i = 0; i < faces.size(); ++i) scans.push_back(to_face(faces[i].cast<py::dict>(), "face " + std::to_string(i)));
+    std::optional<FaceScan> super;
+    if (supermesh) super = to_face(*supermesh, "supermesh");
+    CompositeOptions opt;
+    opt.reference = reference;
+    opt.weights = std::move(weights);
+    opt.warp = {warp[0], warp[1], warp[2]};
+    if (view) opt.view_direction = Vec3{(*view)[0], (*view)[1], (*view)[2]};
+    opt.texture = texture;
+    std::optional<py::error_already_set> callback_error;
+    if (progress)
+      opt.progress = [&](double f) {
+        py::gil_scoped_acquire gil;
+        if (callback_error) return;
+        try {
+          (*progress)(f);
+        } catch (py::error_already_set& e) {
+          callback_error = std::move(e);
+        }
+      };
+    CompositeResult r;
+    {
+      py::gil_scoped_release release;
+      r = composite(scans, segments, super ? &*super : nullptr, opt);
+    }
+    if (callback_error) throw std::move(*callback_error);
+    py::dict out;
+    out["vertices"] = from_vec3(r.vertices);
+    py::array_t<std::int32_t> tri({py::ssize_t(r.faces.size()), py::ssize_t(3)});
+    std::memcpy(tri.mutable_data(), r.faces.data(), r.faces.size() * sizeof(Tri));
+    out["triangles"] = tri;
+    py::array_t<double> uv({py::ssize_t(r.corner_uvs.size()), py::ssize_t(3), py::ssize_t(2)});
+    std::memcpy(uv.mutable_data(), r.corner_uvs.data(), r.corner_uvs.size() * sizeof(CornerUVs));
+    out["corner_uvs"] = uv;
+    out["texture"] = texture ? py::object(from_image(r.texture)) : py::object(py::none());
+    py::list remeshed, aligned, warped;
+    for (const auto& v : r.remeshed) remeshed.append(from_vec3(v));
+    for (const auto& v : r.aligned_landmarks) aligned.append(from_vec3(v));
+    for (const auto& img : r.warped_textures) warped.append(from_image(img));
+    out["remeshed"] = remeshed;
+    out["aligned_landmarks"] = aligned;
+    out["warped_textures"] = warped;
+    out["landmarks"] = from_vec3(r.landmarks);
+    out["placed"] = r.placed;
+    return out;
+  }, py::arg("faces"), py::arg("segments"), py::arg("supermesh"), py::arg("reference"), py::arg("weights"),
+     py::arg("warp"), py::arg("view"), py::arg("texture"), py::arg("progress"));
+
+  m.def("warp_image", [](const U8Array& img, const std::vector<std::array<double, 4>>& src,
+                         const std::vector<std::array<double, 4>>& dst, int width, int height,
+                         std::array<double, 3> warp, int field_step) {
+    auto segs = [](const std::vector<std::array<double, 4>>& s) {
+      std::vector<Segment> out;
+      for (auto& a : s) out.push_back({{a[0], a[1]}, {a[2], a[3]}});
+      return out;
+    };
+    Image in = to_image(img, "image");
+    Image out;
+    {
+      py::gil_scoped_release release;
+      out = warp_image(in, segs(src), segs(dst), width, height, {warp[0], warp[1], warp[2]}, field_step);
+    }
+    return from_image(out);
+  }, py::arg("image"), py::arg("src_segments"), py::arg("dst_segments"), py::arg("width"), py::arg("height"),
+     py::arg("warp"), py::arg("field_step") = 2, "Beier–Neely reverse-mapping warp; segments (x0,y0,x1,y1) in pixels.");
+
+  m.def("similarity", [](const DoubleArray& from, const DoubleArray& to) {
+    auto m = similarity(to_vec3(from, "from"), to_vec3(to, "to"));
+    py::array_t<double> out({py::ssize_t(3), py::ssize_t(4)});
+    std::memcpy(out.mutable_data(), m.data(), sizeof m);
+    return out;
+  }, "Umeyama similarity (3, 4) [sR | t] taking points `from` onto `to`.");
+
+  m.def("read_image", [](const std::string& path) {
+    cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+    if (img.empty()) throw InputError(path + ": cannot read image");
+    if (img.depth() != CV_8U) img.convertTo(img, CV_8U, img.depth() == CV_16U ? 1.0 / 257 : 1.0);
+    if (img.channels() == 1) cv::cvtColor(img, img, cv::COLOR_GRAY2RGB);
+    else if (img.channels() == 3) cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
+    else if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2RGBA);
+    Image out{img.cols, img.rows, img.channels(), {}};
+    out.pixels.assign(img.data, img.data + img.total() * img.channels());
+    return from_image(out);
+  }, py::arg("path"), "An image file as (H, W, 3|4) uint8 RGB(A).");
+
+  m.def("write_image", [](const std::string& path, const U8Array& a) {
+    Image img = to_image(a, "image");
+    cv::Mat m(img.height, img.width, CV_8UC(img.channels), img.pixels.data());
+    cv::Mat bgr;
+    cv::cvtColor(m, bgr, img.channels == 4 ? cv::COLOR_RGBA2BGRA : cv::COLOR_RGB2BGR);
+    if (!cv::imwrite(path, bgr)) throw InputError(path + ": cannot write image");
+  }, py::arg("path"), py::arg("image"), "Writes (H, W, 3|4) uint8 RGB(A) (PNG, JPEG …).");
+}
+
+}  // namespace coremorph

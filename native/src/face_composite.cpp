@@ -1,0 +1,447 @@
+// Face composites (report §7.2): align (Umeyama), project on the landmarks' plane, warp onto
+// the reference segments (Beier–Neely forward map), remesh the supermesh onto every warped
+// scan (grid point location, barycentric lift), average; textures by Beier–Neely reverse
+// mapping and cv::remap, averaged in the supermesh's UV space.
+#include "coremorph/face_composite.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "coremorph/errors.hpp"
+
+namespace coremorph {
+namespace {
+
+using Eigen::Vector3d;
+
+Vector3d ev(const Vec3& p) { return {p[0], p[1], p[2]}; }
+Vec3 av(const Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+struct Frame {  // the common image plane: origin, in-plane axes, normal toward the viewer
+  Vector3d o, u, v, n;
+  Vec2 to2d(const Vec3& p) const {
+    Vector3d d = ev(p) - o;
+    return {d.dot(u), d.dot(v)};
+  }
+  double depth(const Vec3& p) const { return (ev(p) - o).dot(n); }
+};
+
+Frame view_frame(const FaceScan& ref, const std::vector<std::pair<int, int>>& segments,
+                 const std::optional<Vec3>& view) {
+  Frame f;
+  f.o.setZero();
+  for (const Vec3& p : ref.landmarks) f.o += ev(p);
+  f.o /= double(ref.landmarks.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : ref.landmarks) cov += (ev(p) - f.o) * (ev(p) - f.o).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  // Toward the viewer: the side the surface faces (area-weighted mean face normal).
+  Vector3d facing = Vector3d::Zero();
+  for (const Tri& t : ref.faces)
+    facing += (ev(ref.vertices[t[1]]) - ev(ref.vertices[t[0]])).cross(ev(ref.vertices[t[2]]) - ev(ref.vertices[t[0]]));
+  if (view) {
+    f.n = ev(*view).normalized();
+  } else {
+    if (es.eigenvalues()(1) <= 1e-9 * es.eigenvalues()(2))
+      throw InputError("reference landmarks are collinear: give a view direction");
+    f.n = es.eigenvectors().col(0);
+    if (f.n.dot(facing) < 0) f.n = -f.n;
+  }
+  const auto& s0 = segments.front();
+  Vector3d along = ev(ref.landmarks[s0.second]) - ev(ref.landmarks[s0.first]);
+  f.u = (along - along.dot(f.n) * f.n);
+  if (f.u.norm() < 1e-12) f.u = es.eigenvectors().col(2) - es.eigenvectors().col(2).dot(f.n) * f.n;
+  f.u.normalize();
+  f.v = f.n.cross(f.u);
+  return f;
+}
+
+struct Similarity {
+  Eigen::Matrix3d sR = Eigen::Matrix3d::Identity();
+  Vector3d t = Vector3d::Zero();
+  Vec3 operator()(const Vec3& p) const { return av(sR * ev(p) + t); }
+};
+
+Similarity fit_similarity(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
+  Eigen::Matrix3Xd a(3, from.size()), b(3, to.size());
+  for (std::size_t k = 0; k < from.size(); ++k) a.col(Eigen::Index(k)) = ev(from[k]), b.col(Eigen::Index(k)) = ev(to[k]);
+  Eigen::Matrix4d m = Eigen::umeyama(a, b, true);
+  Similarity s;
+  s.sR = m.topLeftCorner<3, 3>();
+  s.t = m.topRightCorner<3, 1>();
+  return s;
+}
+
+// Uniform grid over 2D triangles: the point location of remeshing, expected O(1) per query.
+class TriangleGrid {
+ public:
+  TriangleGrid(const std::vector<Vec2>& pts, const std::vector<Tri>& tris) : pts_(pts), tris_(tris) {
+    lo_ = hi_ = pts.empty() ? Vec2{} : pts[0];
+    for (Vec2 p : pts) lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)}, hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
+    double w = std::max(hi_.x - lo_.x, 1e-300), h = std::max(hi_.y - lo_.y, 1e-300);
+    n_ = std::max(1, int(std::sqrt(double(tris.size()) / 2.0)));
+    cw_ = w / n_, ch_ = h / n_;
+    cells_.assign(std::size_t(n_) * n_, {});
+    for (std::size_t k = 0; k < tris.size(); ++k) {
+      Vec2 a = pts[tris[k][0]], b = pts[tris[k][1]], c = pts[tris[k][2]];
+      int x0 = cx(std::min({a.x, b.x, c.x})), x1 = cx(std::max({a.x, b.x, c.x}));
+      int y0 = cy(std::min({a.y, b.y, c.y})), y1 = cy(std::max({a.y, b.y, c.y}));
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) cells_[std::size_t(y) * n_ + x].push_back(int(k));
+    }
+  }
+  // Every triangle holding p (with a small tolerance), with barycentric coordinates.
+  template <class Fn>
+  void locate(Vec2 p, Fn&& fn) const {
+    if (p.x < lo_.x - cw_ || p.x > hi_.x + cw_ || p.y < lo_.y - ch_ || p.y > hi_.y + ch_) return;
+    for (int k : cells_[std::size_t(cy(p.y)) * n_ + cx(p.x)]) {
+      Vec2 a = pts_[tris_[k][0]], b = pts_[tris_[k][1]], c = pts_[tris_[k][2]];
+      double det = cross(b - a, c - a);
+      if (det == 0) continue;
+      double l1 = cross(p - a, c - a) / det, l2 = cross(b - a, p - a) / det, l0 = 1 - l1 - l2;
+      const double eps = -1e-10;
+      if (l0 >= eps && l1 >= eps && l2 >= eps) fn(k, std::array<double, 3>{l0, l1, l2});
+    }
+  }
+
+ private:
+  int cx(double x) const { return std::clamp(int((x - lo_.x) / cw_), 0, n_ - 1); }
+  int cy(double y) const { return std::clamp(int((y - lo_.y) / ch_), 0, n_ - 1); }
+  const std::vector<Vec2>& pts_;
+  const std::vector<Tri>& tris_;
+  Vec2 lo_, hi_;
+  int n_ = 1;
+  double cw_ = 1, ch_ = 1;
+  std::vector<std::vector<int>> cells_;
+};
+
+struct Hit {
+  int tri = -1;
+  std::array<double, 3> bary{};
+};
+
+// For each query point, the triangle holding it whose depth is nearest the query's own depth:
+// where the projected surface folds (the sides of a face), that picks the right layer.
+std::vector<Hit> locate_all(const std::vector<Vec2>& queries, const std::vector<double>& query_depth,
+                            const std::vector<Vec2>& pts2d, const std::vector<double>& depth, const std::vector<Tri>& tris) {
+  TriangleGrid grid(pts2d, tris);
+  std::vector<Hit> out(queries.size());
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    double best = std::numeric_limits<double>::infinity();
+    grid.locate(queries[q], [&](int k, const std::array<double, 3>& l) {
+      double d = l[0] * depth[tris[k][0]] + l[1] * depth[tris[k][1]] + l[2] * depth[tris[k][2]];
+      if (std::abs(d - query_depth[q]) < best) best = std::abs(d - query_depth[q]), out[q] = {k, l};
+    });
+  }
+  return out;
+}
+
+Vec3 lift(const Hit& h, const std::vector<Vec3>& v, const std::vector<Tri>& tris) {
+  const Tri& t = tris[h.tri];
+  Vec3 p{0, 0, 0};
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < 3; ++k) p[c] += h.bary[k] * v[t[k]][c];
+  return p;
+}
+
+// Remeshing (§7.2.1): supermesh vertex → triangle of the warped scan → barycentric lift onto
+// the scan's own (aligned) triangle. Vertices outside the scan take the mean translation of
+// their already-placed neighbours, wave by wave, until every vertex is set.
+std::vector<Vec3> remesh(const std::vector<Vec2>& super2d, const std::vector<double>& super_depth,
+                         const std::vector<Vec3>& super3d, const std::vector<std::vector<int>>& super_adj,
+                         const std::vector<Vec2>& scan2d, const std::vector<double>& scan_depth, const FaceScan& scan,
+                         const std::vector<Vec3>& scan3d, double& placed_share) {
+  std::vector<Hit> hits = locate_all(super2d, super_depth, scan2d, scan_depth, scan.faces);
+  const std::size_t n = super2d.size();
+  std::vector<Vec3> out(n);
+  std::vector<char> placed(n, 0);
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < n; ++v)
+    if (hits[v].tri >= 0) out[v] = lift(hits[v], scan3d, scan.faces), placed[v] = 1, ++count;
+  placed_share = n ? double(count) / double(n) : 0.0;
+  if (count == 0) throw InputError("a face does not overlap the reference at all after warping");
+  std::vector<std::size_t> wave;
+  while (count < n) {
+    wave.clear();
+    for (std::size_t v = 0; v < n; ++v)
+      if (!placed[v])
+        for (int w : super_adj[v])
+          if (placed[w]) { wave.push_back(v); break; }
+    if (wave.empty()) break;  // parts of the supermesh not connected to any placed vertex
+    std::vector<Vec3> moved(wave.size());
+    for (std::size_t k = 0; k < wave.size(); ++k) {
+      std::size_t v = wave[k];
+      Vec3 shift{0, 0, 0};
+      int m = 0;
+      for (int w : super_adj[v])
+        if (placed[w]) {
+          for (int c = 0; c < 3; ++c) shift[c] += out[w][c] - super3d[w][c];
+          ++m;
+        }
+      for (int c = 0; c < 3; ++c) moved[k][c] = super3d[v][c] + shift[c] / m;
+    }
+    for (std::size_t k = 0; k < wave.size(); ++k) out[wave[k]] = moved[k], placed[wave[k]] = 1, ++count;
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (!placed[v]) out[v] = super3d[v];
+  return out;
+}
+
+// Closest point of p on the mesh: triangle and barycentric coordinates (brute force; used for
+// a handful of landmarks per face).
+Hit closest_on_mesh(const Vec3& p, const FaceScan& m, double& dist) {
+  Hit best;
+  dist = std::numeric_limits<double>::infinity();
+  Vector3d x = ev(p);
+  for (std::size_t k = 0; k < m.faces.size(); ++k) {
+    Vector3d a = ev(m.vertices[m.faces[k][0]]), b = ev(m.vertices[m.faces[k][1]]), c = ev(m.vertices[m.faces[k][2]]);
+    // Ericson, Real-Time Collision Detection, 5.1.5.
+    Vector3d ab = b - a, ac = c - a, ap = x - a;
+    double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    std::array<double, 3> l;
+    if (d1 <= 0 && d2 <= 0) l = {1, 0, 0};
+    else {
+      Vector3d bp = x - b;
+      double d3 = ab.dot(bp), d4 = ac.dot(bp);
+      Vector3d cp = x - c;
+      double d5 = ab.dot(cp), d6 = ac.dot(cp);
+      double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+      if (d3 >= 0 && d4 <= d3) l = {0, 1, 0};
+      else if (d6 >= 0 && d5 <= d6) l = {0, 0, 1};
+      else if (vc <= 0 && d1 >= 0 && d3 <= 0) { double t = d1 / (d1 - d3); l = {1 - t, t, 0}; }
+      else if (vb <= 0 && d2 >= 0 && d6 <= 0) { double t = d2 / (d2 - d6); l = {1 - t, 0, t}; }
+      else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) { double t = (d4 - d3) / ((d4 - d3) + (d5 - d6)); l = {0, 1 - t, t}; }
+      else { double den = 1 / (va + vb + vc); l = {1 - (vb + vc) * den, vb * den, vc * den}; }
+    }
+    Vector3d q = l[0] * a + l[1] * b + l[2] * c;
+    double d = (q - x).norm();
+    if (d < dist) dist = d, best = {int(k), l};
+  }
+  return best;
+}
+
+Vec2 corner_uv(const Hit& h, const std::vector<CornerUVs>& uvs) {
+  const CornerUVs& c = uvs[h.tri];
+  return h.bary[0] * c[0] + h.bary[1] * c[1] + h.bary[2] * c[2];
+}
+
+Vec2 uv_to_pixel(Vec2 uv, int w, int h) { return {uv.x * w - 0.5, (1.0 - uv.y) * h - 0.5}; }
+
+std::vector<std::vector<int>> adjacency(std::size_t n, const std::vector<Tri>& faces) {
+  std::vector<std::vector<int>> adj(n);
+  for (const Tri& t : faces)
+    for (int e = 0; e < 3; ++e) adj[t[e]].push_back(t[(e + 1) % 3]), adj[t[(e + 1) % 3]].push_back(t[e]);
+  for (auto& a : adj) std::sort(a.begin(), a.end()), a.erase(std::unique(a.begin(), a.end()), a.end());
+  return adj;
+}
+
+Image to_channels(const Image& in, int channels) {
+  if (in.channels == channels) return in;
+  Image out{in.width, in.height, channels, std::vector<std::uint8_t>(std::size_t(in.width) * in.height * channels)};
+  for (std::size_t p = 0; p < std::size_t(in.width) * in.height; ++p)
+    for (int c = 0; c < channels; ++c)
+      out.pixels[p * channels + c] = c < in.channels ? in.pixels[p * in.channels + c]
+                                                     : (c == 3 ? 255 : in.pixels[p * in.channels + std::min(c, in.channels - 1)]);
+  return out;
+}
+
+}  // namespace
+
+std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
+  Similarity s = fit_similarity(from, to);
+  std::array<double, 12> m{};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m[r * 4 + c] = s.sR(r, c);
+    m[r * 4 + 3] = s.t(r);
+  }
+  return m;
+}
+
+CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
+                          const FaceScan* supermesh, const CompositeOptions& opt) {
+  const int n = int(faces.size());
+  if (n < 2) throw InputError("a composite needs at least 2 faces, got " + std::to_string(n));
+  if (opt.reference < 0 || opt.reference >= n)
+    throw InputError("reference must be a face index in [0, " + std::to_string(n - 1) + "]");
+  if (segments.empty()) throw InputError("the template has no feature segments");
+  std::vector<double> w = opt.weights.empty() ? std::vector<double>(n, 1.0) : opt.weights;
+  if (int(w.size()) != n) throw InputError("weights: one per face is needed");
+  double wsum = 0;
+  for (double x : w) {
+    if (!std::isfinite(x) || x < 0) throw InputError("weights must be finite and non-negative");
+    wsum += x;
+  }
+  if (wsum <= 0) throw InputError("weights must not all be zero");
+  for (double& x : w) x /= wsum;
+  auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
+
+  const FaceScan& ref = faces[opt.reference];
+  const FaceScan& S = supermesh ? *supermesh : ref;
+  const std::size_t L = ref.landmarks.size();
+  for (int i = 0; i < n; ++i)
+    if (faces[i].landmarks.size() != L) throw InputError("face " + std::to_string(i) + " has a different number of landmarks");
+
+  // 1. Align every scan (and the supermesh) to the reference by its landmarks.
+  CompositeResult out;
+  std::vector<std::vector<Vec3>> aligned(n);
+  out.aligned_landmarks.resize(n);
+  for (int i = 0; i < n; ++i) {
+    Similarity s = i == opt.reference ? Similarity{} : fit_similarity(faces[i].landmarks, ref.landmarks);
+    for (const Vec3& p : faces[i].vertices) aligned[i].push_back(s(p));
+    for (const Vec3& p : faces[i].landmarks) out.aligned_landmarks[i].push_back(s(p));
+  }
+  Similarity s_super = supermesh ? fit_similarity(S.landmarks, ref.landmarks) : Similarity{};
+  std::vector<Vec3> super3d;
+  for (const Vec3& p : S.vertices) super3d.push_back(s_super(p));
+  std::vector<Vec3> super_landmarks;
+  for (const Vec3& p : S.landmarks) super_landmarks.push_back(s_super(p));
+
+  // 2–3. Project on the reference's image plane and warp onto the reference's segments.
+  const Frame frame = view_frame(ref, segments, opt.view_direction);
+  auto segs_of = [&](const std::vector<Vec3>& lm) {
+    std::vector<Segment> segs;
+    for (auto [a, b] : segments) segs.push_back({frame.to2d(lm[a]), frame.to2d(lm[b])});
+    return segs;
+  };
+  const std::vector<Segment> ref_segs = segs_of(ref.landmarks);
+  auto warped_2d = [&](const std::vector<Vec3>& pts, const std::vector<Segment>& segs, bool identity) {
+    std::vector<Vec2> out2d;
+    out2d.reserve(pts.size());
+    for (const Vec3& p : pts) out2d.push_back(identity ? frame.to2d(p) : warp_point(frame.to2d(p), segs, ref_segs, opt.warp));
+    return out2d;
+  };
+  std::vector<Vec2> super2d = warped_2d(super3d, supermesh ? segs_of(super_landmarks) : ref_segs, supermesh == nullptr);
+  auto super_adj = adjacency(S.vertices.size(), S.faces);
+  std::vector<double> super_depth;
+  for (const Vec3& p : super3d) super_depth.push_back(frame.depth(p));
+  report(0.1);
+
+  // 4–5. Remesh every scan (two at a time) and average.
+  out.remeshed.resize(n);
+  out.placed.resize(n);
+  std::vector<std::exception_ptr> failures(n);
+  auto work = [&](int begin) {
+    for (int i = begin; i < n; i += 2) {
+      try {
+        std::vector<Vec2> scan2d = warped_2d(aligned[i], segs_of(out.aligned_landmarks[i]), i == opt.reference);
+        std::vector<double> depth;
+        for (const Vec3& p : aligned[i]) depth.push_back(frame.depth(p));
+        out.remeshed[i] = remesh(super2d, super_depth, super3d, super_adj, scan2d, depth, faces[i], aligned[i], out.placed[i]);
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
+    }
+  };
+  std::thread helper(work, 1);
+  work(0);
+  helper.join();
+  for (int i = 0; i < n; ++i)
+    if (failures[i]) {
+      try {
+        std::rethrow_exception(failures[i]);
+      } catch (const InputError& e) {
+        throw InputError("face " + std::to_string(i) + ": " + e.what());
+      }
+    }
+  out.vertices.assign(S.vertices.size(), Vec3{0, 0, 0});
+  for (int i = 0; i < n; ++i)
+    for (std::size_t v = 0; v < out.vertices.size(); ++v)
+      for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[i] * out.remeshed[i][v][c];
+  out.faces = S.faces;
+  out.corner_uvs = S.corner_uvs;
+  // The composite's landmarks: the reference's, located in the supermesh layout.
+  {
+    std::vector<Vec2> lm2d;
+    std::vector<double> lm_depth;
+    for (const Vec3& p : ref.landmarks) lm2d.push_back(frame.to2d(p)), lm_depth.push_back(frame.depth(p));
+    std::vector<Hit> hits = locate_all(lm2d, lm_depth, super2d, super_depth, S.faces);
+    for (std::size_t k = 0; k < L; ++k)
+      out.landmarks.push_back(hits[k].tri >= 0 ? lift(hits[k], out.vertices, S.faces) : Vec3{NAN, NAN, NAN});
+  }
+  report(0.5);
+  if (!opt.texture) return out;
+
+  // 6–7. Textures: landmarks → UV → pixels; warp every image onto the reference's pixel
+  // segments; average; carry into the supermesh's UV space when it is not the reference.
+  auto pixel_segments = [&](const FaceScan& f, int i) {
+    std::vector<Vec2> px;
+    double size = 0;
+    for (const Vec3& a : f.landmarks)
+      for (const Vec3& b : f.landmarks) size = std::max(size, (ev(a) - ev(b)).norm());
+    for (std::size_t k = 0; k < f.landmarks.size(); ++k) {
+      double dist;
+      Hit h = closest_on_mesh(f.landmarks[k], f, dist);
+      if (dist > 0.05 * size)
+        throw InputError("face " + std::to_string(i) + ": landmark " + std::to_string(k) + " lies " +
+                         std::to_string(dist) + " from the surface (more than 5% of the landmarks' extent)");
+      px.push_back(uv_to_pixel(corner_uv(h, f.corner_uvs), f.image.width, f.image.height));
+    }
+    std::vector<Segment> segs;
+    for (auto [a, b] : segments) segs.push_back({px[a], px[b]});
+    return segs;
+  };
+  const int W = ref.image.width, H = ref.image.height, C = std::min(ref.image.channels, 3);
+  std::vector<Segment> ref_px = pixel_segments(ref, opt.reference);
+  std::vector<float> acc(std::size_t(W) * H * C, 0.0f);
+  out.warped_textures.resize(n);
+  for (int i = 0; i < n; ++i) {
+    Image img = to_channels(faces[i].image, C);
+    Image warped = i == opt.reference ? img
+                                      : warp_image(img, pixel_segments(faces[i], i), ref_px, W, H, opt.warp);
+    for (std::size_t k = 0; k < acc.size(); ++k) acc[k] += float(w[i]) * warped.pixels[k];
+    out.warped_textures[i] = std::move(warped);
+    report(0.5 + 0.45 * (i + 1) / n);
+  }
+  Image avg{W, H, C, std::vector<std::uint8_t>(acc.size())};
+  for (std::size_t k = 0; k < acc.size(); ++k) avg.pixels[k] = std::uint8_t(std::clamp(std::lround(acc[k]), 0l, 255l));
+  if (!supermesh) {
+    out.texture = std::move(avg);
+  } else {
+    // Each supermesh vertex sits on the reference at a known triangle: its reference UV.
+    std::vector<Vec2> ref2d;
+    std::vector<double> ref_depth;
+    for (const Vec3& p : ref.vertices) ref2d.push_back(frame.to2d(p)), ref_depth.push_back(frame.depth(p));
+    std::vector<Hit> on_ref = locate_all(super2d, super_depth, ref2d, ref_depth, ref.faces);
+    std::vector<Vec2> ref_uv(S.vertices.size(), Vec2{-1, -1});
+    for (std::size_t v = 0; v < on_ref.size(); ++v)
+      if (on_ref[v].tri >= 0) ref_uv[v] = corner_uv(on_ref[v], ref.corner_uvs);
+    Image tex{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
+    auto sample = [&](Vec2 px, int c) {  // bilinear, clamped
+      double x = std::clamp(px.x, 0.0, double(W - 1)), y = std::clamp(px.y, 0.0, double(H - 1));
+      int x0 = int(x), y0 = int(y), x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
+      double fx = x - x0, fy = y - y0;
+      auto at = [&](int xx, int yy) { return double(avg.pixels[(std::size_t(yy) * W + xx) * C + c]); };
+      return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+    };
+    for (std::size_t f = 0; f < S.faces.size(); ++f) {
+      const Tri& t = S.faces[f];
+      if (ref_uv[t[0]].x < 0 || ref_uv[t[1]].x < 0 || ref_uv[t[2]].x < 0) continue;  // off the reference
+      Vec2 p[3];
+      for (int k = 0; k < 3; ++k) p[k] = uv_to_pixel(S.corner_uvs[f][k], W, H);
+      int x0 = std::max(0, int(std::floor(std::min({p[0].x, p[1].x, p[2].x})))), x1 = std::min(W - 1, int(std::ceil(std::max({p[0].x, p[1].x, p[2].x}))));
+      int y0 = std::max(0, int(std::floor(std::min({p[0].y, p[1].y, p[2].y})))), y1 = std::min(H - 1, int(std::ceil(std::max({p[0].y, p[1].y, p[2].y}))));
+      double det = cross(p[1] - p[0], p[2] - p[0]);
+      if (det == 0) continue;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          Vec2 q{double(x), double(y)};
+          double l1 = cross(q - p[0], p[2] - p[0]) / det, l2 = cross(p[1] - p[0], q - p[0]) / det, l0 = 1 - l1 - l2;
+          if (l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9) continue;
+          Vec2 uv = l0 * ref_uv[t[0]] + l1 * ref_uv[t[1]] + l2 * ref_uv[t[2]];
+          Vec2 src = uv_to_pixel(uv, W, H);
+          for (int c = 0; c < C; ++c) tex.pixels[(std::size_t(y) * W + x) * C + c] = std::uint8_t(std::lround(sample(src, c)));
+        }
+    }
+    out.texture = std::move(tex);
+  }
+  report(1.0);
+  return out;
+}
+
+}  // namespace coremorph

@@ -1,0 +1,115 @@
+#include "coremorph/image_warp.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "coremorph/errors.hpp"
+
+namespace coremorph {
+namespace {
+
+Vec2 perp(Vec2 d) { return {-d.y, d.x}; }
+
+double extent(const std::vector<Segment>& segs) {
+  Vec2 lo = segs[0].p, hi = segs[0].p;
+  for (const Segment& s : segs)
+    for (Vec2 v : {s.p, s.q}) lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)}, hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+  return std::max(distance(lo, hi), 1e-300);
+}
+
+struct Warper {
+  const std::vector<Segment>& from;
+  const std::vector<Segment>& to;
+  WarpParams params;
+  double scale;
+
+  Warper(const std::vector<Segment>& f, const std::vector<Segment>& t, const WarpParams& p)
+      : from(f), to(t), params(p), scale(extent(f)) {
+    if (f.size() != t.size() || f.empty()) throw InputError("warp needs the same number (≥ 1) of segments on both sides");
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (distance(f[k].p, f[k].q) == 0 || distance(t[k].p, t[k].q) == 0)
+        throw InputError("feature segment " + std::to_string(k) + " has zero length");
+  }
+
+  // Report §7.2.2: (u, v) of x relative to each `from` segment, re-expressed on the `to`
+  // segment; the displacements are blended with weights (len^p / (a + dist))^b.
+  Vec2 operator()(Vec2 x) const {
+    Vec2 sum{0, 0};
+    double wsum = 0;
+    const double a = params.a * scale;
+    for (std::size_t k = 0; k < from.size(); ++k) {
+      Vec2 P = from[k].p, Q = from[k].q, P2 = to[k].p, Q2 = to[k].q;
+      Vec2 d = Q - P, d2 = Q2 - P2;
+      double len2 = dot(d, d), len = std::sqrt(len2);
+      double u = dot(x - P, d) / len2;
+      double v = dot(x - P, perp(d)) / len;
+      Vec2 x2 = P2 + u * d2 + (v / norm(d2)) * perp(d2);
+      double dist = u < 0 ? distance(x, P) : u > 1 ? distance(x, Q) : std::abs(v);
+      double w = std::pow(std::pow(len, params.p) / (a + dist), params.b);
+      sum = sum + w * (x2 - x);
+      wsum += w;
+    }
+    return x + (1.0 / wsum) * sum;
+  }
+};
+
+}  // namespace
+
+Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segment>& to, const WarpParams& params) {
+  return Warper(from, to, params)(x);
+}
+
+Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,
+                 int width, int height, const WarpParams& params, int field_step) {
+  if (src.width <= 0 || src.height <= 0 || src.channels <= 0) throw InputError("cannot warp an empty image");
+  if (width <= 0 || height <= 0) throw InputError("warp output size must be positive");
+  field_step = std::max(1, field_step);
+  // Reverse mapping: an output pixel X (features on dst) comes from src at BN(X; dst → src).
+  Warper origin(dst, src_segments, params);
+  const int fw = (width + field_step - 1) / field_step + 1, fh = (height + field_step - 1) / field_step + 1;
+  cv::Mat fx(fh, fw, CV_32F), fy(fh, fw, CV_32F);
+  auto rows = [&](int begin) {
+    for (int r = begin; r < fh; r += 2)
+      for (int c = 0; c < fw; ++c) {
+        Vec2 o = origin({double(c * field_step), double(r * field_step)});
+        fx.at<float>(r, c) = float(o.x), fy.at<float>(r, c) = float(o.y);
+      }
+  };
+  std::thread helper(rows, 1);
+  rows(0);
+  helper.join();
+  // Full-resolution maps by bilinear interpolation of the coarse field (samples at pixel
+  // positions 0, step, 2·step …, so feature points keep their exact place).
+  cv::Mat map_x(height, width, CV_32F), map_y(height, width, CV_32F);
+  auto upsample = [&](int begin) {
+    for (int y = begin; y < height; y += 2) {
+      int r = y / field_step;
+      float fr = float(y - r * field_step) / float(field_step);
+      for (int x = 0; x < width; ++x) {
+        int c = x / field_step;
+        float fc = float(x - c * field_step) / float(field_step);
+        auto bl = [&](const cv::Mat& f) {
+          float top = (1 - fc) * f.at<float>(r, c) + fc * f.at<float>(r, c + 1);
+          float bottom = (1 - fc) * f.at<float>(r + 1, c) + fc * f.at<float>(r + 1, c + 1);
+          return (1 - fr) * top + fr * bottom;
+        };
+        map_x.at<float>(y, x) = field_step == 1 ? fx.at<float>(r, c) : bl(fx);
+        map_y.at<float>(y, x) = field_step == 1 ? fy.at<float>(r, c) : bl(fy);
+      }
+    }
+  };
+  std::thread helper2(upsample, 1);
+  upsample(0);
+  helper2.join();
+  cv::Mat in(src.height, src.width, CV_8UC(src.channels), const_cast<std::uint8_t*>(src.pixels.data()));
+  cv::Mat out;
+  cv::remap(in, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  Image result{width, height, src.channels, {}};
+  result.pixels.assign(out.data, out.data + std::size_t(width) * height * src.channels);
+  return result;
+}
+
+}  // namespace coremorph

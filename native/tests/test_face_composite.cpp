@@ -1,0 +1,79 @@
+#include "coremorph/face_composite.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coremorph/errors.hpp"
+
+using namespace coremorph;
+
+namespace {
+
+// A bumpy height-field face on an n×n grid over [-1,1]², UVs from x, y; landmarks on it.
+FaceScan grid_face(int n, double bump, double shift) {
+  FaceScan f;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      double x = -1 + 2.0 * i / (n - 1), y = -1 + 2.0 * j / (n - 1);
+      f.vertices.push_back({x, y, bump * std::exp(-4 * (x * x + y * y)) + shift * x});
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      f.faces.push_back({a, b, d});
+      f.faces.push_back({a, d, c});
+    }
+  for (const Tri& t : f.faces) {
+    CornerUVs uv;
+    for (int k = 0; k < 3; ++k) uv[k] = {(f.vertices[t[k]][0] + 1) / 2, (f.vertices[t[k]][1] + 1) / 2};
+    f.corner_uvs.push_back(uv);
+  }
+  f.image = {32, 32, 3, std::vector<std::uint8_t>(32 * 32 * 3, 128)};
+  for (Vec2 p : {Vec2{-0.5, 0.4}, Vec2{0.5, 0.4}, Vec2{0.0, 0.3}, Vec2{0.0, -0.2}, Vec2{-0.3, -0.5}, Vec2{0.3, -0.5}})
+    f.landmarks.push_back({p.x, p.y, bump * std::exp(-4 * (p.x * p.x + p.y * p.y)) + shift * p.x});
+  return f;
+}
+
+const std::vector<std::pair<int, int>> kSegments = {{0, 1}, {2, 3}, {4, 5}};
+
+}  // namespace
+
+TEST(FaceComposite, IdenticalFacesAverageToThemselves) {
+  FaceScan f = grid_face(20, 0.3, 0.0);
+  CompositeResult r = composite({f, f, f}, kSegments, nullptr, {});
+  ASSERT_EQ(r.vertices.size(), f.vertices.size());
+  for (std::size_t v = 0; v < f.vertices.size(); ++v)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.vertices[v][c], f.vertices[v][c], 1e-9);
+  EXPECT_EQ(r.texture.pixels, f.image.pixels);
+}
+
+TEST(FaceComposite, SimilarityUndoesRotationScaleAndShift) {
+  std::vector<Vec3> a = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  std::vector<Vec3> b;
+  for (const Vec3& p : a) b.push_back({2 * -p[1] + 3, 2 * p[0] - 1, 2 * p[2] + 0.5});  // 90° about z, ×2
+  auto m = similarity(a, b);
+  for (std::size_t k = 0; k < a.size(); ++k)
+    for (int r = 0; r < 3; ++r)
+      EXPECT_NEAR(m[r * 4] * a[k][0] + m[r * 4 + 1] * a[k][1] + m[r * 4 + 2] * a[k][2] + m[r * 4 + 3], b[k][r], 1e-12);
+}
+
+TEST(FaceComposite, WarpPointMapsSegmentEndsOntoTheOtherSegments) {
+  std::vector<Segment> from = {{{0, 0}, {1, 0}}, {{0, 2}, {1, 2}}}, to = {{{0.1, 0}, {1.2, 0.1}}, {{0, 2.2}, {1, 2.1}}};
+  Vec2 p = warp_point({0, 0}, from, to, {1e-4, 2, 0.5});
+  EXPECT_NEAR(p.x, 0.1, 1e-3);
+  EXPECT_NEAR(p.y, 0.0, 1e-3);
+}
+
+TEST(FaceComposite, BadInputIsNamed) {
+  FaceScan f = grid_face(10, 0.3, 0.0);
+  EXPECT_THROW(composite({f}, kSegments, nullptr, {}), InputError);
+  FaceScan g = f;
+  g.landmarks[1] = g.landmarks[0];  // a zero-length segment
+  try {
+    composite({f, g}, kSegments, nullptr, {});
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("zero length"), std::string::npos) << e.what();
+  }
+}
