@@ -4,6 +4,7 @@
     scripts/bench.py grow2d     two ~10,000-vertex polygons: morph_polygons + 60 frames
     scripts/bench.py grow3d     two ~100,000-triangle meshes: morph_meshes vs CGAL's Booleans,
                                 and the time to write the result into Blender
+    scripts/bench.py composite  15 faces of ~36k vertices with 2048² textures
 """
 
 import argparse
@@ -77,13 +78,26 @@ def bench_grow3d(repeat):
     print(f"Blender write: {v} vertices, shape keys per piece {keys}: {float(secs) * 1e3:.0f} ms (target < 1000 ms)")
 
 
+def bench_composite(repeat):
+    from coremorph import faces, synthetic
+
+    print("composite: building 15 faces of ~36k vertices with 2048x2048 textures ...")
+    inputs = [synthetic.face(seed, subdivisions=9, texture_size=2048) for seed in range(15)]
+    print(f"  {len(inputs[0]['vertices'])} vertices, {len(inputs[0]['triangles'])} triangles per face")
+    t_comp = best_of(lambda: faces.composite(inputs), repeat)
+    images = [f["image"] for f in inputs]
+    t_avg = best_of(lambda: np.mean(np.stack(images), axis=0).astype(np.uint8), repeat)
+    print(f"composite (mesh and texture): {t_comp * 1e3:.0f} ms (target < 3000 ms)")
+    print(f"plain per-pixel average of the 15 images (numpy): {t_avg * 1e3:.0f} ms; ratio {t_comp / t_avg:.1f}x")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("bench", choices=["grow2d", "grow3d"])
+    parser.add_argument("bench", choices=["grow2d", "grow3d", "composite"])
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}")
-    {"grow2d": bench_grow2d, "grow3d": bench_grow3d}[args.bench](args.repeat)
+    {"grow2d": bench_grow2d, "grow3d": bench_grow3d, "composite": bench_composite}[args.bench](args.repeat)
 
 
 if __name__ == "__main__":

@@ -112,3 +112,46 @@ def test_grow3d_bad_mesh_exits_2_with_one_line(tmp_path, shared_data):
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "not closed" in lines[0], r.stderr
+
+
+def _write_face(tmp_path, name, f):
+    from coremorph.io.landmarks import write_landmarks
+    from coremorph.io.textured_obj import write_textured_obj
+
+    path = tmp_path / f"{name}.obj"
+    write_textured_obj(str(path), f["vertices"], f["triangles"], f["uvs"][f["triangles"]], f["image"])
+    write_landmarks(str(tmp_path / f"{name}.landmarks.json"), f["landmarks"])
+    return path
+
+
+def test_composite_writes_mesh_texture_and_remeshed_faces(tmp_path):
+    from coremorph import synthetic
+    from coremorph.io.textured_obj import read_textured_obj
+
+    paths = [_write_face(tmp_path, f"face{k}", synthetic.face(k)) for k in range(3)]
+    out = tmp_path / "out"
+    r = run_cli("composite", *map(str, paths), "--out", str(out), "--weights", "1,1,2")
+    assert r.returncode == 0, r.stderr
+    names = sorted(p.name for p in out.iterdir())
+    assert {"composite.obj", "composite.mtl", "composite.png", "remeshed_00.obj", "remeshed_02.obj"} <= set(names)
+    comp = read_textured_obj(str(out / "composite.obj"))
+    assert comp["image"].shape == (256, 256, 3) and comp["corner_uvs"].shape == (len(comp["triangles"]), 3, 2)
+
+
+def test_composite_bad_input_exits_2_with_one_line(tmp_path):
+    from coremorph import synthetic
+
+    good = _write_face(tmp_path, "good", synthetic.face(1))
+    lonely = _write_face(tmp_path, "lonely", synthetic.face(2))
+    (tmp_path / "lonely.landmarks.json").write_text('{"landmarks": {"nose_tip": [0, 0, 1], "nose_tip": [0, 0, 2]}}')
+    for args, message in (
+        ([str(good)], "at least 2 faces"),
+        ([str(good), str(lonely)], "duplicate landmark name 'nose_tip'"),
+    ):
+        r = run_cli("composite", *args, "--out", str(tmp_path / "o"))
+        assert r.returncode == 2
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and message in lines[0], r.stderr
+    (tmp_path / "lonely.landmarks.json").write_text("{corrupt")
+    r = run_cli("composite", str(good), str(lonely), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "corrupt landmark JSON" in r.stderr

@@ -52,3 +52,25 @@ def test_text_and_json_forms(tmp_path):
     j.write_text('{"points": [[0,0,0]]}')
     with pytest.raises(ValueError, match=r"\[x, y\] pairs"):
         read_polygon(str(j))
+
+
+def test_meshlab_picked_points_and_landmark_json(tmp_path):
+    from coremorph.io.landmarks import read_landmarks, sidecar_path
+
+    pp = tmp_path / "f.pp"
+    pp.write_text('<!DOCTYPE PickedPoints><PickedPoints><point x="1" y="2" z="3" name="nose_tip"/>'
+                  '<point x="0" y="1" z="0.5" name="mouth_l"/></PickedPoints>')
+    marks = read_landmarks(str(pp))
+    np.testing.assert_allclose(marks["nose_tip"], [1, 2, 3])
+    pp.write_text('<PickedPoints><point x="1" y="2" z="3" name="a"/><point x="1" y="2" z="3" name="a"/></PickedPoints>')
+    with pytest.raises(ValueError, match="duplicate landmark name 'a'"):
+        read_landmarks(str(pp))
+    pp.write_text("<PickedPoints><point x=")
+    with pytest.raises(ValueError, match="corrupt PickedPoints"):
+        read_landmarks(str(pp))
+    js = tmp_path / "face.landmarks.json"
+    js.write_text('{"landmarks": {"a": [1, 2]}}')
+    with pytest.raises(ValueError, match="three finite numbers"):
+        read_landmarks(str(js))
+    (tmp_path / "face.obj").write_text("")
+    assert sidecar_path(str(tmp_path / "face.obj")) == str(js)

@@ -77,6 +77,69 @@ def _grow3d(args) -> int:
     return 0
 
 
+def _composite(args) -> int:
+    import json
+    import os
+
+    from . import faces as facemod
+    from .io.landmarks import read_landmarks, sidecar_path
+    from .io.textured_obj import read_textured_obj, write_textured_obj
+
+    if args.landmarks and len(args.landmarks) != len(args.faces):
+        raise ValueError(f"--landmarks: give one file per face ({len(args.faces)}), got {len(args.landmarks)}")
+    template = None
+    if args.template:
+        try:
+            with open(args.template, encoding="utf-8") as fh:
+                template = facemod.FaceTemplate.from_dict(json.load(fh))
+        except (OSError, json.JSONDecodeError) as exc:
+            raise ValueError(f"{args.template}: cannot read template ({exc})") from None
+
+    def load(path, landmark_path):
+        mesh = read_textured_obj(path)
+        landmark_path = landmark_path or sidecar_path(path)
+        if landmark_path is None:
+            raise ValueError(f"{path}: no landmarks (give --landmarks, or put {os.path.basename(os.path.splitext(path)[0])}.landmarks.json beside it)")
+        if mesh["corner_uvs"] is None:
+            raise ValueError(f"{path} has no UVs")
+        if mesh["image"] is None:
+            raise ValueError(f"{path} has no texture (no map_Kd in its .mtl)")
+        return {"vertices": mesh["vertices"], "triangles": mesh["triangles"], "uvs": mesh["corner_uvs"],
+                "image": mesh["image"], "landmarks": read_landmarks(landmark_path)}
+
+    inputs = [load(p, args.landmarks[k] if args.landmarks else None) for k, p in enumerate(args.faces)]
+    supermesh = None
+    if args.supermesh:
+        s = read_textured_obj(args.supermesh)
+        lm = sidecar_path(args.supermesh)
+        if lm is None:
+            raise ValueError(f"{args.supermesh}: a supermesh needs landmarks beside it (.landmarks.json)")
+        supermesh = {"vertices": s["vertices"], "triangles": s["triangles"], "uvs": s["corner_uvs"],
+                     "landmarks": read_landmarks(lm)}
+    weights = None
+    if args.weights:
+        try:
+            weights = [float(w) for w in args.weights.split(",")]
+        except ValueError:
+            raise ValueError(f"--weights must be comma-separated numbers, got {args.weights!r}") from None
+    bar = _ProgressLine("composite")
+    try:
+        result = facemod.composite(inputs, reference=args.reference, weights=weights, template=template,
+                                   supermesh=supermesh, progress=bar)
+    finally:
+        bar.done()
+    os.makedirs(args.out, exist_ok=True)
+    write_textured_obj(os.path.join(args.out, "composite.obj"), result.vertices, result.triangles, result.uvs,
+                       result.texture, name="composite")
+    for i, r in enumerate(result.remeshed):
+        write_textured_obj(os.path.join(args.out, f"remeshed_{i:02d}.obj"), r, result.triangles, result.uvs)
+    with open(os.path.join(args.out, "composite.landmarks.json"), "w", encoding="utf-8") as fh:
+        json.dump({"landmarks": {k: [float(x) for x in v] for k, v in result.landmarks.items()}}, fh, indent=1)
+    print(f"{args.out}: composite of {len(inputs)} faces, {len(result.vertices)} vertices, "
+          f"texture {result.texture.shape[1]}x{result.texture.shape[0]}", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="coremorph", description="Core-based growth morphs.")
     parser.add_argument("--version", action="version", version=f"coremorph {__version__}")
@@ -107,6 +170,19 @@ def build_parser() -> argparse.ArgumentParser:
     g3.add_argument("--edge-length", type=float, default=None, help="isotropic remeshing edge length")
     g3.add_argument("--interpolation", choices=INTERPOLATIONS, default="linear")
     g3.set_defaults(run=_grow3d)
+
+    cp = sub.add_parser("composite", help="average face of textured face scans",
+                        description="Average face mesh and texture of FACE.obj files with UVs and a .mtl "
+                        "texture (report ch. 7). Landmarks come from --landmarks or FACE.landmarks.json. "
+                        "Writes DIR/composite.obj/.mtl/.png and DIR/remeshed_XX.obj.")
+    cp.add_argument("faces", nargs="+", metavar="FACE.obj")
+    cp.add_argument("--out", required=True, help="output directory")
+    cp.add_argument("--landmarks", nargs="+", default=None, help="one landmark file (JSON or .pp) per face")
+    cp.add_argument("--reference", type=int, default=0)
+    cp.add_argument("--weights", default=None, help="comma-separated weights, one per face")
+    cp.add_argument("--template", default=None, help='JSON {"landmarks": [...], "segments": [[a, b], ...]}')
+    cp.add_argument("--supermesh", default=None, help="OBJ with UVs (and a .landmarks.json beside it)")
+    cp.set_defaults(run=_composite)
     return parser
 
 

@@ -68,9 +68,11 @@ def boundary_edges(loop_start: np.ndarray, loop_total: np.ndarray, loop_verts: n
     last = loop_start + loop_total - 1
     nxt[last] = loop_start
     edges = np.c_[loop_verts, loop_verts[nxt]]
-    key = np.sort(edges, axis=1)
-    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    return edges[counts[inverse.reshape(-1)] == 1]
+    # One int64 key per undirected edge: 1-D unique is far faster than unique(axis=0).
+    lo, hi = edges.min(axis=1), edges.max(axis=1)
+    key = lo * (int(hi.max()) + 1) + hi
+    _, inverse, counts = np.unique(key, return_inverse=True, return_counts=True)
+    return edges[counts[inverse] == 1]
 
 
 def closed_loops(edges: np.ndarray) -> Tuple[List[np.ndarray], int]:

@@ -144,7 +144,7 @@ void bind_face_composite(py::module_& m) {
     }
     return from_image(out);
   }, py::arg("image"), py::arg("src_segments"), py::arg("dst_segments"), py::arg("width"), py::arg("height"),
-     py::arg("warp"), py::arg("field_step") = 2, "Beier–Neely reverse-mapping warp; segments (x0,y0,x1,y1) in pixels.");
+     py::arg("warp"), py::arg("field_step") = 0, "Beier–Neely reverse-mapping warp; segments (x0,y0,x1,y1) in pixels.");
 
   m.def("similarity", [](const DoubleArray& from, const DoubleArray& to) {
     auto m = similarity(to_vec3(from, "from"), to_vec3(to, "to"));

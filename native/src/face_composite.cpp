@@ -15,6 +15,8 @@
 
 #include "coremorph/errors.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 namespace coremorph {
 namespace {
 
@@ -388,18 +390,21 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   };
   const int W = ref.image.width, H = ref.image.height, C = std::min(ref.image.channels, 3);
   std::vector<Segment> ref_px = pixel_segments(ref, opt.reference);
-  std::vector<float> acc(std::size_t(W) * H * C, 0.0f);
+  cv::Mat acc = cv::Mat::zeros(H, W, CV_32FC(C));
   out.warped_textures.resize(n);
   for (int i = 0; i < n; ++i) {
     Image img = to_channels(faces[i].image, C);
-    Image warped = i == opt.reference ? img
+    Image warped = i == opt.reference ? std::move(img)
                                       : warp_image(img, pixel_segments(faces[i], i), ref_px, W, H, opt.warp);
-    for (std::size_t k = 0; k < acc.size(); ++k) acc[k] += float(w[i]) * warped.pixels[k];
+    cv::Mat view(H, W, CV_8UC(C), warped.pixels.data()), scaled;
+    view.convertTo(scaled, CV_32F, w[i]);  // acc += w_i · image
+    acc += scaled;
     out.warped_textures[i] = std::move(warped);
     report(0.5 + 0.45 * (i + 1) / n);
   }
-  Image avg{W, H, C, std::vector<std::uint8_t>(acc.size())};
-  for (std::size_t k = 0; k < acc.size(); ++k) avg.pixels[k] = std::uint8_t(std::clamp(std::lround(acc[k]), 0l, 255l));
+  Image avg{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C)};
+  cv::Mat avg_view(H, W, CV_8UC(C), avg.pixels.data());
+  acc.convertTo(avg_view, CV_8U);  // rounds and saturates
   if (!supermesh) {
     out.texture = std::move(avg);
   } else {

@@ -26,12 +26,16 @@ struct Warper {
   WarpParams params;
   double scale;
 
+  std::vector<double> strength;  // length^p per segment
+
   Warper(const std::vector<Segment>& f, const std::vector<Segment>& t, const WarpParams& p)
       : from(f), to(t), params(p), scale(extent(f)) {
     if (f.size() != t.size() || f.empty()) throw InputError("warp needs the same number (≥ 1) of segments on both sides");
-    for (std::size_t k = 0; k < f.size(); ++k)
+    for (std::size_t k = 0; k < f.size(); ++k) {
       if (distance(f[k].p, f[k].q) == 0 || distance(t[k].p, t[k].q) == 0)
         throw InputError("feature segment " + std::to_string(k) + " has zero length");
+      strength.push_back(std::pow(distance(f[k].p, f[k].q), params.p));
+    }
   }
 
   // Report §7.2.2: (u, v) of x relative to each `from` segment, re-expressed on the `to`
@@ -48,7 +52,8 @@ struct Warper {
       double v = dot(x - P, perp(d)) / len;
       Vec2 x2 = P2 + u * d2 + (v / norm(d2)) * perp(d2);
       double dist = u < 0 ? distance(x, P) : u > 1 ? distance(x, Q) : std::abs(v);
-      double w = std::pow(std::pow(len, params.p) / (a + dist), params.b);
+      double base = strength[k] / (a + dist);
+      double w = params.b == 2.0 ? base * base : std::pow(base, params.b);
       sum = sum + w * (x2 - x);
       wsum += w;
     }
@@ -66,7 +71,9 @@ Image warp_image(const Image& src, const std::vector<Segment>& src_segments, con
                  int width, int height, const WarpParams& params, int field_step) {
   if (src.width <= 0 || src.height <= 0 || src.channels <= 0) throw InputError("cannot warp an empty image");
   if (width <= 0 || height <= 0) throw InputError("warp output size must be positive");
-  field_step = std::max(1, field_step);
+  // field_step <= 0: one field sample per 512th of the image (the field is smooth at that
+  // scale; feature points still land within a pixel).
+  if (field_step <= 0) field_step = std::max(1, std::max(width, height) / 512);
   // Reverse mapping: an output pixel X (features on dst) comes from src at BN(X; dst → src).
   Warper origin(dst, src_segments, params);
   const int fw = (width + field_step - 1) / field_step + 1, fh = (height + field_step - 1) / field_step + 1;

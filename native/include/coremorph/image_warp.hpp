@@ -32,9 +32,9 @@ Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segm
 
 /// Reverse-mapping warp: the output (width×height) has its features on `dst`; each output
 /// pixel takes its colour from `src` at the point whose features are `src_segments`.
-/// The displacement field is computed natively on two threads every `field_step` pixels,
-/// upsampled, and applied with cv::remap (bilinear, border replicated).
+/// The displacement field is computed natively on two threads every `field_step` pixels
+/// (≤ 0: max(1, size/512)), upsampled, and applied with cv::remap (bilinear, border replicated).
 Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,
-                 int width, int height, const WarpParams& params, int field_step = 2);
+                 int width, int height, const WarpParams& params, int field_step = 0);
 
 }  // namespace coremorph
