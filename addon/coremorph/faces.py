@@ -106,6 +106,11 @@ def _native_face(face: dict, template: FaceTemplate, what: str, need_image: bool
             "image": image, "landmarks": lm}
 
 
+def similarity(source, target) -> np.ndarray:
+    """Umeyama similarity (3, 4) = [sR | t] taking points source (N,3) onto target (N,3)."""
+    return _native.similarity(np.asarray(source, float), np.asarray(target, float))
+
+
 class CompositeResult:
     """The average face: mesh, UVs, texture, and every input remeshed into its topology."""
 

@@ -29,6 +29,12 @@ def _canonical():
     return d["vertices"], d["triangles"], uv
 
 
+def canonical_landmarks() -> dict:
+    """The default template's landmarks on the canonical face (cm)."""
+    v, _, _ = _canonical()
+    return {n: v[i] for n, i in LANDMARK_VERTICES.items()}
+
+
 def subdivide(vertices, triangles, uvs, k: int):
     """Splits every triangle into k² (edge points shared); UVs are interpolated alike."""
     v, f, uv = np.asarray(vertices, float), np.asarray(triangles, np.int64), np.asarray(uvs, float)

@@ -33,4 +33,19 @@ class COREMORPH_PT_grow(bpy.types.Panel):
                 setattr(op, prop.identifier, getattr(settings, prop.identifier))
 
 
-CLASSES = (COREMORPH_PT_grow,)
+class COREMORPH_PT_faces(bpy.types.Panel):
+    bl_label = "Face Composite"
+    bl_idname = "COREMORPH_PT_faces"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "coremorph"
+
+    def draw(self, context):
+        col = self.layout.column()
+        col.label(text="Landmarks: child empties of each face")
+        col.operator("coremorph.add_landmarks", icon="EMPTY_AXIS")
+        col.label(text="Select faces; the active one is the reference")
+        col.operator("coremorph.composite", icon="USER")
+
+
+CLASSES = (COREMORPH_PT_grow, COREMORPH_PT_faces)

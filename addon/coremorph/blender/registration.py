@@ -2,9 +2,9 @@
 
 import bpy
 
-from . import compat, operators_grow, panels, properties
+from . import compat, operators_faces, operators_grow, panels, properties
 
-MODULES = (properties, operators_grow, panels)
+MODULES = (properties, operators_grow, operators_faces, panels)
 
 
 def register():

@@ -1,0 +1,165 @@
+"""Face composite operators: landmark empties, and the Composite object."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import bpy
+from mathutils import Vector
+
+from .. import faces as facemod
+from .. import synthetic
+from . import bake, face_objects
+
+
+class COREMORPH_OT_add_landmarks(bpy.types.Operator):
+    """Create the face's missing landmark empties at estimated places and snap all of them to its surface"""
+
+    bl_idname = "coremorph.add_landmarks"
+    bl_label = "Add Face Landmarks"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None and context.active_object.type == "MESH"
+
+    def execute(self, context):
+        obj = context.active_object
+        try:
+            existing = face_objects.landmark_empties(obj)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        names = facemod.DEFAULT_TEMPLATE.landmarks
+        missing = [n for n in names if n not in existing]
+        # Estimate missing places from the canonical face, fitted to the landmarks there are
+        # (a similarity from ≥ 3 of them), else to the object's bounding box.
+        canon = synthetic.canonical_landmarks()
+        world = np.array(obj.matrix_world)
+        if len(existing) >= 3:
+            src = np.array([canon[n] for n in existing])
+            dst = np.array([e.matrix_world.translation for e in existing.values()])
+            m = facemod.similarity(src, dst)
+            place = lambda p: m[:, :3] @ p + m[:, 3]
+        else:
+            corners = np.array([world[:3, :3] @ np.array(c) + world[:3, 3] for c in obj.bound_box])
+            lo, hi = corners.min(0), corners.max(0)
+            c_lo = np.min(list(canon.values()), axis=0) - 2.0
+            c_hi = np.max(list(canon.values()), axis=0) + 2.0
+            place = lambda p: lo + (p - c_lo) / (c_hi - c_lo) * (hi - lo)
+        inverse = obj.matrix_world.inverted()
+        for name in missing:
+            empty = bpy.data.objects.new(name, None)
+            empty[face_objects.LANDMARK_PROP] = name
+            empty.empty_display_type = "SPHERE"
+            empty.empty_display_size = 0.02 * max(obj.dimensions)
+            for coll in obj.users_collection:
+                coll.objects.link(empty)
+            empty.parent = obj
+            empty.matrix_world.translation = Vector(place(np.array(canon[name])))
+            existing[name] = empty
+        # Snap every landmark to the surface (closest point, in the object's space).
+        for empty in existing.values():
+            local = inverse @ empty.matrix_world.translation
+            hit, loc, _, _ = obj.closest_point_on_mesh(local)
+            if hit:
+                empty.matrix_world.translation = obj.matrix_world @ loc
+        if missing:
+            self.report({"WARNING"}, f"{obj.name}: were absent, placed by estimate (check them): {', '.join(missing)}")
+        else:
+            self.report({"INFO"}, f"{obj.name}: all {len(names)} landmarks present, snapped to the surface")
+        return {"FINISHED"}
+
+
+class COREMORPH_OT_composite(bpy.types.Operator):
+    """Average the selected textured faces (the active one is the reference) into a Composite object with one shape key per face"""
+
+    bl_idname = "coremorph.composite"
+    bl_label = "Face Composite"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.mode == "OBJECT" and context.active_object is not None
+
+    def execute(self, context):
+        wm = context.window_manager
+        wm.progress_begin(0, 100)
+        try:
+            return self._run(context, wm)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
+
+    def _run(self, context, wm):
+        ref = context.active_object
+        objs = [ref] + sorted((o for o in context.selected_objects if o is not ref and o.type == "MESH"), key=lambda o: o.name)
+        if len(objs) < 2:
+            raise ValueError("select at least 2 face meshes (the active one is the reference)")
+        depsgraph = context.evaluated_depsgraph_get()
+        data = []
+        for o in objs:
+            try:
+                data.append(face_objects.face_data(o, depsgraph))
+            except ValueError as exc:
+                raise ValueError(str(exc)) from None
+        try:
+            result = facemod.composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f))
+        except ValueError as exc:
+            # name the object rather than "face i"
+            msg = str(exc)
+            for i, o in enumerate(objs):
+                msg = msg.replace(f"face {i}:", f"{o.name}:").replace(f"face {i} ", f"{o.name} ")
+            raise ValueError(msg) from None
+        # Nothing in the file has changed so far.
+        obj = build_composite_object("Composite", result, [o.name for o in objs],
+                                     ref.users_collection[0] if ref.users_collection else context.scene.collection)
+        for o in context.selected_objects:
+            o.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        self.report({"INFO"}, f"{obj.name}: average of {len(objs)} faces, {len(result.vertices)} vertices")
+        return {"FINISHED"}
+
+
+def build_composite_object(name, result, face_names, collection):
+    """The Composite object: average mesh with UVs and texture, one shape key per input face."""
+    mesh = bake._new_mesh(name, result.vertices, result.triangles)
+    obj = bpy.data.objects.new(name, mesh)
+    image = None
+    try:
+        uv = mesh.uv_layers.new(name="UVMap")
+        uv.data.foreach_set("uv", np.asarray(result.uvs, float).reshape(-1))
+        mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
+        if result.texture is not None:
+            image = face_objects.array_to_image(f"{name} texture", result.texture)
+            mesh.materials.append(textured_material(f"{name} material", image))
+        obj.shape_key_add(name="Basis", from_mix=False)
+        for face_name, co in zip(face_names, result.remeshed):
+            kb = obj.shape_key_add(name=f"face: {face_name}", from_mix=False)
+            kb.data.foreach_set("co", np.asarray(co, float).reshape(-1))
+        obj["coremorph_faces"] = list(face_names)
+        collection.objects.link(obj)
+    except Exception:
+        bake.remove_object(obj)
+        if image is not None:
+            bpy.data.images.remove(image)
+        raise
+    return obj
+
+
+def textured_material(name, image):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    bsdf = nodes["Principled BSDF"]
+    bsdf.inputs["Roughness"].default_value = 0.6
+    tex = nodes.new("ShaderNodeTexImage")
+    tex.image = image
+    mat.node_tree.links.new(tex.outputs["Color"], bsdf.inputs["Base Color"])
+    return mat
+
+
+CLASSES = (COREMORPH_OT_add_landmarks, COREMORPH_OT_composite)
