@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Sets up, builds, then runs the demo in background Blender: a letter C grows into a G, and a
-# sphere grows a horn. Writes out/demo_2d.blend, out/demo_3d.blend and Cycles contact sheets
-# out/demo_2d.png and out/demo_3d.png.
+# Sets up, builds, then runs the demo in background Blender: a letter C grows into a G, a
+# sphere grows a horn, and six built-in faces are averaged. Writes out/demo_2d, out/demo_3d
+# and out/demo_composite, each as a .blend and a Cycles render (.png).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -10,4 +10,5 @@ scripts/build.sh
 mkdir -p out
 blender -b --factory-startup --python-exit-code 1 --python scripts/demo_blender.py -- --out out
 blender -b --factory-startup --python-exit-code 1 --python scripts/demo3d_blender.py -- --out out
-echo "demo: wrote out/demo_2d.blend, out/demo_2d.png, out/demo_3d.blend and out/demo_3d.png"
+blender -b --factory-startup --python-exit-code 1 --python scripts/demo_faces_blender.py -- --out out
+echo "demo: wrote out/demo_2d, out/demo_3d and out/demo_composite (.blend and .png)"

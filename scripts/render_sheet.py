@@ -64,6 +64,28 @@ def render_contact_sheet(scene, frames, path, tmp_dir):
         img.pixels.foreach_get(px)
         tiles.append(px.reshape(h, w, 4))
         bpy.data.images.remove(img)
+    _save_row(tiles, path)
+
+
+def render_objects(scene, objects, path, tmp_dir):
+    """Renders each object alone (the others hidden) and writes them side by side to `path`."""
+    os.makedirs(tmp_dir, exist_ok=True)
+    tiles = []
+    for k, shown in enumerate(objects):
+        for o in objects:
+            o.hide_render = o is not shown
+        scene.render.filepath = os.path.join(tmp_dir, f"object_{k:02d}.png")
+        bpy.ops.render.render(write_still=True)
+        img = bpy.data.images.load(scene.render.filepath)
+        w, h = img.size
+        px = np.empty(w * h * 4, np.float32)
+        img.pixels.foreach_get(px)
+        tiles.append(px.reshape(h, w, 4))
+        bpy.data.images.remove(img)
+    _save_row(tiles, path)
+
+
+def _save_row(tiles, path):
     sep = np.zeros((tiles[0].shape[0], 2, 4), np.float32)
     sep[..., 3] = 1
     row = np.concatenate([t if i == 0 else np.concatenate([sep, t], 1) for i, t in enumerate(tiles)], axis=1)

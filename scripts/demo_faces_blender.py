@@ -1,0 +1,65 @@
+"""The face-composite part of the demo, run by scripts/demo.sh in background Blender.
+
+Six built-in faces (the canonical face with varied features, UV layouts and textures) are
+averaged into a Composite object. Saves OUT/demo_composite.blend and renders the front views
+of four inputs and the composite (last) to OUT/demo_composite.png.
+"""
+
+import argparse
+import math
+import os
+import sys
+
+import bpy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
+sys.path.insert(0, HERE)
+
+import coremorph  # noqa: E402
+import render_sheet  # noqa: E402
+from coremorph import synthetic  # noqa: E402
+from coremorph.blender import face_objects  # noqa: E402
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--out", default="out")
+    args = parser.parse_args(argv)
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    coremorph.register()
+    scene = bpy.context.scene
+    faces = [face_objects.create_face_object(f"Face{k}", synthetic.face(k, strength=1.5, subdivisions=3, texture_size=512),
+                                             scene.collection) for k in range(6)]
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o in faces)
+    bpy.context.view_layer.objects.active = faces[0]
+    if bpy.ops.coremorph.composite() != {"FINISHED"}:
+        raise SystemExit("face composite failed")
+    composite = bpy.data.objects["Composite"]
+    for o in bpy.data.objects:  # all faces share one place: render one object at a time
+        if o.type in {"EMPTY", "MESH"}:
+            o.hide_render = True
+
+    render_sheet.white_world(scene, strength=0.35)
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.data.energy = 3.0
+    sun.rotation_euler = (math.radians(-20), math.radians(15), 0)
+    scene.collection.objects.link(sun)
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type = "ORTHO"
+    cam.data.ortho_scale = 19.0
+    cam.location = (0, -0.5, 60)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    render_sheet.setup_cycles(scene, width=240, height=280, samples=16)
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "demo_composite.blend"))
+    render_sheet.render_objects(scene, faces[:4] + [composite], os.path.join(out, "demo_composite.png"),
+                                os.path.join(out, "frames_composite"))
+
+
+main()
