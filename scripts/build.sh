@@ -8,6 +8,8 @@ type=${COREMORPH_BUILD_TYPE:-Release}
 launcher=()
 if command -v ccache >/dev/null 2>&1; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Paths below the checkout are hashed relative to it, so fresh clones (CI) hit the cache.
+  export CCACHE_BASEDIR="$root"
 fi
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="$type" \
   -DPython_EXECUTABLE=/usr/bin/python3.11 "${launcher[@]}" "$@" >/dev/null

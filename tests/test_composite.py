@@ -117,6 +117,20 @@ def test_warped_feature_points_land_on_the_reference_within_a_pixel():
             assert np.hypot(cx - x, cy - y) <= 1.0, (i, x, y, cx, cy)
 
 
+def test_images_of_other_sizes_are_resampled_to_the_reference():
+    import coremorph
+
+    inputs = [synthetic.face(0, texture_size=256), synthetic.face(1, texture_size=512), synthetic.face(2, texture_size=128)]
+    r = coremorph.composite(inputs)
+    assert r.texture.shape == (256, 256, 3)
+    assert all(t.shape == (256, 256, 3) for t in r.warped_textures)
+    # the brows of every warped image sit where the reference's are: dark there in all of them
+    brow = landmark_pixels(inputs[0])[TEMPLATE.landmarks.index("brow_l_inner")]
+    x, y = int(round(brow[0])), int(round(brow[1]))
+    for t in r.warped_textures:
+        assert t[y - 2:y + 3, x - 2:x + 3].mean() < 0.75 * t.mean()
+
+
 def test_weights_and_a_template_supermesh():
     inputs = [synthetic.face(s, subdivisions=2) for s in range(3)]
     r = faces.composite(inputs, weights=[1, 0, 0], texture=False)

@@ -1,4 +1,4 @@
-"""coremorph: core-based growth morphs (and, later, face composites) for Blender and Python.
+"""coremorph: core-based growth morphs and face composites for Blender and Python.
 
 `import coremorph` works without Blender; `register()` / `unregister()` import bpy only
 when Blender calls them.
@@ -17,9 +17,10 @@ bl_info = {
 __version__ = ".".join(map(str, bl_info["version"]))
 
 from .api import MeshMorph, MeshPiece, PolygonMorph, VertexPaths, morph_meshes, morph_polygons, read_mesh  # noqa: E402
+from .faces import DEFAULT_TEMPLATE, CompositeResult, FaceTemplate, composite  # noqa: E402
 
-__all__ = ["MeshMorph", "MeshPiece", "PolygonMorph", "VertexPaths", "morph_meshes", "morph_polygons",
-           "read_mesh", "register", "unregister"]
+__all__ = ["CompositeResult", "DEFAULT_TEMPLATE", "FaceTemplate", "MeshMorph", "MeshPiece", "PolygonMorph",
+           "VertexPaths", "composite", "morph_meshes", "morph_polygons", "read_mesh", "register", "unregister"]
 
 
 def register():
