@@ -28,6 +28,7 @@ add_library(coremorph_core STATIC
   native/src/detail/piece_tracks.cpp
   native/src/face_composite.cpp
   native/src/image_warp.cpp
+  native/src/face_space.cpp
 )
 target_include_directories(coremorph_core
   PUBLIC native/include
@@ -44,7 +45,8 @@ if(COREMORPH_PYTHON)
     native/python/module.cpp
     native/python/bind_polygon_morph.cpp
     native/python/bind_mesh_morph.cpp
-    native/python/bind_face_composite.cpp)
+    native/python/bind_face_composite.cpp
+    native/python/bind_face_space.cpp)
   target_link_libraries(_native PRIVATE coremorph_core)
   set_target_properties(_native PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/addon/coremorph)
@@ -56,7 +58,8 @@ if(COREMORPH_TESTS)
   add_executable(coremorph_tests
     native/tests/test_polygon_morph.cpp
     native/tests/test_mesh_morph.cpp
-    native/tests/test_face_composite.cpp)
+    native/tests/test_face_composite.cpp
+    native/tests/test_face_space.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(coremorph_tests)

@@ -5,7 +5,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ccache pkg-config
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libopencv-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-fonttools
+  pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-fonttools
   libgtest-dev googletest
   blender fonts-dejavu-core
 )

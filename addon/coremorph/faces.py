@@ -114,8 +114,9 @@ def similarity(source, target) -> np.ndarray:
 class CompositeResult:
     """The average face: mesh, UVs, texture, and every input remeshed into its topology."""
 
-    def __init__(self, raw: dict, template: FaceTemplate, weights: np.ndarray):
+    def __init__(self, raw: dict, template: FaceTemplate, weights: np.ndarray, names=None):
         self.vertices: np.ndarray = raw["vertices"]
+        self.supermesh_vertices: np.ndarray = raw["supermesh_vertices"]  # the supermesh, aligned
         self.triangles: np.ndarray = raw["triangles"].astype(np.int64)
         self.uvs: np.ndarray = raw["corner_uvs"]  # (F,3,2) per corner
         self.texture: Optional[np.ndarray] = raw["texture"]
@@ -126,6 +127,7 @@ class CompositeResult:
         self.placed: np.ndarray = np.asarray(raw["placed"])  # share of supermesh vertices found on each face
         self.weights = weights
         self.template = template
+        self.names: List[str] = list(names) if names is not None else [f"face{i}" for i in range(len(self.remeshed))]
 
     def __repr__(self) -> str:
         return f"<CompositeResult V={len(self.vertices)} faces={len(self.remeshed)} texture={None if self.texture is None else self.texture.shape}>"
@@ -141,13 +143,15 @@ def composite(
     warp: Tuple[float, float, float] = (0.001, 2.0, 0.5),
     view_direction=None,
     texture: bool = True,
+    names: Optional[Sequence[str]] = None,
 ) -> CompositeResult:
     """Average face of `faces` (report ch. 7): align, project, warp, remesh, average.
 
     Each face is a dict: vertices (V,3), triangles (F,3), uvs (V,2) or (F,3,2), image
     (H,W,3|4 uint8), landmarks {name: (3,)}. The supermesh (default: the reference face) is
     such a dict too; its image may be absent. warp = Beier–Neely (a, b, p), with a relative to
-    the landmarks' extent. Raises ValueError naming the face and the problem.
+    the landmarks' extent. names: one per face (for trait tables); default face0, face1 ….
+    Raises ValueError naming the face and the problem.
     """
     template = template or DEFAULT_TEMPLATE
     faces = list(faces)
@@ -163,4 +167,6 @@ def composite(
     view = None if view_direction is None else tuple(float(x) for x in view_direction)
     raw = _native.composite(native_faces, template.segment_indices(), native_super, int(reference), list(w / w.sum()),
                             tuple(float(x) for x in warp), view, bool(texture), progress)
-    return CompositeResult(raw, template, w / w.sum())
+    if names is not None and len(names) != len(faces):
+        raise ValueError(f"names: one per face is needed ({len(faces)}), got {len(names)}")
+    return CompositeResult(raw, template, w / w.sum(), names)

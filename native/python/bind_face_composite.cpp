@@ -108,6 +108,7 @@ void bind_face_composite(py::module_& m) {
     if (callback_error) throw std::move(*callback_error);
     py::dict out;
     out["vertices"] = from_vec3(r.vertices);
+    out["supermesh_vertices"] = from_vec3(r.supermesh_vertices);
     py::array_t<std::int32_t> tri({py::ssize_t(r.faces.size()), py::ssize_t(3)});
     std::memcpy(tri.mutable_data(), r.faces.data(), r.faces.size() * sizeof(Tri));
     out["triangles"] = tri;

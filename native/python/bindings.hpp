@@ -16,5 +16,6 @@ void check_shape(const DoubleArray& a, py::ssize_t cols, const std::string& what
 void bind_polygon_morph(py::module_& m);
 void bind_mesh_morph(py::module_& m);
 void bind_face_composite(py::module_& m);
+void bind_face_space(py::module_& m);
 
 }  // namespace coremorph

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_native, m) {
   coremorph::bind_polygon_morph(m);
   coremorph::bind_mesh_morph(m);
   coremorph::bind_face_composite(m);
+  coremorph::bind_face_space(m);
 }

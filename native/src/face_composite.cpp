@@ -357,6 +357,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
       for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[i] * out.remeshed[i][v][c];
   out.faces = S.faces;
   out.corner_uvs = S.corner_uvs;
+  out.supermesh_vertices = super3d;
   // The composite's landmarks: the reference's, located in the supermesh layout.
   {
     std::vector<Vec2> lm2d;

@@ -35,6 +35,7 @@ struct CompositeOptions {
 
 struct CompositeResult {
   std::vector<Vec3> vertices;                 ///< the average mesh (supermesh topology)
+  std::vector<Vec3> supermesh_vertices;       ///< the supermesh itself, aligned to the reference
   std::vector<Tri> faces;
   std::vector<CornerUVs> corner_uvs;
   Image texture;                              ///< in the supermesh's UV space

@@ -1,0 +1,256 @@
+"""Face space on top of a composite (report ch. 5, 8): PCA, regions, traits, caricature and
+symmetry. Pure numpy plus the native PCA; the Blender layer turns these into shape keys."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _native
+from .faces import CompositeResult
+
+# ----------------------------------------------------------------------------- PCA
+
+
+@dataclass
+class FaceSpace:
+    """mean (d,), components (k, d) orthonormal, stddev (k,), explained variance ratio (k,)."""
+
+    mean: np.ndarray
+    components: np.ndarray
+    stddev: np.ndarray
+    explained: np.ndarray
+
+    def project(self, sample) -> np.ndarray:
+        return (np.asarray(sample, float).reshape(-1) - self.mean) @ self.components.T
+
+    def reconstruct(self, coefficients) -> np.ndarray:
+        return self.mean + np.asarray(coefficients, float) @ self.components
+
+
+def pca(samples, components: Optional[int] = None) -> FaceSpace:
+    """PCA of (n, d) samples; components defaults to n − 1 (the most n samples allow)."""
+    x = np.asarray(samples)
+    if x.ndim != 2 or len(x) < 2:
+        raise ValueError("PCA needs an (n, d) array of at least 2 samples")
+    k = len(x) - 1 if components is None else int(components)
+    if k < 1 or k > len(x) - 1:
+        raise ValueError(f"PCA asked for {k} components, but {len(x)} faces allow 1 to {len(x) - 1}")
+    data = x if x.dtype == np.float32 else np.ascontiguousarray(x, dtype=np.float64)
+    mean, comps, stddev, explained = _native.pca(data, k)
+    return FaceSpace(mean, comps, stddev, explained)
+
+
+def shape_space(result: CompositeResult, components: Optional[int] = None) -> FaceSpace:
+    """PCA over the remeshed faces' vertex positions (samples of length 3·V)."""
+    n = len(result.remeshed)
+    return pca(result.remeshed.reshape(n, -1), components)
+
+
+def texture_space(result: CompositeResult, components: Optional[int] = None, size: int = 256) -> FaceSpace:
+    """PCA over the warped textures, averaged down to about size×size (float32 samples)."""
+    imgs = [downsample(t[..., :3], size) for t in result.warped_textures]
+    if not imgs:
+        raise ValueError("texture PCA needs a composite made with textures")
+    return pca(np.stack([i.reshape(-1) for i in imgs]).astype(np.float32), components)
+
+
+def downsample(image: np.ndarray, size: int) -> np.ndarray:
+    """Box-filtered copy whose larger side is at most `size` (integer factor)."""
+    f = max(1, int(np.ceil(max(image.shape[:2]) / size)))
+    h, w = image.shape[0] // f * f, image.shape[1] // f * f
+    return image[:h, :w].reshape(h // f, f, w // f, f, -1).mean(axis=(1, 3))
+
+# ----------------------------------------------------------------------------- regions
+
+
+# Region → the template segments it gathers; "rest" is what the others leave.
+REGIONS = {
+    "eyes": (("eye_r_outer", "eye_l_outer"), ("brow_l_outer", "brow_l_inner"), ("brow_r_inner", "brow_r_outer")),
+    "nose": (("nose_bridge", "nose_tip"),),
+    "mouth": (("mouth_r", "mouth_l"),),
+}
+REGION_RADIUS = {"eyes": 0.22, "nose": 0.22, "mouth": 0.25}  # × inter-ocular distance
+
+
+def _segment_distance(points, a, b):
+    d = b - a
+    t = np.clip(((points - a) @ d) / max(d @ d, 1e-300), 0, 1)
+    return np.linalg.norm(points - (a + t[:, None] * d), axis=1)
+
+
+def region_weights(result: CompositeResult, falloff: float = 0.5) -> Dict[str, np.ndarray]:
+    """Per-vertex weights in [0, 1] for eyes, nose, mouth and rest, from the composite's
+    landmarks. Each region is 1 within its radius and falls to 0 over `falloff` (× the
+    inter-ocular distance) with a smoothstep, so region blends have soft borders."""
+    lm = result.landmarks
+    if any(not np.all(np.isfinite(lm[n])) for pair in sum(REGIONS.values(), ()) for n in pair):
+        raise ValueError("the composite's landmarks are incomplete; regions need all of them")
+    iod = float(np.linalg.norm(lm["eye_l_outer"] - lm["eye_r_outer"]))
+    v = result.vertices
+    out = {}
+    for region, segments in REGIONS.items():
+        d = np.min([_segment_distance(v, lm[a], lm[b]) for a, b in segments], axis=0) / iod
+        x = np.clip((d - REGION_RADIUS[region]) / max(falloff, 1e-9), 0, 1)
+        out[region] = 1 - x * x * (3 - 2 * x)
+    out["rest"] = np.clip(1 - np.max(list(out.values()), axis=0), 0, 1)
+    return out
+
+# ----------------------------------------------------------------------------- traits
+
+
+def read_scores(path: str, names: Sequence[str]) -> Dict[str, Dict[str, float]]:
+    """{trait: {face name: score}} from a CSV whose first column names the faces."""
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read ({exc})") from None
+    if len(rows) < 2 or len(rows[0]) < 2:
+        raise ValueError(f"{path}: expected a header (face, trait, …) and one row per face")
+    traits = [t.strip() for t in rows[0][1:]]
+    known = set(names)
+    scores = {t: {} for t in traits}
+    for lineno, row in enumerate(rows[1:], 2):
+        if not row or not row[0].strip():
+            continue
+        face = row[0].strip()
+        if face not in known:
+            raise ValueError(f"{path}:{lineno}: unknown face {face!r} (known: {', '.join(names)})")
+        for t, k in zip(traits, range(1, len(traits) + 1)):
+            cell = row[k].strip() if k < len(row) else ""
+            if cell == "":
+                raise ValueError(f"{path}:{lineno}: face {face!r} has no {t!r} score")
+            try:
+                scores[t][face] = float(cell)
+            except ValueError:
+                raise ValueError(f"{path}:{lineno}: {t!r} score of {face!r} is not a number: {cell!r}") from None
+    return scores
+
+
+def trait_groups(scores: Dict[str, float], names: Sequence[str], k: Optional[int] = None,
+                 quantile: Optional[float] = None) -> Tuple[List[int], List[int]]:
+    """Indices of the high and low groups: the top and bottom k faces, or a quantile."""
+    scored = [i for i, n in enumerate(names) if n in scores]
+    order = sorted(scored, key=lambda i: scores[names[i]])
+    if quantile is not None:
+        if not 0 < quantile <= 0.5:
+            raise ValueError("quantile must be in (0, 0.5]")
+        k = max(1, int(round(quantile * len(order))))
+    k = k if k is not None else max(2, len(order) // 3)
+    if k > len(order):
+        raise ValueError(f"k = {k} is larger than the number of scored faces ({len(order)})")
+    if k < 2:
+        raise ValueError(f"a trait group needs at least 2 faces, got {k}")
+    if 2 * k > len(order):
+        raise ValueError(f"the high and low groups of {k} faces overlap: {len(order)} faces are scored")
+    return order[-k:][::-1], order[:k]
+
+
+def group_composite(result: CompositeResult, indices: Sequence[int]):
+    """(vertices (V,3), texture or None) of the equal-weight composite of some inputs."""
+    idx = list(indices)
+    shape = result.remeshed[idx].mean(axis=0)
+    tex = None
+    if result.warped_textures:
+        tex = np.rint(np.mean([result.warped_textures[i][..., :3].astype(np.float64) for i in idx], axis=0)).astype(np.uint8)
+    return shape, tex
+
+# ----------------------------------------------------------------------------- symmetry
+
+MIRROR_PAIRS = (("eye_l_outer", "eye_r_outer"), ("brow_l_outer", "brow_r_outer"),
+                ("brow_l_inner", "brow_r_inner"), ("mouth_l", "mouth_r"))
+
+
+def mirror_plane(landmarks: Dict[str, np.ndarray]) -> Tuple[np.ndarray, np.ndarray]:
+    """(point, unit normal) of the face's mirror plane, from its left/right landmark pairs."""
+    pairs = [(landmarks[a], landmarks[b]) for a, b in MIRROR_PAIRS if a in landmarks and b in landmarks]
+    dirs = [(l - r) / np.linalg.norm(l - r) for l, r in pairs if np.linalg.norm(l - r) > 0]
+    if len(dirs) < 2:
+        raise ValueError("the mirror plane cannot be estimated: fewer than 2 distinct left/right landmark pairs")
+    n = np.mean(dirs, axis=0)
+    if np.linalg.norm(n) < 0.5:
+        raise ValueError("the mirror plane cannot be estimated: the left/right pairs disagree on its direction")
+    n = n / np.linalg.norm(n)
+    point = np.mean([(l + r) / 2 for l, r in pairs], axis=0)
+    return point, n
+
+
+def reflect(points, plane) -> np.ndarray:
+    point, n = plane
+    p = np.asarray(points, float)
+    return p - 2 * ((p - point) @ n)[:, None] * n
+
+
+def mirror_map(result: CompositeResult, tol: float = 1e-6):
+    """For each supermesh vertex, its mirror partner: (indices (V,k), weights (V,k), exact).
+    On a symmetric supermesh (the canonical face) the partners are exact vertex pairs;
+    otherwise each is interpolated from the three nearest vertices."""
+    from scipy.spatial import cKDTree  # Debian: python3-scipy
+
+    rest = result.supermesh_vertices
+    tree = cKDTree(rest)
+    size = float(np.linalg.norm(rest.max(0) - rest.min(0)))
+    # A first plane from the landmarks, then refitted to the vertex pairs it finds, so that a
+    # symmetric supermesh gets its exact symmetry plane.
+    plane = mirror_plane(_landmarks_on(result, rest))
+    for _ in range(3):
+        _, j = tree.query(reflect(rest, plane))
+        gap = rest - rest[j]
+        far = np.linalg.norm(gap, axis=1) > 1e-3 * size
+        if far.sum() < 3:
+            break
+        dirs = gap[far] / np.linalg.norm(gap[far], axis=1, keepdims=True)
+        dirs *= np.sign(dirs @ plane[1])[:, None]
+        n = dirs.mean(0)
+        plane = ((rest + rest[j]).mean(0) / 2, n / np.linalg.norm(n))
+    d, i = tree.query(reflect(rest, plane), k=3)
+    if np.all(d[:, 0] <= tol * size) and np.array_equal(i[:, 0][i[:, 0]], np.arange(len(rest))):
+        return i[:, :1], np.ones((len(rest), 1)), True
+    w = 1.0 / np.maximum(d, 1e-12 * size)
+    return i, w / w.sum(1, keepdims=True), False
+
+
+def _landmarks_on(result: CompositeResult, vertices):
+    """The composite's landmarks carried onto another shape of the same topology (nearest vertex)."""
+    out = {}
+    for name, p in result.landmarks.items():
+        k = int(np.argmin(np.linalg.norm(result.vertices - p, axis=1)))
+        out[name] = vertices[k] + (p - result.vertices[k])
+    return out
+
+
+def symmetrize(result: CompositeResult, vertices=None, return_plane: bool = False):
+    """A shape (default: the composite) averaged with its mirror image: (V,3). The mirror
+    plane comes from the shape's landmarks. On a symmetric supermesh (exact vertex pairs) the
+    result is exactly symmetric about that plane; return_plane=True also returns it."""
+    shape = result.vertices if vertices is None else np.asarray(vertices, float)
+    idx, w, _ = mirror_map(result)
+    plane = mirror_plane(_landmarks_on(result, shape))
+    partner = (shape[idx] * w[..., None]).sum(1)
+    sym = 0.5 * (shape + reflect(partner, plane))
+    return (sym, plane) if return_plane else sym
+
+
+def caricature(result: CompositeResult, vertices, factor: float):
+    """Extrapolates a shape away from the composite (factor > 1) or toward it (< 1)."""
+    return result.vertices + float(factor) * (np.asarray(vertices, float) - result.vertices)
+
+
+def trait_blend(result: CompositeResult, high: Sequence[int], low: Sequence[int], value: float):
+    """The trait slider at value v in [−1, 1]: basis + v·A + |v|·B, with A = (high − low)/2 and
+    B = (high + low)/2 − composite, so that v = +1 is the high-group composite, v = −1 the
+    low-group one and v = 0 the composite. Returns (vertices, texture or None)."""
+    hs, ht = group_composite(result, high)
+    ls, lt = group_composite(result, low)
+    v = float(value)
+    shape = result.vertices + v * (hs - ls) / 2 + abs(v) * ((hs + ls) / 2 - result.vertices)
+    tex = None
+    if ht is not None:
+        base = result.texture[..., :3].astype(float)
+        tex = base + v * (ht.astype(float) - lt.astype(float)) / 2 + abs(v) * ((ht.astype(float) + lt.astype(float)) / 2 - base)
+        tex = np.clip(np.rint(tex), 0, 255).astype(np.uint8)
+    return shape, tex

@@ -1,0 +1,111 @@
+"""Face space: PCA, regions, traits, caricature and symmetry on built-in faces."""
+
+import numpy as np
+import pytest
+
+from coremorph import faces, facespace, synthetic
+
+
+@pytest.fixture(scope="module")
+def result():
+    inputs = [synthetic.face(s, strength=1.5, subdivisions=2) for s in range(8)]
+    return faces.composite(inputs, names=[f"F{s}" for s in range(8)])
+
+
+def size_of(v):
+    return float(np.linalg.norm(v.max(0) - v.min(0)))
+
+
+def test_all_components_reconstruct_every_training_face(result):
+    space = facespace.shape_space(result)
+    assert space.components.shape == (7, result.remeshed[0].size)
+    for face in result.remeshed:
+        back = space.reconstruct(space.project(face)).reshape(-1, 3)
+        assert np.abs(back - face).max() <= 1e-6 * size_of(face)
+
+
+def test_explained_variance_decreases_and_sums_to_one(result):
+    for space in (facespace.shape_space(result), facespace.texture_space(result, size=64)):
+        assert np.all(np.diff(space.explained) <= 1e-12)
+        assert space.explained.sum() == pytest.approx(1.0, abs=1e-9)
+        assert np.all(space.stddev >= 0)
+
+
+def test_too_many_components_are_refused(result):
+    with pytest.raises(ValueError, match="allow 1 to 7"):
+        facespace.shape_space(result, components=8)
+
+
+def test_trait_slider_ends_are_the_group_composites(result):
+    scores = {"warmth": {f"F{s}": float(s % 5 + 0.1 * s) for s in range(8)}}
+    high, low = facespace.trait_groups(scores["warmth"], result.names, k=3)
+    assert len(high) == len(low) == 3 and not set(high) & set(low)
+    for value, group in ((1.0, high), (-1.0, low)):
+        shape, tex = facespace.trait_blend(result, high, low, value)
+        g_shape, g_tex = facespace.group_composite(result, group)
+        assert np.abs(shape - g_shape).max() <= 1e-6 * size_of(shape)
+        assert np.abs(tex.astype(int) - g_tex.astype(int)).max() <= 1
+    shape, _ = facespace.trait_blend(result, high, low, 0.0)
+    np.testing.assert_allclose(shape, result.vertices, atol=1e-12)
+
+
+def test_regions_are_zero_outside_and_blend_smoothly():
+    # a dense face (29k vertices): the border falloff spans many edges
+    inputs = [synthetic.face(s, strength=1.5, subdivisions=8) for s in range(3)]
+    r = faces.composite(inputs, texture=False)
+    weights = facespace.region_weights(r, falloff=1.0)  # about 30 edge lengths of this mesh
+    assert set(weights) == {"eyes", "nose", "mouth", "rest"}
+    edges = np.concatenate([r.triangles[:, [0, 1]], r.triangles[:, [1, 2]], r.triangles[:, [2, 0]]])
+    displacement = np.tile([0.0, 0.0, 1.0], (len(r.vertices), 1))  # isolates what the mask adds
+    for name, w in weights.items():
+        assert 0 < (w > 0.5).mean() < 1, name
+        masked = w[:, None] * displacement
+        assert np.all(masked[w == 0] == 0)
+        # the jump the mask adds between neighbours: |Δw| times the displacement there
+        added = np.abs(w[edges[:, 0]] - w[edges[:, 1]]) * np.linalg.norm(displacement[edges[:, 0]], axis=1)
+        assert added.max() <= 0.05 * np.linalg.norm(masked, axis=1).max(), name
+
+
+def test_symmetrize_is_mirror_symmetric_on_a_symmetric_supermesh():
+    inputs = [synthetic.face(s, strength=1.5) for s in range(4)]
+    template = synthetic.face(99, strength=0.0, vary_uvs=False)  # the canonical face: symmetric
+    r = faces.composite(inputs, supermesh=template, texture=False)
+    idx, w, exact = facespace.mirror_map(r)
+    assert exact
+    for shape in (r.vertices, r.remeshed[1]):
+        sym, plane = facespace.symmetrize(r, shape, return_plane=True)
+        assert np.abs(facespace.reflect(sym, plane)[idx[:, 0]] - sym).max() <= 1e-6 * size_of(sym)
+        assert np.abs(sym - shape).max() > 1e-3  # it did change the face
+
+
+def test_caricature_extrapolates(result):
+    face = result.remeshed[2]
+    np.testing.assert_allclose(facespace.caricature(result, face, 1.0), face)
+    np.testing.assert_allclose(facespace.caricature(result, face, 0.0), result.vertices)
+    far = facespace.caricature(result, face, 2.0)
+    np.testing.assert_allclose(far - result.vertices, 2 * (face - result.vertices))
+
+
+def test_score_tables_and_groups_are_checked(tmp_path, result):
+    names = result.names
+    csv = tmp_path / "s.csv"
+    csv.write_text("face,warmth\n" + "\n".join(f"F{s},{s}" for s in range(8)) + "\n")
+    assert facespace.read_scores(str(csv), names)["warmth"]["F3"] == 3.0
+    for text, message in (
+        ("face,warmth\nNobody,1\n", "unknown face 'Nobody'"),
+        ("face,warmth,calm\nF0,1\n", "has no 'calm' score"),
+        ("face,warmth\nF0,high\n", "is not a number"),
+    ):
+        csv.write_text(text)
+        with pytest.raises(ValueError, match=message):
+            facespace.read_scores(str(csv), names)
+    scores = {n: float(i) for i, n in enumerate(names)}
+    with pytest.raises(ValueError, match="larger than the number"):
+        facespace.trait_groups(scores, names, k=9)
+    with pytest.raises(ValueError, match="at least 2 faces"):
+        facespace.trait_groups(scores, names, k=1)
+
+
+def test_mirror_plane_needs_left_right_pairs():
+    with pytest.raises(ValueError, match="cannot be estimated"):
+        facespace.mirror_plane({"eye_l_outer": np.zeros(3), "eye_r_outer": np.zeros(3), "nose_tip": np.ones(3)})
