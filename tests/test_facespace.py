@@ -50,10 +50,10 @@ def test_trait_slider_ends_are_the_group_composites(result):
 
 
 def test_regions_are_zero_outside_and_blend_smoothly():
-    # a dense face (29k vertices): the border falloff spans many edges
-    inputs = [synthetic.face(s, strength=1.5, subdivisions=8) for s in range(3)]
+    # a dense face (45k vertices): the border falloff spans many edges
+    inputs = [synthetic.face(s, strength=1.5, subdivisions=10) for s in range(3)]
     r = faces.composite(inputs, texture=False)
-    weights = facespace.region_weights(r, falloff=1.5)  # about 40 of this mesh's longest edges
+    weights = facespace.region_weights(r, falloff=1.0)  # about 35 of this mesh's longest edges
     assert set(weights) == {"eyes", "nose", "mouth", "rest"}
     edges = np.concatenate([r.triangles[:, [0, 1]], r.triangles[:, [1, 2]], r.triangles[:, [2, 0]]])
     displacement = np.tile([0.0, 0.0, 1.0], (len(r.vertices), 1))  # isolates what the mask adds
