@@ -57,7 +57,10 @@ def test_regions_are_zero_outside_and_blend_smoothly():
     assert set(weights) == {"eyes", "nose", "mouth", "rest"}
     edges = np.concatenate([r.triangles[:, [0, 1]], r.triangles[:, [1, 2]], r.triangles[:, [2, 0]]])
     displacement = np.tile([0.0, 0.0, 1.0], (len(r.vertices), 1))  # isolates what the mask adds
-    for name, w in weights.items():
+    features = np.max([weights[n] for n in ("eyes", "nose", "mouth")], axis=0)
+    np.testing.assert_allclose(weights["rest"], 1 - features)  # rest: what the features leave
+    for name in ("eyes", "nose", "mouth"):
+        w = weights[name]
         assert 0 < (w > 0.5).mean() < 1, name
         masked = w[:, None] * displacement
         assert np.all(masked[w == 0] == 0)
