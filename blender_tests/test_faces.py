@@ -34,12 +34,12 @@ def test_composite_object_has_the_average_at_zero_keys_and_each_face_at_one():
     depsgraph = bpy.context.evaluated_depsgraph_get()
     expected = faces.composite([face_objects.face_data(o, depsgraph) for o in objs])
     keys = comp.data.shape_keys.key_blocks
-    assert [k.name for k in keys] == ["Basis", "face: Face0", "face: Face1", "face: Face2"]
+    assert [k.name for k in keys][:4] == ["Basis", "face: Face0", "face: Face1", "face: Face2"]
     np.testing.assert_allclose(evaluated_world_vertices(comp, 1), expected.vertices, atol=1e-5)
     for i in range(3):
         for k in keys[1:]:
             k.value = 0.0
-        keys[i + 1].value = 1.0
+        keys[f"face: Face{i}"].value = 1.0
         np.testing.assert_allclose(evaluated_world_vertices(comp, 1), expected.remeshed[i], atol=1e-5)
     image = face_objects.face_image(comp)
     assert tuple(image.size) == (256, 256) and image.packed_file is not None
@@ -79,3 +79,84 @@ def test_a_missing_landmark_is_named_and_leaves_the_file_unchanged():
     with pytest.raises(RuntimeError, match="Face1: landmark 'mouth_r' is missing"):
         bpy.ops.coremorph.composite()
     assert file_digest() == before
+
+
+def scene_with_camera(size=48):
+    scene = bpy.context.scene
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type = "ORTHO"
+    cam.data.ortho_scale = 19.0
+    cam.location = (0, -0.5, 60)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    world = bpy.data.worlds.new("World")
+    scene.world = world
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs[1].default_value = 1.0
+    scene.render.engine = "CYCLES"
+    scene.cycles.samples = 4
+    scene.cycles.use_denoising = False
+    scene.render.resolution_x = scene.render.resolution_y = size
+    scene.render.resolution_percentage = 100
+    return scene
+
+
+def render_pixels(scene, path):
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    img = bpy.data.images.load(path)
+    w, h = img.size
+    px = np.empty(w * h * 4, np.float32)
+    img.pixels.foreach_get(px)
+    bpy.data.images.remove(img)
+    return px.reshape(h, w, 4)
+
+
+def test_face_space_keys_groups_traits_and_live_texture(tmp_path):
+    objs, _ = face_objects_in_scene(4)
+    csv = tmp_path / "scores.csv"
+    csv.write_text("face,warmth\nFace0,1\nFace1,5\nFace2,2\nFace3,7\n")
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite(scores_csv=str(csv), trait_k=2) == {"FINISHED"}
+    comp = bpy.data.objects["Composite"]
+    keys = comp.data.shape_keys.key_blocks
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    result = faces.composite([face_objects.face_data(o, depsgraph) for o in objs], names=[o.name for o in objs])
+    size = float(np.linalg.norm(result.vertices.max(0) - result.vertices.min(0)))
+    # PCA keys span ±3σ; the explained variance decreases
+    assert [keys[f"PC{k}"].slider_min for k in (1, 2, 3)] == [-3.0] * 3
+    explained = list(comp["coremorph_explained_variance"])
+    assert explained == sorted(explained, reverse=True) and abs(sum(explained) - 1) < 1e-9
+    # the trait slider: +1 is the high group, −1 the low group (Face3, Face1 / Face0, Face2)
+    from coremorph import facespace
+
+    high, low = facespace.trait_groups({"Face0": 1, "Face1": 5, "Face2": 2, "Face3": 7}, result.names, k=2)
+    for value, group in ((1.0, high), (-1.0, low)):
+        keys["trait: warmth"].value = value
+        got = evaluated_world_vertices(comp, 1)
+        want, _ = facespace.group_composite(result, group)
+        assert np.abs(got - want).max() <= 1e-5 * size + 1e-5
+    keys["trait: warmth"].value = 0.0
+    # a region key leaves every vertex of weight 0 where it is
+    keys["face: Face1 [nose]"].value = 1.0
+    moved = evaluated_world_vertices(comp, 1) - result.vertices
+    group = comp.vertex_groups["nose"].index
+    weight = np.array([next((g.weight for g in v.groups if g.group == group), 0.0) for v in comp.data.vertices])
+    assert np.abs(moved[weight == 0]).max() <= 1e-5
+    assert np.abs(moved[weight == 1]).max() > 1e-3
+    keys["face: Face1 [nose]"].value = 0.0
+    # the material follows the face keys. The key's geometry is pinned by an empty vertex
+    # group, so any change in the render comes from the driven texture mix alone.
+    comp.vertex_groups.new(name="pinned")
+    keys["face: Face3"].vertex_group = "pinned"
+    for o in objs:
+        o.hide_render = True
+    scene = scene_with_camera()
+    at_zero = render_pixels(scene, str(tmp_path / "zero.png"))
+    keys["face: Face3"].value = 1.0
+    np.testing.assert_allclose(evaluated_world_vertices(comp, 1), result.vertices, atol=1e-5)
+    at_one = render_pixels(scene, str(tmp_path / "one.png"))
+    assert np.abs(at_one - at_zero)[..., :3].mean() > 0.002
+    keys["face: Face3"].value = 0.0
+    again = render_pixels(scene, str(tmp_path / "again.png"))
+    assert np.abs(again - at_zero)[..., :3].mean() < 0.5 * np.abs(at_one - at_zero)[..., :3].mean()

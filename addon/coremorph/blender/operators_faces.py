@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 import bpy
+from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty
 from mathutils import Vector
 
 from .. import faces as facemod
-from .. import synthetic
-from . import bake, face_objects
+from .. import facespace, synthetic
+from . import bake, face_objects, face_space
 
 
 class COREMORPH_OT_add_landmarks(bpy.types.Operator):
@@ -78,6 +79,17 @@ class COREMORPH_OT_composite(bpy.types.Operator):
     bl_label = "Face Composite"
     bl_options = {"REGISTER", "UNDO"}
 
+    face_space: BoolProperty(name="Face Space", default=True,
+                             description="Add PCA, region, trait and symmetry keys, and live texture blending")
+    pca_components: IntProperty(name="PCA Components", default=0, min=0, description="0: all (faces − 1)")
+    texture_pca: BoolProperty(name="Texture PCA", default=False)
+    regions: BoolProperty(name="Regions", default=True, description="Eyes, nose, mouth and rest vertex groups and keys")
+    falloff: FloatProperty(name="Region Falloff", default=0.5, min=0.01, max=5.0,
+                           description="Border width, in inter-ocular distances")
+    scores_csv: StringProperty(name="Trait Scores", subtype="FILE_PATH", default="",
+                               description="CSV: face (object name), then one column per trait")
+    trait_k: IntProperty(name="Group Size", default=0, min=0, description="Faces per trait group (0: a third)")
+
     @classmethod
     def poll(cls, context):
         return context.mode == "OBJECT" and context.active_object is not None
@@ -106,16 +118,34 @@ class COREMORPH_OT_composite(bpy.types.Operator):
             except ValueError as exc:
                 raise ValueError(str(exc)) from None
         try:
-            result = facemod.composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f))
+            result = facemod.composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f),
+                                       names=[o.name for o in objs])
         except ValueError as exc:
             # name the object rather than "face i"
             msg = str(exc)
             for i, o in enumerate(objs):
                 msg = msg.replace(f"face {i}:", f"{o.name}:").replace(f"face {i} ", f"{o.name} ")
             raise ValueError(msg) from None
+        scores = facespace.read_scores(bpy.path.abspath(self.scores_csv), result.names) if self.scores_csv else None
+        if self.face_space:  # check what can fail before anything is created
+            facespace.shape_space(result, self.pca_components or None)
+            for table in (scores or {}).values():
+                facespace.trait_groups(table, result.names, k=self.trait_k or None)
         # Nothing in the file has changed so far.
         obj = build_composite_object("Composite", result, [o.name for o in objs],
                                      ref.users_collection[0] if ref.users_collection else context.scene.collection)
+        if self.face_space:
+            try:
+                info = face_space.build_face_space(obj, result, self.pca_components or None, self.texture_pca,
+                                                   scores, self.trait_k or None, self.regions, self.falloff)
+                sym = facespace.symmetrize(result)
+                kb = obj.shape_key_add(name="symmetric", from_mix=False)
+                kb.data.foreach_set("co", sym.reshape(-1))
+            except Exception:
+                bake.remove_object(obj)
+                raise
+            explained = ", ".join(f"{100 * e:.0f}%" for e in info["explained"][:5])
+            self.report({"INFO"}, f"PCA explained variance: {explained}")
         for o in context.selected_objects:
             o.select_set(False)
         obj.select_set(True)
@@ -162,4 +192,47 @@ def textured_material(name, image):
     return mat
 
 
-CLASSES = (COREMORPH_OT_add_landmarks, COREMORPH_OT_composite)
+def _face_keys(obj):
+    key = obj.data.shape_keys if obj is not None and obj.type == "MESH" else None
+    if key is None:
+        return []
+    return [kb for kb in key.key_blocks if kb.name.startswith("face: ") and "[" not in kb.name]
+
+
+class COREMORPH_OT_normalise_weights(bpy.types.Operator):
+    """Scale the face keys of the active Composite so that their values sum to 1"""
+
+    bl_idname = "coremorph.normalise_weights"
+    bl_label = "Normalise Weights"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        keys = _face_keys(context.active_object)
+        total = sum(kb.value for kb in keys)
+        if not keys or total <= 0:
+            self.report({"ERROR"}, "no face key has a positive value to normalise")
+            return {"CANCELLED"}
+        for kb in keys:
+            kb.value = kb.value / total
+        return {"FINISHED"}
+
+
+class COREMORPH_OT_reset_weights(bpy.types.Operator):
+    """Set every key of the active Composite to 0: the average face"""
+
+    bl_idname = "coremorph.reset_weights"
+    bl_label = "Reset to Average"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.type != "MESH" or obj.data.shape_keys is None:
+            self.report({"ERROR"}, "the active object has no shape keys")
+            return {"CANCELLED"}
+        for kb in obj.data.shape_keys.key_blocks[1:]:
+            if not kb.name.endswith(" offset"):  # driven
+                kb.value = 0.0
+        return {"FINISHED"}
+
+
+CLASSES = (COREMORPH_OT_add_landmarks, COREMORPH_OT_composite, COREMORPH_OT_normalise_weights, COREMORPH_OT_reset_weights)

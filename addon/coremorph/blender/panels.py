@@ -46,6 +46,30 @@ class COREMORPH_PT_faces(bpy.types.Panel):
         col.operator("coremorph.add_landmarks", icon="EMPTY_AXIS")
         col.label(text="Select faces; the active one is the reference")
         col.operator("coremorph.composite", icon="USER")
+        obj = context.active_object
+        key = obj.data.shape_keys if obj is not None and obj.type == "MESH" else None
+        if key is None or "coremorph_faces" not in obj:
+            return
+        box = self.layout.box()
+        box.label(text="Face weights")
+        for kb in key.key_blocks[1:]:
+            if kb.name.startswith("face: ") and "[" not in kb.name:
+                box.prop(kb, "value", text=kb.name[6:], slider=True)
+        row = box.row(align=True)
+        row.operator("coremorph.normalise_weights")
+        row.operator("coremorph.reset_weights")
+        explained = obj.get("coremorph_explained_variance")
+        if explained:
+            box = self.layout.box()
+            box.label(text="PCA (explained variance)")
+            for k, e in enumerate(list(explained)[:10]):
+                box.prop(key.key_blocks[f"PC{k + 1}"], "value", text=f"PC{k + 1}  {100 * e:.1f}%", slider=True)
+        traits = [kb for kb in key.key_blocks if kb.name.startswith("trait: ") and not kb.name.endswith(" offset")]
+        if traits:
+            box = self.layout.box()
+            box.label(text="Traits (low −1 … +1 high)")
+            for kb in traits:
+                box.prop(kb, "value", text=kb.name[7:], slider=True)
 
 
 CLASSES = (COREMORPH_PT_grow, COREMORPH_PT_faces)

@@ -1,0 +1,169 @@
+"""The face space on a Composite object, live: shape keys, vertex groups and drivers.
+
+- face keys "face: NAME" (already there) get the slider range −1…2: past 1 a face is
+  caricatured away from the average, between 0 and 1 it is blended toward it;
+- "PC1" … "PCk" keys are one standard deviation along each principal component, with sliders
+  from −3 to +3 (σ);
+- vertex groups eyes, nose, mouth and rest, and region-masked keys "face: NAME [region]";
+- "trait: NAME" (−1 low … +1 high) with its hidden partner "trait: NAME offset", driven by
+  |value|, so that ±1 are exactly the high and low group composites (see facespace.trait_blend);
+- the material adds, to the composite texture, each key's texture difference scaled by the
+  key's value (float images, drivers), so shape and colour move together. At most
+  MAX_LIVE_TEXTURES differences are mixed, at up to TEXTURE_SIZE pixels.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import bpy
+
+from .. import facespace
+
+MAX_LIVE_TEXTURES = 32
+TEXTURE_SIZE = 512
+
+
+def srgb_to_linear(c):
+    c = np.asarray(c, np.float32) / 255.0
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def _delta_image(name, delta_linear):
+    """A float, non-colour image holding a signed texture difference (top row first)."""
+    h, w = delta_linear.shape[:2]
+    img = bpy.data.images.new(name, w, h, alpha=True, float_buffer=True)
+    img.colorspace_settings.name = "Non-Color"
+    rgba = np.zeros((h, w, 4), np.float32)
+    rgba[..., :3] = delta_linear
+    rgba[..., 3] = 1
+    img.pixels.foreach_set(rgba[::-1].reshape(-1))
+    img.pack()
+    return img
+
+
+def _drive_with_key(socket_owner, path, key, block_name, expression=None):
+    """Drives socket_owner.path from key_blocks[block_name].value (or an expression of it, v)."""
+    fc = socket_owner.driver_add(path)
+    drv = fc.driver
+    var = drv.variables.new()
+    var.name = "v"
+    var.type = "SINGLE_PROP"
+    var.targets[0].id_type = "KEY"
+    var.targets[0].id = key
+    var.targets[0].data_path = f'key_blocks["{block_name}"].value'
+    if expression:
+        drv.type = "SCRIPTED"
+        drv.expression = expression
+    else:
+        drv.type = "SUM"
+    return fc
+
+
+class LiveTexture:
+    """The Composite material's colour: composite texture + Σ value · difference."""
+
+    def __init__(self, obj):
+        self.obj = obj
+        self.mat = obj.active_material
+        if self.mat is None or not self.mat.use_nodes:
+            raise ValueError(f"{obj.name} has no node material to blend textures in")
+        nodes, links = self.mat.node_tree.nodes, self.mat.node_tree.links
+        self.bsdf = nodes["Principled BSDF"]
+        base = next(n for n in nodes if n.type == "TEX_IMAGE")
+        self.base_image = base.image
+        self.size = tuple(base.image.size)
+        self.tail = base.outputs["Color"]
+        self.count = 0
+        self.nodes, self.links = nodes, links
+        self.links.new(self.tail, self.bsdf.inputs["Base Color"])
+
+    def add(self, label, delta_linear, key, block_name, expression=None):
+        if self.count >= MAX_LIVE_TEXTURES:
+            return False
+        img = _delta_image(f"{self.obj.name} Δ {label}", delta_linear)
+        tex = self.nodes.new("ShaderNodeTexImage")
+        tex.image = img
+        tex.interpolation = "Linear"
+        scale = self.nodes.new("ShaderNodeVectorMath")
+        scale.operation = "SCALE"
+        self.links.new(tex.outputs["Color"], scale.inputs[0])
+        _drive_with_key(scale.inputs["Scale"], "default_value", key, block_name, expression)
+        add = self.nodes.new("ShaderNodeVectorMath")
+        add.operation = "ADD"
+        self.links.new(self.tail, add.inputs[0])
+        self.links.new(scale.outputs["Vector"], add.inputs[1])
+        self.tail = add.outputs["Vector"]
+        self.links.new(self.tail, self.bsdf.inputs["Base Color"])
+        self.count += 1
+        return True
+
+
+def _texture_delta(image_u8, base_linear):
+    small = facespace.downsample(np.asarray(image_u8)[..., :3], TEXTURE_SIZE)
+    return srgb_to_linear(small) - base_linear
+
+
+def _add_key(obj, name, co, vertex_group="", slider=(0.0, 1.0)):
+    kb = obj.shape_key_add(name=name, from_mix=False)
+    kb.data.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
+    kb.slider_min, kb.slider_max = slider
+    kb.vertex_group = vertex_group
+    return kb
+
+
+def build_face_space(obj, result, pca_components=None, texture_pca=False, scores=None, trait_k=None,
+                     regions=True, falloff=0.5, live_texture=True):
+    """Adds the face space to a Composite object made from `result` (see the module doc).
+    Returns {"explained": [...], "traits": {name: (high names, low names)}}."""
+    key = obj.data.shape_keys
+    basis = result.vertices
+    report = {"explained": [], "traits": {}}
+    live = LiveTexture(obj) if live_texture and result.texture is not None else None
+    base_lin = None if live is None else srgb_to_linear(facespace.downsample(result.texture[..., :3], TEXTURE_SIZE))
+
+    face_blocks = [kb for kb in key.key_blocks if kb.name.startswith("face: ")]
+    for i, kb in enumerate(face_blocks):
+        kb.slider_min, kb.slider_max = -1.0, 2.0  # caricature above 1, anti-caricature below
+        if live is not None:
+            live.add(kb.name, _texture_delta(result.warped_textures[i], base_lin), key, kb.name)
+
+    space = facespace.shape_space(result, pca_components)
+    report["explained"] = [float(e) for e in space.explained]
+    tex_space = facespace.texture_space(result, pca_components, size=TEXTURE_SIZE) if texture_pca and live else None
+    for k in range(len(space.stddev)):
+        name = f"PC{k + 1}"
+        _add_key(obj, name, basis + space.stddev[k] * space.components[k].reshape(-1, 3), slider=(-3.0, 3.0))
+        if tex_space is not None:
+            h, w = base_lin.shape[:2]
+            delta = (tex_space.stddev[k] * tex_space.components[k]).reshape(h, w, 3) / 255.0
+            live.add(name, delta.astype(np.float32), key, name)
+    obj["coremorph_explained_variance"] = report["explained"]
+
+    if regions:
+        weights = facespace.region_weights(result, falloff)
+        for region, w in weights.items():
+            group = obj.vertex_groups.get(region) or obj.vertex_groups.new(name=region)
+            for value in np.unique(np.round(w, 4)):  # one add() per distinct weight, not per vertex
+                if value > 0:
+                    group.add(np.nonzero(np.round(w, 4) == value)[0].tolist(), float(value), "REPLACE")
+        for i, kb in enumerate(face_blocks):
+            for region in weights:
+                _add_key(obj, f"{kb.name} [{region}]", result.remeshed[i], vertex_group=region, slider=(-1.0, 2.0))
+
+    for trait, table in (scores or {}).items():
+        high, low = facespace.trait_groups(table, result.names, k=trait_k)
+        hs, ht = facespace.group_composite(result, high)
+        ls, lt = facespace.group_composite(result, low)
+        report["traits"][trait] = ([result.names[i] for i in high], [result.names[i] for i in low])
+        main = f"trait: {trait}"
+        _add_key(obj, main, basis + (hs - ls) / 2, slider=(-1.0, 1.0))
+        offset = _add_key(obj, f"{main} offset", (hs + ls) / 2)
+        _drive_with_key(offset, "value", key, main, expression="abs(v)")
+        if live is not None and ht is not None:
+            lh = srgb_to_linear(facespace.downsample(ht, TEXTURE_SIZE))
+            ll = srgb_to_linear(facespace.downsample(lt, TEXTURE_SIZE))
+            live.add(main, (lh - ll) / 2, key, main)
+            live.add(f"{main} offset", (lh + ll) / 2 - base_lin, key, main, expression="abs(v)")
+    obj["coremorph_traits"] = {t: {"high": h, "low": l} for t, (h, l) in report["traits"].items()}
+    return report
