@@ -160,3 +160,23 @@ def test_face_space_keys_groups_traits_and_live_texture(tmp_path):
     keys["face: Face3"].value = 0.0
     again = render_pixels(scene, str(tmp_path / "again.png"))
     assert np.abs(again - at_zero)[..., :3].mean() < 0.5 * np.abs(at_one - at_zero)[..., :3].mean()
+
+
+def test_stimulus_rendering_writes_views_and_a_manifest(tmp_path):
+    import json
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts"))
+    import render_stimuli
+
+    objs, _ = face_objects_in_scene(3)
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite() == {"FINISHED"}
+    comp = bpy.data.objects["Composite"]
+    manifest = render_stimuli.render_stimuli(comp, str(tmp_path), ["front", "profile"], 32, 2, {"PC1": 1.5})
+    assert [v["name"] for v in manifest["views"]] == ["front", "profile"]
+    for v in manifest["views"]:
+        assert (tmp_path / v["file"]).stat().st_size > 0
+    saved = json.loads((tmp_path / "manifest.json").read_text())
+    assert saved["shape_keys"]["PC1"] == 1.5 and saved["lights"] and saved["camera"]["type"] == "ORTHO"
