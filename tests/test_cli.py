@@ -155,3 +155,28 @@ def test_composite_bad_input_exits_2_with_one_line(tmp_path):
     (tmp_path / "lonely.landmarks.json").write_text("{corrupt")
     r = run_cli("composite", str(good), str(lonely), "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and "corrupt landmark JSON" in r.stderr
+
+
+def test_facespace_pca_traits_and_symmetrize(tmp_path):
+    from coremorph import synthetic
+
+    paths = [_write_face(tmp_path, f"f{k}", synthetic.face(k)) for k in range(5)]
+    out = tmp_path / "fs"
+    r = run_cli("facespace", "pca", *map(str, paths), "--components", "2", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "PC1:" in r.stderr and (out / "pc02_minus3sd.obj").exists()
+    doc = json.loads((out / "pca.json").read_text())
+    assert len(doc["explained_variance_ratio"]) == 2
+    scores = tmp_path / "s.csv"
+    scores.write_text("face,warmth\n" + "".join(f"f{k},{k}\n" for k in range(5)))
+    r = run_cli("facespace", "traits", *map(str, paths), "--scores", str(scores), "--k", "2", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert json.loads((out / "traits.json").read_text())["warmth"] == {"high": ["f4", "f3"], "low": ["f0", "f1"]}
+    assert (out / "warmth_high.png").exists()
+    r = run_cli("facespace", "symmetrize", *map(str, paths), "--out", str(out))
+    assert r.returncode == 0 and (out / "composite_symmetric.obj").exists()
+    r = run_cli("facespace", "pca", *map(str, paths), "--components", "5", "--out", str(out))
+    assert r.returncode == 2 and "allow 1 to 4" in r.stderr
+    scores.write_text("face,warmth\nstranger,1\n")
+    r = run_cli("facespace", "traits", *map(str, paths), "--scores", str(scores), "--out", str(out))
+    assert r.returncode == 2 and "unknown face 'stranger'" in r.stderr

@@ -77,13 +77,14 @@ def _grow3d(args) -> int:
     return 0
 
 
-def _composite(args) -> int:
+def _load_faces(args):
+    """The FACE.obj inputs (with landmarks) of `composite` and `facespace`, and the template."""
     import json
     import os
 
     from . import faces as facemod
     from .io.landmarks import read_landmarks, sidecar_path
-    from .io.textured_obj import read_textured_obj, write_textured_obj
+    from .io.textured_obj import read_textured_obj
 
     if args.landmarks and len(args.landmarks) != len(args.faces):
         raise ValueError(f"--landmarks: give one file per face ({len(args.faces)}), got {len(args.landmarks)}")
@@ -108,6 +109,29 @@ def _composite(args) -> int:
                 "image": mesh["image"], "landmarks": read_landmarks(landmark_path)}
 
     inputs = [load(p, args.landmarks[k] if args.landmarks else None) for k, p in enumerate(args.faces)]
+    names = [os.path.splitext(os.path.basename(p))[0] for p in args.faces]
+    return inputs, names, template
+
+
+def _run_composite(args, inputs, names, template, supermesh=None, weights=None):
+    from . import faces as facemod
+
+    bar = _ProgressLine(args.command)
+    try:
+        return facemod.composite(inputs, reference=args.reference, weights=weights, template=template,
+                                 supermesh=supermesh, progress=bar, names=names)
+    finally:
+        bar.done()
+
+
+def _composite(args) -> int:
+    import json
+    import os
+
+    from .io.landmarks import read_landmarks, sidecar_path
+    from .io.textured_obj import read_textured_obj, write_textured_obj
+
+    inputs, names, template = _load_faces(args)
     supermesh = None
     if args.supermesh:
         s = read_textured_obj(args.supermesh)
@@ -122,12 +146,7 @@ def _composite(args) -> int:
             weights = [float(w) for w in args.weights.split(",")]
         except ValueError:
             raise ValueError(f"--weights must be comma-separated numbers, got {args.weights!r}") from None
-    bar = _ProgressLine("composite")
-    try:
-        result = facemod.composite(inputs, reference=args.reference, weights=weights, template=template,
-                                   supermesh=supermesh, progress=bar)
-    finally:
-        bar.done()
+    result = _run_composite(args, inputs, names, template, supermesh, weights)
     os.makedirs(args.out, exist_ok=True)
     write_textured_obj(os.path.join(args.out, "composite.obj"), result.vertices, result.triangles, result.uvs,
                        result.texture, name="composite")
@@ -137,6 +156,50 @@ def _composite(args) -> int:
         json.dump({"landmarks": {k: [float(x) for x in v] for k, v in result.landmarks.items()}}, fh, indent=1)
     print(f"{args.out}: composite of {len(inputs)} faces, {len(result.vertices)} vertices, "
           f"texture {result.texture.shape[1]}x{result.texture.shape[0]}", file=sys.stderr)
+    return 0
+
+
+def _facespace(args) -> int:
+    import json
+    import os
+
+    from . import facespace
+    from .io.textured_obj import write_textured_obj
+
+    inputs, names, template = _load_faces(args)
+    if args.action == "traits" and not args.scores:
+        raise ValueError("facespace traits needs --scores S.csv")
+    result = _run_composite(args, inputs, names, template)
+    os.makedirs(args.out, exist_ok=True)
+    write = lambda name, v, tex=None: write_textured_obj(os.path.join(args.out, name + ".obj"), v, result.triangles,
+                                                         result.uvs, tex, name=name)
+    if args.action == "pca":
+        space = facespace.shape_space(result, args.components)
+        for k, (sd, comp) in enumerate(zip(space.stddev, space.components)):
+            for sign, label in ((3, "plus3sd"), (-3, "minus3sd")):
+                write(f"pc{k + 1:02d}_{label}", result.vertices + sign * sd * comp.reshape(-1, 3))
+        doc = {"explained_variance_ratio": [float(e) for e in space.explained],
+               "stddev": [float(s) for s in space.stddev]}
+        with open(os.path.join(args.out, "pca.json"), "w", encoding="utf-8") as fh:
+            json.dump(doc, fh, indent=1)
+        for k, e in enumerate(space.explained):
+            print(f"PC{k + 1}: {100 * e:.1f}% of the variance", file=sys.stderr)
+    elif args.action == "traits":
+        scores = facespace.read_scores(args.scores, names)
+        doc = {}
+        for trait, table in scores.items():
+            high, low = facespace.trait_groups(table, names, k=args.k)
+            for label, group in (("high", high), ("low", low)):
+                shape, tex = facespace.group_composite(result, group)
+                write(f"{trait}_{label}", shape, tex)
+            doc[trait] = {"high": [names[i] for i in high], "low": [names[i] for i in low]}
+            print(f"{trait}: high {', '.join(doc[trait]['high'])}; low {', '.join(doc[trait]['low'])}", file=sys.stderr)
+        with open(os.path.join(args.out, "traits.json"), "w", encoding="utf-8") as fh:
+            json.dump(doc, fh, indent=1)
+    else:  # symmetrize
+        shape = result.vertices if args.face is None else result.remeshed[args.face]
+        label = "composite" if args.face is None else names[args.face]
+        write(f"{label}_symmetric", facespace.symmetrize(result, shape), result.texture if args.face is None else None)
     return 0
 
 
@@ -183,6 +246,23 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--template", default=None, help='JSON {"landmarks": [...], "segments": [[a, b], ...]}')
     cp.add_argument("--supermesh", default=None, help="OBJ with UVs (and a .landmarks.json beside it)")
     cp.set_defaults(run=_composite)
+
+    fs = sub.add_parser("facespace", help="PCA, trait groups or symmetry over face scans",
+                        description="Builds the composite of FACE.obj files (as `composite` does), then: "
+                        "pca writes ±3σ shapes per component and pca.json (explained variance); traits "
+                        "writes the high and low group composites of each trait in --scores; symmetrize "
+                        "writes the composite (or --face I) averaged with its mirror image.")
+    fs.add_argument("action", choices=["pca", "traits", "symmetrize"])
+    fs.add_argument("faces", nargs="+", metavar="FACE.obj")
+    fs.add_argument("--out", required=True)
+    fs.add_argument("--landmarks", nargs="+", default=None)
+    fs.add_argument("--reference", type=int, default=0)
+    fs.add_argument("--template", default=None)
+    fs.add_argument("--components", type=int, default=None, help="pca: number of components (default faces − 1)")
+    fs.add_argument("--scores", default=None, help="traits: CSV with a face column (file stems) and trait columns")
+    fs.add_argument("--k", type=int, default=None, help="traits: faces per group (default a third)")
+    fs.add_argument("--face", type=int, default=None, help="symmetrize: one input instead of the composite")
+    fs.set_defaults(run=_facespace)
     return parser
 
 
