@@ -5,6 +5,7 @@
     scripts/bench.py grow3d     two ~100,000-triangle meshes: morph_meshes vs CGAL's Booleans,
                                 and the time to write the result into Blender
     scripts/bench.py composite  15 faces of ~36k vertices with 2048² textures
+    scripts/bench.py facespace  one frame of a 45k-vertex Composite with face, PC and region keys
 """
 
 import argparse
@@ -91,13 +92,30 @@ def bench_composite(repeat):
     print(f"plain per-pixel average of the 15 images (numpy): {t_avg * 1e3:.0f} ms; ratio {t_comp / t_avg:.1f}x")
 
 
+def bench_facespace(repeat):
+    import re
+    import subprocess
+
+    script = os.path.join(ROOT, "scripts", "bench_facespace_blender.py")
+    run = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python", script],
+                         capture_output=True, text=True)
+    found = re.search(r"FACESPACE vertices=(\d+) keys=(\d+) nonzero=(\d+) median_ms=([\d.]+) build_s=([\d.]+)", run.stdout)
+    if not found:
+        print("face-space benchmark failed:\n" + run.stdout[-3000:] + run.stderr[-2000:])
+        return
+    v, k, nz, ms, build = found.groups()
+    print(f"facespace: Composite of 15 faces, {v} vertices, {k} shape keys ({nz} non-zero); built in {build} s")
+    print(f"evaluating one frame after a slider moves: {ms} ms median of 20 (target < 16 ms)")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("bench", choices=["grow2d", "grow3d", "composite"])
+    parser.add_argument("bench", choices=["grow2d", "grow3d", "composite", "facespace"])
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}")
-    {"grow2d": bench_grow2d, "grow3d": bench_grow3d, "composite": bench_composite}[args.bench](args.repeat)
+    {"grow2d": bench_grow2d, "grow3d": bench_grow3d, "composite": bench_composite,
+     "facespace": bench_facespace}[args.bench](args.repeat)
 
 
 if __name__ == "__main__":
