@@ -180,3 +180,32 @@ def test_stimulus_rendering_writes_views_and_a_manifest(tmp_path):
         assert (tmp_path / v["file"]).stat().st_size > 0
     saved = json.loads((tmp_path / "manifest.json").read_text())
     assert saved["shape_keys"]["PC1"] == 1.5 and saved["lights"] and saved["camera"]["type"] == "ORTHO"
+
+
+def test_any_face_key_can_be_symmetrized_exactly_on_a_symmetric_supermesh():
+    from coremorph.blender import face_space
+
+    objs, _ = face_objects_in_scene(3)
+    template = synthetic.face(99, strength=0.0, vary_uvs=False)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    data = [face_objects.face_data(o, depsgraph) for o in objs]
+    result = faces.composite(data, supermesh=template, names=[o.name for o in objs])
+    from coremorph.blender.operators_faces import build_composite_object
+
+    comp = build_composite_object("Composite", result, result.names, bpy.context.scene.collection)
+    face_space.build_face_space(comp, result, regions=False, live_texture=False)
+    kb = face_space.symmetrize_key(comp, "face: Face1")
+    assert kb.name == "face: Face1 symmetric" and comp["coremorph_mirror_exact"]
+    co = np.empty(len(comp.data.vertices) * 3)
+    kb.data.foreach_get("co", co)
+    sym = co.reshape(-1, 3)
+    from coremorph import facespace
+
+    idx, _, _ = facespace.mirror_map(result)
+    marks = {n: sym[i] for n, i in comp["coremorph_landmark_vertices"].items()}
+    plane = facespace.mirror_plane(marks)
+    size = float(np.ptp(sym, axis=0).max())
+    # float32 storage: symmetric to within a few single-precision steps
+    assert np.abs(facespace.reflect(sym, plane)[idx[:, 0]] - sym).max() <= 1e-5 * size
+    with pytest.raises(ValueError, match="no shape key"):
+        face_space.symmetrize_key(comp, "face: Nobody")

@@ -5,8 +5,11 @@
 - "PC1" … "PCk" keys are one standard deviation along each principal component, with sliders
   from −3 to +3 (σ);
 - vertex groups eyes, nose, mouth and rest, and region-masked keys "face: NAME [region]";
-- "trait: NAME" (−1 low … +1 high) with its hidden partner "trait: NAME offset", driven by
-  |value|, so that ±1 are exactly the high and low group composites (see facespace.trait_blend);
+- "trait: NAME" (−1 low … +1 high, ±2 extrapolates) with its hidden partner "trait: NAME
+  offset", driven by |value|, so that ±1 are exactly the high and low group composites (see
+  facespace.trait_blend); "trait: NAME [region]" does the same on one region;
+- the mirror map of the supermesh is stored on the mesh (attributes coremorph_mirror_0..2 and
+  coremorph_mirror_w0..2), so that any key can be symmetrized later (symmetrize_key);
 - the material adds, to the composite texture, each key's texture difference scaled by the
   key's value (float images, drivers), so shape and colour move together. At most
   MAX_LIVE_TEXTURES differences are mixed, at up to TEXTURE_SIZE pixels.
@@ -157,13 +160,64 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
         ls, lt = facespace.group_composite(result, low)
         report["traits"][trait] = ([result.names[i] for i in high], [result.names[i] for i in low])
         main = f"trait: {trait}"
-        _add_key(obj, main, basis + (hs - ls) / 2, slider=(-1.0, 1.0))
-        offset = _add_key(obj, f"{main} offset", (hs + ls) / 2)
-        _drive_with_key(offset, "value", key, main, expression="abs(v)")
+        for suffix, group in [("", "")] + ([(f" [{r}]", r) for r in ("eyes", "nose", "mouth", "rest")] if regions else []):
+            name = main + suffix
+            _add_key(obj, name, basis + (hs - ls) / 2, vertex_group=group, slider=(-2.0, 2.0))
+            offset = _add_key(obj, f"{name} offset", (hs + ls) / 2, vertex_group=group, slider=(0.0, 2.0))
+            _drive_with_key(offset, "value", key, name, expression="abs(v)")
         if live is not None and ht is not None:
             lh = srgb_to_linear(facespace.downsample(ht, TEXTURE_SIZE))
             ll = srgb_to_linear(facespace.downsample(lt, TEXTURE_SIZE))
             live.add(main, (lh - ll) / 2, key, main)
             live.add(f"{main} offset", (lh + ll) / 2 - base_lin, key, main, expression="abs(v)")
     obj["coremorph_traits"] = {t: {"high": h, "low": l} for t, (h, l) in report["traits"].items()}
+    store_mirror_map(obj, result)
     return report
+
+
+def store_mirror_map(obj, result):
+    """Keeps the supermesh's mirror partners and the landmarks' nearest vertices on the mesh."""
+    idx, w, exact = facespace.mirror_map(result)
+    mesh = obj.data
+    k = idx.shape[1]
+    for j in range(3):
+        # each attribute is filled before the next is made: adding one invalidates references
+        mesh.attributes.new(f"coremorph_mirror_{j}", "INT", "POINT")
+        mesh.attributes[f"coremorph_mirror_{j}"].data.foreach_set("value", idx[:, min(j, k - 1)].astype(np.int32))
+        mesh.attributes.new(f"coremorph_mirror_w{j}", "FLOAT", "POINT")
+        weights = w[:, j] if j < k else np.zeros(len(idx))
+        mesh.attributes[f"coremorph_mirror_w{j}"].data.foreach_set("value", weights.astype(np.float32))
+    near = {n: int(np.argmin(np.linalg.norm(result.vertices - p, axis=1))) for n, p in result.landmarks.items()
+            if np.all(np.isfinite(p))}
+    obj["coremorph_landmark_vertices"] = near
+    obj["coremorph_mirror_exact"] = bool(exact)
+
+
+def symmetrize_key(obj, block_name):
+    """Adds "<key> symmetric": that key's shape averaged with its mirror image."""
+    mesh = obj.data
+    if "coremorph_mirror_0" not in mesh.attributes:
+        raise ValueError(f"{obj.name} has no mirror map (made by Face Composite with Face Space)")
+    kb = mesh.shape_keys.key_blocks.get(block_name)
+    if kb is None:
+        raise ValueError(f"{obj.name} has no shape key {block_name!r}")
+    n = len(mesh.vertices)
+    co = np.empty(n * 3)
+    kb.data.foreach_get("co", co)
+    shape = co.reshape(-1, 3)
+    idx = np.empty((n, 3), np.int32)
+    w = np.empty((n, 3), np.float32)
+    for j in range(3):
+        a = np.empty(n, np.int32)
+        mesh.attributes[f"coremorph_mirror_{j}"].data.foreach_get("value", a)
+        idx[:, j] = a
+        b = np.empty(n, np.float32)
+        mesh.attributes[f"coremorph_mirror_w{j}"].data.foreach_get("value", b)
+        w[:, j] = b
+    marks = {name: shape[i] for name, i in obj["coremorph_landmark_vertices"].items()}
+    plane = facespace.mirror_plane(marks)
+    partner = (shape[idx] * w[..., None]).sum(1)
+    sym = 0.5 * (shape + facespace.reflect(partner, plane))
+    out = obj.shape_key_add(name=f"{block_name} symmetric", from_mix=False)
+    out.data.foreach_set("co", sym.reshape(-1))
+    return out

@@ -138,9 +138,7 @@ class COREMORPH_OT_composite(bpy.types.Operator):
             try:
                 info = face_space.build_face_space(obj, result, self.pca_components or None, self.texture_pca,
                                                    scores, self.trait_k or None, self.regions, self.falloff)
-                sym = facespace.symmetrize(result)
-                kb = obj.shape_key_add(name="symmetric", from_mix=False)
-                kb.data.foreach_set("co", sym.reshape(-1))
+                face_space.symmetrize_key(obj, "Basis").name = "symmetric"
             except Exception:
                 bake.remove_object(obj)
                 raise
@@ -235,4 +233,26 @@ class COREMORPH_OT_reset_weights(bpy.types.Operator):
         return {"FINISHED"}
 
 
-CLASSES = (COREMORPH_OT_add_landmarks, COREMORPH_OT_composite, COREMORPH_OT_normalise_weights, COREMORPH_OT_reset_weights)
+class COREMORPH_OT_symmetrize_key(bpy.types.Operator):
+    """Add a copy of the active shape key averaged with its mirror image (Basis: the composite)"""
+
+    bl_idname = "coremorph.symmetrize_key"
+    bl_label = "Symmetrize Key"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        obj = context.active_object
+        if obj is None or obj.type != "MESH" or obj.data.shape_keys is None:
+            self.report({"ERROR"}, "the active object has no shape keys")
+            return {"CANCELLED"}
+        try:
+            kb = face_space.symmetrize_key(obj, obj.active_shape_key.name)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        self.report({"INFO"}, f"added {kb.name}")
+        return {"FINISHED"}
+
+
+CLASSES = (COREMORPH_OT_add_landmarks, COREMORPH_OT_composite, COREMORPH_OT_normalise_weights,
+           COREMORPH_OT_reset_weights, COREMORPH_OT_symmetrize_key)

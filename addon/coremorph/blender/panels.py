@@ -58,13 +58,15 @@ class COREMORPH_PT_faces(bpy.types.Panel):
         row = box.row(align=True)
         row.operator("coremorph.normalise_weights")
         row.operator("coremorph.reset_weights")
+        box.operator("coremorph.symmetrize_key")
         explained = obj.get("coremorph_explained_variance")
         if explained:
             box = self.layout.box()
             box.label(text="PCA (explained variance)")
             for k, e in enumerate(list(explained)[:10]):
                 box.prop(key.key_blocks[f"PC{k + 1}"], "value", text=f"PC{k + 1}  {100 * e:.1f}%", slider=True)
-        traits = [kb for kb in key.key_blocks if kb.name.startswith("trait: ") and not kb.name.endswith(" offset")]
+        traits = [kb for kb in key.key_blocks if kb.name.startswith("trait: ") and "[" not in kb.name
+                  and not kb.name.endswith(" offset")]
         if traits:
             box = self.layout.box()
             box.label(text="Traits (low −1 … +1 high)")
