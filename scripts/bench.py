@@ -31,6 +31,20 @@ def best_of(fn, repeat):
     return min(times)
 
 
+def run_blender_bench(script_name, pattern):
+    """Runs scripts/SCRIPT in background Blender; the regex match of its report, or None."""
+    import re
+    import subprocess
+
+    script = os.path.join(ROOT, "scripts", script_name)
+    run = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python", script],
+                         capture_output=True, text=True)
+    found = re.search(pattern, run.stdout)
+    if not found:
+        print(f"{script_name} failed:\n" + run.stdout[-3000:] + run.stderr[-2000:])
+    return found
+
+
 def wavy_disk(n, radius, waves, amplitude, offset, phase=0.0, squash=1.0):
     th = np.linspace(0, 2 * np.pi, n, endpoint=False) + phase
     r = radius * (1 + amplitude * np.sin(waves * th))
@@ -55,9 +69,6 @@ def bench_grow2d(repeat):
 
 
 def bench_grow3d(repeat):
-    import re
-    import subprocess
-
     from coremorph import _native, primitives
 
     a = primitives.uv_sphere(1.0, rings=158, segments=316)
@@ -68,12 +79,8 @@ def bench_grow3d(repeat):
     for method in ("perimeter", "projection"):
         t = best_of(lambda: coremorph.morph_meshes(a, b, method=method), repeat)
         print(f"morph_meshes {method:<10}: {t * 1e3:.0f} ms = {t / baseline:.2f}x the Booleans (target <= 1.5x)")
-    script = os.path.join(ROOT, "scripts", "bench_bake_blender.py")
-    run = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python", script],
-                         capture_output=True, text=True)
-    found = re.search(r"BAKE vertices=(\d+) keys_per_piece=(\[[^]]*\]) seconds=([\d.]+)", run.stdout)
+    found = run_blender_bench("bench_bake_blender.py", r"BAKE vertices=(\d+) keys_per_piece=(\[[^]]*\]) seconds=([\d.]+)")
     if not found:
-        print("Blender bake benchmark failed:\n" + run.stdout[-2000:] + run.stderr[-2000:])
         return
     v, keys, secs = found.groups()
     print(f"Blender write: {v} vertices, shape keys per piece {keys}: {float(secs) * 1e3:.0f} ms (target < 1000 ms)")
@@ -93,15 +100,9 @@ def bench_composite(repeat):
 
 
 def bench_facespace(repeat):
-    import re
-    import subprocess
-
-    script = os.path.join(ROOT, "scripts", "bench_facespace_blender.py")
-    run = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python", script],
-                         capture_output=True, text=True)
-    found = re.search(r"FACESPACE vertices=(\d+) keys=(\d+) nonzero=(\d+) median_ms=([\d.]+) build_s=([\d.]+)", run.stdout)
+    found = run_blender_bench("bench_facespace_blender.py",
+                              r"FACESPACE vertices=(\d+) keys=(\d+) nonzero=(\d+) median_ms=([\d.]+) build_s=([\d.]+)")
     if not found:
-        print("face-space benchmark failed:\n" + run.stdout[-3000:] + run.stderr[-2000:])
         return
     v, k, nz, ms, build = found.groups()
     print(f"facespace: Composite of 15 faces, {v} vertices, {k} shape keys ({nz} non-zero); built in {build} s")

@@ -50,20 +50,25 @@ def top_camera(scene, center, ortho_scale):
     return cam
 
 
+def _render(scene, path):
+    """Renders the scene to path and returns its pixels (H, W, 4) float, bottom row first."""
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    img = bpy.data.images.load(path)
+    w, h = img.size
+    px = np.empty(w * h * 4, np.float32)
+    img.pixels.foreach_get(px)
+    bpy.data.images.remove(img)
+    return px.reshape(h, w, 4)
+
+
 def render_contact_sheet(scene, frames, path, tmp_dir):
     """Renders each frame and writes them side by side to `path` (PNG)."""
     os.makedirs(tmp_dir, exist_ok=True)
     tiles = []
     for k, frame in enumerate(frames):
         scene.frame_set(int(frame))
-        scene.render.filepath = os.path.join(tmp_dir, f"frame_{k:02d}.png")
-        bpy.ops.render.render(write_still=True)
-        img = bpy.data.images.load(scene.render.filepath)
-        w, h = img.size
-        px = np.empty(w * h * 4, np.float32)
-        img.pixels.foreach_get(px)
-        tiles.append(px.reshape(h, w, 4))
-        bpy.data.images.remove(img)
+        tiles.append(_render(scene, os.path.join(tmp_dir, f"frame_{k:02d}.png")))
     _save_row(tiles, path)
 
 
@@ -74,14 +79,7 @@ def render_objects(scene, objects, path, tmp_dir):
     for k, shown in enumerate(objects):
         for o in objects:
             o.hide_render = o is not shown
-        scene.render.filepath = os.path.join(tmp_dir, f"object_{k:02d}.png")
-        bpy.ops.render.render(write_still=True)
-        img = bpy.data.images.load(scene.render.filepath)
-        w, h = img.size
-        px = np.empty(w * h * 4, np.float32)
-        img.pixels.foreach_get(px)
-        tiles.append(px.reshape(h, w, 4))
-        bpy.data.images.remove(img)
+        tiles.append(_render(scene, os.path.join(tmp_dir, f"object_{k:02d}.png")))
     _save_row(tiles, path)
 
 

@@ -30,6 +30,13 @@ def _as_points(name: str, value, dim: int) -> np.ndarray:
     return np.ascontiguousarray(arr)
 
 
+def _times(times) -> np.ndarray:
+    ts = np.asarray(times, dtype=np.float64).reshape(-1)
+    if not np.all(np.isfinite(ts)):
+        raise ValueError("times must be finite numbers")
+    return ts
+
+
 def _check_choice(name: str, value: str, choices) -> str:
     if value not in choices:
         raise ValueError(f"unknown {name} {value!r} (expected one of: {', '.join(choices)})")
@@ -68,10 +75,7 @@ class PolygonMorph:
 
     def sample(self, times) -> np.ndarray:
         """Frames at the given times: (T, K, 2). Each vertex moves at constant speed on its path."""
-        ts = np.asarray(times, dtype=np.float64).reshape(-1)
-        if not np.all(np.isfinite(ts)):
-            raise ValueError("times must be finite numbers")
-        return self._native.sample(ts, self.interpolation)
+        return self._native.sample(_times(times), self.interpolation)
 
     def __repr__(self) -> str:
         return f"<PolygonMorph {self.method} K={self.vertex_count} {self.info}>"
@@ -144,10 +148,7 @@ class MeshPiece:
 
     def sample(self, times) -> np.ndarray:
         """Vertex positions at the given times: (T, K, 3)."""
-        ts = np.asarray(times, dtype=np.float64).reshape(-1)
-        if not np.all(np.isfinite(ts)):
-            raise ValueError("times must be finite numbers")
-        return self._native.sample(ts, self.interpolation)
+        return self._native.sample(_times(times), self.interpolation)
 
     def is_visible(self, t: float) -> bool:
         return self.visible[0] <= t <= self.visible[1]

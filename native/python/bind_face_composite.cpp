@@ -89,23 +89,14 @@ void bind_face_composite(py::module_& m) {
     opt.warp = {warp[0], warp[1], warp[2]};
     if (view) opt.view_direction = Vec3{(*view)[0], (*view)[1], (*view)[2]};
     opt.texture = texture;
-    std::optional<py::error_already_set> callback_error;
-    if (progress)
-      opt.progress = [&](double f) {
-        py::gil_scoped_acquire gil;
-        if (callback_error) return;
-        try {
-          (*progress)(f);
-        } catch (py::error_already_set& e) {
-          callback_error = std::move(e);
-        }
-      };
+    ProgressBridge bridge(std::move(progress));
+    opt.progress = bridge.callback();
     CompositeResult r;
     {
       py::gil_scoped_release release;
       r = composite(scans, segments, super ? &*super : nullptr, opt);
     }
-    if (callback_error) throw std::move(*callback_error);
+    bridge.rethrow_if_failed();
     py::dict out;
     out["vertices"] = from_vec3(r.vertices);
     out["supermesh_vertices"] = from_vec3(r.supermesh_vertices);

@@ -43,6 +43,14 @@ TriangleMesh to_mesh(const py::tuple& vf, const std::string& what) {
   return m;
 }
 
+std::vector<Vec3> to_points3(const DoubleArray& queries) {
+  check_shape(queries, 3, "queries");
+  std::vector<Vec3> q(std::size_t(queries.shape(0)));
+  auto r = queries.unchecked<2>();
+  for (py::ssize_t i = 0; i < queries.shape(0); ++i) q[std::size_t(i)] = {r(i, 0), r(i, 1), r(i, 2)};
+  return q;
+}
+
 py::array_t<std::int32_t> faces_array(const std::vector<Tri>& faces) {
   py::array_t<std::int32_t> out({py::ssize_t(faces.size()), py::ssize_t(3)});
   auto o = out.mutable_unchecked<2>();
@@ -95,36 +103,21 @@ void bind_mesh_morph(py::module_& m) {
     if (edge_length && !(*edge_length > 0)) throw InputError("edge_length must be a positive number");
     opt.edge_length = edge_length.value_or(0.0);
     TriangleMesh a = to_mesh(source, "source"), b = to_mesh(target, "target");
-    // The callback runs with the GIL re-acquired; a Python error in it stops further calls
-    // and is raised once the native work has unwound cleanly.
-    std::optional<py::error_already_set> callback_error;
-    if (progress) {
-      opt.progress = [&](double f) {
-        py::gil_scoped_acquire gil;
-        if (callback_error) return;
-        try {
-          (*progress)(f);
-        } catch (py::error_already_set& e) {
-          callback_error = std::move(e);
-        }
-      };
-    }
+    ProgressBridge bridge(std::move(progress));
+    opt.progress = bridge.callback();
     MeshMorph result;
     {
       py::gil_scoped_release release;
       result = morph_meshes(a, b, opt);
     }
-    if (callback_error) throw std::move(*callback_error);
+    bridge.rethrow_if_failed();
     return result;
   }, py::arg("source"), py::arg("target"), py::arg("method") = "perimeter", py::arg("edge_length") = py::none(),
      py::arg("progress") = py::none(), "Growth morph between closed triangle meshes (V,F) pairs.");
 
   m.def("closest_points", [](const py::tuple& mesh, const DoubleArray& queries) {
     TriangleMesh tm = to_mesh(mesh, "mesh");
-    check_shape(queries, 3, "queries");
-    std::vector<Vec3> q(std::size_t(queries.shape(0)));
-    auto r = queries.unchecked<2>();
-    for (py::ssize_t i = 0; i < queries.shape(0); ++i) q[std::size_t(i)] = {r(i, 0), r(i, 1), r(i, 2)};
+    std::vector<Vec3> q = to_points3(queries);
     std::vector<Vec3> out;
     {
       py::gil_scoped_release release;
@@ -137,10 +130,7 @@ void bind_mesh_morph(py::module_& m) {
 
   m.def("points_inside", [](const py::tuple& mesh, const DoubleArray& queries) {
     TriangleMesh tm = to_mesh(mesh, "mesh");
-    check_shape(queries, 3, "queries");
-    std::vector<Vec3> q(std::size_t(queries.shape(0)));
-    auto r = queries.unchecked<2>();
-    for (py::ssize_t i = 0; i < queries.shape(0); ++i) q[std::size_t(i)] = {r(i, 0), r(i, 1), r(i, 2)};
+    std::vector<Vec3> q = to_points3(queries);
     std::vector<char> inside;
     {
       py::gil_scoped_release release;

@@ -10,6 +10,7 @@ from mathutils import Vector
 
 from .. import faces as facemod
 from .. import facespace, synthetic
+from .operator_base import ReportingOperator
 from . import bake, face_objects, face_space
 
 
@@ -72,7 +73,7 @@ class COREMORPH_OT_add_landmarks(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class COREMORPH_OT_composite(bpy.types.Operator):
+class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
     """Average the selected textured faces (the active one is the reference) into a Composite object with one shape key per face"""
 
     bl_idname = "coremorph.composite"
@@ -93,17 +94,6 @@ class COREMORPH_OT_composite(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         return context.mode == "OBJECT" and context.active_object is not None
-
-    def execute(self, context):
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
-        try:
-            return self._run(context, wm)
-        except ValueError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        finally:
-            wm.progress_end()
 
     def _run(self, context, wm):
         ref = context.active_object

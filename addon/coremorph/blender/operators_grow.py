@@ -7,6 +7,7 @@ import numpy as np
 import bpy
 
 from .. import api
+from .operator_base import ReportingOperator
 from . import bake, properties, shapes2d, solids
 
 AUTO_KEY_LIMIT = 120
@@ -21,7 +22,7 @@ def _inputs(context):
 
 
 @properties.grow_settings
-class COREMORPH_OT_grow(bpy.types.Operator):
+class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
     """Grow the selected shape into the active one: parts outside the common core are absorbed into it or grow out of it"""
 
     bl_idname = "coremorph.grow"
@@ -39,17 +40,6 @@ class COREMORPH_OT_grow(bpy.types.Operator):
             if prop.identifier != "rna_type" and not self.properties.is_property_set(prop.identifier):
                 setattr(self, prop.identifier, getattr(settings, prop.identifier))
         return self.execute(context)
-
-    def execute(self, context):
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
-        try:
-            return self._run(context, wm)
-        except ValueError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        finally:
-            wm.progress_end()
 
     def _frame_range(self, scene):
         if self.use_scene_range:
