@@ -1,11 +1,14 @@
-"""Type stub for the compiled coremorph._native module (see native/python/)."""
+"""Type stub for the compiled coremorph._native module (see native/python/).
 
-from typing import Optional, Tuple
+Use the coremorph package (api.py, faces.py, facespace.py): it validates and documents."""
+
+from typing import Callable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 class InputError(ValueError): ...
 
+# 2D growth morph ------------------------------------------------------------------------
 class PolygonMorph:
     @property
     def vertex_count(self) -> int: ...
@@ -19,3 +22,41 @@ class PolygonMorph:
 def morph_polygons(
     source: np.ndarray, target: np.ndarray, method: str = "perimeter", spacing: Optional[float] = None
 ) -> PolygonMorph: ...
+
+# 3D growth morph ------------------------------------------------------------------------
+Mesh = Tuple[np.ndarray, np.ndarray]  # vertices (V,3) float64, triangles (F,3) int64
+
+class MeshPiece:
+    faces: np.ndarray  # (F,3) int32
+    visible: Tuple[float, float]
+    vertex_count: int
+    topological_distance: np.ndarray  # (K,) int32
+    def sample(self, times: np.ndarray, interpolation: str = "linear") -> np.ndarray:
+        """Positions (T, K, 3) float64."""
+
+class MeshMorph:
+    pieces: List[MeshPiece]
+    repairs: List[str]
+    info: dict
+
+def morph_meshes(source: Mesh, target: Mesh, method: str = "perimeter", edge_length: Optional[float] = None,
+                 progress: Optional[Callable[[float], None]] = None) -> MeshMorph: ...
+def read_mesh(path: str) -> Mesh: ...
+def closest_points(mesh: Mesh, queries: np.ndarray) -> np.ndarray: ...
+def points_inside(mesh: Mesh, queries: np.ndarray) -> np.ndarray: ...
+def self_intersecting_pairs(mesh: Mesh) -> int: ...
+def boolean_operations_seconds(source: Mesh, target: Mesh) -> float: ...
+
+# Face composites ------------------------------------------------------------------------
+def composite(faces: list, segments: Sequence[Tuple[int, int]], supermesh: Optional[dict], reference: int,
+              weights: Sequence[float], warp: Tuple[float, float, float], view: Optional[Tuple[float, float, float]],
+              texture: bool, progress: Optional[Callable[[float], None]]) -> dict: ...
+def warp_image(image: np.ndarray, src_segments: Sequence[Tuple[float, float, float, float]],
+               dst_segments: Sequence[Tuple[float, float, float, float]], width: int, height: int,
+               warp: Tuple[float, float, float], field_step: int = 0) -> np.ndarray: ...
+def similarity(source: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """(3, 4) [sR | t]."""
+def read_image(path: str) -> np.ndarray: ...
+def write_image(path: str, image: np.ndarray) -> None: ...
+def pca(samples: np.ndarray, components: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(mean (d,), components (k, d), stddev (k,), explained (k,))."""
