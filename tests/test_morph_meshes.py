@@ -186,3 +186,26 @@ def test_inputs_are_not_modified():
     coremorph.morph_meshes(a, b, edge_length=0.2)
     for x, y in zip((*a, *b), copies):
         np.testing.assert_array_equal(x, y)
+
+
+def test_duplicate_vertices_are_welded_and_reported():
+    v, f = primitives.box(divisions=2)
+    soup_v = v[f].reshape(-1, 3)  # every triangle with its own three vertices, as in STL
+    soup_f = np.arange(len(soup_v)).reshape(-1, 3)
+    ball = primitives.uv_sphere(1.0, center=(1, 0, 0), rings=10, segments=20)
+    m = coremorph.morph_meshes((soup_v, soup_f), ball)
+    assert any("merged" in r and "duplicate vert" in r for r in m.repairs)
+    d = measure.bbox_diagonal((v, f), ball)
+    assert measure.hausdorff(m.surface_at(0.0), (v, f), samples=3000) <= 1e-6 * d
+
+
+@pytest.mark.parametrize("scale", [1e-9, 1e9])
+def test_extreme_coordinate_scales(scale):
+    a = primitives.uv_sphere(1.0, rings=10, segments=20)
+    b = primitives.uv_sphere(0.8, center=(0.9, 0.1, 0), rings=10, segments=20)
+    a, b = (a[0] * scale, a[1]), (b[0] * scale, b[1])
+    for method in ("perimeter", "projection"):
+        m = coremorph.morph_meshes(a, b, method=method)
+        d = measure.bbox_diagonal(a, b)
+        assert measure.hausdorff(m.surface_at(0.0), a, samples=2000) <= 1e-6 * d
+        assert measure.hausdorff(m.surface_at(1.0), b, samples=2000) <= 1e-6 * d

@@ -107,7 +107,10 @@ void check_soup(const TriangleMesh& m, const std::string& which) {
     if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || (cx == 0 && cy == 0 && cz == 0)) ++degenerate;
   }
   if (degenerate) throw InputError(which + " mesh has " + count(degenerate, "degenerate face") + " (zero area)");
+}
 
+// Boundary and non-manifold edge counts.
+std::pair<std::size_t, std::size_t> edge_defects(const TriangleMesh& m) {
   // Directed edges as sorted 64-bit keys: closedness, manifoldness and orientation in one pass.
   std::vector<std::uint64_t> keys;
   keys.reserve(3 * m.faces.size());
@@ -125,6 +128,11 @@ void check_soup(const TriangleMesh& m, const std::string& which) {
     if (j - i > 2) ++nonmanifold;
     i = j;
   }
+  return {boundary, nonmanifold};
+}
+
+void check_topology(const TriangleMesh& m, const std::string& which) {
+  auto [boundary, nonmanifold] = edge_defects(m);
   if (boundary) throw InputError(which + " mesh is not closed: " + count(boundary, "boundary edge"));
   if (nonmanifold)
     throw InputError(which + " mesh is not 2-manifold: " + count(nonmanifold, "edge") + " shared by more than two faces");
@@ -272,8 +280,41 @@ TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, dou
 }
 
 namespace {
-Mesh prepare(const TriangleMesh& in, const std::string& which, double edge_length, std::vector<std::string>& repairs) {
-  check_soup(in, which);
+// Safe repair: vertices with bit-identical coordinates become one (STL-style soups give every
+// face its own copies). Unused vertices are dropped. Returns the number merged away.
+std::size_t weld_identical_vertices(TriangleMesh& m) {
+  std::vector<int> order(m.vertices.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return m.vertices[a] < m.vertices[b]; });
+  std::vector<int> remap(m.vertices.size());
+  std::vector<Vec3> kept;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k == 0 || m.vertices[order[k]] != m.vertices[order[k - 1]]) kept.push_back(m.vertices[order[k]]);
+    remap[order[k]] = int(kept.size()) - 1;
+  }
+  std::size_t merged = m.vertices.size() - kept.size();
+  if (merged == 0) return 0;
+  for (Tri& f : m.faces)
+    for (int& i : f) i = remap[i];
+  m.vertices = std::move(kept);
+  return merged;
+}
+}  // namespace
+
+namespace {
+Mesh prepare(const TriangleMesh& input, const std::string& which, double edge_length, std::vector<std::string>& repairs) {
+  check_soup(input, which);  // finite coordinates, index range, degenerate faces
+  TriangleMesh in = input;
+  // An open soup whose vertices repeat (STL style) is welded; a closed one is left alone, so
+  // that touching shells are not fused into a non-manifold mesh.
+  if (edge_defects(in).first > 0) {
+    TriangleMesh welded = in;
+    if (std::size_t merged = weld_identical_vertices(welded); merged > 0 && edge_defects(welded) == std::make_pair<std::size_t, std::size_t>(0, 0)) {
+      in = std::move(welded);
+      repairs.push_back(which + " mesh: merged " + count(merged, "duplicate vertex") + " at identical positions");
+    }
+  }
+  check_topology(in, which);
   std::vector<Point> pts;
   for (const Vec3& v : in.vertices) pts.emplace_back(v[0], v[1], v[2]);
   std::vector<std::vector<std::size_t>> polys;
