@@ -168,3 +168,51 @@ def test_operator_supports_redo():
     # Blender's redo panel undoes and re-executes the operator, which replaces the result;
     # that needs both flags (the undo stack itself is unavailable in background mode).
     assert {"REGISTER", "UNDO"} <= set(bpy.types.COREMORPH_OT_grow.bl_options)
+
+
+def test_the_panel_settings_reach_the_operator():
+    # invoke() (menu, F3) and the panel button copy these options; in background mode Blender
+    # never invokes, so the copy is checked directly, against both property sets.
+    from coremorph.blender import properties
+
+    group = {p.identifier for p in properties.COREMORPH_PG_grow.bl_rna.properties}
+    operator = {p.identifier for p in bpy.ops.coremorph.grow.get_rna_type().properties}
+    assert set(properties.GROW_OPTIONS) <= group and set(properties.GROW_OPTIONS) <= operator
+    assert "name" not in properties.GROW_OPTIONS  # PropertyGroup's own property, not an option
+    settings = bpy.context.scene.coremorph_grow
+    settings.method, settings.shape_keys, settings.hide_inputs = "projection", 3, False
+    target = type("Options", (), {})()
+    properties.copy_grow_options(settings, target)
+    assert (target.method, target.shape_keys, target.hide_inputs) == ("projection", 3, False)
+
+    class Unset:
+        def __init__(self, explicit):
+            self.explicit = explicit
+
+        def is_property_set(self, name):
+            return name in self.explicit
+
+    target.method = "midpoint"
+    properties.copy_grow_options(settings, target, only_unset=Unset({"method"}))
+    assert target.method == "midpoint" and target.shape_keys == 3
+
+
+def test_panels_draw_without_errors():
+    from coremorph.blender import panels
+
+    class Layout:  # records what draw() asks for, as the UI would
+        def __init__(self):
+            self.calls = []
+
+        def __getattr__(self, name):
+            def call(*a, **k):
+                self.calls.append(name)
+                return self if name in ("column", "row", "box") else type("Op", (), {})()
+            return call
+
+    src = mesh_polygon("Square", SQUARE)
+    bpy.context.view_layer.objects.active = src
+    for cls in (panels.COREMORPH_PT_grow, panels.COREMORPH_PT_faces):
+        holder = type("P", (), {"layout": Layout()})()
+        cls.draw(holder, bpy.context)
+        assert "operator" in holder.layout.calls

@@ -18,3 +18,15 @@ class ReportingOperator:
             return {"CANCELLED"}
         finally:
             wm.progress_end()
+
+
+def active_object(context):
+    """The active object; the view layer's when the context has none (scripts at startup)."""
+    obj = getattr(context, "active_object", None)
+    return obj if obj is not None else context.view_layer.objects.active
+
+
+def selected_objects(context):
+    """The selected objects, from the view layer when the context has no selection list."""
+    sel = getattr(context, "selected_objects", None)
+    return list(sel) if sel is not None else [o for o in context.view_layer.objects if o.select_get()]

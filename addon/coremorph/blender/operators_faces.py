@@ -10,7 +10,7 @@ from mathutils import Vector
 
 from .. import faces as facemod
 from .. import facespace, synthetic
-from .operator_base import ReportingOperator
+from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, face_objects, face_space
 
 
@@ -23,10 +23,10 @@ class COREMORPH_OT_add_landmarks(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return context.active_object is not None and context.active_object.type == "MESH"
+        return active_object(context) is not None and active_object(context).type == "MESH"
 
     def execute(self, context):
-        obj = context.active_object
+        obj = active_object(context)
         try:
             existing = face_objects.landmark_empties(obj)
         except ValueError as exc:
@@ -93,11 +93,11 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return context.mode == "OBJECT" and context.active_object is not None
+        return getattr(context, "mode", "OBJECT") == "OBJECT" and active_object(context) is not None
 
     def _run(self, context, wm):
-        ref = context.active_object
-        objs = [ref] + sorted((o for o in context.selected_objects if o is not ref and o.type == "MESH"), key=lambda o: o.name)
+        ref = active_object(context)
+        objs = [ref] + sorted((o for o in selected_objects(context) if o is not ref and o.type == "MESH"), key=lambda o: o.name)
         if len(objs) < 2:
             raise ValueError("select at least 2 face meshes (the active one is the reference)")
         depsgraph = context.evaluated_depsgraph_get()
@@ -134,7 +134,7 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
                 raise
             explained = ", ".join(f"{100 * e:.0f}%" for e in info["explained"][:5])
             self.report({"INFO"}, f"PCA explained variance: {explained}")
-        for o in context.selected_objects:
+        for o in selected_objects(context):
             o.select_set(False)
         obj.select_set(True)
         context.view_layer.objects.active = obj
@@ -195,7 +195,7 @@ class COREMORPH_OT_normalise_weights(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     def execute(self, context):
-        keys = _face_keys(context.active_object)
+        keys = _face_keys(active_object(context))
         total = sum(kb.value for kb in keys)
         if not keys or total <= 0:
             self.report({"ERROR"}, "no face key has a positive value to normalise")
@@ -213,7 +213,7 @@ class COREMORPH_OT_reset_weights(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     def execute(self, context):
-        obj = context.active_object
+        obj = active_object(context)
         if obj is None or obj.type != "MESH" or obj.data.shape_keys is None:
             self.report({"ERROR"}, "the active object has no shape keys")
             return {"CANCELLED"}
@@ -231,7 +231,7 @@ class COREMORPH_OT_symmetrize_key(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     def execute(self, context):
-        obj = context.active_object
+        obj = active_object(context)
         if obj is None or obj.type != "MESH" or obj.data.shape_keys is None:
             self.report({"ERROR"}, "the active object has no shape keys")
             return {"CANCELLED"}

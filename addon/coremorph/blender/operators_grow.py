@@ -7,21 +7,21 @@ import numpy as np
 import bpy
 
 from .. import api
-from .operator_base import ReportingOperator
+from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, properties, shapes2d, solids
 
 AUTO_KEY_LIMIT = 120
 
 
 def _inputs(context):
-    target = context.active_object
-    others = [o for o in context.selected_objects if o is not target]
+    target = active_object(context)
+    others = [o for o in selected_objects(context) if o is not target]
     if target is None or not target.select_get() or len(others) != 1:
         raise ValueError("select exactly two objects: the source, then the target (active)")
     return others[0], target
 
 
-@properties.grow_settings
+@properties.grow_operator_options
 class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
     """Grow the selected shape into the active one: parts outside the common core are absorbed into it or grow out of it"""
 
@@ -32,13 +32,10 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return context.mode == "OBJECT" and context.active_object is not None and len(context.selected_objects) == 2
+        return getattr(context, "mode", "OBJECT") == "OBJECT" and active_object(context) is not None and len(selected_objects(context)) == 2
 
     def invoke(self, context, event):
-        settings = context.scene.coremorph_grow
-        for prop in settings.bl_rna.properties:
-            if prop.identifier != "rna_type" and not self.properties.is_property_set(prop.identifier):
-                setattr(self, prop.identifier, getattr(settings, prop.identifier))
+        properties.copy_grow_options(context.scene.coremorph_grow, self, only_unset=self.properties)
         return self.execute(context)
 
     def _frame_range(self, scene):
@@ -101,7 +98,7 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
             for o in (source, target):
                 o.hide_set(True)
                 o.hide_render = True
-        for o in context.selected_objects:
+        for o in selected_objects(context):
             o.select_set(False)
         for obj in objects:
             obj.select_set(True)

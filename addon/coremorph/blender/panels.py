@@ -2,6 +2,7 @@
 
 import bpy
 
+from . import properties
 from .operators_grow import COREMORPH_OT_grow
 
 
@@ -28,9 +29,7 @@ class COREMORPH_PT_grow(bpy.types.Panel):
         sub.prop(settings, "frame_end")
         col.prop(settings, "hide_inputs")
         op = col.operator(COREMORPH_OT_grow.bl_idname, icon="MOD_SIMPLEDEFORM")
-        for prop in settings.bl_rna.properties:
-            if prop.identifier != "rna_type":
-                setattr(op, prop.identifier, getattr(settings, prop.identifier))
+        properties.copy_grow_options(settings, op)
 
 
 class COREMORPH_PT_faces(bpy.types.Panel):
@@ -42,11 +41,11 @@ class COREMORPH_PT_faces(bpy.types.Panel):
 
     def draw(self, context):
         col = self.layout.column()
-        col.label(text="Landmarks: child empties of each face")
+        col.label(text="Landmarks: child empties")
         col.operator("coremorph.add_landmarks", icon="EMPTY_AXIS")
-        col.label(text="Select faces; the active one is the reference")
+        col.label(text="Active face = reference")
         col.operator("coremorph.composite", icon="USER")
-        obj = context.active_object
+        obj = getattr(context, "active_object", None)
         key = obj.data.shape_keys if obj is not None and obj.type == "MESH" else None
         if key is None or "coremorph_faces" not in obj:
             return

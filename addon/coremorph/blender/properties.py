@@ -14,22 +14,45 @@ INTERPOLATION_ITEMS = [
 ]
 
 
-def grow_settings(holder):
-    """The growth-morph option properties, shared by the PropertyGroup and the operator."""
-    holder.__annotations__.update(
-        method=EnumProperty(name="Method", items=METHOD_ITEMS, default="perimeter"),
-        interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="linear"),
+GROW_OPTIONS = ("method", "interpolation", "spacing", "use_scene_range", "frame_start", "frame_end",
+                "shape_keys", "hide_inputs")
+
+
+def copy_grow_options(source, target, only_unset=None):
+    """Copies the growth-morph options (not PropertyGroup's own `name`) from source to target;
+    with only_unset (an operator's properties), only those the caller did not set."""
+    for name in GROW_OPTIONS:
+        if only_unset is None or not only_unset.is_property_set(name):
+            setattr(target, name, getattr(source, name))
+
+
+def _grow_options(extra):
+    return dict(
+        method=EnumProperty(name="Method", items=METHOD_ITEMS, default="perimeter", **extra),
+        interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="linear", **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
-                              description="Resample outlines to this vertex spacing (0: off)"),
+                              description="Resample outlines to this vertex spacing (0: off)", **extra),
         use_scene_range=BoolProperty(name="Scene Range", default=True,
-                                     description="Animate over the scene's frame range"),
-        frame_start=IntProperty(name="Start", default=1, min=0),
-        frame_end=IntProperty(name="End", default=100, min=1),
+                                     description="Animate over the scene's frame range", **extra),
+        frame_start=IntProperty(name="Start", default=1, min=0, **extra),
+        frame_end=IntProperty(name="End", default=100, min=1, **extra),
         shape_keys=IntProperty(name="Shape Keys", default=0, min=0, max=1000,
-                               description="Number of shape keys (0: one per frame, up to 120)"),
+                               description="Number of shape keys (0: one per frame, up to 120)", **extra),
         hide_inputs=BoolProperty(name="Hide Inputs", default=True,
-                                 description="Hide the source and target in the viewport and render"),
+                                 description="Hide the source and target in the viewport and render", **extra),
     )
+
+
+def grow_settings(holder):
+    """The growth-morph options as properties of the sidebar's PropertyGroup."""
+    holder.__annotations__.update(_grow_options({}))
+    return holder
+
+
+def grow_operator_options(holder):
+    """The same options on the operator. SKIP_SAVE: an invocation starts from the panel's
+    settings, not from the last call, and is_property_set() means "passed explicitly"."""
+    holder.__annotations__.update(_grow_options({"options": {"SKIP_SAVE"}}))
     return holder
 
 
