@@ -102,14 +102,13 @@ def scene_with_camera(size=48):
 
 
 def render_pixels(scene, path):
-    scene.render.filepath = path
-    bpy.ops.render.render(write_still=True)
-    img = bpy.data.images.load(path)
-    w, h = img.size
-    px = np.empty(w * h * 4, np.float32)
-    img.pixels.foreach_get(px)
-    bpy.data.images.remove(img)
-    return px.reshape(h, w, 4)
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts"))
+    import render_sheet
+
+    return render_sheet._render(scene, path)
 
 
 def test_face_space_keys_groups_traits_and_live_texture(tmp_path):
@@ -209,3 +208,20 @@ def test_any_face_key_can_be_symmetrized_exactly_on_a_symmetric_supermesh():
     assert np.abs(facespace.reflect(sym, plane)[idx[:, 0]] - sym).max() <= 1e-5 * size
     with pytest.raises(ValueError, match="no shape key"):
         face_space.symmetrize_key(comp, "face: Nobody")
+
+
+def test_weight_operators_normalise_reset_and_report():
+    objs, _ = face_objects_in_scene(3)
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite(face_space=False) == {"FINISHED"}
+    comp = bpy.data.objects["Composite"]
+    keys = comp.data.shape_keys.key_blocks
+    keys["face: Face0"].value, keys["face: Face1"].value = 0.6, 0.9
+    assert bpy.ops.coremorph.normalise_weights() == {"FINISHED"}
+    assert abs(keys["face: Face0"].value + keys["face: Face1"].value - 1.0) < 1e-6
+    assert bpy.ops.coremorph.reset_weights() == {"FINISHED"}
+    assert all(kb.value == 0 for kb in keys[1:])
+    with pytest.raises(RuntimeError, match="no face key has a positive value"):
+        bpy.ops.coremorph.normalise_weights()
+    with pytest.raises(RuntimeError, match="no mirror map"):
+        bpy.ops.coremorph.symmetrize_key()

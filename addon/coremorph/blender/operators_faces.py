@@ -187,59 +187,54 @@ def _face_keys(obj):
     return [kb for kb in key.key_blocks if kb.name.startswith("face: ") and "[" not in kb.name]
 
 
-class COREMORPH_OT_normalise_weights(bpy.types.Operator):
+def _shape_keys(context):
+    obj = active_object(context)
+    if obj is None or obj.type != "MESH" or obj.data.shape_keys is None:
+        raise ValueError("the active object has no shape keys")
+    return obj
+
+
+class COREMORPH_OT_normalise_weights(ReportingOperator, bpy.types.Operator):
     """Scale the face keys of the active Composite so that their values sum to 1"""
 
     bl_idname = "coremorph.normalise_weights"
     bl_label = "Normalise Weights"
     bl_options = {"REGISTER", "UNDO"}
 
-    def execute(self, context):
-        keys = _face_keys(active_object(context))
+    def _run(self, context, wm):
+        keys = _face_keys(_shape_keys(context))
         total = sum(kb.value for kb in keys)
         if not keys or total <= 0:
-            self.report({"ERROR"}, "no face key has a positive value to normalise")
-            return {"CANCELLED"}
+            raise ValueError("no face key has a positive value to normalise")
         for kb in keys:
             kb.value = kb.value / total
         return {"FINISHED"}
 
 
-class COREMORPH_OT_reset_weights(bpy.types.Operator):
+class COREMORPH_OT_reset_weights(ReportingOperator, bpy.types.Operator):
     """Set every key of the active Composite to 0: the average face"""
 
     bl_idname = "coremorph.reset_weights"
     bl_label = "Reset to Average"
     bl_options = {"REGISTER", "UNDO"}
 
-    def execute(self, context):
-        obj = active_object(context)
-        if obj is None or obj.type != "MESH" or obj.data.shape_keys is None:
-            self.report({"ERROR"}, "the active object has no shape keys")
-            return {"CANCELLED"}
-        for kb in obj.data.shape_keys.key_blocks[1:]:
+    def _run(self, context, wm):
+        for kb in _shape_keys(context).data.shape_keys.key_blocks[1:]:
             if not kb.name.endswith(" offset"):  # driven
                 kb.value = 0.0
         return {"FINISHED"}
 
 
-class COREMORPH_OT_symmetrize_key(bpy.types.Operator):
+class COREMORPH_OT_symmetrize_key(ReportingOperator, bpy.types.Operator):
     """Add a copy of the active shape key averaged with its mirror image (Basis: the composite)"""
 
     bl_idname = "coremorph.symmetrize_key"
     bl_label = "Symmetrize Key"
     bl_options = {"REGISTER", "UNDO"}
 
-    def execute(self, context):
-        obj = active_object(context)
-        if obj is None or obj.type != "MESH" or obj.data.shape_keys is None:
-            self.report({"ERROR"}, "the active object has no shape keys")
-            return {"CANCELLED"}
-        try:
-            kb = face_space.symmetrize_key(obj, obj.active_shape_key.name)
-        except ValueError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
+    def _run(self, context, wm):
+        obj = _shape_keys(context)
+        kb = face_space.symmetrize_key(obj, obj.active_shape_key.name)
         self.report({"INFO"}, f"added {kb.name}")
         return {"FINISHED"}
 
