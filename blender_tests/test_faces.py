@@ -81,14 +81,19 @@ def test_a_missing_landmark_is_named_and_leaves_the_file_unchanged():
     assert file_digest() == before
 
 
+def render_sheet_module():
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts"))
+    import render_sheet
+
+    return render_sheet
+
+
 def scene_with_camera(size=48):
     scene = bpy.context.scene
-    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    cam.data.type = "ORTHO"
-    cam.data.ortho_scale = 19.0
-    cam.location = (0, -0.5, 60)
-    scene.collection.objects.link(cam)
-    scene.camera = cam
+    render_sheet_module().top_camera(scene, center=(0, -0.5), ortho_scale=19.0, height=60)
     world = bpy.data.worlds.new("World")
     scene.world = world
     world.use_nodes = True
@@ -102,13 +107,7 @@ def scene_with_camera(size=48):
 
 
 def render_pixels(scene, path):
-    import os
-    import sys
-
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts"))
-    import render_sheet
-
-    return render_sheet._render(scene, path)
+    return render_sheet_module()._render(scene, path)
 
 
 def test_face_space_keys_groups_traits_and_live_texture(tmp_path):

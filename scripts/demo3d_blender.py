@@ -15,7 +15,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
 sys.path.insert(0, HERE)
 
-import coremorph  # noqa: E402
 import render_sheet  # noqa: E402
 from coremorph import primitives  # noqa: E402
 
@@ -40,10 +39,7 @@ def principled(name, rgb, roughness=0.45):
 
 
 def build_scene():
-    bpy.ops.wm.read_homefile(use_empty=True)
-    coremorph.register()
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, 48
+    scene = render_sheet.fresh_scene(1, 48)
     pairs = [
         ("perimeter", primitives.uv_sphere(rings=32, segments=64), primitives.sphere_with_horn(rings=32, segments=64), (0, 0, 0)),
         ("projection", primitives.uv_sphere(rings=32, segments=64), primitives.sphere_with_horn(rings=32, segments=64), (0, 0, -3.6)),

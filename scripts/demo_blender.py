@@ -14,7 +14,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
 sys.path.insert(0, HERE)
 
-import coremorph  # noqa: E402
 import render_sheet  # noqa: E402
 
 FONT = "/usr/share/fonts/truetype/dejavu/DejaVuSerif.ttf"
@@ -35,10 +34,7 @@ def text_object(body, font, y, material, name):
 
 
 def build_scene():
-    bpy.ops.wm.read_homefile(use_empty=True)
-    coremorph.register()
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, 48
+    scene = render_sheet.fresh_scene(1, 48)
     font = bpy.data.fonts.load(FONT)
     blue = render_sheet.emission_material("Growth", (0.08, 0.25, 0.75))
     grey = render_sheet.emission_material("Label", (0.45, 0.45, 0.45))

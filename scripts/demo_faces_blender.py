@@ -16,7 +16,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
 sys.path.insert(0, HERE)
 
-import coremorph  # noqa: E402
 import render_sheet  # noqa: E402
 from coremorph import synthetic  # noqa: E402
 from coremorph.blender import face_objects  # noqa: E402
@@ -30,9 +29,7 @@ def main():
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
 
-    bpy.ops.wm.read_homefile(use_empty=True)
-    coremorph.register()
-    scene = bpy.context.scene
+    scene = render_sheet.fresh_scene()
     faces = [face_objects.create_face_object(f"Face{k}", synthetic.face(k, strength=1.5, subdivisions=3, texture_size=512),
                                              scene.collection) for k in range(6)]
     for o in bpy.context.view_layer.objects:
@@ -50,12 +47,7 @@ def main():
     sun.data.energy = 3.0
     sun.rotation_euler = (math.radians(-20), math.radians(15), 0)
     scene.collection.objects.link(sun)
-    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    cam.data.type = "ORTHO"
-    cam.data.ortho_scale = 19.0
-    cam.location = (0, -0.5, 60)
-    scene.collection.objects.link(cam)
-    scene.camera = cam
+    render_sheet.top_camera(scene, center=(0, -0.5), ortho_scale=19.0, height=60)
     render_sheet.setup_cycles(scene, width=240, height=280, samples=16)
     bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "demo_composite.blend"))
     render_sheet.render_objects(scene, faces[:4] + [composite], os.path.join(out, "demo_composite.png"),

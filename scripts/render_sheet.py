@@ -40,11 +40,23 @@ def emission_material(name, rgb):
     return mat
 
 
-def top_camera(scene, center, ortho_scale):
+def fresh_scene(frame_start=1, frame_end=48):
+    """An empty file with the add-on registered and the given frame range."""
+    import coremorph
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    coremorph.register()
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = frame_start, frame_end
+    return scene
+
+
+def top_camera(scene, center, ortho_scale, height=10.0):
+    """An orthographic camera looking down −Z at (center, height)."""
     cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     cam.data.type = "ORTHO"
     cam.data.ortho_scale = ortho_scale
-    cam.location = (center[0], center[1], 10.0)
+    cam.location = (center[0], center[1], height)
     scene.collection.objects.link(cam)
     scene.camera = cam
     return cam
