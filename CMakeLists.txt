@@ -10,6 +10,7 @@ endif()
 
 option(COREMORPH_PYTHON "Build the _native Python module" ON)
 option(COREMORPH_TESTS "Build the GoogleTest suite" ON)
+option(COREMORPH_FUZZ "Build the libFuzzer targets (needs clang; scripts/fuzz.sh)" OFF)
 
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -24,6 +25,7 @@ add_library(coremorph_core STATIC
   native/src/detail/part_tracks.cpp
   native/src/detail/vertex_track.cpp
   native/src/mesh_morph.cpp
+  native/src/mesh_io.cpp
   native/src/detail/mesh_cgal.cpp
   native/src/detail/piece_tracks.cpp
   native/src/face_composite.cpp
@@ -63,4 +65,25 @@ if(COREMORPH_TESTS)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(coremorph_tests)
+endif()
+
+# Fuzz targets (native/fuzz): with COREMORPH_FUZZ they link libFuzzer; in the normal test build
+# each one replays its seed corpus and every past finding (native/fuzz/regressions) as a test.
+set(COREMORPH_FUZZ_TARGETS polygon_morph mesh_morph mesh_reader face_warp)
+if(COREMORPH_FUZZ)
+  foreach(target ${COREMORPH_FUZZ_TARGETS})
+    add_executable(fuzz_${target} native/fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE coremorph_core)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+elseif(COREMORPH_TESTS)
+  foreach(target ${COREMORPH_FUZZ_TARGETS})
+    add_executable(replay_${target} native/fuzz/fuzz_${target}.cpp native/fuzz/replay_main.cpp)
+    target_link_libraries(replay_${target} PRIVATE coremorph_core)
+    set(inputs ${CMAKE_SOURCE_DIR}/native/fuzz/corpus/${target})
+    if(EXISTS ${CMAKE_SOURCE_DIR}/native/fuzz/regressions/${target})
+      list(APPEND inputs ${CMAKE_SOURCE_DIR}/native/fuzz/regressions/${target})
+    endif()
+    add_test(NAME FuzzReplay.${target} COMMAND replay_${target} ${inputs})
+  endforeach()
 endif()

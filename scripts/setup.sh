@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages coremorph needs, only when some are missing.
 # Runs apt-get update once before installing (a fresh machine has no package lists).
+# Extra packages for optional jobs can be named as arguments (scripts/fuzz.sh adds clang).
 set -euo pipefail
 PACKAGES=(
   build-essential cmake ccache pkg-config
@@ -8,6 +9,7 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-fonttools
   libgtest-dev googletest
   blender fonts-dejavu-core
+  "$@"
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -329,8 +329,6 @@ void MeshPiece::sample(const double* times, std::size_t count, Interpolation int
   helper.join();
 }
 
-TriangleMesh read_mesh(const std::string& path) { return detail::read_soup(path); }
-
 std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {
   return detail::closest_points(mesh, queries);
 }

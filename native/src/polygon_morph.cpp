@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "coremorph/errors.hpp"
+#include "detail/coordinate_range.hpp"
 #include "detail/part_tracks.hpp"
 #include "detail/polygon_core.hpp"
 #include "detail/segment_grid.hpp"
@@ -46,6 +47,14 @@ std::vector<Vec2> validated(const std::vector<Vec2>& in, const std::string& whic
       msg << which << " polygon has a non-finite coordinate at vertex " << i;
       throw InputError(msg.str());
     }
+  if (!in.empty()) {
+    double max_abs = 0, lo_x = in[0].x, hi_x = in[0].x, lo_y = in[0].y, hi_y = in[0].y;
+    for (const Vec2& v : in) {
+      max_abs = std::max({max_abs, std::abs(v.x), std::abs(v.y)});
+      lo_x = std::min(lo_x, v.x), hi_x = std::max(hi_x, v.x), lo_y = std::min(lo_y, v.y), hi_y = std::max(hi_y, v.y);
+    }
+    detail::check_coordinate_range(max_abs, std::max(hi_x - lo_x, hi_y - lo_y), which + " polygon");
+  }
   std::vector<Vec2> p;
   for (const Vec2& v : in)
     if (p.empty() || v.x != p.back().x || v.y != p.back().y) p.push_back(v);
@@ -71,6 +80,14 @@ std::vector<Vec2> validated(const std::vector<Vec2>& in, const std::string& whic
 
 std::vector<Vec2> resampled(const std::vector<Vec2>& p, double h) {
   if (h <= 0) return p;
+  // The count is checked in floating point first: a spacing far below the outline's size would
+  // otherwise overflow the integer piece count or exhaust memory.
+  constexpr double kMaxVertices = 1e7;
+  double total = 0;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) total += std::max(1.0, std::ceil(distance(p[i], p[(i + 1) % n]) / h - 1e-9));
+  if (!(total <= kMaxVertices))
+    throw InputError("spacing " + std::to_string(h) + " would resample the outline into more than 10,000,000 vertices; "
+                     "choose a larger spacing");
   std::vector<Vec2> out;
   for (std::size_t i = 0, n = p.size(); i < n; ++i) {
     Vec2 a = p[i], b = p[(i + 1) % n];
@@ -78,6 +95,16 @@ std::vector<Vec2> resampled(const std::vector<Vec2>& p, double h) {
     for (int k = 0; k < pieces; ++k) out.push_back(lerp(a, b, double(k) / pieces));
   }
   return out;
+}
+
+// Validated, then resampled. CGAL's intersection (detail::intersect) requires simple polygons:
+// on a crossing its sweep dereferences a null node. Resampled points are rounded, so on a
+// sliver they can cross the neighbouring edge; the resampled outline is checked again (found
+// by fuzzing: native/fuzz/regressions/polygon_morph/resampled_sliver_crosses_itself).
+std::vector<Vec2> prepared(const std::vector<Vec2>& in, double spacing, const std::string& which) {
+  std::vector<Vec2> p = resampled(validated(in, which), spacing);
+  if (spacing > 0) detail::check_simple(p, which + " (resampled)");
+  return p;
 }
 
 // The chain of polygon `poly` from position `from` forward to position `to` (positions from
@@ -157,8 +184,8 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
                             const PolygonMorphOptions& options) {
   if (!(options.spacing >= 0) || !std::isfinite(options.spacing))
     throw InputError("spacing must be a finite number ≥ 0");
-  const std::vector<Vec2> A = resampled(validated(source, "source"), options.spacing);
-  const std::vector<Vec2> B = resampled(validated(target, "target"), options.spacing);
+  const std::vector<Vec2> A = prepared(source, options.spacing, "source");
+  const std::vector<Vec2> B = prepared(target, options.spacing, "target");
 
   auto cores = detail::intersect(A, B);
   if (cores.empty()) throw InputError("source and target do not overlap");

@@ -182,3 +182,25 @@ TEST(PolygonMorph, BadInputIsRefusedWithAClearMessage) {
   expect_error([&] { morph_polygons(square, {{0, 0}, {1, 1}, {2, 2}}); }, "zero area");
   expect_error([&] { parse_growth_method("harmonic!"); }, "unknown growth method");
 }
+
+// Fuzzing findings (native/fuzz/regressions/polygon_morph): each was a crash or undefined
+// behaviour before its fix.
+TEST(PolygonMorph, FuzzFindingsAreRefusedCleanly) {
+  std::vector<Vec2> A = {{-8, -8}, {0, 2.000244140625}, {-2, 3}};
+  // A sliver whose resampled points cross its own edge: CGAL's sweep dereferenced null.
+  std::vector<Vec2> sliver = {{0, 0}, {0, 1e-300}, {-8, -8}};
+  PolygonMorphOptions resample;
+  resample.spacing = 0.5;
+  EXPECT_THROW(morph_polygons(A, sliver, resample), InputError);
+  // Coordinates near 1e300: the segment grid's cell index overflowed int.
+  try {
+    morph_polygons({{0, 0}, {1e300, 0}, {0, 1e300}}, A);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("supported are coordinates up to 1e100"), std::string::npos) << e.what();
+  }
+  // A spacing that would need more vertices than memory holds.
+  PolygonMorphOptions fine;
+  fine.spacing = 1e-12;
+  EXPECT_THROW(morph_polygons(A, rect(-4, -4, 0, 0), fine), InputError);
+}

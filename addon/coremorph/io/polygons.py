@@ -30,8 +30,11 @@ def read_polygon(path: str) -> np.ndarray:
     ext = os.path.splitext(path)[1].lower()
     if ext == ".svg":
         return read_svg_polygon(path)
-    with open(path, encoding="utf-8") as fh:
-        text = fh.read()
+    try:
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
     if ext == ".json" or text.lstrip().startswith(("{", "[")):
         try:
             data = json.loads(text)

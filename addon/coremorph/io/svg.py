@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import re
 import xml.etree.ElementTree as ET
-from typing import List
+from typing import List, Optional
 
 import numpy as np
 
@@ -145,7 +145,23 @@ def read_svg_polygon(path: str) -> np.ndarray:
     except ET.ParseError as exc:
         raise ValueError(f"{path}: not a valid SVG file ({exc})") from None
     for el in root.iter():
-        tag = el.tag.rsplit("}", 1)[-1]
+        tag = el.tag.rsplit("}", 1)[-1] if isinstance(el.tag, str) else ""
+        try:
+            pts = _element_points(tag, el)
+        except ValueError as exc:
+            raise ValueError(f"{path}: <{tag}> {exc}") from None
+        if pts is not None:
+            if not np.all(np.isfinite(pts)):
+                raise ValueError(f"{path}: <{tag}> has a non-finite coordinate")
+            if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
+                pts = pts[:-1]
+            return pts * np.array([1.0, -1.0])  # SVG's y axis points down
+    raise ValueError(f"{path}: no closed path, polygon or rect found")
+
+
+def _element_points(tag: str, el) -> Optional[np.ndarray]:
+    """The outline of one path, polygon or rect element, or None (open path, other tags)."""
+    with np.errstate(all="ignore"):  # inf/nan in the file: refused by the caller
         pts = None
         if tag == "path":
             for sub, closed in parse_path(el.get("d", "")):
@@ -160,11 +176,7 @@ def read_svg_polygon(path: str) -> np.ndarray:
             x, y = float(el.get("x", 0)), float(el.get("y", 0))
             w, h = float(el.get("width", 0)), float(el.get("height", 0))
             pts = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]])
-        if pts is not None:
-            if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
-                pts = pts[:-1]
-            return pts * np.array([1.0, -1.0])  # SVG's y axis points down
-    raise ValueError(f"{path}: no closed path, polygon or rect found")
+        return pts
 
 
 def write_filmstrip(path: str, frames: np.ndarray, times, source=None, target=None) -> None:

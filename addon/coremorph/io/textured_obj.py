@@ -26,8 +26,12 @@ def read_textured_obj(path: str) -> dict:
                 continue
             try:
                 if parts[0] == "v":
+                    if len(parts) < 4:
+                        raise ValueError
                     verts.append([float(x) for x in parts[1:4]])
                 elif parts[0] == "vt":
+                    if len(parts) < 3:
+                        raise ValueError
                     uvs.append([float(x) for x in parts[1:3]])
                 elif parts[0] == "f":
                     corners = [c.split("/") for c in parts[1:]]

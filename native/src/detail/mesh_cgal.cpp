@@ -3,13 +3,14 @@
 // CGAL-heavy translation unit of the 3D morph.
 #include "detail/mesh_cgal.hpp"
 
+#include "detail/coordinate_range.hpp"
+
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
@@ -25,6 +26,7 @@
 #include <algorithm>
 #include <exception>
 #include <memory>
+#include <limits>
 #include <thread>
 #include <cstdio>
 #include <cstdlib>
@@ -90,6 +92,16 @@ void check_soup(const TriangleMesh& m, const std::string& which) {
         s << which << " mesh has a non-finite coordinate at vertex " << i;
         throw InputError(s.str());
       }
+  {
+    double max_abs = 0, extent = 0;
+    for (int k = 0; k < 3; ++k) {
+      double lo = m.vertices[0][k], hi = lo;
+      for (const Vec3& v : m.vertices) lo = std::min(lo, v[k]), hi = std::max(hi, v[k]);
+      max_abs = std::max({max_abs, std::abs(lo), std::abs(hi)});
+      extent = std::max(extent, hi - lo);
+    }
+    check_coordinate_range(max_abs, extent, which + " mesh");
+  }
   const int n = int(m.vertices.size());
   std::size_t degenerate = 0;
   for (std::size_t k = 0; k < m.faces.size(); ++k) {
@@ -498,26 +510,6 @@ double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B) 
   auto start = std::chrono::steady_clock::now();
   PMP::corefine_and_compute_boolean_operations(a, b, outputs);
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-TriangleMesh read_soup(const std::string& path) {
-  std::vector<Point> pts;
-  std::vector<std::vector<std::size_t>> polys;
-  bool ok = false;
-  try {
-    ok = CGAL::IO::read_polygon_soup(path, pts, polys);
-  } catch (const std::exception& e) {
-    throw InputError(path + ": cannot read mesh (" + e.what() + ")");
-  }
-  if (!ok) throw InputError(path + ": cannot read mesh (unknown format or malformed file)");
-  TriangleMesh out;
-  for (const Point& p : pts) out.vertices.push_back({p.x(), p.y(), p.z()});
-  for (const auto& poly : polys) {
-    if (poly.size() < 3) throw InputError(path + ": a face has fewer than 3 vertices");
-    for (std::size_t k = 1; k + 1 < poly.size(); ++k)
-      out.faces.push_back({int(poly[0]), int(poly[k]), int(poly[k + 1])});
-  }
-  return out;
 }
 
 }  // namespace coremorph::detail

@@ -47,7 +47,4 @@ std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector
 /// intersection, A−B, B−A), excluding the conversion to CGAL meshes: the benchmark baseline.
 double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B);
 
-/// Triangle soup from a file, via CGAL's polygon soup readers.
-TriangleMesh read_soup(const std::string& path);
-
 }  // namespace coremorph::detail

@@ -1,0 +1,94 @@
+// Fuzz target: Beier–Neely warping and the composite's remeshing on random landmark sets.
+// Two small height-field faces get landmarks from the bytes (repeated, collinear, off the
+// surface, far away, non-finite); the warp maps points and a small image between random
+// segment layouts, and the composite remeshes one face onto the other. Bad input must come
+// back as InputError; a crash, another exception or a non-finite result is a finding.
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+#include "coremorph/errors.hpp"
+#include "coremorph/face_composite.hpp"
+#include "coremorph/image_warp.hpp"
+#include "fuzz_input.hpp"
+
+using namespace coremorph;
+
+namespace {
+
+double height(double x, double y, double bump) { return bump * std::exp(-4 * (x * x + y * y)); }
+
+FaceScan grid_face(int n, double bump) {
+  FaceScan f;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      double x = -1 + 2.0 * i / (n - 1), y = -1 + 2.0 * j / (n - 1);
+      f.vertices.push_back({x, y, height(x, y, bump)});
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      f.faces.push_back({a, b, d});
+      f.faces.push_back({a, d, c});
+    }
+  for (const Tri& t : f.faces) {
+    CornerUVs uv;
+    for (int k = 0; k < 3; ++k) uv[k] = {(f.vertices[t[k]][0] + 1) / 2, (f.vertices[t[k]][1] + 1) / 2};
+    f.corner_uvs.push_back(uv);
+  }
+  f.image = {16, 16, 3, std::vector<std::uint8_t>(16 * 16 * 3)};
+  for (std::size_t k = 0; k < f.image.pixels.size(); ++k) f.image.pixels[k] = std::uint8_t(k * 7);
+  return f;
+}
+
+Vec2 point(fuzz::FuzzInput& in) { return {in.coordinate(0.125), in.coordinate(0.125)}; }
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  fuzz::FuzzInput in(data, size);
+  std::uint8_t flags = in.byte();
+  int segments = 1 + in.below(5);
+  std::vector<Segment> from, to;
+  for (int s = 0; s < segments; ++s) {
+    from.push_back({point(in), point(in)});
+    to.push_back({point(in), point(in)});
+  }
+  WarpParams params{1e-4 * (1 + in.below(1000)), 0.5 + 0.25 * in.below(8), 0.25 * in.below(5)};
+  try {
+    Vec2 x = warp_point(point(in), from, to, params);
+    if (!std::isfinite(x.x) || !std::isfinite(x.y)) std::abort();
+    if (flags & 1) {
+      Image src{8 + in.below(24), 8 + in.below(24), 1 + 2 * in.below(2), {}};
+      src.pixels.assign(std::size_t(src.width) * src.height * src.channels, 77);
+      Image out = warp_image(src, from, to, 4 + in.below(20), 4 + in.below(20), params, in.below(4));
+      if (out.pixels.size() != std::size_t(out.width) * out.height * out.channels) std::abort();
+    }
+  } catch (const InputError&) {
+  }
+
+  if (flags & 2) {
+    // The composite of two faces with landmark sets from the bytes.
+    std::vector<FaceScan> faces = {grid_face(8, 0.3), grid_face(8, 0.2 + 0.05 * in.below(4))};
+    int landmarks = 3 + in.below(6);
+    std::vector<std::pair<int, int>> pairs;
+    for (int s = 0, ns = 1 + in.below(4); s < ns; ++s) pairs.push_back({in.below(landmarks + 1), in.below(landmarks)});
+    for (FaceScan& f : faces)
+      for (int l = 0; l < landmarks; ++l) {
+        double x = in.coordinate(0.1), y = in.coordinate(0.1);
+        double z = (in.byte() & 7) ? height(x, y, 0.3) : in.coordinate(0.1);
+        f.landmarks.push_back({x, y, z});
+      }
+    CompositeOptions options;
+    options.texture = flags & 4;
+    if (flags & 8) options.weights = {double(in.below(3)), double(in.below(3)) - 0.5};
+    try {
+      CompositeResult r = composite(faces, pairs, nullptr, options);
+      for (const Vec3& v : r.vertices)
+        for (double c : v)
+          if (!std::isfinite(c)) std::abort();
+    } catch (const InputError&) {
+    }
+  }
+  return 0;
+}
