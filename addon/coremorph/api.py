@@ -8,7 +8,7 @@ import numpy as np
 
 from . import _native
 
-METHODS_2D = ("perimeter", "midpoint", "projection")
+METHODS_2D = ("perimeter", "midpoint", "projection", "harmonic")
 METHODS_3D = ("perimeter", "projection")
 INTERPOLATIONS = ("linear", "spline")
 
@@ -59,7 +59,8 @@ class PolygonMorph:
 
     @property
     def info(self) -> dict:
-        """What the decomposition found: core_components, absorbed_parts, grown_parts, contained."""
+        """What the decomposition found: core_components, absorbed_parts, grown_parts, contained,
+        harmonic_fallbacks (parts that harmonic growing could not mesh or trace: Projection used)."""
         return dict(self._native.info)
 
     @property
@@ -90,7 +91,8 @@ def morph_polygons(
 ) -> PolygonMorph:
     """Growth morph from simple polygon `source` (N,2) to simple polygon `target` (M,2).
 
-    method: "perimeter" | "midpoint" | "projection" (report §4.2.1).
+    method: "perimeter" | "midpoint" | "projection" (report §4.2.1) | "harmonic" (streamlines of a
+        harmonic field: the front is a level curve that never folds or leaves the part).
     spacing: optional equidistant resampling; edges are split into pieces no longer than this.
     interpolation: "linear" | "spline" (centripetal Catmull–Rom through the path points).
     Raises ValueError naming the problem for bad input.

@@ -36,6 +36,7 @@ void bind_polygon_morph(py::module_& m) {
         d["absorbed_parts"] = i.absorbed_parts;
         d["grown_parts"] = i.grown_parts;
         d["contained"] = i.contained;
+        d["harmonic_fallbacks"] = i.harmonic_fallbacks;
         return d;
       })
       .def("sample", [](const PolygonMorph& pm, const DoubleArray& times, const std::string& interp) {

@@ -349,6 +349,8 @@ std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3
 MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, const MeshMorphOptions& options) {
   if (options.method == GrowthMethod::Midpoint)
     throw InputError("midpoint growing is 2D only (report §4.3.1); use perimeter or projection");
+  if (options.method == GrowthMethod::Harmonic)
+    throw InputError("harmonic growing is 2D only so far; use perimeter or projection for meshes");
   if (!(options.edge_length >= 0) || !std::isfinite(options.edge_length))
     throw InputError("edge_length must be a finite number ≥ 0");
   auto progress = [&](double lo, double hi) {

@@ -17,11 +17,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <thread>
 
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
+#include "detail/harmonic_part.hpp"
 #include "detail/part_tracks.hpp"
 #include "detail/polygon_core.hpp"
 #include "detail/segment_grid.hpp"
@@ -137,7 +140,8 @@ GrowthMethod parse_growth_method(const std::string& name) {
   if (name == "perimeter") return GrowthMethod::Perimeter;
   if (name == "midpoint") return GrowthMethod::Midpoint;
   if (name == "projection") return GrowthMethod::Projection;
-  throw InputError("unknown growth method '" + name + "' (expected perimeter, midpoint or projection)");
+  if (name == "harmonic") return GrowthMethod::Harmonic;
+  throw InputError("unknown growth method '" + name + "' (expected perimeter, midpoint, projection or harmonic)");
 }
 
 Interpolation parse_interpolation(const std::string& name) {
@@ -252,7 +256,33 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
       std::vector<Vec2> O = chain(outer_poly, px, py, x, y);
       std::vector<Vec2> I(len + 1);
       for (std::size_t k = 0; k <= len; ++k) I[k] = C[(i + k) % m];
-      std::vector<Track> part = detail::absorb_part(O, I, options.method, *vt);
+      std::vector<Track> part;
+      if (options.method == GrowthMethod::Harmonic) {
+        try {
+          part = detail::harmonic_part(O, I, *vt, options.spacing);
+          if (std::getenv("COREMORPH_DEBUG_PARTS")) {
+            std::fprintf(stderr, "part O");
+            for (Vec2 p : O) std::fprintf(stderr, " (%.4f %.4f)", p.x, p.y);
+            std::fprintf(stderr, "\n     I");
+            for (Vec2 p : I) std::fprintf(stderr, " (%.4f %.4f)", p.x, p.y);
+            std::fprintf(stderr, "\n     tracks");
+            for (const Track& t : part) std::fprintf(stderr, " (%.4f %.4f)->(%.4f %.4f)", t.head.x, t.head.y, t.tail.x, t.tail.y);
+            std::fprintf(stderr, "\n");
+          }
+        } catch (const std::runtime_error& e) {
+          ++info.harmonic_fallbacks;  // a part CGAL cannot mesh or a stuck streamline
+          if (std::getenv("COREMORPH_DEBUG")) {
+            std::fprintf(stderr, "coremorph: harmonic part falls back to projection: %s\nO", e.what());
+            for (Vec2 p : O) std::fprintf(stderr, " %.17g %.17g", p.x, p.y);
+            std::fprintf(stderr, "\nI");
+            for (Vec2 p : I) std::fprintf(stderr, " %.17g %.17g", p.x, p.y);
+            std::fprintf(stderr, "\n");
+          }
+          part = detail::absorb_part(O, I, GrowthMethod::Projection, *vt);
+        }
+      } else {
+        part = detail::absorb_part(O, I, options.method, *vt);
+      }
       for (const Track& t : part) vt->tracks.push_back(absorbed ? t : t.reversed());
       ++(absorbed ? info.absorbed_parts : info.grown_parts);
     }

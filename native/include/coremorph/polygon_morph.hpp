@@ -14,10 +14,10 @@
 
 namespace coremorph {
 
-enum class GrowthMethod { Perimeter, Midpoint, Projection };
+enum class GrowthMethod { Perimeter, Midpoint, Projection, Harmonic };
 enum class Interpolation { Linear, Spline };
 
-/// Parses "perimeter" | "midpoint" | "projection"; throws InputError otherwise.
+/// Parses "perimeter" | "midpoint" | "projection" | "harmonic"; throws InputError otherwise.
 GrowthMethod parse_growth_method(const std::string& name);
 /// Parses "linear" | "spline"; throws InputError otherwise.
 Interpolation parse_interpolation(const std::string& name);
@@ -35,6 +35,7 @@ struct PolygonMorphInfo {
   int absorbed_parts = 0;   ///< parts of A outside the core
   int grown_parts = 0;      ///< parts of B outside the core
   bool contained = false;   ///< one shape contains the other: no intersection vertices
+  int harmonic_fallbacks = 0;  ///< harmonic parts that could not be meshed or traced (Projection used)
 };
 
 class VertexTracks;  // detail: the compact vertex paths

@@ -177,6 +177,7 @@ std::vector<Track> absorb_part(const std::vector<Vec2>& O, const std::vector<Vec
     case GrowthMethod::Perimeter: return perimeter(po, pi, out);
     case GrowthMethod::Midpoint: return midpoint(po, pi, out);
     case GrowthMethod::Projection: return projection(po, pi);
+    case GrowthMethod::Harmonic: break;  // built by harmonic_part
   }
   return {};
 }

@@ -1,0 +1,35 @@
+#pragma once
+// Harmonic growing of one part (issue 7). The part is triangulated (part_mesh), Laplace's
+// equation is solved with cotangent weights for u = 1 on the outer chain O and u = 0 on the
+// inner chain I, and every vertex moves along a streamline of ∇u. At time t every moving
+// vertex sits on the level set u = 1 - t, so a frame is one level curve: the front never
+// crosses itself, never enters the core and never leaves the part.
+#include <vector>
+
+#include "detail/part_mesh.hpp"
+#include "detail/vertex_track.hpp"
+
+namespace coremorph::detail {
+
+struct HarmonicField {
+  PartMesh mesh;
+  std::vector<double> u;     ///< per mesh vertex, in [0,1]
+  std::vector<Vec2> grad;    ///< per triangle (u is linear on each)
+};
+
+/// Meshes the part and solves for u (one sparse Cholesky factorisation).
+HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I);
+
+/// u at point p, by barycentric interpolation in the triangle holding it (tests; linear search).
+/// Returns -1 when p is in no triangle.
+double field_value(const HarmonicField& field, Vec2 p);
+
+/// Tracks that absorb O into I along the streamlines, as absorb_part: in order from x to y,
+/// excluding x and y, with every vertex of O a head and every vertex of I a tail. Each path
+/// is a timed spine (its arc-length table holds τ = 1 - u), so tracks stay on the fronts.
+/// `max_front_edge` > 0: streamlines are added where neighbouring ones drift further apart.
+/// Throws std::runtime_error when the part cannot be meshed or a streamline gets stuck.
+std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
+                                 double max_front_edge = 0.0);
+
+}  // namespace coremorph::detail

@@ -1,0 +1,150 @@
+// CGAL's 2D constrained Delaunay triangulation and Delaunay refinement for harmonic growing.
+// The only translation unit that includes CGAL's Mesh_2: it is slow to compile.
+#include "detail/part_mesh.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "detail/segment_grid.hpp"
+
+namespace coremorph::detail {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Delaunay_mesh_vertex_base_2<K>;
+using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+// Exact_predicates_tag: should rounding make the chains cross, the crossing becomes a vertex
+// instead of a precondition violation.
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
+using Mesher = CGAL::Delaunay_mesher_2<CDT, Criteria>;
+
+}  // namespace
+
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, std::size_t max_vertices) {
+  // The boundary cycle: x = O[0], O[1..], y = O.back(), then I's interior backwards.
+  std::vector<Vec2> cycle(O.begin(), O.end());
+  for (std::size_t j = I.size() - 2; j >= 1; --j) cycle.push_back(I[j]);
+  const std::size_t n = cycle.size(), n_outer_edges = O.size() - 1;
+  if (n < 3) throw std::runtime_error("part has fewer than 3 boundary vertices");
+
+  CDT cdt;
+  std::vector<CDT::Vertex_handle> handles(n);
+  // Cycle index of each input vertex; the mesher's Steiner points are not in it. (Vertex info
+  // would not do: CGAL leaves the info of inserted Steiner points uninitialised.)
+  std::unordered_map<CDT::Vertex_handle, int> cycle_index;
+  std::vector<std::pair<int, int>> pinches;  // a point on both chains: its O and I cycle indices
+  for (std::size_t k = 0; k < n; ++k) {
+    handles[k] = cdt.insert(K::Point_2(cycle[k].x, cycle[k].y));
+    auto [it, fresh] = cycle_index.emplace(handles[k], int(k));  // a repeated point keeps its first index
+    if (!fresh && it->second < int(n_outer_edges) && k > n_outer_edges) pinches.push_back({it->second, int(k)});
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (handles[k] != handles[(k + 1) % n]) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
+
+  // Refinement: no seeds, so the domain is the bounded region the constraints enclose.
+  Mesher mesher(cdt, Criteria(0.125, 0.0));
+  mesher.init();
+  while (!mesher.is_refinement_done() && cdt.number_of_vertices() < max_vertices) mesher.try_one_step_refine_mesh();
+
+  auto extract = [&]() {
+    PartMesh out;
+    std::unordered_map<CDT::Vertex_handle, int> index;
+    index.reserve(cdt.number_of_vertices());
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+      index[v] = int(out.vertices.size());
+      out.vertices.push_back({v->point().x(), v->point().y()});
+    }
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+      if (f->is_in_domain()) out.triangles.push_back({index[f->vertex(0)], index[f->vertex(1)], index[f->vertex(2)]});
+    if (out.triangles.empty()) throw std::runtime_error("part has no interior to mesh");
+
+    // Roles and arc positions. Input vertices know their cycle index; Steiner points on the
+    // boundary (the mesher splits constrained edges) lie on one cycle edge: the nearest one.
+    std::vector<double> cum_o(O.size(), 0.0), cum_i(I.size(), 0.0);
+    for (std::size_t k = 1; k < O.size(); ++k) cum_o[k] = cum_o[k - 1] + distance(O[k - 1], O[k]);
+    for (std::size_t k = 1; k < I.size(); ++k) cum_i[k] = cum_i[k - 1] + distance(I[k - 1], I[k]);
+    const std::size_t m = out.vertices.size();
+    out.role.assign(m, BoundaryRole::Interior);
+    out.outer_pos.assign(m, 0.0);
+    out.inner_pos.assign(m, 0.0);
+    // Cycle position c → (role, arc length on O or I).
+    auto place = [&](int v, std::size_t c, double along) {  // along: fraction on edge c → c+1
+      if (c == 0 && along == 0.0) {
+        out.role[v] = BoundaryRole::Corner, out.outer_pos[v] = 0, out.inner_pos[v] = 0;
+      } else if (c == n_outer_edges && along == 0.0) {
+        out.role[v] = BoundaryRole::Corner, out.outer_pos[v] = cum_o.back(), out.inner_pos[v] = cum_i.back();
+      } else if (c < n_outer_edges) {
+        out.role[v] = BoundaryRole::Outer;
+        out.outer_pos[v] = cum_o[c] + along * (cum_o[c + 1] - cum_o[c]);
+      } else {
+        // Cycle position c ≥ |O|-1 walks I backwards: c = |O|-1 is y = I.back().
+        std::size_t j = I.size() - 1 - (c - n_outer_edges);  // I index of cycle vertex c
+        out.role[v] = BoundaryRole::Inner;
+        out.inner_pos[v] = cum_i[j] - along * (cum_i[j] - cum_i[j - 1]);
+      }
+    };
+    SegmentGrid grid(cycle);
+    double lo_x = cycle[0].x, hi_x = lo_x, lo_y = cycle[0].y, hi_y = lo_y;
+    for (Vec2 p : cycle) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+    const double tol = 1e-7 * std::hypot(hi_x - lo_x, hi_y - lo_y);
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+      const int i = index[v];
+      auto input = cycle_index.find(v);
+      if (input != cycle_index.end()) {
+        place(i, std::size_t(input->second), 0.0);
+      } else if (cdt.are_there_incident_constraints(v)) {
+        Vec2 p{v->point().x(), v->point().y()};
+        auto hit = grid.nearest_within(p, tol);
+        if (hit.edge < 0) throw std::runtime_error("a boundary Steiner point lies on no chain edge");
+        // A Steiner point is never a cycle vertex, so along > 0 (it would not be a corner).
+        place(i, std::size_t(hit.edge), std::max(hit.u, 1e-300));
+      }
+    }
+    // A pinch (the chains touch between x and y) is on both chains: it stays put, like x and y.
+    for (auto [c_outer, c_inner] : pinches) {
+      const int v = index[handles[c_outer]];
+      const std::size_t j = I.size() - 1 - (std::size_t(c_inner) - n_outer_edges);
+      out.role[v] = BoundaryRole::Corner, out.outer_pos[v] = cum_o[c_outer], out.inner_pos[v] = cum_i[j];
+    }
+    out.outer_vertex.resize(O.size());
+    out.inner_vertex.resize(I.size());
+    for (std::size_t k = 0; k < O.size(); ++k) out.outer_vertex[k] = index[handles[k]];
+    out.inner_vertex.front() = out.outer_vertex.front();
+    out.inner_vertex.back() = out.outer_vertex.back();
+    for (std::size_t j = 1; j + 1 < I.size(); ++j) out.inner_vertex[j] = index[handles[n_outer_edges + (I.size() - 1 - j)]];
+  return out;
+  };
+  PartMesh out = extract();
+  // Ears: a triangle with its three vertices on one chain has a constant u, so no streamline
+  // can cross it. Its centroid goes in and the mesh is refined again, for a few rounds, until
+  // the field has a gradient everywhere (plateaus that remain are crossed by Tracer).
+  for (int round = 0; round < 6 && cdt.number_of_vertices() < max_vertices; ++round) {
+    std::vector<K::Point_2> extra;
+    for (const auto& t : out.triangles) {
+      BoundaryRole r = out.role[t[0]];
+      if ((r == BoundaryRole::Outer || r == BoundaryRole::Inner) && out.role[t[1]] == r && out.role[t[2]] == r) {
+        Vec2 c = (1.0 / 3.0) * (out.vertices[t[0]] + out.vertices[t[1]] + out.vertices[t[2]]);
+        extra.push_back(K::Point_2(c.x, c.y));
+      }
+    }
+    if (extra.empty()) break;
+    for (const auto& p : extra) cdt.insert(p);
+    mesher.init();  // marks the domain again after the insertions
+    while (!mesher.is_refinement_done() && cdt.number_of_vertices() < max_vertices) mesher.try_one_step_refine_mesh();
+    out = extract();
+  }
+  return out;
+}
+
+}  // namespace coremorph::detail
