@@ -55,17 +55,17 @@ def bench_grow2d(repeat):
     a = wavy_disk(10000, 1.0, 7, 0.15, (0, 0))
     b = wavy_disk(10000, 1.0, 5, 0.2, (0.5, 0), phase=0.3, squash=0.8)
     times = np.linspace(0, 1, 60)
-    target_ms = 50.0
+    targets_ms = {"perimeter": 50.0, "midpoint": 50.0, "projection": 50.0, "harmonic": 200.0}
     print(f"grow2d: source {len(a)} and target {len(b)} vertices, 60 frames, best of {repeat}")
-    print(f"{'method':<11} {'interp':<7} {'K':>6} {'morph ms':>9} {'60 frames ms':>13} {'total ms':>9} {'vs 50 ms':>9}")
-    for method in ("perimeter", "midpoint", "projection"):
+    print(f"{'method':<11} {'interp':<7} {'K':>6} {'morph ms':>9} {'60 frames ms':>13} {'total ms':>9} {'vs target':>10}")
+    for method, target_ms in targets_ms.items():
         for interp in ("linear", "spline"):
             morph_t = best_of(lambda: coremorph.morph_polygons(a, b, method=method, interpolation=interp), repeat)
             m = coremorph.morph_polygons(a, b, method=method, interpolation=interp)
             sample_t = best_of(lambda: m.sample(times), repeat)
             total = best_of(lambda: coremorph.morph_polygons(a, b, method=method, interpolation=interp).sample(times), repeat)
             print(f"{method:<11} {interp:<7} {m.vertex_count:>6} {morph_t * 1e3:>9.1f} {sample_t * 1e3:>13.1f} "
-                  f"{total * 1e3:>9.1f} {total * 1e3 / target_ms:>8.2f}x")
+                  f"{total * 1e3:>9.1f} {total * 1e3 / target_ms:>6.2f}x of {target_ms:.0f}")
 
 
 def bench_grow3d(repeat):

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "coremorph/errors.hpp"
+#include "detail/coordinate_range.hpp"
 
 namespace coremorph {
 namespace {
@@ -31,19 +32,39 @@ struct Warper {
   Warper(const std::vector<Segment>& f, const std::vector<Segment>& t, const WarpParams& p)
       : from(f), to(t), params(p), scale(extent(f)) {
     if (f.size() != t.size() || f.empty()) throw InputError("warp needs the same number (≥ 1) of segments on both sides");
+    if (!(params.a > 0) || !std::isfinite(params.a) || !std::isfinite(params.b) || !(params.b >= 0) ||
+        !std::isfinite(params.p) || !(params.p >= 0))
+      throw InputError("warp parameters must be finite with a > 0, b ≥ 0 and p ≥ 0");
+    for (const auto* side : {&f, &t})
+      for (std::size_t k = 0; k < side->size(); ++k)
+        for (Vec2 v : {(*side)[k].p, (*side)[k].q})
+          if (!std::isfinite(v.x) || !std::isfinite(v.y) || std::abs(v.x) > detail::kMaxCoordinate ||
+              std::abs(v.y) > detail::kMaxCoordinate)
+            throw InputError("feature segment " + std::to_string(k) + " has a non-finite or out-of-range coordinate");
     for (std::size_t k = 0; k < f.size(); ++k) {
       if (distance(f[k].p, f[k].q) == 0 || distance(t[k].p, t[k].q) == 0)
         throw InputError("feature segment " + std::to_string(k) + " has zero length");
       strength.push_back(std::pow(distance(f[k].p, f[k].q), params.p));
+      if (!std::isfinite(strength.back())) throw InputError("feature segment " + std::to_string(k) + ": length^p overflows");
     }
+  }
+
+  double segment_distance(Vec2 x, std::size_t k) const {
+    Vec2 P = from[k].p, Q = from[k].q, d = Q - P;
+    double u = dot(x - P, d) / dot(d, d);
+    return u < 0 ? distance(x, P) : u > 1 ? distance(x, Q) : std::abs(dot(x - P, perp(d))) / norm(d);
   }
 
   // Report §7.2.2: (u, v) of x relative to each `from` segment, re-expressed on the `to`
   // segment; the displacements are blended with weights (len^p / (a + dist))^b.
   Vec2 operator()(Vec2 x) const {
+    // Weights are taken relative to the largest one, so that (len^p / (a + dist))^b can
+    // neither overflow nor underflow to an all-zero sum (fuzzing found NaN from both).
     Vec2 sum{0, 0};
     double wsum = 0;
     const double a = params.a * scale;
+    double base_max = 0;
+    for (std::size_t k = 0; k < from.size(); ++k) base_max = std::max(base_max, strength[k] / (a + segment_distance(x, k)));
     for (std::size_t k = 0; k < from.size(); ++k) {
       Vec2 P = from[k].p, Q = from[k].q, P2 = to[k].p, Q2 = to[k].q;
       Vec2 d = Q - P, d2 = Q2 - P2;
@@ -52,7 +73,7 @@ struct Warper {
       double v = dot(x - P, perp(d)) / len;
       Vec2 x2 = P2 + u * d2 + (v / norm(d2)) * perp(d2);
       double dist = u < 0 ? distance(x, P) : u > 1 ? distance(x, Q) : std::abs(v);
-      double base = strength[k] / (a + dist);
+      double base = strength[k] / (a + dist) / base_max;
       double w = params.b == 2.0 ? base * base : std::pow(base, params.b);
       sum = sum + w * (x2 - x);
       wsum += w;
@@ -64,6 +85,7 @@ struct Warper {
 }  // namespace
 
 Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segment>& to, const WarpParams& params) {
+  if (!std::isfinite(x.x) || !std::isfinite(x.y)) throw InputError("cannot warp a non-finite point");
   return Warper(from, to, params)(x);
 }
 

@@ -16,6 +16,7 @@
 #include "coremorph/polygon_morph.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -98,6 +99,72 @@ std::vector<Vec2> resampled(const std::vector<Vec2>& p, double h) {
     for (int k = 0; k < pieces; ++k) out.push_back(lerp(a, b, double(k) / pieces));
   }
   return out;
+}
+
+// One part for harmonic growing, and where its tracks go in the superpolygon.
+struct HarmonicJob {
+  std::vector<Vec2> O, I;
+  bool absorbed;
+  std::size_t insert_at;
+};
+
+// Harmonic tracks for every job, two parts at a time (meshing dominates and parts are
+// independent). Each job fills its own spines, which are then appended with an offset.
+void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, double spacing, VertexTracks& vt, PolygonMorphInfo& info) {
+  struct Result {
+    VertexTracks local;
+    std::vector<Track> tracks;
+    bool fell_back = false;
+  };
+  std::vector<Result> results(jobs.size());
+  std::vector<std::size_t> order(jobs.size());
+  for (std::size_t j = 0; j < jobs.size(); ++j) order[j] = j;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {  // largest first
+    return jobs[a].O.size() + jobs[a].I.size() > jobs[b].O.size() + jobs[b].I.size();
+  });
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < order.size();) {
+      const HarmonicJob& job = jobs[order[k]];
+      Result& r = results[order[k]];
+      try {
+        r.tracks = detail::harmonic_part(job.O, job.I, r.local, spacing);
+      } catch (const std::runtime_error& e) {
+        // A part CGAL cannot mesh or a stuck streamline: Projection growing instead.
+        if (std::getenv("COREMORPH_DEBUG")) std::fprintf(stderr, "coremorph: harmonic part falls back: %s\n", e.what());
+        r.local = VertexTracks();
+        r.tracks = detail::absorb_part(job.O, job.I, GrowthMethod::Projection, r.local);
+        r.fell_back = true;
+      }
+    }
+  };
+  std::exception_ptr failure;
+  std::thread helper([&] {
+    try {
+      work();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  try {
+    work();
+  } catch (...) {
+    helper.join();
+    throw;
+  }
+  helper.join();
+  if (failure) std::rethrow_exception(failure);
+  for (std::size_t j = jobs.size(); j-- > 0;) {  // back to front: earlier positions stay valid
+    Result& r = results[j];
+    info.harmonic_fallbacks += r.fell_back;
+    const int offset = int(vt.spines.size());
+    for (auto& sp : r.local.spines) vt.spines.push_back(std::move(sp));
+    for (Track& t : r.tracks) {
+      if (t.spine >= 0) t.spine += offset;
+      if (!jobs[j].absorbed) t = t.reversed();
+    }
+    vt.tracks.insert(vt.tracks.begin() + std::ptrdiff_t(jobs[j].insert_at), r.tracks.begin(), r.tracks.end());
+  }
 }
 
 // Validated, then resampled. CGAL's intersection (detail::intersect) requires simple polygons:
@@ -240,6 +307,7 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
   }
 
   // Walk the runs of equal side, starting at a change of side.
+  std::vector<HarmonicJob> jobs;
   for (std::size_t done = 0; done < m;) {
     std::size_t i = (start + done) % m, len = 1;
     while (len < m - done && side[(i + len) % m] == side[i]) ++len;
@@ -256,38 +324,20 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
       std::vector<Vec2> O = chain(outer_poly, px, py, x, y);
       std::vector<Vec2> I(len + 1);
       for (std::size_t k = 0; k <= len; ++k) I[k] = C[(i + k) % m];
-      std::vector<Track> part;
       if (options.method == GrowthMethod::Harmonic) {
-        try {
-          part = detail::harmonic_part(O, I, *vt, options.spacing);
-          if (std::getenv("COREMORPH_DEBUG_PARTS")) {
-            std::fprintf(stderr, "part O");
-            for (Vec2 p : O) std::fprintf(stderr, " (%.4f %.4f)", p.x, p.y);
-            std::fprintf(stderr, "\n     I");
-            for (Vec2 p : I) std::fprintf(stderr, " (%.4f %.4f)", p.x, p.y);
-            std::fprintf(stderr, "\n     tracks");
-            for (const Track& t : part) std::fprintf(stderr, " (%.4f %.4f)->(%.4f %.4f)", t.head.x, t.head.y, t.tail.x, t.tail.y);
-            std::fprintf(stderr, "\n");
-          }
-        } catch (const std::runtime_error& e) {
-          ++info.harmonic_fallbacks;  // a part CGAL cannot mesh or a stuck streamline
-          if (std::getenv("COREMORPH_DEBUG")) {
-            std::fprintf(stderr, "coremorph: harmonic part falls back to projection: %s\nO", e.what());
-            for (Vec2 p : O) std::fprintf(stderr, " %.17g %.17g", p.x, p.y);
-            std::fprintf(stderr, "\nI");
-            for (Vec2 p : I) std::fprintf(stderr, " %.17g %.17g", p.x, p.y);
-            std::fprintf(stderr, "\n");
-          }
-          part = detail::absorb_part(O, I, GrowthMethod::Projection, *vt);
-        }
-      } else {
-        part = detail::absorb_part(O, I, options.method, *vt);
+        // Deferred: the parts are meshed and solved on the two cores below.
+        jobs.push_back({std::move(O), std::move(I), absorbed, vt->tracks.size()});
+        ++(absorbed ? info.absorbed_parts : info.grown_parts);
+        done += len;
+        continue;
       }
+      std::vector<Track> part = detail::absorb_part(O, I, options.method, *vt);
       for (const Track& t : part) vt->tracks.push_back(absorbed ? t : t.reversed());
       ++(absorbed ? info.absorbed_parts : info.grown_parts);
     }
     done += len;
   }
+  run_harmonic_jobs(jobs, options.spacing, *vt, info);
   vt->finalize();
   return PolygonMorph(vt, info);
 }

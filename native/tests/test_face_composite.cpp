@@ -77,3 +77,15 @@ TEST(FaceComposite, BadInputIsNamed) {
     EXPECT_NE(std::string(e.what()).find("zero length"), std::string::npos) << e.what();
   }
 }
+
+// Fuzzing finding (native/fuzz/regressions/face_warp): non-finite input gave a NaN point, and
+// far points could underflow every weight to zero.
+TEST(FaceComposite, WarpRefusesNonFiniteInputAndStaysFiniteFarAway) {
+  std::vector<Segment> from = {{{0, 0}, {1, 0}}, {{0, 2}, {1, 2}}}, to = {{{0.1, 0}, {1.2, 0.1}}, {{0, 2.2}, {1, 2.1}}};
+  EXPECT_THROW(warp_point({NAN, 0}, from, to, {}), InputError);
+  std::vector<Segment> bad = {{{0, 0}, {INFINITY, 0}}, {{0, 2}, {1, 2}}};
+  EXPECT_THROW(warp_point({0, 0}, bad, to, {}), InputError);
+  EXPECT_THROW(warp_point({0, 0}, from, to, {0.0, 2, 0.5}), InputError);  // a = 0
+  Vec2 far = warp_point({1e90, -1e90}, from, to, {1e-4, 8, 0.5});
+  EXPECT_TRUE(std::isfinite(far.x) && std::isfinite(far.y));
+}

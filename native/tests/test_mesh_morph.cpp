@@ -111,3 +111,22 @@ TEST(MeshMorph, BadInputIsRefusedWithCounts) {
   degenerate.faces[0] = {0, 0, 1};
   expect_error(a, degenerate, "degenerate face");
 }
+
+// Fuzzing finding (native/fuzz/regressions/mesh_morph): at 1e-6 scale, a tetrahedron touching
+// a remeshed box hung in CGAL's Side_of_triangle_mesh (random rays on needle triangles). The
+// patch test is now a winding number, and the touch is refused at once.
+TEST(MeshMorph, TouchingShapesAtTinyScaleAreRefusedWithoutHanging) {
+  const double u = 1e-6;
+  TriangleMesh tetra;
+  tetra.vertices = {{-0.25 * u, -0.5 * u, -0.5 * u}, {1.75 * u, -0.5 * u, -0.5 * u}, {-0.25 * u, 1.5 * u, -0.5 * u},
+                    {-0.25 * u, -0.5 * u, 1.5 * u}};
+  tetra.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  MeshMorphOptions options;
+  options.edge_length = 0.3 * u;
+  try {
+    morph_meshes(tetra, box(0.25 * u, 0.25 * u, 0.25 * u, 1.25 * u, 1.25 * u, 1.25 * u), options);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos) << e.what();
+  }
+}

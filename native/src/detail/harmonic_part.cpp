@@ -6,6 +6,9 @@
 #include <Eigen/SparseLU>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -310,7 +313,11 @@ Streamline to_streamline(Tracer::Path&& p, bool downward, const PartMesh& m) {
 
 HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   HarmonicField f;
-  f.mesh = mesh_part(O, I, 40 * (O.size() + I.size()) + 2000);
+  const auto t0 = std::chrono::steady_clock::now();
+  f.mesh = mesh_part(O, I);
+  if (std::getenv("COREMORPH_TIMING"))
+    std::fprintf(stderr, "coremorph:   part mesh %.1f ms\n",
+                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   const PartMesh& m = f.mesh;
   const std::size_t V = m.vertices.size();
   f.u.assign(V, 0.0);
@@ -387,7 +394,9 @@ double field_value(const HarmonicField& f, Vec2 p) {
 
 std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
                                  double max_front_edge) {
+  const auto t0 = std::chrono::steady_clock::now();
   HarmonicField field = solve_harmonic(O, I);
+  const auto t1 = std::chrono::steady_clock::now();
   const PartMesh& m = field.mesh;
   Topology topo(m);
   Tracer tracer(field, topo);
@@ -436,6 +445,10 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
   helper.join();
   if (failure) std::rethrow_exception(failure);
 
+  if (std::getenv("COREMORPH_TIMING"))
+    std::fprintf(stderr, "coremorph:   harmonic part |O|=%zu |I|=%zu: %zu vertices, mesh+solve %.1f ms, trace %.1f ms\n",
+                 O.size(), I.size(), m.vertices.size(), std::chrono::duration<double, std::milli>(t1 - t0).count(),
+                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < seeds.size(); ++i) order.push_back(i);
   auto key = [&](std::size_t i) -> std::pair<double, double> {

@@ -24,6 +24,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <array>
 #include <exception>
 #include <memory>
 #include <limits>
@@ -228,11 +229,43 @@ struct ProgressVisitor : PMP::Corefinement::Default_visitor<Mesh> {
   void end_triangulating_faces() const { report(0.9); }
 };
 
+// Sum of the solid angles of the triangles seen from p, over 4π (Van Oosterom–Strackee):
+// about 1 inside a closed outward surface, 0 outside, whatever the triangles' shapes.
+double winding_number(const std::vector<std::array<double, 9>>& triangles, const Point& p) {
+  const double px = p.x(), py = p.y(), pz = p.z();
+  double sum = 0;
+  for (const auto& t : triangles) {
+    double a[3] = {t[0] - px, t[1] - py, t[2] - pz}, b[3] = {t[3] - px, t[4] - py, t[5] - pz},
+           c[3] = {t[6] - px, t[7] - py, t[8] - pz};
+    double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]),
+           lc = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+    double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2], ac = a[0] * c[0] + a[1] * c[1] + a[2] * c[2],
+           bc = b[0] * c[0] + b[1] * c[1] + b[2] * c[2];
+    sum += 2 * std::atan2(det, la * lb * lc + ab * lc + ac * lb + bc * la);
+  }
+  return sum / (4 * M_PI);
+}
+
 std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<edge_descriptor, bool>& ecm,
                                      const Mesh& other, std::vector<int>& patch) {
   auto fcc = const_cast<Mesh&>(mesh).add_property_map<face_descriptor, std::size_t>("f:cc", 0).first;
   std::size_t ncc = PMP::connected_components(mesh, fcc, CGAL::parameters::edge_is_constrained_map(ecm));
-  CGAL::Side_of_triangle_mesh<Mesh, K> side(other);
+  // Inside or outside: the generalized winding number of `other` at a patch's centroid. Not
+  // CGAL's Side_of_triangle_mesh, which shoots random rays until one is unambiguous: on the
+  // needle triangles that corefinement makes at 1e-6 scale it never found one (fuzzing hung).
+  std::vector<std::array<double, 9>> triangles;
+  triangles.reserve(other.number_of_faces());
+  for (auto f : other.faces()) {
+    std::array<double, 9> t{};
+    int j = 0;
+    for (auto v : CGAL::vertices_around_face(other.halfedge(f), other)) {
+      const Point& q = other.point(v);
+      if (j < 9) t[j] = q.x(), t[j + 1] = q.y(), t[j + 2] = q.z();
+      j += 3;
+    }
+    triangles.push_back(t);
+  }
   // A patch on the other surface (coplanar overlap) is "shared": its centroid, rounded to
   // double, can fall a hair to either side, so it is caught by distance before the side test.
   // Every edge of a coplanar overlap is an intersection edge, so only faces whose three
@@ -269,8 +302,7 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
       if (on_other_surface(f, centroid)) {
         label[c] = kShared;
       } else {
-        auto s = side(centroid);
-        label[c] = s == CGAL::ON_BOUNDED_SIDE ? kInside : s == CGAL::ON_UNBOUNDED_SIDE ? kOutside : kShared;
+        label[c] = std::abs(winding_number(triangles, centroid)) > 0.5 ? kInside : kOutside;
       }
     }
     patch[k] = int(c);

@@ -10,6 +10,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
@@ -29,9 +32,35 @@ using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predi
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
 using Mesher = CGAL::Delaunay_mesher_2<CDT, Criteria>;
 
+struct Vec2Hash {
+  std::size_t operator()(Vec2 p) const {
+    return std::hash<double>()(p.x) * 31 + std::hash<double>()(p.y);
+  }
+};
+struct Vec2Equal {
+  bool operator()(Vec2 a, Vec2 b) const { return a.x == b.x && a.y == b.y; }
+};
+
+// Faces inside the constraints: those not reachable from the infinite faces without crossing
+// a constrained edge (the polygon is simple, so that is its interior).
+void mark_domain(CDT& cdt) {
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->set_in_domain(true);
+  std::vector<CDT::Face_handle> stack;
+  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
+    if (cdt.is_infinite(f)) f->set_in_domain(false), stack.push_back(f);
+  while (!stack.empty()) {
+    CDT::Face_handle f = stack.back();
+    stack.pop_back();
+    for (int k = 0; k < 3; ++k) {
+      CDT::Face_handle g = f->neighbor(k);
+      if (g->is_in_domain() && !cdt.is_constrained(CDT::Edge(f, k))) g->set_in_domain(false), stack.push_back(g);
+    }
+  }
+}
+
 }  // namespace
 
-PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, std::size_t max_vertices) {
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   // The boundary cycle: x = O[0], O[1..], y = O.back(), then I's interior backwards.
   std::vector<Vec2> cycle(O.begin(), O.end());
   for (std::size_t j = I.size() - 2; j >= 1; --j) cycle.push_back(I[j]);
@@ -44,8 +73,19 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, std::
   // would not do: CGAL leaves the info of inserted Steiner points uninitialised.)
   std::unordered_map<CDT::Vertex_handle, int> cycle_index;
   std::vector<std::pair<int, int>> pinches;  // a point on both chains: its O and I cycle indices
+  // One range insertion (spatially sorted inside CGAL: inserting along the outline one point
+  // at a time was 3x slower than the whole refinement); the handles are then found by position.
+  {
+    std::vector<K::Point_2> points;
+    points.reserve(n);
+    for (Vec2 p : cycle) points.push_back(K::Point_2(p.x, p.y));
+    cdt.insert(points.begin(), points.end());
+    std::unordered_map<Vec2, CDT::Vertex_handle, Vec2Hash, Vec2Equal> at;
+    at.reserve(n);
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) at.emplace(Vec2{v->point().x(), v->point().y()}, v);
+    for (std::size_t k = 0; k < n; ++k) handles[k] = at.at(cycle[k]);
+  }
   for (std::size_t k = 0; k < n; ++k) {
-    handles[k] = cdt.insert(K::Point_2(cycle[k].x, cycle[k].y));
     auto [it, fresh] = cycle_index.emplace(handles[k], int(k));  // a repeated point keeps its first index
     if (!fresh && it->second < int(n_outer_edges) && k > n_outer_edges) pinches.push_back({it->second, int(k)});
   }
@@ -53,9 +93,13 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, std::
     if (handles[k] != handles[(k + 1) % n]) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
 
   // Refinement: no seeds, so the domain is the bounded region the constraints enclose.
+  // B = 0.125 bounds the minimum angle near 20.7°, where CGAL's refinement is proven to
+  // terminate (small input angles are protected by its clusters).
+  auto T0 = std::chrono::steady_clock::now();
   Mesher mesher(cdt, Criteria(0.125, 0.0));
-  mesher.init();
-  while (!mesher.is_refinement_done() && cdt.number_of_vertices() < max_vertices) mesher.try_one_step_refine_mesh();
+  mesher.refine_mesh();
+  auto T1 = std::chrono::steady_clock::now();
+  if (std::getenv("COREMORPH_TIMING")) std::fprintf(stderr, "refine %.1f ms, %zu vertices\n", std::chrono::duration<double, std::milli>(T1 - T0).count(), cdt.number_of_vertices());
 
   auto extract = [&]() {
     PartMesh out;
@@ -126,10 +170,11 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, std::
   return out;
   };
   PartMesh out = extract();
+  if (std::getenv("COREMORPH_TIMING")) std::fprintf(stderr, "extract %.1f ms\n", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - T1).count());
   // Ears: a triangle with its three vertices on one chain has a constant u, so no streamline
   // can cross it. Its centroid goes in and the mesh is refined again, for a few rounds, until
   // the field has a gradient everywhere (plateaus that remain are crossed by Tracer).
-  for (int round = 0; round < 6 && cdt.number_of_vertices() < max_vertices; ++round) {
+  for (int round = 0; round < 6; ++round) {
     std::vector<K::Point_2> extra;
     for (const auto& t : out.triangles) {
       BoundaryRole r = out.role[t[0]];
@@ -140,8 +185,7 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, std::
     }
     if (extra.empty()) break;
     for (const auto& p : extra) cdt.insert(p);
-    mesher.init();  // marks the domain again after the insertions
-    while (!mesher.is_refinement_done() && cdt.number_of_vertices() < max_vertices) mesher.try_one_step_refine_mesh();
+    mark_domain(cdt);
     out = extract();
   }
   return out;

@@ -21,9 +21,10 @@ struct PartMesh {
 };
 
 /// Constrained Delaunay triangulation of the part O ∪ reverse(I), refined by CGAL's
-/// Delaunay_mesher_2 to a minimum angle near 20.7°, with at most `max_vertices` vertices.
+/// Delaunay_mesher_2 to a minimum angle near 20.7°; triangles with all three vertices on one
+/// chain (ears, where u would be constant) get a centroid.
 /// O, I: chains from x to y (both ends shared). Throws std::runtime_error if the chains do not
 /// bound a disk CGAL can mesh (the caller then falls back to another method).
-PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, std::size_t max_vertices);
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I);
 
 }  // namespace coremorph::detail
