@@ -32,6 +32,7 @@ add_library(coremorph_core STATIC
   native/src/detail/piece_tracks.cpp
   native/src/face_composite.cpp
   native/src/image_warp.cpp
+  native/src/silhouette.cpp
   native/src/face_space.cpp
 )
 target_include_directories(coremorph_core
@@ -63,8 +64,10 @@ if(COREMORPH_TESTS)
     native/tests/test_polygon_morph.cpp
     native/tests/test_mesh_morph.cpp
     native/tests/test_face_composite.cpp
-    native/tests/test_face_space.cpp)
+    native/tests/test_face_space.cpp
+    native/tests/test_harmonic.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
+  target_include_directories(coremorph_tests PRIVATE native/src)  # detail headers (harmonic parts)
   include(GoogleTest)
   gtest_discover_tests(coremorph_tests)
 endif()

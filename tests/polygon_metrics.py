@@ -75,6 +75,11 @@ def self_intersects(poly: np.ndarray, tol: float = 1e-12) -> bool:
 
 def raster_nonzero(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
     """Pixel centres of a res×res grid over [lo, hi] inside poly under the nonzero rule."""
+    return raster_winding(poly, lo, hi, res) != 0
+
+
+def raster_winding(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
+    """The winding number of poly at the pixel centres of a res×res grid over [lo, hi]."""
     ys = lo[1] + (np.arange(res) + 0.5) * (hi[1] - lo[1]) / res
     xs = lo[0] + (np.arange(res) + 0.5) * (hi[0] - lo[0]) / res
     a, b = _segments(poly)
@@ -93,7 +98,7 @@ def raster_nonzero(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
         x_sorted, s_sorted = x_at[order], sign[order]
         suffix = np.r_[np.cumsum(s_sorted[::-1])[::-1], 0]
         winding[y_index] = suffix[np.searchsorted(x_sorted, xs)]
-    return winding != 0
+    return winding
 
 
 def frame_areas(frame, A, B, res: int = 400):
@@ -107,3 +112,22 @@ def frame_areas(frame, A, B, res: int = 400):
     union, core = ra | rb, ra & rb
     return (float((rf & ~union).sum()) / max(union.sum(), 1),
             float((core & ~rf).sum()) / max(core.sum(), 1))
+
+
+def frame_measures(frame, A, B, res: int = 300) -> dict:
+    """The issue-7 measures of one frame, on a res×res raster of the pair's bounding box:
+    outside = area of the frame outside A∪B / area(A∪B); uncovered = area of C = A∩B not
+    covered / area(C); fold = area the frame winds around backwards or more than once (nonzero
+    rule) / area of the frame. Frames are counter-clockwise, so covered means winding 1."""
+    pts = np.vstack([A, B, frame])
+    lo, hi = pts.min(0), pts.max(0)
+    pad = 1e-3 * (hi - lo).max()
+    lo, hi = lo - pad, hi + pad
+    ra, rb = raster_nonzero(A, lo, hi, res), raster_nonzero(B, lo, hi, res)
+    w = raster_winding(frame, lo, hi, res)
+    covered, union, core = w != 0, ra | rb, ra & rb
+    return {
+        "outside": float((covered & ~union).sum()) / max(union.sum(), 1),
+        "uncovered": float((core & ~covered).sum()) / max(core.sum(), 1),
+        "fold": float(((w != 0) & (w != 1)).sum()) / max(covered.sum(), 1),
+    }

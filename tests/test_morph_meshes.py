@@ -174,8 +174,10 @@ def test_wrong_shapes_and_options():
         coremorph.morph_meshes((BALL[0], BALL[1].astype(float)), BALL)
     with pytest.raises(ValueError, match="refers to vertex"):
         coremorph.morph_meshes((BALL[0], BALL[1] + 1000), BALL)
-    with pytest.raises(ValueError, match="unknown 3D growth method"):
+    with pytest.raises(ValueError, match="midpoint growing is 2D only"):
         coremorph.morph_meshes(BALL, BALL, method="midpoint")
+    with pytest.raises(ValueError, match="unknown 3D growth method"):
+        coremorph.morph_meshes(BALL, BALL, method="bulge")
     with pytest.raises(ValueError, match="same shape"):
         coremorph.morph_meshes(BALL, BALL)
 

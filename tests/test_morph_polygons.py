@@ -113,7 +113,7 @@ def test_in_between_frame_measurements_are_reported():
 def test_info_describes_the_decomposition():
     pairs = PAIRS
     assert coremorph.morph_polygons(*pairs["crossing bars"]).info == {
-        "core_components": 1, "absorbed_parts": 2, "grown_parts": 2, "contained": False}
+        "core_components": 1, "absorbed_parts": 2, "grown_parts": 2, "contained": False, "harmonic_fallbacks": 0}
     assert coremorph.morph_polygons(*pairs["U→bar (two cores)"]).info["core_components"] == 2
     assert coremorph.morph_polygons(*pairs["nested squares"]).info["contained"]
 

@@ -199,6 +199,8 @@ def morph_meshes(
     progress: called with a fraction in [0, 1] while the native code runs (GIL released).
     Raises ValueError naming the problem for bad input; safe repairs are listed in .repairs.
     """
+    if method in METHODS_2D and method not in METHODS_3D:
+        raise ValueError(f"{method} growing is 2D only so far; use one of: {', '.join(METHODS_3D)}")
     _check_choice("3D growth method", method, METHODS_3D)
     _check_choice("interpolation", interpolation, INTERPOLATIONS)
     a = _as_mesh("source", source)

@@ -157,3 +157,22 @@ def select_outline(loops2d: List[np.ndarray], name: str) -> Tuple[np.ndarray, Op
     if len(loops2d) > 1:
         warning = f"{name} has {len(loops2d)} separate outlines; using the largest"
     return biggest, warning
+
+
+VIEWS = {"front": (0, 1), "side": (2, 1), "top": (0, 2)}  # (horizontal axis, vertical axis)
+
+
+def silhouette(vertices, triangles, view: str = "front", resolution: int = 512, tolerance: float = 0.5) -> np.ndarray:
+    """The outline (N, 2) of a mesh seen along an axis: front looks along -z (x, y), side along
+    -x (z, y), top along -y (x, z). The projected triangles are rasterised with `resolution`
+    cells on the longer side, traced, and simplified to within `tolerance` cells; holes are
+    ignored and the largest outer outline is kept. Useful as a 2D shape for morph_polygons."""
+    from . import _native
+
+    if view not in VIEWS:
+        raise ValueError(f"unknown view {view!r} (expected one of {', '.join(VIEWS)})")
+    v = np.asarray(vertices, dtype=np.float64)
+    if v.ndim != 2 or v.shape[1] != 3:
+        raise ValueError(f"vertices must be a (V, 3) array, got shape {v.shape}")
+    h, w = VIEWS[view]
+    return _native.silhouette(np.ascontiguousarray(v[:, [h, w]]), np.asarray(triangles), int(resolution), float(tolerance))

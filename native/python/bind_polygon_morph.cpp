@@ -6,6 +6,7 @@
 #include "bindings.hpp"
 #include "coremorph/errors.hpp"
 #include "coremorph/polygon_morph.hpp"
+#include "coremorph/silhouette.hpp"
 
 namespace coremorph {
 
@@ -27,6 +28,29 @@ std::vector<Vec2> to_points(const DoubleArray& a, const std::string& what) {
 }  // namespace
 
 void bind_polygon_morph(py::module_& m) {
+  m.def("silhouette", [](const DoubleArray& points, const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& tris,
+                         int resolution, double tolerance) {
+    std::vector<Vec2> pts = to_points(points, "points");
+    if (tris.ndim() != 2 || tris.shape(1) != 3) throw InputError("triangles must be an (F, 3) array of point indices");
+    std::vector<std::array<int, 3>> t(std::size_t(tris.shape(0)));
+    auto r = tris.unchecked<2>();
+    for (py::ssize_t i = 0; i < tris.shape(0); ++i)
+      for (int k = 0; k < 3; ++k) {
+        std::int64_t v = r(i, k);
+        t[std::size_t(i)][k] = v < 0 || v > INT32_MAX ? -1 : int(v);
+      }
+    std::vector<Vec2> out;
+    {
+      py::gil_scoped_release release;
+      out = silhouette(pts, t, resolution, tolerance);
+    }
+    py::array_t<double> a({py::ssize_t(out.size()), py::ssize_t(2)});
+    auto w = a.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < out.size(); ++i) w(py::ssize_t(i), 0) = out[i].x, w(py::ssize_t(i), 1) = out[i].y;
+    return a;
+  }, py::arg("points"), py::arg("triangles"), py::arg("resolution") = 512, py::arg("tolerance") = 0.5,
+     "Largest outer outline (N, 2), counter-clockwise, of the union of 2D triangles.");
+
   py::class_<PolygonMorph>(m, "PolygonMorph", "Vertex paths of a 2D growth morph.")
       .def_property_readonly("vertex_count", &PolygonMorph::vertex_count)
       .def_property_readonly("info", [](const PolygonMorph& pm) {

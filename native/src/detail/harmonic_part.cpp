@@ -309,7 +309,58 @@ Streamline to_streamline(Tracer::Path&& p, bool downward, const PartMesh& m) {
   return s;
 }
 
+// Values along a sequence made non-decreasing by changing only the free ones: each is clamped
+// between the fixed values around it, then raised to the running maximum.
+void make_monotone(std::vector<double>& v, const std::vector<char>& is_fixed) {
+  const std::size_t n = v.size();
+  std::vector<double> next_fixed(n + 1, std::numeric_limits<double>::infinity());
+  for (std::size_t k = n; k-- > 0;) next_fixed[k] = is_fixed[k] ? v[k] : next_fixed[k + 1];
+  double run = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!is_fixed[k]) v[k] = std::min(std::max(v[k], run), next_fixed[k + 1]);
+    run = std::max(run, v[k]);
+  }
+}
+
 }  // namespace
+
+// Streamlines of the exact field never cross. Traced ones can, by a hair, where they merge, and
+// plateau crossings can reorder them; the superpolygon needs its heads in O's order and its
+// tails in I's order. So the up-traced lines (tails fixed on I's vertices) keep I's order among
+// themselves, and the free ends (a down-trace's tail, an up-trace's head) are clamped between
+// their fixed neighbours and moved to that place on their chain.
+template <class Seed>
+void untangle(std::vector<std::size_t>& order, const std::vector<Seed>& seeds, const std::vector<char>& fixed,
+              std::vector<Streamline>& lines, const PartMesh& m, const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
+  const std::size_t n = order.size();
+  auto is_up = [&](std::size_t i) { return !fixed[i] && !seeds[i].down; };
+  auto inner = [&](std::size_t i) { return fixed[i] ? m.inner_pos[seeds[i].vertex] : lines[i].inner_pos; };
+  auto outer = [&](std::size_t i) { return fixed[i] ? m.outer_pos[seeds[i].vertex] : lines[i].outer_pos; };
+  std::vector<std::size_t> slots, ups;
+  for (std::size_t k = 0; k < n; ++k)
+    if (is_up(order[k])) slots.push_back(k), ups.push_back(order[k]);
+  std::stable_sort(ups.begin(), ups.end(), [&](std::size_t a, std::size_t b) { return inner(a) < inner(b); });
+  for (std::size_t j = 0; j < slots.size(); ++j) order[slots[j]] = ups[j];
+
+  std::vector<double> o(n), i(n);
+  std::vector<char> o_fixed(n), i_fixed(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t s = order[k];
+    o[k] = outer(s), i[k] = inner(s);
+    o_fixed[k] = fixed[s] || seeds[s].down;
+    i_fixed[k] = fixed[s] || !seeds[s].down;
+  }
+  make_monotone(o, o_fixed);
+  make_monotone(i, i_fixed);
+  const Polyline po(O), pi(I);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t s = order[k];
+    if (fixed[s]) continue;
+    Streamline& line = lines[s];
+    if (!o_fixed[k] && o[k] != line.outer_pos) line.pts.front() = po.point_at(o[k]), line.outer_pos = o[k];
+    if (!i_fixed[k] && i[k] != line.inner_pos) line.pts.back() = pi.point_at(i[k]), line.inner_pos = i[k];
+  }
+}
 
 HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   HarmonicField f;
@@ -459,6 +510,7 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
     return {lines[i].outer_pos, lines[i].inner_pos};
   };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  untangle(order, seeds, fixed, lines, m, O, I);
 
   (void)max_front_edge;  // front refinement: see below
   std::vector<Track> tracks;

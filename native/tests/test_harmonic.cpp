@@ -1,0 +1,129 @@
+// Harmonic growing of single parts: the fronts are level sets of the harmonic field, and two
+// fronts never cross.
+#include "detail/harmonic_part.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace coremorph;
+
+namespace {
+
+std::vector<Vec2> arc(Vec2 c, double r, double from, double to, int n) {
+  std::vector<Vec2> out;
+  for (int k = 0; k <= n; ++k) {
+    double a = from + (to - from) * k / n;
+    out.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+  return out;
+}
+
+struct Part {
+  std::vector<Vec2> O, I;
+};
+
+std::vector<Part> parts() {
+  std::vector<Part> out;
+  // Two overlapping squares: the L-shaped part of [0,4]² outside [2,6]².
+  out.push_back({{{4, 2}, {4, 0}, {0, 0}, {0, 4}, {2, 4}}, {{4, 2}, {2, 2}, {2, 4}}});
+  // A crescent: the unit disk outside the unit disk at (0.6, 0).
+  const double a = std::atan2(std::sqrt(1 - 0.09), 0.3);
+  std::vector<Vec2> O = arc({0, 0}, 1, a, 2 * M_PI - a, 40);
+  const double b = std::atan2(std::sqrt(1 - 0.09), -0.3);
+  std::vector<Vec2> I = arc({0.6, 0}, 1, b, 2 * M_PI - b, 30);
+  I.front() = O.front(), I.back() = O.back();
+  out.push_back({O, I});
+  // A lobed part: a wavy outer chain over a straight inner one.
+  std::vector<Vec2> wavy;
+  for (int k = 0; k <= 60; ++k) {
+    double s = k / 60.0;
+    wavy.push_back({s * 4, 1 + 0.4 * std::sin(6 * M_PI * s) * std::sin(M_PI * s) + 1.2 * std::sin(M_PI * s)});
+  }
+  wavy.front() = {0, 0}, wavy.back() = {4, 0};
+  out.push_back({wavy, {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {4, 0}}});
+  return out;
+}
+
+// The front at t: x, every track at t, y.
+std::vector<Vec2> front(const Part& p, const VertexTracks& vt, const std::vector<Track>& tracks, double t) {
+  std::vector<Vec2> f{p.O.front()};
+  std::size_t hint = 0;
+  for (const Track& tr : tracks) f.push_back(vt.evaluate(tr, t, Interpolation::Linear, hint));
+  f.push_back(p.O.back());
+  return f;
+}
+
+double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+
+bool cross_properly(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double eps) {
+  double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
+  return d1 * d2 < -eps && d3 * d4 < -eps;
+}
+
+}  // namespace
+
+TEST(Harmonic, FrontsLieOnTheLevelSetsOfTheField) {
+  for (const Part& p : parts()) {
+    detail::HarmonicField field = detail::solve_harmonic(p.O, p.I);
+    VertexTracks vt;
+    vt.tracks = detail::harmonic_part(p.O, p.I, vt);
+    vt.finalize();  // derives each track's cached lengths
+    const std::vector<Track>& tracks = vt.tracks;
+    ASSERT_GE(tracks.size(), p.O.size() + p.I.size() - 4);  // every chain vertex is reached
+    // Near an intersection vertex u jumps from 0 to 1: the streamlines closest to it run into it
+    // and along the other chain, or have an end moved there to keep the chains' order. Those,
+    // and the tracks next to x and y, are the only points off their level set.
+    std::vector<char> through_corner(tracks.size(), 0);
+    through_corner.front() = through_corner.back() = 1;
+    std::size_t corner_tracks = 0;
+    for (std::size_t k = 0; k < tracks.size(); ++k) {
+      std::vector<Vec2> path;
+      vt.path_points(tracks[k], path);
+      for (Vec2 q : path)
+        if (distance(q, p.O.front()) == 0 || distance(q, p.O.back()) == 0) through_corner[k] = 1;
+      corner_tracks += through_corner[k];
+    }
+    EXPECT_LE(corner_tracks, 8u);  // a few, next to x and y
+    for (double t : {0.1, 0.25, 0.5, 0.75, 0.9}) {
+      std::vector<Vec2> f = front(p, vt, tracks, t);
+      for (std::size_t k = 1; k + 1 < f.size(); ++k) {
+        if (through_corner[k - 1]) continue;
+        double u = detail::field_value(field, f[k]);
+        ASSERT_GE(u, 0.0) << "front point outside the part";
+        EXPECT_NEAR(u, 1 - t, 1e-6) << "t = " << t << ", front point " << k << " at " << f[k].x << "," << f[k].y
+                                    << " head " << tracks[k - 1].head.x << "," << tracks[k - 1].head.y << " tail "
+                                    << tracks[k - 1].tail.x << "," << tracks[k - 1].tail.y;
+      }
+    }
+  }
+}
+
+TEST(Harmonic, EarlierAndLaterFrontsDoNotCross) {
+  for (const Part& p : parts()) {
+    VertexTracks vt;
+    vt.tracks = detail::harmonic_part(p.O, p.I, vt);
+    vt.finalize();  // derives each track's cached lengths
+    const std::vector<Track>& tracks = vt.tracks;
+    const double eps = 1e-18;
+    for (auto [t1, t2] : {std::pair{0.2, 0.4}, std::pair{0.4, 0.6}, std::pair{0.6, 0.9}, std::pair{0.1, 0.9}}) {
+      std::vector<Vec2> f1 = front(p, vt, tracks, t1), f2 = front(p, vt, tracks, t2);
+      for (std::size_t i = 0; i + 1 < f1.size(); ++i)
+        for (std::size_t j = 0; j + 1 < f2.size(); ++j)
+          EXPECT_FALSE(cross_properly(f1[i], f1[i + 1], f2[j], f2[j + 1], eps))
+              << "fronts at " << t1 << " and " << t2 << " cross (segments " << i << ", " << j << ")";
+      // Nor does a front cross itself.
+      for (std::size_t i = 0; i + 1 < f1.size(); ++i)
+        for (std::size_t j = i + 2; j + 1 < f1.size(); ++j)
+          EXPECT_FALSE(cross_properly(f1[i], f1[i + 1], f1[j], f1[j + 1], eps)) << "front at " << t1 << " folds";
+    }
+  }
+}
+
+TEST(Harmonic, TheFieldIsOneOnTheOuterChainAndZeroOnTheInner) {
+  for (const Part& p : parts()) {
+    detail::HarmonicField field = detail::solve_harmonic(p.O, p.I);
+    for (std::size_t k = 1; k + 1 < p.O.size(); ++k) EXPECT_NEAR(detail::field_value(field, p.O[k]), 1.0, 1e-12);
+    for (std::size_t k = 1; k + 1 < p.I.size(); ++k) EXPECT_NEAR(detail::field_value(field, p.I[k]), 0.0, 1e-12);
+  }
+}
