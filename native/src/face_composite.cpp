@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "coremorph/errors.hpp"
+#include "detail/coordinate_range.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -265,6 +266,30 @@ std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vect
   return m;
 }
 
+namespace {
+// Finite coordinates in range, valid indices, one UV triple per face (fuzzing found NaN
+// landmarks reaching an int conversion in the triangle grid).
+void check_scan(const FaceScan& f, const std::string& which) {
+  auto finite = [](const Vec3& p) {
+    return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::abs(p[0]) <= detail::kMaxCoordinate &&
+           std::abs(p[1]) <= detail::kMaxCoordinate && std::abs(p[2]) <= detail::kMaxCoordinate;
+  };
+  for (std::size_t k = 0; k < f.landmarks.size(); ++k)
+    if (!finite(f.landmarks[k])) throw InputError(which + ": landmark " + std::to_string(k) + " is not a finite point");
+  for (std::size_t k = 0; k < f.vertices.size(); ++k)
+    if (!finite(f.vertices[k])) throw InputError(which + ": vertex " + std::to_string(k) + " is not a finite point");
+  const int nv = int(f.vertices.size());
+  for (std::size_t k = 0; k < f.faces.size(); ++k)
+    for (int v : f.faces[k])
+      if (v < 0 || v >= nv) throw InputError(which + ": triangle " + std::to_string(k) + " refers to a missing vertex");
+  if (!f.corner_uvs.empty() && f.corner_uvs.size() != f.faces.size())
+    throw InputError(which + ": " + std::to_string(f.corner_uvs.size()) + " UV triples for " + std::to_string(f.faces.size()) + " triangles");
+  for (const CornerUVs& uv : f.corner_uvs)
+    for (Vec2 t : uv)
+      if (!std::isfinite(t.x) || !std::isfinite(t.y)) throw InputError(which + ": a UV coordinate is not finite");
+}
+}  // namespace
+
 CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
                           const FaceScan* supermesh, const CompositeOptions& opt) {
   const int n = int(faces.size());
@@ -288,6 +313,12 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   const std::size_t L = ref.landmarks.size();
   for (int i = 0; i < n; ++i)
     if (faces[i].landmarks.size() != L) throw InputError("face " + std::to_string(i) + " has a different number of landmarks");
+  for (auto [a, b] : segments)
+    if (a < 0 || b < 0 || std::size_t(a) >= L || std::size_t(b) >= L)
+      throw InputError("feature segment (" + std::to_string(a) + ", " + std::to_string(b) + ") refers to a missing landmark (there are " +
+                       std::to_string(L) + ")");
+  for (int i = 0; i < n; ++i) check_scan(faces[i], "face " + std::to_string(i));
+  if (supermesh) check_scan(*supermesh, "supermesh");
 
   // 1. Align every scan (and the supermesh) to the reference by its landmarks.
   CompositeResult out;

@@ -89,3 +89,17 @@ TEST(FaceComposite, WarpRefusesNonFiniteInputAndStaysFiniteFarAway) {
   Vec2 far = warp_point({1e90, -1e90}, from, to, {1e-4, 8, 0.5});
   EXPECT_TRUE(std::isfinite(far.x) && std::isfinite(far.y));
 }
+
+// Fuzzing finding (native/fuzz/regressions/face_warp): a NaN landmark reached an int
+// conversion in the remeshing grid; out-of-range segment indices were not checked.
+TEST(FaceComposite, NonFiniteLandmarksAndMissingSegmentEndsAreNamed) {
+  FaceScan f = grid_face(10, 0.3, 0.0), g = f;
+  g.landmarks[2] = {NAN, 0, 0};
+  try {
+    composite({f, g}, kSegments, nullptr, {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("face 1: landmark 2 is not a finite point"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(composite({f, f}, {{0, 1}, {2, 9}}, nullptr, {}), InputError);
+}
