@@ -53,8 +53,10 @@ if(COREMORPH_PYTHON)
     native/python/bind_face_composite.cpp
     native/python/bind_face_space.cpp)
   target_link_libraries(_native PRIVATE coremorph_core)
+  # The sanitizer build puts its module elsewhere, so that it never replaces the add-on's.
+  set(COREMORPH_MODULE_DIR ${CMAKE_SOURCE_DIR}/addon/coremorph CACHE PATH "Where _native is written")
   set_target_properties(_native PROPERTIES
-    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/addon/coremorph)
+    LIBRARY_OUTPUT_DIRECTORY ${COREMORPH_MODULE_DIR})
 endif()
 
 if(COREMORPH_TESTS)

@@ -54,7 +54,9 @@ def evaluated_world_vertices(obj, frame):
 
 
 def file_digest():
-    """A digest of the datablocks an operator could touch."""
+    """A digest of every datablock an operator could touch: objects (transform, visibility),
+    meshes (positions), shape keys (every key's positions), actions (every keyframe), images
+    (size and pixels), materials (node trees), curves and collections (names, members)."""
     h = hashlib.sha256()
     for coll in (bpy.data.objects, bpy.data.meshes, bpy.data.curves, bpy.data.shape_keys,
                  bpy.data.actions, bpy.data.materials, bpy.data.images, bpy.data.collections):
@@ -64,7 +66,27 @@ def file_digest():
                 co = np.empty(len(idb.vertices) * 3)
                 idb.vertices.foreach_get("co", co)
                 h.update(co.tobytes())
-            if isinstance(idb, bpy.types.Object):
+            elif isinstance(idb, bpy.types.Object):
                 h.update(np.array(idb.matrix_world).tobytes())
                 h.update(bytes([idb.hide_render, idb.hide_get()]))
+            elif isinstance(idb, bpy.types.Key):
+                for kb in idb.key_blocks:
+                    co = np.empty(len(kb.data) * 3)
+                    kb.data.foreach_get("co", co)
+                    h.update(kb.name.encode() + co.tobytes() + np.float64(kb.value).tobytes())
+            elif isinstance(idb, bpy.types.Action):
+                for fc in idb.fcurves:
+                    pts = np.empty(len(fc.keyframe_points) * 2)
+                    fc.keyframe_points.foreach_get("co", pts)
+                    h.update(fc.data_path.encode() + pts.tobytes())
+            elif isinstance(idb, bpy.types.Image):
+                h.update(np.array(idb.size).tobytes())
+                if idb.has_data:
+                    px = np.empty(len(idb.pixels), np.float32)
+                    idb.pixels.foreach_get(px)
+                    h.update(px.tobytes())
+            elif isinstance(idb, bpy.types.Material) and idb.node_tree is not None:
+                h.update(",".join(sorted(n.name for n in idb.node_tree.nodes)).encode())
+            elif isinstance(idb, bpy.types.Collection):
+                h.update(",".join(sorted(o.name for o in idb.objects)).encode())
     return h.hexdigest()

@@ -35,7 +35,7 @@ def test_operator_is_registered_in_the_object_menu():
     assert "coremorph.grow" in {op.bl_idname for op in [bpy.types.COREMORPH_OT_grow]}
 
 
-@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection"])
+@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection", "harmonic"])
 def test_evaluated_ends_match_the_morph(method):
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, 25

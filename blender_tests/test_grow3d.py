@@ -106,3 +106,28 @@ def test_midpoint_is_refused_for_meshes():
     select(a, b)
     with pytest.raises(RuntimeError, match="2D only"):
         bpy.ops.coremorph.grow(method="midpoint")
+
+
+def test_a_cancelled_morph_leaves_the_file_unchanged():
+    """Esc in a window cancels the modal operator's job; the job is driven here directly, as the
+    background has no event loop. Nothing is baked, and the file is as it was."""
+    from types import SimpleNamespace
+
+    from coremorph.blender.operators_grow import Grow3DJob
+
+    meshes = (primitives.uv_sphere(1.0, rings=120, segments=240),
+              primitives.uv_sphere(1.0, center=(0.8, 0.1, 0.0), rings=120, segments=240))
+    a, b = mesh_object("A", meshes[0]), mesh_object("B", meshes[1])  # at the origin: world = local
+    options = SimpleNamespace(method="perimeter", interpolation="linear", spacing=0.0, shape_keys=4)
+    before = file_digest()
+    job = Grow3DJob(options, a, b, meshes, 1, 24)
+    job.job.start()
+    job.job.cancel()
+    with pytest.raises(coremorph.Cancelled):
+        job.finish(bpy.context)
+    assert file_digest() == before
+
+    finished = Grow3DJob(options, a, b, meshes, 1, 24)
+    finished.job.start()
+    objects, morph = finished.finish(bpy.context)
+    assert len(objects) == 2 and file_digest() != before

@@ -1,29 +1,59 @@
 #!/usr/bin/env bash
-# Runs every test suite: ctest (C++), pytest (Python API and CLI), pytest inside Blender.
-# Sets up and builds first when needed. Each suite prints its own summary; the exit status is
-# non-zero if any suite failed. `scripts/test.sh --sanitize` runs the C++ suite under ASan and
-# UBSan instead (a separate, slower build).
+# Runs every test suite. Sets up and builds first when needed. Each suite prints its own
+# summary; the exit status is non-zero if any suite failed.
+#
+#   scripts/test.sh             the C++ suite under ASan + UBSan (its own build tree), then
+#                               ctest, pytest (API and CLI) and pytest inside Blender
+#   scripts/test.sh --sanitize  ASan + UBSan only: ctest, then pytest with the sanitizer
+#                               runtime preloaded and a sanitized _native module
+#   scripts/test.sh --fast      without the sanitizer stage
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-
-if [ "${1:-}" = "--sanitize" ]; then
-  # The C++ suite under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build tree.
-  # vptr checks are off: CGAL's arrangement (DCEL) iterators downcast by design and flood it.
-  scripts/setup.sh || exit 1
-  flags="-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-  COREMORPH_BUILD_DIR="$root/build-sanitize" COREMORPH_BUILD_TYPE=Release scripts/build.sh \
-    -DCOREMORPH_PYTHON=OFF -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" || exit 1
-  echo "== ctest under ASan + UBSan"
-  ASAN_OPTIONS=detect_leaks=1 ctest --test-dir "$root/build-sanitize" --output-on-failure -j2
-  exit $?
-fi
+mode=${1:-all}
 
 scripts/setup.sh || exit 1
+status=0
+
+sanitized_build() {
+  # vptr checks are off: CGAL's arrangement (DCEL) iterators downcast by design and flood it.
+  local flags="-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+  COREMORPH_BUILD_DIR="$root/build-sanitize" COREMORPH_BUILD_TYPE=Release scripts/build.sh \
+    -DCOREMORPH_PYTHON="$1" -DCOREMORPH_MODULE_DIR="$root/build-sanitize/addon/coremorph" \
+    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+    -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
+}
+
+sanitized_ctest() {
+  echo "== ctest under ASan + UBSan"
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir "$root/build-sanitize" --output-on-failure -j2 || status=1
+}
+
+if [ "$mode" = "--sanitize" ]; then
+  sanitized_build ON || exit 1
+  sanitized_ctest
+  # The package, with the sanitized module beside links to the real Python sources.
+  pkg="$root/build-sanitize/addon/coremorph"
+  for f in "$root"/addon/coremorph/*; do
+    case "$(basename "$f")" in _native*.so) ;; *) ln -sfn "$f" "$pkg/$(basename "$f")" ;; esac
+  done
+  echo "== pytest with the sanitizer runtime preloaded"
+  # Leak checks are off: the interpreter itself keeps memory until exit.
+  COREMORPH_ADDON_DIR="$root/build-sanitize/addon" \
+    LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" \
+    ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    /usr/bin/python3 -m pytest -q -p no:cacheprovider tests || status=1
+  exit $status
+fi
+
+if [ "$mode" != "--fast" ]; then
+  sanitized_build OFF || status=1
+  [ $status -eq 0 ] && sanitized_ctest
+fi
+
 scripts/build.sh || exit 1
 build=${COREMORPH_BUILD_DIR:-$root/build}
-
-status=0
 echo "== ctest (C++)"
 ctest --test-dir "$build" --output-on-failure -j2 || status=1
 echo "== pytest (Python API and CLI)"

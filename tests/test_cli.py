@@ -15,7 +15,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def run_cli(*args):
-    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "addon"))
+    env = dict(os.environ, PYTHONPATH=os.environ.get("COREMORPH_ADDON_DIR", os.path.join(ROOT, "addon")))
     return subprocess.run([sys.executable, "-m", "coremorph", *args], capture_output=True, text=True, env=env)
 
 
@@ -32,7 +32,7 @@ def inputs(tmp_path):
     return src, tgt
 
 
-@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection"])
+@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection", "harmonic"])
 def test_grow2d_writes_frames_from_source_to_target(tmp_path, inputs, method):
     src, tgt = inputs
     out, svg = tmp_path / "morph.json", tmp_path / "strip.svg"

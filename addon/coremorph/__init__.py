@@ -18,8 +18,9 @@ __version__ = ".".join(map(str, bl_info["version"]))
 
 from .api import MeshMorph, MeshPiece, PolygonMorph, VertexPaths, morph_meshes, morph_polygons, read_mesh  # noqa: E402
 from .faces import DEFAULT_TEMPLATE, CompositeResult, FaceTemplate, composite  # noqa: E402
+from .jobs import Cancelled, NativeJob  # noqa: E402
 
-__all__ = ["CompositeResult", "DEFAULT_TEMPLATE", "FaceTemplate", "MeshMorph", "MeshPiece", "PolygonMorph",
+__all__ = ["Cancelled", "CompositeResult", "DEFAULT_TEMPLATE", "FaceTemplate", "MeshMorph", "MeshPiece", "NativeJob", "PolygonMorph",
            "VertexPaths", "composite", "morph_meshes", "morph_polygons", "read_mesh", "register", "unregister"]
 
 

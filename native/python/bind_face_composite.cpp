@@ -92,11 +92,7 @@ void bind_face_composite(py::module_& m) {
     ProgressBridge bridge(std::move(progress));
     opt.progress = bridge.callback();
     CompositeResult r;
-    {
-      py::gil_scoped_release release;
-      r = composite(scans, segments, super ? &*super : nullptr, opt);
-    }
-    bridge.rethrow_if_failed();
+    bridge.run([&] { r = composite(scans, segments, super ? &*super : nullptr, opt); });
     py::dict out;
     out["vertices"] = from_vec3(r.vertices);
     out["supermesh_vertices"] = from_vec3(r.supermesh_vertices);

@@ -106,11 +106,7 @@ void bind_mesh_morph(py::module_& m) {
     ProgressBridge bridge(std::move(progress));
     opt.progress = bridge.callback();
     MeshMorph result;
-    {
-      py::gil_scoped_release release;
-      result = morph_meshes(a, b, opt);
-    }
-    bridge.rethrow_if_failed();
+    bridge.run([&] { result = morph_meshes(a, b, opt); });
     return result;
   }, py::arg("source"), py::arg("target"), py::arg("method") = "perimeter", py::arg("edge_length") = py::none(),
      py::arg("progress") = py::none(), "Growth morph between closed triangle meshes (V,F) pairs.");

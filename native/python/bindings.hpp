@@ -20,18 +20,37 @@ void check_shape(const DoubleArray& a, py::ssize_t cols, const std::string& what
 /// rethrow_if_failed() once the native work has unwound.
 class ProgressBridge {
  public:
+  /// Thrown through the native work when the Python callback raised (for example
+  /// coremorph.Cancelled), so that the work stops at once. Not a std::exception, so that no
+  /// native handler mistakes it for a failure of its own.
+  struct Stopped {};
+
   explicit ProgressBridge(std::optional<py::function> fn) : fn_(std::move(fn)) {}
   std::function<void(double)> callback() {
     if (!fn_) return {};
     return [this](double f) {
-      py::gil_scoped_acquire gil;
-      if (error_) return;
-      try {
-        (*fn_)(f);
-      } catch (py::error_already_set& e) {
-        error_ = std::move(e);
+      {
+        py::gil_scoped_acquire gil;
+        if (!error_) {
+          try {
+            (*fn_)(f);
+          } catch (py::error_already_set& e) {
+            error_ = std::move(e);
+          }
+        }
       }
+      if (error_) throw Stopped{};
     };
+  }
+  /// Runs `work` without the GIL; a stop requested by the callback re-raises its Python error.
+  template <class Work>
+  void run(Work&& work) {
+    try {
+      py::gil_scoped_release release;
+      work();
+    } catch (const Stopped&) {
+    }
+    rethrow_if_failed();
   }
   void rethrow_if_failed() {
     if (error_) throw std::move(*error_);

@@ -5,7 +5,8 @@ import bpy
 
 class ReportingOperator:
     """execute() runs self._run(context, window_manager) between progress_begin/end. A
-    ValueError becomes an ERROR report and {'CANCELLED'}; _run creates nothing before its
+    ValueError (bad input) or RuntimeError (an internal failure) becomes an ERROR report and
+    {'CANCELLED'}; _run creates nothing before its
     inputs are checked, so a failure leaves the file as it was."""
 
     def execute(self, context):
@@ -15,6 +16,9 @@ class ReportingOperator:
             return self._run(context, wm)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        except RuntimeError as exc:  # an internal failure of the native code: reported, not raised
+            self.report({"ERROR"}, f"{self.bl_label} failed inside coremorph: {exc}")
             return {"CANCELLED"}
         finally:
             wm.progress_end()

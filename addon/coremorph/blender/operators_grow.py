@@ -7,6 +7,7 @@ import numpy as np
 import bpy
 
 from .. import api
+from ..jobs import Cancelled, NativeJob
 from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, properties, shapes2d, solids
 
@@ -36,6 +37,10 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
 
     def invoke(self, context, event):
         properties.copy_grow_options(context.scene.coremorph_grow, self, only_unset=self.properties)
+        if context.window is not None and not bpy.app.background:
+            started = self._invoke_3d(context)
+            if started is not None:
+                return started
         return self.execute(context)
 
     def _frame_range(self, scene):
@@ -74,24 +79,61 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         return {"FINISHED"}
 
     def _run_3d(self, context, wm, source, target, meshes, frame_start, frame_end):
-        if self.method not in api.METHODS_3D:
-            raise ValueError(f"{self.method} growing is 2D only; use perimeter or projection for meshes")
-        morph = api.morph_meshes(meshes[0], meshes[1], method=self.method, interpolation=self.interpolation,
-                                 edge_length=self.spacing if self.spacing > 0 else None,
-                                 progress=lambda f: wm.progress_update(10 + 70 * f))
-        keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)
-        collection = target.users_collection[0] if target.users_collection else context.scene.collection
-        objects = bake.bake_mesh_morph(f"{source.name}→{target.name}", morph, keys, frame_start, frame_end,
-                                       collection, material=target.active_material,
-                                       progress=lambda f: wm.progress_update(80 + 20 * f))
-        for obj in objects:
-            obj["coremorph_method"] = self.method
-        self._finish(context, source, target, objects)
+        job = Grow3DJob(self, source, target, meshes, frame_start, frame_end)
+        job.job.run_here(lambda f: wm.progress_update(10 + 70 * f))  # execute(): on this thread
+        return self._complete(context, job, wm)
+
+    def _complete(self, context, job, wm=None):
+        """Bakes a finished job's morph (or reports its failure): the only step that writes."""
+        try:
+            objects, morph = job.finish(context, progress=(lambda f: wm.progress_update(80 + 20 * f)) if wm else None)
+        except Cancelled:
+            self.report({"INFO"}, "Growth Morph cancelled: nothing was created")
+            return {"CANCELLED"}
+        self._finish(context, job.source, job.target, objects)
         for r in morph.repairs:
             self.report({"WARNING"}, f"repaired: {r}")
-        self.report({"INFO"}, f"{source.name}→{target.name}: {len(objects)} pieces, "
+        self.report({"INFO"}, f"{job.source.name}→{job.target.name}: {len(objects)} pieces, "
                               f"{morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown")
         return {"FINISHED"}
+
+    # A 3D morph in a window runs on a worker thread; Esc cancels it without leaving anything.
+    def _invoke_3d(self, context):
+        try:
+            source, target = _inputs(context)
+            frame_start, frame_end = self._frame_range(context.scene)
+            if frame_end <= frame_start:
+                raise ValueError(f"the frame range {frame_start}–{frame_end} is empty")
+            meshes = solids.solid_inputs(source, target, context.evaluated_depsgraph_get())
+            if meshes is None:
+                return None
+            self._job = Grow3DJob(self, source, target, meshes, frame_start, frame_end)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        self._job.job.start()
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.progress_begin(0, 100)
+        wm.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context, event):
+        wm = context.window_manager
+        if event.type == "ESC":
+            self._job.job.cancel()
+        if event.type != "TIMER" or not self._job.job.done():
+            if event.type == "TIMER":
+                wm.progress_update(10 + 70 * self._job.job.fraction)
+            return {"RUNNING_MODAL"}
+        wm.event_timer_remove(self._timer)
+        try:
+            return self._complete(context, self._job)
+        except (ValueError, RuntimeError) as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
 
     def _finish(self, context, source, target, objects):
         if self.hide_inputs:
@@ -103,6 +145,35 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         for obj in objects:
             obj.select_set(True)
         context.view_layer.objects.active = objects[-1]
+
+
+class Grow3DJob:
+    """A 3D growth morph in two steps: the native morph (a NativeJob, safe on any thread:
+    it only sees arrays), then finish(), which bakes it into the file on the main thread. A
+    cancelled or failed job writes nothing. `options` carries the operator's settings."""
+
+    def __init__(self, options, source, target, meshes, frame_start, frame_end):
+        if options.method not in api.METHODS_3D:
+            raise ValueError(f"{options.method} growing is 2D only; use perimeter or projection for meshes")
+        self.source, self.target = source, target
+        self.method, self.keys_setting = options.method, options.shape_keys
+        self.frame_start, self.frame_end = frame_start, frame_end
+        self.job = NativeJob(api.morph_meshes, meshes[0], meshes[1], method=options.method,
+                             interpolation=options.interpolation,
+                             edge_length=options.spacing if options.spacing > 0 else None)
+
+    def finish(self, context, progress=None):
+        """(objects, morph); raises the job's error, Cancelled if it was cancelled."""
+        morph = self.job.wait()
+        keys = self.keys_setting or min(self.frame_end - self.frame_start, AUTO_KEY_LIMIT)
+        target = self.target
+        collection = target.users_collection[0] if target.users_collection else context.scene.collection
+        objects = bake.bake_mesh_morph(f"{self.source.name}→{target.name}", morph, keys, self.frame_start,
+                                       self.frame_end, collection, material=target.active_material,
+                                       progress=progress)
+        for obj in objects:
+            obj["coremorph_method"] = self.method
+        return objects, morph
 
 
 def menu_entry(self, context):

@@ -7,6 +7,8 @@ METHOD_ITEMS = [
     ("perimeter", "Perimeter", "Vertices travel along the part's perimeter (report §4.2.1)"),
     ("midpoint", "Midpoint", "Vertices travel through midpoints of equal-distance pairs"),
     ("projection", "Projection", "Vertices go straight to their projected partners"),
+    ("harmonic", "Harmonic", "2D: the outline moves as level curves of a harmonic field: it never folds, never "
+                             "uncovers the core and never leaves the two shapes"),
 ]
 INTERPOLATION_ITEMS = [
     ("linear", "Linear", "Piecewise linear along each vertex path"),
