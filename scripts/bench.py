@@ -109,13 +109,40 @@ def bench_facespace(repeat):
     print(f"evaluating one frame after a slider moves: {ms} ms median of 20 (target < 16 ms)")
 
 
+def bench_large3d(repeat):
+    """5M and 2M triangles: time, progress reports and peak memory, each in a fresh process
+    (ru_maxrss is a high-water mark)."""
+    import subprocess
+
+    code = """
+import resource, sys, time
+sys.path.insert(0, {addon!r})
+import coremorph
+from coremorph.primitives import uv_sphere
+rings, segments = {rings}, {segments}
+a = uv_sphere(1.0, rings=rings, segments=segments)
+b = uv_sphere(1.0, center=(0.8, 0.1, 0.05), rings=rings, segments=segments)
+calls = []
+t = time.perf_counter()
+m = coremorph.morph_meshes(a, b, progress=calls.append)
+dt = time.perf_counter() - t
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(f"{{len(a[1]) + len(b[1]):>10}} {{dt:>8.1f}} {{len(calls):>9}} {{peak:>12.0f}}")
+"""
+    print("large3d: two overlapping UV spheres, Perimeter growing, one run each")
+    print(f"{'triangles':>10} {'time s':>8} {'progress':>9} {'peak RSS MB':>12}")
+    for rings, segments in ((500, 1000), (790, 1580)):
+        subprocess.run([sys.executable, "-c", code.format(addon=os.path.join(ROOT, "addon"), rings=rings,
+                                                          segments=segments)], check=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("bench", choices=["grow2d", "grow3d", "composite", "facespace"])
+    parser.add_argument("bench", choices=["grow2d", "grow3d", "large3d", "composite", "facespace"])
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}")
-    {"grow2d": bench_grow2d, "grow3d": bench_grow3d, "composite": bench_composite,
+    {"grow2d": bench_grow2d, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite,
      "facespace": bench_facespace}[args.bench](args.repeat)
 
 

@@ -209,7 +209,11 @@ def morph_meshes(
         edge_length = float(edge_length)
         if not np.isfinite(edge_length) or edge_length <= 0:
             raise ValueError(f"edge_length must be a positive number, got {edge_length}")
-    native = _native.morph_meshes(a, b, method, edge_length, progress)
+    try:
+        native = _native.morph_meshes(a, b, method, edge_length, progress)
+    except MemoryError:
+        raise MemoryError(f"morph_meshes ran out of memory on {len(a[1])} + {len(b[1])} triangles; nothing was "
+                          f"kept (try a coarser mesh, or free memory)") from None
     return MeshMorph(native, method, interpolation)
 
 
