@@ -131,3 +131,24 @@ def test_a_cancelled_morph_leaves_the_file_unchanged():
     finished.job.start()
     objects, morph = finished.finish(bpy.context)
     assert len(objects) == 2 and file_digest() != before
+
+
+def test_voxel_repair_makes_a_self_intersecting_scan_usable_and_leaves_the_inputs_alone():
+    v1, f1 = primitives.box()
+    v2, f2 = primitives.box((0, 0, 0), (2, 2, 2))
+    src = mesh_object("Twin", (np.vstack([v1, v2]), np.vstack([f1, f2 + len(v1)])))  # two boxes that cut through each other
+    tgt = mesh_object("Ball", primitives.uv_sphere(1.0, center=(0.5, 0.5, 0.5)))
+    select(src, tgt)
+    before = {o.name: np.array([v.co[:] for v in o.data.vertices]) for o in (src, tgt)}
+    meshes_before = len(bpy.data.meshes)
+    with pytest.raises(RuntimeError, match="self-intersects"):
+        bpy.ops.coremorph.grow()
+    assert bpy.ops.coremorph.grow(repair_voxel_size=0.1) == {"FINISHED"}
+    pieces = [o for o in bpy.data.objects if o.name.startswith("Twin→Ball")]
+    assert len(pieces) == 2
+    assert len(bpy.data.meshes) == meshes_before + 2  # the two pieces; the repair copies are gone
+    for o in (src, tgt):
+        assert np.array_equal(np.array([v.co[:] for v in o.data.vertices]), before[o.name])
+    # The repaired source is the union of the two boxes: at frame 1 the morph spans it.
+    first = evaluated_world_vertices(pieces[0], 1)
+    assert np.allclose(first.min(0), [-1, -1, -1], atol=0.15) and np.allclose(first.max(0), [2, 2, 2], atol=0.15)

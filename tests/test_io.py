@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 
+import coremorph
+
 from coremorph.io.polygons import read_polygon
 from coremorph.io.svg import parse_path
 
@@ -74,3 +76,77 @@ def test_meshlab_picked_points_and_landmark_json(tmp_path):
         read_landmarks(str(js))
     (tmp_path / "face.obj").write_text("")
     assert sidecar_path(str(tmp_path / "face.obj")) == str(js)
+
+
+# Mesh files: our own readers (CGAL's PLY reader indexed an empty vector on a property line
+# before any element, found by fuzzing). Every failure names the file.
+GOOD_MESHES = {
+    "t.off": b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+    "t.obj": b"# tetra\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nf 1//1 3//1 2//1\nf 1 2 4\nf -4 -1 -2\nf 2/1 3/1 4/1\n",
+    "t.ply": (b"ply\nformat ascii 1.0\ncomment x\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+              b"element face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+              b"3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"),
+    "t.stl": (b"solid t\n" + b"".join(
+        b"facet normal 0 0 0\nouter loop\n" + b"".join(b"vertex %d %d %d\n" % p for p in tri) + b"endloop\nendfacet\n"
+        for tri in (((0, 0, 0), (0, 1, 0), (1, 0, 0)), ((0, 0, 0), (1, 0, 0), (0, 0, 1)),
+                    ((0, 0, 0), (0, 0, 1), (0, 1, 0)), ((1, 0, 0), (0, 1, 0), (0, 0, 1)))) + b"endsolid t\n"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(GOOD_MESHES))
+def test_mesh_readers_read_a_tetrahedron(tmp_path, name):
+    path = tmp_path / name
+    path.write_bytes(GOOD_MESHES[name])
+    v, f = coremorph.read_mesh(str(path))
+    assert v.shape == (4, 3) and f.shape == (4, 3)  # STL corners are welded by position
+
+
+def test_binary_ply_and_stl(tmp_path):
+    import struct
+
+    ply = (b"ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+           b"property double z\nelement face 1\nproperty list uchar uint vertex_index\nend_header\n"
+           + struct.pack(">9d", 0, 0, 0, 1, 0, 0, 0, 1, 0) + bytes([3]) + struct.pack(">3I", 0, 1, 2))
+    (tmp_path / "b.ply").write_bytes(ply)
+    v, f = coremorph.read_mesh(str(tmp_path / "b.ply"))
+    assert np.allclose(v[1], [1, 0, 0]) and f.tolist() == [[0, 1, 2]]
+    stl = b"\0" * 80 + struct.pack("<I", 1) + struct.pack("<12f", 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0) + b"\0\0"
+    (tmp_path / "b.stl").write_bytes(stl)
+    v, f = coremorph.read_mesh(str(tmp_path / "b.stl"))
+    assert v.shape == (3, 3) and f.shape == (1, 3)
+
+
+@pytest.mark.parametrize("name, data, message", [
+    ("a.ply", b"ply\nformat ascii 1.0\nproperty float x\nend_header\n", "a property before any element"),
+    ("a.ply", b"ply\nformat ascii 1.0\nelement vertex 999999999\nproperty float x\nend_header\n0\n", "more than the file holds"),
+    ("a.off", b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "refers to vertex 7, but there are 3 vertices (line 6)"),
+    ("a.off", b"OFF\n99999999 1 0\n0 0 0\n", "exceed the file's size"),
+    ("a.obj", b"v 0 0 0\nv 1 0 0\nv 0 1\nf 1 2 3\n", "a vertex needs three coordinates (line 3)"),
+    ("a.obj", b"v 0 0 0\nv 1 0 0\nf 1 2\n", "fewer than 3 vertices"),
+    ("a.stl", b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n", "without exactly three"),
+    ("a.xyz", b"1 2 3\n", "unknown mesh format '.xyz'"),
+])
+def test_corrupt_mesh_files_are_refused_with_the_file_and_line(tmp_path, name, data, message):
+    path = tmp_path / name
+    path.write_bytes(data)
+    with pytest.raises(ValueError) as info:
+        coremorph.read_mesh(str(path))
+    assert str(path) in str(info.value) and message in str(info.value)
+
+
+@pytest.mark.parametrize("name, data, reader", [
+    ("bad.txt", b"0 0\n1 0\n\xff\xfe 1\n", "read_polygon"),
+    ("bad.svg", b'<svg><path d="M 0 0 L 1 Z"/></svg>', "read_svg_polygon"),
+    ("bad.svg", b'<svg><rect x="a" width="1" height="1"/></svg>', "read_svg_polygon"),
+    ("bad.svg", b'<svg><polygon points="0,0 1e999,0 1,1"/></svg>', "read_svg_polygon"),
+    ("bad.obj", b"v 0 0 0\nv 1 0\nf 1 2 3\n", "read_textured_obj"),
+])
+def test_python_readers_name_the_file_for_fuzzing_findings(tmp_path, name, data, reader):
+    from coremorph.io import polygons, svg, textured_obj
+
+    fn = {"read_polygon": polygons.read_polygon, "read_svg_polygon": svg.read_svg_polygon,
+          "read_textured_obj": textured_obj.read_textured_obj}[reader]
+    path = tmp_path / name
+    path.write_bytes(data)
+    with pytest.raises(ValueError, match=str(path).replace(".", r"\.")):
+        fn(str(path))

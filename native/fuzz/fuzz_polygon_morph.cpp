@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::FuzzInput in(data, size);
   std::uint8_t flags = in.byte();
   PolygonMorphOptions options;
-  options.method = GrowthMethod(flags % 3);
+  options.method = GrowthMethod(flags % 4);  // perimeter, midpoint, projection, harmonic
   options.spacing = (flags & 0x10) ? 0.5 * (1 + in.below(4)) : 0.0;
   double unit = in.scale();
   options.spacing *= unit;

@@ -36,7 +36,7 @@ def polygon_seeds():
     crescent = [(0, 0), (4, 0), (4, 4), (0, 4), (0, 3), (3, 3), (3, 1), (0, 1)]
     bar = [(-1, 1.5), (5, 1.5), (5, 2.5), (-1, 2.5)]
     collinear = [(0, 0), (1, 0), (2, 0), (2, 2), (1, 2), (0, 2)]
-    for method in range(3):
+    for method in range(4):  # perimeter, midpoint, projection, harmonic
         write("polygon_morph", f"squares_{method}", bytes([method]) + b"\0" + polygon(square) + polygon(shifted))
         write("polygon_morph", f"crescent_bar_{method}", bytes([method]) + b"\0" + polygon(crescent) + polygon(bar))
     write("polygon_morph", "collinear_spacing", bytes([0x10]) + u16(1) + b"\0" + polygon(collinear) + polygon(shifted))

@@ -43,6 +43,13 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
                 return started
         return self.execute(context)
 
+    def _solids(self, context, source, target):
+        """Both inputs as world-space triangle meshes (voxel-repaired when asked), or None (2D)."""
+        meshes = solids.solid_inputs(source, target, context.evaluated_depsgraph_get())
+        if meshes is not None and self.repair_voxel_size > 0:
+            meshes = [solids.voxel_remeshed(m, self.repair_voxel_size, context) for m in meshes]
+        return meshes
+
     def _frame_range(self, scene):
         if self.use_scene_range:
             return scene.frame_start, scene.frame_end
@@ -54,7 +61,7 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         if frame_end <= frame_start:
             raise ValueError(f"the frame range {frame_start}–{frame_end} is empty")
         depsgraph = context.evaluated_depsgraph_get()
-        meshes = solids.solid_inputs(source, target, depsgraph)
+        meshes = self._solids(context, source, target)
         if meshes is not None:
             return self._run_3d(context, wm, source, target, meshes, frame_start, frame_end)
         a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
@@ -104,7 +111,7 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
             frame_start, frame_end = self._frame_range(context.scene)
             if frame_end <= frame_start:
                 raise ValueError(f"the frame range {frame_start}–{frame_end} is empty")
-            meshes = solids.solid_inputs(source, target, context.evaluated_depsgraph_get())
+            meshes = self._solids(context, source, target)
             if meshes is None:
                 return None
             self._job = Grow3DJob(self, source, target, meshes, frame_start, frame_end)

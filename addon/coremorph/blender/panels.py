@@ -21,6 +21,7 @@ class COREMORPH_PT_grow(bpy.types.Panel):
         col.prop(settings, "method")
         col.prop(settings, "interpolation")
         col.prop(settings, "spacing")
+        col.prop(settings, "repair_voxel_size")
         col.prop(settings, "shape_keys")
         col.prop(settings, "use_scene_range")
         sub = col.column(align=True)

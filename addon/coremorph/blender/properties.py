@@ -17,7 +17,7 @@ INTERPOLATION_ITEMS = [
 
 
 GROW_OPTIONS = ("method", "interpolation", "spacing", "use_scene_range", "frame_start", "frame_end",
-                "shape_keys", "hide_inputs")
+                "shape_keys", "hide_inputs", "repair_voxel_size")
 
 
 def copy_grow_options(source, target, only_unset=None):
@@ -34,6 +34,10 @@ def _grow_options(extra):
         interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="linear", **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
                               description="Resample outlines to this vertex spacing (0: off)", **extra),
+        repair_voxel_size=FloatProperty(
+            name="Voxel Repair", default=0.0, min=0.0, unit="LENGTH",
+            description="3D: voxel-remesh both meshes at this size first, which repairs self-intersecting, "
+                        "open or non-manifold scans (0: off)", **extra),
         use_scene_range=BoolProperty(name="Scene Range", default=True,
                                      description="Animate over the scene's frame range", **extra),
         frame_start=IntProperty(name="Start", default=1, min=0, **extra),

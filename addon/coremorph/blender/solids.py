@@ -43,3 +43,31 @@ def solid_inputs(source, target, depsgraph):
     if all(flat(m[0]) for m in meshes):
         return None
     return meshes
+
+
+def voxel_remeshed(mesh, voxel_size, depsgraph_owner):
+    """The repair path for self-intersecting (or open, or non-manifold) inputs: Blender's voxel
+    remesh of a temporary copy, whose surface is closed, manifold and free of self-intersections.
+    mesh: (vertices (V,3) world space, triangles (F,3)). The temporary datablocks are removed
+    again, whatever happens; the inputs are never touched."""
+    import bpy
+
+    v, f = mesh
+    data = bpy.data.meshes.new("coremorph repair")
+    obj = None
+    try:
+        data.from_pydata(v.tolist(), [], f.tolist())
+        obj = bpy.data.objects.new("coremorph repair", data)
+        depsgraph_owner.scene.collection.objects.link(obj)
+        mod = obj.modifiers.new("repair", "REMESH")
+        mod.mode, mod.voxel_size, mod.adaptivity = "VOXEL", float(voxel_size), 0.0
+        depsgraph = depsgraph_owner.evaluated_depsgraph_get()
+        depsgraph.update()
+        out = world_triangles(obj, depsgraph)
+    finally:
+        if obj is not None:
+            bpy.data.objects.remove(obj)
+        bpy.data.meshes.remove(data)
+    if out is None or not len(out[1]):
+        raise ValueError(f"voxel repair at size {voxel_size} left nothing: use a smaller voxel size")
+    return out

@@ -1,6 +1,22 @@
 // CGAL steps of the 3D morph: validation and repair, corefinement with chain tracking,
-// side classification, closest points, 2D nearest sites and file reading. This is the one
-// CGAL-heavy translation unit of the 3D morph.
+// side classification, closest points and 2D nearest sites. This is the one CGAL-heavy
+// translation unit of the 3D morph.
+//
+// With NDEBUG, CGAL does not check its preconditions, so these checks (prepared_mesh and
+// check_soup, in this order) guard every call:
+//   polygon_soup_to_polygon_mesh  valid indices, no degenerate faces, no boundary or
+//                                 non-manifold edges or vertices, orientable (oriented here)
+//   does_self_intersect, isotropic_remeshing, is_outward_oriented, does_bound_a_volume
+//                                 a closed 2-manifold triangle mesh (the above)
+//   corefine                      both closed, outward, not self-intersecting, also after
+//                                 remeshing (checked again then); coordinates within 1e100
+//                                 so that interval filters do not overflow
+//   connected_components, AABB trees, winding numbers
+//                                 any triangle mesh (after corefine)
+//   Delaunay_triangulation_2 (nearest_sites)   finite points
+// 2D: polygon_core.cpp's intersect() needs simple polygons, checked by check_simple on the
+// polygons actually passed (after resampling). Part meshes (part_mesh.cpp) use exact predicates
+// and tolerate crossing constraints; a part CGAL cannot mesh falls back to Projection.
 #include "detail/mesh_cgal.hpp"
 
 #include "detail/coordinate_range.hpp"
@@ -395,6 +411,10 @@ Mesh prepare(const TriangleMesh& input, const std::string& which, double edge_le
   if (edge_length > 0) {
     PMP::isotropic_remeshing(faces(mesh), edge_length, mesh, CGAL::parameters::number_of_iterations(3));
     mesh.collect_garbage();
+    // Remeshing a thin part coarsely can fold it through itself: corefine's precondition.
+    if (PMP::does_self_intersect(mesh))
+      throw InputError(which + " mesh self-intersects after remeshing at edge length " + std::to_string(edge_length) +
+                       "; use a smaller edge length");
   }
   return mesh;
 }
