@@ -65,9 +65,11 @@ def test_there_are_enough_pairs_of_each_kind():
         assert sum(n.startswith("silhouettes") for n in PAIRS) >= 3
 
 
-def test_harmonic_ends_are_exact(table):
-    for name, r in table["harmonic"].items():
-        assert r["ends"] <= 1e-6, f"{name}: Hausdorff {r['ends']:.2e} of the diagonal at t=0 or 1"
+def test_every_method_has_exact_ends(table):
+    # Perimeter lost a vertex a hair past a part's midpoint on the symmetric wrapped crescent.
+    for method, rows in table.items():
+        for name, r in rows.items():
+            assert r["ends"] <= 1e-6, f"{method}, {name}: Hausdorff {r['ends']:.2e} of the diagonal at t=0 or 1"
 
 
 def test_harmonic_frames_stay_in_the_union_and_never_fold(table):

@@ -42,10 +42,14 @@ struct Half {
   void params(std::vector<double>& out) const {
     const double L = chain.length(), h = half();
     if (h <= 0) return;
+    // A vertex within rounding of the midpoint belongs to the x half, whose parameters keep
+    // s = 1; the y half drops s ≈ 1 (it would duplicate the midpoint track). Splitting at h
+    // exactly lost a vertex that rounding put a hair past h (a symmetric crescent).
+    const double split = h * (1 + 1e-12);
     for (std::size_t i = 1; i + 1 < chain.pts.size(); ++i) {
       double c = chain.cum[i];
-      if (!from_end && c <= h) out.push_back(c / h);
-      if (from_end && c > h) out.push_back((L - c) / h);
+      if (!from_end && c <= split) out.push_back(c / h);
+      if (from_end && c > split) out.push_back((L - c) / h);
     }
   }
   // The half as a polyline starting at its end vertex: x (or y) → the chain's midpoint.
