@@ -526,7 +526,7 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
     spine.cum = std::move(s.tau);
     Vec2 head = spine.pts.front(), tail = spine.pts.back();
     out.spines.push_back(std::move(spine));
-    tracks.push_back({head, tail, int(out.spines.size() - 1), 0.0, 1.0});
+    tracks.push_back(Track::make(head, tail, int(out.spines.size() - 1), 0.0, 1.0));
   }
   return tracks;
 }

@@ -79,7 +79,7 @@ void perimeter_half(const Half& o, const Half& i, const std::vector<double>& S, 
   out.spines.emplace_back(std::move(pts));
   const double hi = i.half(), ho = o.half();
   std::vector<Track> half;
-  for (double s : S) half.push_back({o.at(s), i.at(s), id, hi + s * ho, hi - s * hi});
+  for (double s : S) half.push_back(Track::make(o.at(s), i.at(s), id, hi + s * ho, hi - s * hi));
   if (reverse_order) std::reverse(half.begin(), half.end());
   tracks.insert(tracks.end(), half.begin(), half.end());
 }
@@ -118,8 +118,8 @@ std::vector<Track> midpoint(const Polyline& O, const Polyline& I, VertexTracks& 
   std::vector<Track> tracks, back;
   for (std::size_t k = 0; k < K; ++k) {
     double a = cum[K - k], b = cum[K + k];  // M_O(s_{k-1}) → M_I(s_{k-1}); s_0 is m0
-    tracks.push_back({ox.at(S[k]), ix.at(S[k]), id, a, b});
-    if (S[k] < 1.0) back.push_back({oy.at(S[k]), iy.at(S[k]), id, a, b});
+    tracks.push_back(Track::make(ox.at(S[k]), ix.at(S[k]), id, a, b));
+    if (S[k] < 1.0) back.push_back(Track::make(oy.at(S[k]), iy.at(S[k]), id, a, b));
   }
   tracks.insert(tracks.end(), back.rbegin(), back.rend());
   return tracks;
@@ -204,8 +204,8 @@ std::vector<Track> absorb_loop(const std::vector<Vec2>& outer, const std::vector
   std::size_t anchor = 0, edge = 0;
   double u = 0, best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < inner.size(); i += step) {
-    std::size_t e;
-    double w;
+    std::size_t e = 0;
+    double w = 0;
     double d = closest_on(outer, inner[i], e, w);
     if (d < best) best = d, anchor = i, edge = e, u = w;
   }

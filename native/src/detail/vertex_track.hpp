@@ -22,9 +22,14 @@ struct Track {
   std::uint32_t first = 0, count = 0;  ///< spine vertices strictly inside the interval
 
   /// The same path walked backwards (a growing part is an absorbed part in reverse time).
-  Track reversed() const { return {tail, head, spine, b, a}; }
-  static Track fixed(Vec2 p) { return {p, p, -1, 0, 0}; }
-  static Track straight(Vec2 from, Vec2 to) { return {from, to, -1, 0, 0}; }
+  Track reversed() const { return make(tail, head, spine, b, a); }
+  static Track fixed(Vec2 p) { return make(p, p, -1, 0, 0); }
+  static Track straight(Vec2 from, Vec2 to) { return make(from, to, -1, 0, 0); }
+  static Track make(Vec2 head, Vec2 tail, int spine, double a, double b) {
+    Track t;
+    t.head = head, t.tail = tail, t.spine = spine, t.a = a, t.b = b;
+    return t;
+  }
 };
 
 class VertexTracks {
