@@ -49,13 +49,7 @@ def build_scene():
         src = mesh_object(f"Sphere_{method}", a, loc)
         tgt = mesh_object(f"Horned_{method}", b, loc)
         tgt.data.materials.append(mat)
-        for o in bpy.context.view_layer.objects:
-            o.select_set(False)
-        src.select_set(True)
-        tgt.select_set(True)
-        bpy.context.view_layer.objects.active = tgt
-        if bpy.ops.coremorph.grow(method=method, hide_inputs=True) != {"FINISHED"}:
-            raise SystemExit(f"3D growth morph failed for {method}")
+        render_sheet.grow(src, tgt, method=method, hide_inputs=True)
     return scene
 
 

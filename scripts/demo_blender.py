@@ -42,14 +42,7 @@ def build_scene():
         y = -row * ROW
         source = text_object("C", font, y, None, f"C_{method}")
         target = text_object("G", font, y, blue, f"G_{method}")
-        for o in bpy.context.view_layer.objects:
-            o.select_set(False)
-        source.select_set(True)
-        target.select_set(True)
-        bpy.context.view_layer.objects.active = target
-        result = bpy.ops.coremorph.grow(method=method, hide_inputs=True)
-        if result != {"FINISHED"}:
-            raise SystemExit(f"growth morph failed for {method}")
+        render_sheet.grow(source, target, method=method, hide_inputs=True)
         label = text_object(method, font, y + 0.25, grey, f"label_{method}")
         label.data.size = 0.16
         label.location.x = -0.75

@@ -50,13 +50,7 @@ def build_scene(frames):
         flat_mesh(f"B_under_{method}", b, y, -0.02, grey)
         source = flat_mesh(f"A_{method}", a, y, 0.0, blue)
         target = flat_mesh(f"B_{method}", b, y, 0.0, blue)
-        for o in bpy.context.view_layer.objects:
-            o.select_set(False)
-        source.select_set(True)
-        target.select_set(True)
-        bpy.context.view_layer.objects.active = target
-        if bpy.ops.coremorph.grow(method=method, hide_inputs=True) != {"FINISHED"}:
-            raise SystemExit(f"growth morph failed for {method}")
+        render_sheet.grow(source, target, method=method, hide_inputs=True)
     return scene
 
 

@@ -51,6 +51,17 @@ def fresh_scene(frame_start=1, frame_end=48):
     return scene
 
 
+def grow(source, target, **options):
+    """Selects source, then target (active), and runs the Growth Morph with `options`."""
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    source.select_set(True)
+    target.select_set(True)
+    bpy.context.view_layer.objects.active = target
+    if bpy.ops.coremorph.grow(**options) != {"FINISHED"}:
+        raise SystemExit(f"growth morph failed: {source.name} → {target.name} with {options}")
+
+
 def top_camera(scene, center, ortho_scale, height=10.0):
     """An orthographic camera looking down −Z at (center, height)."""
     cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))

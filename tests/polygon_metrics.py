@@ -103,15 +103,8 @@ def raster_winding(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
 
 def frame_areas(frame, A, B, res: int = 400):
     """(area outside A∪B / area(A∪B), uncovered area of C / area(C)) for one frame."""
-    pts = np.vstack([A, B, frame])
-    lo, hi = pts.min(0), pts.max(0)
-    pad = 1e-3 * (hi - lo).max()
-    lo, hi = lo - pad, hi + pad
-    ra, rb = raster_nonzero(A, lo, hi, res), raster_nonzero(B, lo, hi, res)
-    rf = raster_nonzero(frame, lo, hi, res)
-    union, core = ra | rb, ra & rb
-    return (float((rf & ~union).sum()) / max(union.sum(), 1),
-            float((core & ~rf).sum()) / max(core.sum(), 1))
+    m = frame_measures(frame, A, B, res)
+    return m["outside"], m["uncovered"]
 
 
 def frame_measures(frame, A, B, res: int = 300) -> dict:

@@ -11,31 +11,16 @@
 #include "coremorph/face_composite.hpp"
 #include "coremorph/image_warp.hpp"
 #include "fuzz_input.hpp"
+#include "grid_face.hpp"
 
 using namespace coremorph;
 
 namespace {
 
-double height(double x, double y, double bump) { return bump * std::exp(-4 * (x * x + y * y)); }
+double height(double x, double y, double bump) { return test_inputs::grid_height(x, y, bump, 0.0); }
 
 FaceScan grid_face(int n, double bump) {
-  FaceScan f;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      double x = -1 + 2.0 * i / (n - 1), y = -1 + 2.0 * j / (n - 1);
-      f.vertices.push_back({x, y, height(x, y, bump)});
-    }
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-      f.faces.push_back({a, b, d});
-      f.faces.push_back({a, d, c});
-    }
-  for (const Tri& t : f.faces) {
-    CornerUVs uv;
-    for (int k = 0; k < 3; ++k) uv[k] = {(f.vertices[t[k]][0] + 1) / 2, (f.vertices[t[k]][1] + 1) / 2};
-    f.corner_uvs.push_back(uv);
-  }
+  FaceScan f = test_inputs::grid_face_mesh(n, bump, 0.0);
   f.image = {16, 16, 3, std::vector<std::uint8_t>(16 * 16 * 3)};
   for (std::size_t k = 0; k < f.image.pixels.size(); ++k) f.image.pixels[k] = std::uint8_t(k * 7);
   return f;

@@ -5,33 +5,18 @@
 #include <cmath>
 
 #include "coremorph/errors.hpp"
+#include "grid_face.hpp"
 
 using namespace coremorph;
 
 namespace {
 
-// A bumpy height-field face on an n×n grid over [-1,1]², UVs from x, y; landmarks on it.
+// A bumpy height-field face (native/testing/grid_face.hpp) with a grey image and six landmarks.
 FaceScan grid_face(int n, double bump, double shift) {
-  FaceScan f;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      double x = -1 + 2.0 * i / (n - 1), y = -1 + 2.0 * j / (n - 1);
-      f.vertices.push_back({x, y, bump * std::exp(-4 * (x * x + y * y)) + shift * x});
-    }
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-      f.faces.push_back({a, b, d});
-      f.faces.push_back({a, d, c});
-    }
-  for (const Tri& t : f.faces) {
-    CornerUVs uv;
-    for (int k = 0; k < 3; ++k) uv[k] = {(f.vertices[t[k]][0] + 1) / 2, (f.vertices[t[k]][1] + 1) / 2};
-    f.corner_uvs.push_back(uv);
-  }
+  FaceScan f = test_inputs::grid_face_mesh(n, bump, shift);
   f.image = {32, 32, 3, std::vector<std::uint8_t>(32 * 32 * 3, 128)};
   for (Vec2 p : {Vec2{-0.5, 0.4}, Vec2{0.5, 0.4}, Vec2{0.0, 0.3}, Vec2{0.0, -0.2}, Vec2{-0.3, -0.5}, Vec2{0.3, -0.5}})
-    f.landmarks.push_back({p.x, p.y, bump * std::exp(-4 * (p.x * p.x + p.y * p.y)) + shift * p.x});
+    f.landmarks.push_back({p.x, p.y, test_inputs::grid_height(p.x, p.y, bump, shift)});
   return f;
 }
 
