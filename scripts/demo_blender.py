@@ -1,6 +1,6 @@
 """The demo, run by scripts/demo.sh in background Blender.
 
-A letter C (DejaVu Serif) grows into a G with each of the three growth methods, one row per
+A letter C (DejaVu Serif) grows into a G with each of the four growth methods, one row per
 method. Saves OUT/demo_2d.blend and renders a Cycles contact sheet OUT/demo_2d.png.
 """
 
@@ -17,7 +17,7 @@ sys.path.insert(0, HERE)
 import render_sheet  # noqa: E402
 
 FONT = "/usr/share/fonts/truetype/dejavu/DejaVuSerif.ttf"
-METHODS = ("perimeter", "midpoint", "projection")
+METHODS = ("perimeter", "midpoint", "projection", "harmonic")
 ROW = 1.05
 
 
@@ -60,8 +60,8 @@ def main():
 
     scene = build_scene()
     render_sheet.white_world(scene)
-    render_sheet.top_camera(scene, center=(-0.05, 0.35 - ROW), ortho_scale=3.3)
-    render_sheet.setup_cycles(scene, width=180, height=330)
+    render_sheet.top_camera(scene, center=(-0.05, 0.35 - 1.5 * ROW), ortho_scale=4.4)
+    render_sheet.setup_cycles(scene, width=180, height=440)
     bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "demo_2d.blend"))
     step = (scene.frame_end - scene.frame_start) / (args.frames - 1)
     frames = [round(scene.frame_start + k * step) for k in range(args.frames)]

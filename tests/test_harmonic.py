@@ -99,3 +99,17 @@ def test_harmonic_is_2d_only():
                       [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]]))
     with pytest.raises(ValueError, match="2D only"):
         coremorph.morph_meshes(cube, (cube[0] + 0.5, cube[1]), method="harmonic")
+
+
+def test_both_timings_keep_exact_ends_and_the_same_fronts():
+    a, b = PAIRS["crescents: offset disks"]
+    area = coremorph.morph_polygons(a, b, method="harmonic")  # timing="area" by default
+    level = coremorph.morph_polygons(a, b, method="harmonic", timing="level")
+    d = diag(a, b)
+    for m in (area, level):
+        assert hausdorff(m.at(0.0), a) / d <= 1e-6 and hausdorff(m.at(1.0), b) / d <= 1e-6
+        assert max(frame_measures(m.at(t), a, b)["fold"] for t in TIMES) <= 0.001
+    # The same level curves on another clock: at t = ½ the two timings show different fronts.
+    assert hausdorff(area.at(0.5), level.at(0.5)) > 1e-3 * d
+    with pytest.raises(ValueError, match="unknown harmonic timing"):
+        coremorph.morph_polygons(a, b, method="harmonic", timing="fast")

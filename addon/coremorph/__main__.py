@@ -11,7 +11,7 @@ import sys
 import numpy as np
 
 from . import __version__
-from .api import INTERPOLATIONS, METHODS_2D, METHODS_3D, morph_meshes, morph_polygons, read_mesh
+from .api import INTERPOLATIONS, METHODS_2D, METHODS_3D, TIMINGS, morph_meshes, morph_polygons, read_mesh
 
 
 def _grow2d(args) -> int:
@@ -21,7 +21,7 @@ def _grow2d(args) -> int:
         raise ValueError(f"--frames must be at least 2, got {args.frames}")
     source = read_polygon(args.source)
     target = read_polygon(args.target)
-    morph = morph_polygons(source, target, method=args.method, spacing=args.spacing,
+    morph = morph_polygons(source, target, method=args.method, spacing=args.spacing, timing=args.timing,
                            interpolation=args.interpolation)
     times = np.linspace(0.0, 1.0, args.frames)
     frames = morph.sample(times)
@@ -219,6 +219,8 @@ def build_parser() -> argparse.ArgumentParser:
     g2.add_argument("--out", required=True, help="output JSON with times and frames")
     g2.add_argument("--spacing", type=float, default=None, help="equidistant resampling spacing")
     g2.add_argument("--interpolation", choices=INTERPOLATIONS, default="linear")
+    g2.add_argument("--timing", choices=TIMINGS, default="area",
+                    help="harmonic: fronts that sweep even areas (area) or u = 1 - t (level)")
     g2.add_argument("--svg", default=None, help="also write a filmstrip of the frames")
     g2.set_defaults(run=_grow2d)
 

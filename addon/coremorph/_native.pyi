@@ -20,8 +20,10 @@ class PolygonMorph:
         """(offsets (K+1,) int64, points (P, 2) float64)."""
 
 def morph_polygons(
-    source: np.ndarray, target: np.ndarray, method: str = "perimeter", spacing: Optional[float] = None
+    source: np.ndarray, target: np.ndarray, method: str = "perimeter", spacing: Optional[float] = None,
+    timing: str = "area",
 ) -> PolygonMorph: ...
+def silhouette(points: np.ndarray, triangles: np.ndarray, resolution: int = 512, tolerance: float = 0.5) -> np.ndarray: ...
 
 # 3D growth morph ------------------------------------------------------------------------
 Mesh = Tuple[np.ndarray, np.ndarray]  # vertices (V,3) float64, triangles (F,3) int64

@@ -10,6 +10,7 @@ from . import _native
 
 METHODS_2D = ("perimeter", "midpoint", "projection", "harmonic")
 METHODS_3D = ("perimeter", "projection")
+TIMINGS = ("area", "level")
 INTERPOLATIONS = ("linear", "spline")
 
 
@@ -88,6 +89,7 @@ def morph_polygons(
     method: str = "perimeter",
     spacing: Optional[float] = None,
     interpolation: str = "linear",
+    timing: str = "area",
 ) -> PolygonMorph:
     """Growth morph from simple polygon `source` (N,2) to simple polygon `target` (M,2).
 
@@ -95,9 +97,12 @@ def morph_polygons(
         harmonic field: the front is a level curve that never folds or leaves the part).
     spacing: optional equidistant resampling; edges are split into pieces no longer than this.
     interpolation: "linear" | "spline" (centripetal Catmull–Rom through the path points).
+    timing (harmonic): "area" — each part's front is the level curve that has swept the share t
+        of the part's area, so parts grow evenly; "level" — the front is u = 1 - t exactly.
     Raises ValueError naming the problem for bad input.
     """
     _check_choice("growth method", method, METHODS_2D)
+    _check_choice("harmonic timing", timing, TIMINGS)
     _check_choice("interpolation", interpolation, INTERPOLATIONS)
     a = _as_points("source", source, 2)
     b = _as_points("target", target, 2)
@@ -105,7 +110,7 @@ def morph_polygons(
         spacing = float(spacing)
         if not np.isfinite(spacing) or spacing <= 0:
             raise ValueError(f"spacing must be a positive number, got {spacing}")
-    return PolygonMorph(_native.morph_polygons(a, b, method, spacing), method, interpolation)
+    return PolygonMorph(_native.morph_polygons(a, b, method, spacing, timing), method, interpolation)
 
 
 def _as_mesh(name: str, mesh):

@@ -92,16 +92,17 @@ void bind_polygon_morph(py::module_& m) {
       }, "Vertex paths in CSR form: (offsets (K+1,), points (P, 2)).");
 
   m.def("morph_polygons", [](const DoubleArray& source, const DoubleArray& target,
-                             const std::string& method, std::optional<double> spacing) {
+                             const std::string& method, std::optional<double> spacing, const std::string& timing) {
     PolygonMorphOptions opt;
     opt.method = parse_growth_method(method);
+    opt.harmonic_timing = parse_harmonic_timing(timing);
     opt.spacing = spacing.value_or(0.0);
     if (spacing && !(*spacing > 0)) throw InputError("spacing must be a positive number");
     std::vector<Vec2> a = to_points(source, "source"), b = to_points(target, "target");
     py::gil_scoped_release release;
     return morph_polygons(a, b, opt);
   }, py::arg("source"), py::arg("target"), py::arg("method") = "perimeter",
-     py::arg("spacing") = py::none(),
+     py::arg("spacing") = py::none(), py::arg("timing") = "area",
      "Growth morph from polygon source (N,2) to polygon target (M,2).");
 }
 

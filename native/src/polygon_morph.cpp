@@ -110,7 +110,8 @@ struct HarmonicJob {
 
 // Harmonic tracks for every job, two parts at a time (meshing dominates and parts are
 // independent). Each job fills its own spines, which are then appended with an offset.
-void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, double spacing, VertexTracks& vt, PolygonMorphInfo& info) {
+void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, HarmonicTiming timing, VertexTracks& vt,
+                       PolygonMorphInfo& info) {
   struct Result {
     VertexTracks local;
     std::vector<Track> tracks;
@@ -128,7 +129,7 @@ void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, double spacing, Ver
       const HarmonicJob& job = jobs[order[k]];
       Result& r = results[order[k]];
       try {
-        r.tracks = detail::harmonic_part(job.O, job.I, r.local, spacing);
+        r.tracks = detail::harmonic_part(job.O, job.I, r.local, timing);
       } catch (const std::runtime_error& e) {
         // A part CGAL cannot mesh or a stuck streamline: Projection growing instead.
         if (std::getenv("COREMORPH_DEBUG")) std::fprintf(stderr, "coremorph: harmonic part falls back: %s\n", e.what());
@@ -209,6 +210,12 @@ GrowthMethod parse_growth_method(const std::string& name) {
   if (name == "projection") return GrowthMethod::Projection;
   if (name == "harmonic") return GrowthMethod::Harmonic;
   throw InputError("unknown growth method '" + name + "' (expected perimeter, midpoint, projection or harmonic)");
+}
+
+HarmonicTiming parse_harmonic_timing(const std::string& name) {
+  if (name == "area") return HarmonicTiming::Area;
+  if (name == "level") return HarmonicTiming::Level;
+  throw InputError("unknown harmonic timing '" + name + "' (expected area or level)");
 }
 
 Interpolation parse_interpolation(const std::string& name) {
@@ -337,7 +344,7 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
     }
     done += len;
   }
-  run_harmonic_jobs(jobs, options.spacing, *vt, info);
+  run_harmonic_jobs(jobs, options.harmonic_timing, *vt, info);
   vt->finalize();
   return PolygonMorph(vt, info);
 }

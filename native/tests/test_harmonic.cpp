@@ -127,3 +127,44 @@ TEST(Harmonic, TheFieldIsOneOnTheOuterChainAndZeroOnTheInner) {
     for (std::size_t k = 1; k + 1 < p.I.size(); ++k) EXPECT_NEAR(detail::field_value(field, p.I[k]), 0.0, 1e-12);
   }
 }
+
+double polygon_area(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) a += cross(p[i], p[(i + 1) % p.size()]);
+  return 0.5 * std::abs(a);
+}
+
+TEST(Harmonic, AreaTimingKeepsOneLevelPerFrontAndSweepsEvenly) {
+  for (const Part& p : parts()) {
+    detail::HarmonicField field = detail::solve_harmonic(p.O, p.I);
+    detail::AreaBelowLevel G(field);
+    EXPECT_EQ(G(0.0), 0.0);
+    EXPECT_EQ(G(1.0), 1.0);
+    for (double l = 0; l < 1; l += 0.01) EXPECT_LE(G(l), G(l + 0.01));
+    VertexTracks vt;
+    vt.tracks = detail::harmonic_part(p.O, p.I, vt, HarmonicTiming::Area);
+    vt.finalize();
+    // The part's area: O, then I backwards.
+    std::vector<Vec2> part(p.O.begin(), p.O.end());
+    for (std::size_t k = p.I.size() - 2; k >= 1; --k) part.push_back(p.I[k]);
+    const double total = polygon_area(part);
+    for (double t : {0.25, 0.5, 0.75}) {
+      std::vector<Vec2> f = front(p, vt, vt.tracks, t);
+      // One level per front (the tracks next to x and y aside, as above).
+      double lo = 2, hi = -1;
+      for (std::size_t k = 2; k + 2 < f.size(); ++k) {
+        double u = detail::field_value(field, f[k]);
+        lo = std::min(lo, u), hi = std::max(hi, u);
+      }
+      EXPECT_LT(hi - lo, 1e-6) << "t = " << t;
+      EXPECT_NEAR(G(0.5 * (lo + hi)), 1 - t, 5e-3) << "t = " << t;  // G is piecewise linear between 33 levels
+      // What is still to be absorbed at t, bounded by the front and I, is the share 1 - t:
+      // measured on the front's chords, so only where the front has enough points (not on
+      // the L-shaped part, whose front has four).
+      if (f.size() < 20) continue;
+      std::vector<Vec2> rest = f;
+      for (std::size_t k = p.I.size() - 2; k >= 1; --k) rest.push_back(p.I[k]);
+      EXPECT_NEAR(polygon_area(rest) / total, 1 - t, 0.03) << "t = " << t << ", part with " << p.O.size() << " outer vertices";
+    }
+  }
+}

@@ -66,7 +66,7 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
             return self._run_3d(context, wm, source, target, meshes, frame_start, frame_end)
         a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
         wm.progress_update(20)
-        morph = api.morph_polygons(a, b, method=self.method, interpolation=self.interpolation,
+        morph = api.morph_polygons(a, b, method=self.method, interpolation=self.interpolation, timing=self.timing,
                                    spacing=self.spacing if self.spacing > 0 else None)
         wm.progress_update(60)
         keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)

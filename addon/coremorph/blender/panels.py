@@ -19,6 +19,8 @@ class COREMORPH_PT_grow(bpy.types.Panel):
         col = layout.column()
         col.label(text="Select source, then target (active)")
         col.prop(settings, "method")
+        if settings.method == "harmonic":
+            col.prop(settings, "timing")
         col.prop(settings, "interpolation")
         col.prop(settings, "spacing")
         col.prop(settings, "repair_voxel_size")

@@ -10,13 +10,17 @@ METHOD_ITEMS = [
     ("harmonic", "Harmonic", "2D: the outline moves as level curves of a harmonic field: it never folds, never "
                              "uncovers the core and never leaves the two shapes"),
 ]
+TIMING_ITEMS = [
+    ("area", "Even Area", "Harmonic: each front sweeps an equal share of its part per frame"),
+    ("level", "Level u = 1 − t", "Harmonic: the front at time t is the level curve u = 1 − t"),
+]
 INTERPOLATION_ITEMS = [
     ("linear", "Linear", "Piecewise linear along each vertex path"),
     ("spline", "Spline", "Centripetal Catmull–Rom through each vertex path"),
 ]
 
 
-GROW_OPTIONS = ("method", "interpolation", "spacing", "use_scene_range", "frame_start", "frame_end",
+GROW_OPTIONS = ("method", "timing", "interpolation", "spacing", "use_scene_range", "frame_start", "frame_end",
                 "shape_keys", "hide_inputs", "repair_voxel_size")
 
 
@@ -31,6 +35,7 @@ def copy_grow_options(source, target, only_unset=None):
 def _grow_options(extra):
     return dict(
         method=EnumProperty(name="Method", items=METHOD_ITEMS, default="perimeter", **extra),
+        timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default="area", **extra),
         interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="linear", **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
                               description="Resample outlines to this vertex spacing (0: off)", **extra),

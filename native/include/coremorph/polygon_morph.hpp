@@ -16,17 +16,23 @@ namespace coremorph {
 
 enum class GrowthMethod { Perimeter, Midpoint, Projection, Harmonic };
 enum class Interpolation { Linear, Spline };
+/// Harmonic growing: which level curve of u a part's front is at time t. Area: the one that
+/// has swept the share t of the part's area (even growth); Level: u = 1 - t exactly.
+enum class HarmonicTiming { Area, Level };
 
 /// Parses "perimeter" | "midpoint" | "projection" | "harmonic"; throws InputError otherwise.
 GrowthMethod parse_growth_method(const std::string& name);
 /// Parses "linear" | "spline"; throws InputError otherwise.
 Interpolation parse_interpolation(const std::string& name);
+/// Parses "area" | "level"; throws InputError otherwise.
+HarmonicTiming parse_harmonic_timing(const std::string& name);
 
 struct PolygonMorphOptions {
   GrowthMethod method = GrowthMethod::Perimeter;
   /// Equidistant resampling: every edge is split into equal pieces no longer than this.
   /// Corners are kept, so the ends of the morph stay exact. 0 disables it.
   double spacing = 0.0;
+  HarmonicTiming harmonic_timing = HarmonicTiming::Area;
 };
 
 /// What the decomposition found, for reports and tests.

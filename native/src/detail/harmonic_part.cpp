@@ -6,6 +6,7 @@
 #include <Eigen/SparseLU>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -443,8 +444,50 @@ double field_value(const HarmonicField& f, Vec2 p) {
   return best_out <= 1e-9 ? value : -1;
 }
 
+AreaBelowLevel::AreaBelowLevel(const HarmonicField& f, int levels) : table_(std::size_t(levels), 0.0) {
+  // u is linear on each triangle: with sorted corner values u0 ≤ u1 ≤ u2, the share of its area
+  // below ℓ is (ℓ-u0)² / ((u1-u0)(u2-u0)) up to u1 and 1 - (u2-ℓ)² / ((u2-u1)(u2-u0)) above.
+  // Each triangle adds its area at the levels above u2 (as a step, via a difference table) and
+  // its exact partial share at the levels in [u0, u2).
+  const int n = levels;
+  std::vector<double> step(std::size_t(n) + 1, 0.0);
+  double total = 0;
+  for (const auto& t : f.mesh.triangles) {
+    Vec2 a = f.mesh.vertices[t[0]], b = f.mesh.vertices[t[1]], c = f.mesh.vertices[t[2]];
+    const double area = 0.5 * std::abs(cross2(b - a, c - a));
+    if (area == 0) continue;
+    total += area;
+    double u[3] = {f.u[t[0]], f.u[t[1]], f.u[t[2]]};
+    std::sort(u, u + 3);
+    auto level = [&](int k) { return double(k) / (n - 1); };
+    int first = int(std::ceil(u[0] * (n - 1))), past = int(std::ceil(u[2] * (n - 1)));
+    first = std::clamp(first, 0, n), past = std::clamp(past, 0, n);
+    for (int k = first; k < past; ++k) {
+      const double l = level(k);
+      double share;
+      if (l <= u[1]) share = u[1] > u[0] ? (l - u[0]) * (l - u[0]) / ((u[1] - u[0]) * (u[2] - u[0])) : 0.0;
+      else share = 1 - (u[2] - l) * (u[2] - l) / ((u[2] - u[1]) * (u[2] - u[0]));
+      table_[std::size_t(k)] += area * std::clamp(share, 0.0, 1.0);
+    }
+    step[std::size_t(past)] += area;  // fully below from level `past` on
+  }
+  double run = 0;
+  for (int k = 0; k < n; ++k) {
+    run += step[std::size_t(k)];
+    table_[std::size_t(k)] = total > 0 ? std::clamp((table_[std::size_t(k)] + run) / total, 0.0, 1.0) : double(k) / (n - 1);
+  }
+  for (int k = 1; k < n; ++k) table_[std::size_t(k)] = std::max(table_[std::size_t(k)], table_[std::size_t(k) - 1]);
+  table_.front() = 0.0, table_.back() = 1.0;
+}
+
+double AreaBelowLevel::operator()(double level) const {
+  const double x = std::clamp(level, 0.0, 1.0) * double(table_.size() - 1);
+  const std::size_t k = std::min(std::size_t(x), table_.size() - 2);
+  return table_[k] + (x - double(k)) * (table_[k + 1] - table_[k]);
+}
+
 std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
-                                 double max_front_edge) {
+                                 HarmonicTiming timing) {
   const auto t0 = std::chrono::steady_clock::now();
   HarmonicField field = solve_harmonic(O, I);
   const auto t1 = std::chrono::steady_clock::now();
@@ -512,7 +555,40 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
   untangle(order, seeds, fixed, lines, m, O, I);
 
-  (void)max_front_edge;  // front refinement: see below
+  if (timing == HarmonicTiming::Area) {
+    // The same level curves on another clock: level u is reached when the share 1 - G(u) of
+    // the part has been swept, G(u) being the share of its area below u. G is used piecewise
+    // linear between the levels k/32, and every path gets a point where it crosses one of
+    // them: between two points u and τ are then both linear along the path, so every moving
+    // track of the part stays on one level curve at every time, as with Level timing.
+    const AreaBelowLevel G(field);
+    constexpr int kKnots = 32;
+    std::array<double, kKnots + 1> g{};
+    for (int k = 0; k <= kKnots; ++k) g[std::size_t(k)] = G(double(k) / kKnots);
+    auto clock = [&](double u) {
+      const double x = std::clamp(u, 0.0, 1.0) * kKnots;
+      const int k = std::min(int(x), kKnots - 1);
+      return 1.0 - (g[std::size_t(k)] + (x - k) * (g[std::size_t(k) + 1] - g[std::size_t(k)]));
+    };
+    for (Streamline& line : lines) {
+      if (line.pts.empty()) continue;
+      std::vector<Vec2> pts{line.pts.front()};
+      std::vector<double> tau{0.0};
+      for (std::size_t k = 1; k < line.pts.size(); ++k) {
+        const double ua = 1.0 - line.tau[k - 1], ub = 1.0 - line.tau[k];  // ua ≥ ub
+        for (int j = int(std::ceil(ua * kKnots)) - 1; j > ub * kKnots && j >= 0; --j) {
+          const double level = double(j) / kKnots;
+          if (level >= ua) continue;
+          pts.push_back(lerp(line.pts[k - 1], line.pts[k], (ua - level) / (ua - ub)));
+          tau.push_back(std::max(tau.back(), clock(level)));
+        }
+        pts.push_back(line.pts[k]);
+        tau.push_back(k + 1 == line.pts.size() ? 1.0 : std::max(tau.back(), clock(ub)));
+      }
+      line.pts = std::move(pts);
+      line.tau = std::move(tau);
+    }
+  }
   std::vector<Track> tracks;
   tracks.reserve(order.size());
   for (std::size_t i : order) {

@@ -26,10 +26,21 @@ double field_value(const HarmonicField& field, Vec2 p);
 
 /// Tracks that absorb O into I along the streamlines, as absorb_part: in order from x to y,
 /// excluding x and y, with every vertex of O a head and every vertex of I a tail. Each path
-/// is a timed spine (its arc-length table holds τ = 1 - u), so tracks stay on the fronts.
-/// `max_front_edge` > 0: streamlines are added where neighbouring ones drift further apart.
+/// is a timed spine (its arc-length table holds the time τ at each point), so that all moving
+/// tracks of the part sit on one level curve of u at every time: u = 1 - τ (Level), or the
+/// level that has swept the share τ of the part's area (Area).
 /// Throws std::runtime_error when the part cannot be meshed or a streamline gets stuck.
 std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
-                                 double max_front_edge = 0.0);
+                                 HarmonicTiming timing = HarmonicTiming::Level);
+
+/// Share of the part's area where u ≤ level, tabulated (for Area timing and its tests).
+class AreaBelowLevel {
+ public:
+  explicit AreaBelowLevel(const HarmonicField& field, int levels = 2048);
+  double operator()(double level) const;
+
+ private:
+  std::vector<double> table_;  ///< table_[k]: share where u ≤ k / (size - 1)
+};
 
 }  // namespace coremorph::detail
