@@ -140,6 +140,7 @@ def test_corrupt_mesh_files_are_refused_with_the_file_and_line(tmp_path, name, d
     ("bad.svg", b'<svg><rect x="a" width="1" height="1"/></svg>', "read_svg_polygon"),
     ("bad.svg", b'<svg><polygon points="0,0 1e999,0 1,1"/></svg>', "read_svg_polygon"),
     ("bad.obj", b"v 0 0 0\nv 1 0\nf 1 2 3\n", "read_textured_obj"),
+    ("huge.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n", "read_textured_obj"),
 ])
 def test_python_readers_name_the_file_for_fuzzing_findings(tmp_path, name, data, reader):
     from coremorph.io import polygons, svg, textured_obj

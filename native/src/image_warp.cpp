@@ -42,8 +42,9 @@ struct Warper {
               std::abs(v.y) > detail::kMaxCoordinate)
             throw InputError("feature segment " + std::to_string(k) + " has a non-finite or out-of-range coordinate");
     for (std::size_t k = 0; k < f.size(); ++k) {
-      if (distance(f[k].p, f[k].q) == 0 || distance(t[k].p, t[k].q) == 0)
-        throw InputError("feature segment " + std::to_string(k) + " has zero length");
+      // Squared lengths divide: below 1e-100 they underflow (fuzzing found NaN at 1e-300).
+      if (!(distance(f[k].p, f[k].q) >= detail::kMinExtent) || !(distance(t[k].p, t[k].q) >= detail::kMinExtent))
+        throw InputError("feature segment " + std::to_string(k) + " has zero length (or is shorter than 1e-100)");
       strength.push_back(std::pow(distance(f[k].p, f[k].q), params.p));
       if (!std::isfinite(strength.back())) throw InputError("feature segment " + std::to_string(k) + ": length^p overflows");
     }

@@ -71,6 +71,8 @@ TEST(FaceComposite, WarpRefusesNonFiniteInputAndStaysFiniteFarAway) {
   std::vector<Segment> bad = {{{0, 0}, {INFINITY, 0}}, {{0, 2}, {1, 2}}};
   EXPECT_THROW(warp_point({0, 0}, bad, to, {}), InputError);
   EXPECT_THROW(warp_point({0, 0}, from, to, {0.0, 2, 0.5}), InputError);  // a = 0
+  std::vector<Segment> tiny = {{{0, 0}, {1e-300, 0}}, {{0, 2}, {1, 2}}};  // its squared length underflows
+  EXPECT_THROW(warp_point({0, 0}, tiny, to, {}), InputError);
   Vec2 far = warp_point({1e90, -1e90}, from, to, {1e-4, 8, 0.5});
   EXPECT_TRUE(std::isfinite(far.x) && std::isfinite(far.y));
 }

@@ -157,7 +157,7 @@ TEST(Harmonic, AreaTimingKeepsOneLevelPerFrontAndSweepsEvenly) {
         lo = std::min(lo, u), hi = std::max(hi, u);
       }
       EXPECT_LT(hi - lo, 1e-6) << "t = " << t;
-      EXPECT_NEAR(G(0.5 * (lo + hi)), 1 - t, 5e-3) << "t = " << t;  // G is piecewise linear between 33 levels
+      EXPECT_NEAR(G(0.5 * (lo + hi)), 1 - t, 5e-3) << "t = " << t;  // the clock is G made piecewise linear between 17 levels
       // What is still to be absorbed at t, bounded by the front and I, is the share 1 - t:
       // measured on the front's chords, so only where the front has enough points (not on
       // the L-shaped part, whose front has four).

@@ -204,3 +204,18 @@ TEST(PolygonMorph, FuzzFindingsAreRefusedCleanly) {
   fine.spacing = 1e-12;
   EXPECT_THROW(morph_polygons(A, rect(-4, -4, 0, 0), fine), InputError);
 }
+
+// Fuzzing finding (native/fuzz/regressions/polygon_morph/harmonic_tiny_part_refines_without_end):
+// at 1e-9 scale, CGAL's Delaunay refinement of a sliver part did not end. It is capped; the
+// part falls back to Projection growing and the morph still has exact ends.
+TEST(PolygonMorph, HarmonicPartsThatRefineWithoutEndFallBack) {
+  std::vector<Vec2> A = {{-7.999755859375e-09, 7.625e-09}, {-8e-09, -8e-09}, {-7.9990234375e-09, -8e-09}};
+  std::vector<Vec2> B = {{-7.9375e-09, -7.9970703125e-09}, {1.5000000000000002e-09, -8e-09}, {-8e-09, -8e-09}};
+  PolygonMorphOptions options;
+  options.method = GrowthMethod::Harmonic;
+  options.spacing = 5e-10;
+  PolygonMorph m = morph_polygons(A, B, options);
+  std::vector<double> frame(2 * m.vertex_count());
+  m.evaluate(0.5, Interpolation::Linear, frame.data());
+  for (double v : frame) EXPECT_TRUE(std::isfinite(v));
+}

@@ -37,6 +37,10 @@ def read_textured_obj(path: str) -> dict:
                     corners = [c.split("/") for c in parts[1:]]
                     vi = [int(c[0]) for c in corners]
                     ti = [int(c[1]) if len(c) > 1 and c[1] else None for c in corners]
+                    if any(t is not None and abs(t) > 2**31 for t in ti):
+                        raise ValueError
+                    if any(abs(i) > 2**31 for i in vi):  # would overflow the index array
+                        raise ValueError
                     vi = [i - 1 if i > 0 else len(verts) + i for i in vi]
                     if any(t is None for t in ti):
                         has_uv = False

@@ -558,11 +558,11 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
   if (timing == HarmonicTiming::Area) {
     // The same level curves on another clock: level u is reached when the share 1 - G(u) of
     // the part has been swept, G(u) being the share of its area below u. G is used piecewise
-    // linear between the levels k/32, and every path gets a point where it crosses one of
+    // linear between the levels k/16, and every path gets a point where it crosses one of
     // them: between two points u and τ are then both linear along the path, so every moving
     // track of the part stays on one level curve at every time, as with Level timing.
     const AreaBelowLevel G(field);
-    constexpr int kKnots = 32;
+    constexpr int kKnots = 16;
     std::array<double, kKnots + 1> g{};
     for (int k = 0; k <= kKnots; ++k) g[std::size_t(k)] = G(double(k) / kKnots);
     auto clock = [&](double u) {

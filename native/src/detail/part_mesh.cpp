@@ -95,11 +95,14 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   // Refinement: no seeds, so the domain is the bounded region the constraints enclose.
   // B = 0.125 bounds the minimum angle near 20.7°, where CGAL's refinement is proven to
   // terminate (small input angles are protected by its clusters).
-  auto T0 = std::chrono::steady_clock::now();
+  // Near-degenerate tiny parts can still refine without end (fuzzing found one at 1e-9
+  // scale), so the refinement is stepped and capped; a part over the cap is not meshed.
   Mesher mesher(cdt, Criteria(0.125, 0.0));
-  mesher.refine_mesh();
-  auto T1 = std::chrono::steady_clock::now();
-  if (std::getenv("COREMORPH_TIMING")) std::fprintf(stderr, "refine %.1f ms, %zu vertices\n", std::chrono::duration<double, std::milli>(T1 - T0).count(), cdt.number_of_vertices());
+  mesher.init();
+  const std::size_t cap = 50 * n + 50000;
+  while (mesher.step_by_step_refine_mesh())  // one Steiner point per step (edges first)
+    if (cdt.number_of_vertices() > cap)
+      throw std::runtime_error("the part's refinement exceeds " + std::to_string(cap) + " vertices");
 
   auto extract = [&]() {
     PartMesh out;
@@ -170,7 +173,6 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   return out;
   };
   PartMesh out = extract();
-  if (std::getenv("COREMORPH_TIMING")) std::fprintf(stderr, "extract %.1f ms\n", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - T1).count());
   // Ears: a triangle with its three vertices on one chain has a constant u, so no streamline
   // can cross it. Its centroid goes in and the mesh is refined again, for a few rounds, until
   // the field has a gradient everywhere (plateaus that remain are crossed by Tracer).
