@@ -97,7 +97,14 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   // terminate (small input angles are protected by its clusters).
   // Near-degenerate tiny parts can still refine without end (fuzzing found one at 1e-9
   // scale), so the refinement is stepped and capped; a part over the cap is not meshed.
-  Mesher mesher(cdt, Criteria(0.125, 0.0));
+  // Sharp input corners (slivers, grazing intersections) make a 20.7° bound insert points
+  // without end around them, each insertion slower than the last: there a bound near 8° does.
+  double sharpest = M_PI;
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec2 a = cycle[(k + n - 1) % n] - cycle[k], b = cycle[(k + 1) % n] - cycle[k];
+    if (norm(a) > 0 && norm(b) > 0) sharpest = std::min(sharpest, std::abs(std::atan2(cross(a, b), dot(a, b))));
+  }
+  Mesher mesher(cdt, Criteria(sharpest < M_PI / 9 ? 0.02 : 0.125, 0.0));
   mesher.init();
   const std::size_t cap = 50 * n + 50000;
   while (mesher.step_by_step_refine_mesh())  // one Steiner point per step (edges first)
