@@ -29,6 +29,7 @@
 #include "detail/part_tracks.hpp"
 #include "detail/polygon_core.hpp"
 #include "detail/segment_grid.hpp"
+#include "detail/two_threads.hpp"
 #include "detail/vertex_track.hpp"
 
 namespace coremorph {
@@ -139,22 +140,7 @@ void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, HarmonicTiming timi
       }
     }
   };
-  std::exception_ptr failure;
-  std::thread helper([&] {
-    try {
-      work();
-    } catch (...) {
-      failure = std::current_exception();
-    }
-  });
-  try {
-    work();
-  } catch (...) {
-    helper.join();
-    throw;
-  }
-  helper.join();
-  if (failure) std::rethrow_exception(failure);
+  detail::on_two_threads([&](int) { work(); });
   for (std::size_t j = jobs.size(); j-- > 0;) {  // back to front: earlier positions stay valid
     Result& r = results[j];
     info.harmonic_fallbacks += r.fell_back;

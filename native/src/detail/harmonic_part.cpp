@@ -1,6 +1,8 @@
 // Harmonic growing of one part: cotangent Laplacian, sparse Cholesky, streamline tracing.
 #include "detail/harmonic_part.hpp"
 
+#include "detail/two_threads.hpp"
+
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
@@ -78,14 +80,6 @@ class Tracer {
     walk(p, State{v, -1, -1, -1, 0.0}, s);
     return p;
   }
-  // From a point on boundary edge k of triangle t (lambda along v[k] → v[k+1]).
-  Path from_boundary_edge(int t, int k, double lambda, double s) const {
-    Path p;
-    int a = m_.triangles[t][k], b = m_.triangles[t][(k + 1) % 3];
-    push(p, lerp(m_.vertices[a], m_.vertices[b], lambda), (1 - lambda) * f_.u[a] + lambda * f_.u[b]);
-    walk(p, State{-1, a, b, -1, lambda, t}, s);
-    return p;
-  }
 
  private:
   struct State {
@@ -93,7 +87,6 @@ class Tracer {
     int a, b;          // else on edge (a, b) at lambda
     int came_from;     // triangle we arrived through (edge state), -1 at the start
     double lambda;
-    int into = -1;     // start on a boundary edge: the triangle to enter
   };
 
   void push(Path& p, Vec2 q, double u) const {
@@ -199,8 +192,7 @@ class Tracer {
         continue;
       }
       // On edge (a, b): enter the triangle across it, or slide along the edge.
-      int t = st.into;
-      if (t < 0) t = across(st.came_from, st.a, st.b);
+      const int t = across(st.came_from, st.a, st.b);
       if (t < 0) {
         if (on_target(st.a, s) && on_target(st.b, s)) {  // the other chain: the streamline ends
           p.end_a = st.a, p.end_b = st.b, p.end_lambda = st.lambda;
@@ -522,22 +514,7 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
       (s.down ? lines[i].outer_pos : lines[i].inner_pos) = s.pos;
     }
   };
-  std::exception_ptr failure;
-  std::thread helper([&] {
-    try {
-      trace(1, 2);
-    } catch (...) {
-      failure = std::current_exception();
-    }
-  });
-  try {
-    trace(0, 2);
-  } catch (...) {
-    helper.join();
-    throw;
-  }
-  helper.join();
-  if (failure) std::rethrow_exception(failure);
+  on_two_threads([&](int k) { trace(std::size_t(k), 2); });
 
   if (std::getenv("COREMORPH_TIMING"))
     std::fprintf(stderr, "coremorph:   harmonic part |O|=%zu |I|=%zu: %zu vertices, mesh+solve %.1f ms, trace %.1f ms\n",
