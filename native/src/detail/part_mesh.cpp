@@ -193,7 +193,10 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
       }
     }
     if (extra.empty()) break;
-    for (const auto& p : extra) cdt.insert(p);
+    // One range insertion: CGAL sorts the points spatially and locates each from the last.
+    // One at a time, each located from an arbitrary face, made the rounds quadratic on long
+    // slivers (a fuzzed part took 10 s).
+    cdt.insert(extra.begin(), extra.end());
     mark_domain(cdt);
     out = extract();
   }
