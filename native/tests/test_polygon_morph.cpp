@@ -219,3 +219,23 @@ TEST(PolygonMorph, HarmonicPartsThatRefineWithoutEndFallBack) {
   m.evaluate(0.5, Interpolation::Linear, frame.data());
   for (double v : frame) EXPECT_TRUE(std::isfinite(v));
 }
+
+// Fuzzing finding (native/fuzz/regressions/polygon_morph/denormal_edge_crashes_mesher): B has a
+// vertex 5e-324 from one of A's, so a part had an edge no midpoint fits in, and CGAL's
+// Delaunay refinement followed a null face (a segfault). Parts with features under 1e-10 of
+// their size are not meshed; they fall back to Projection growing.
+TEST(PolygonMorph, HarmonicPartsWithFeaturesBelowDoublePrecisionFallBack) {
+  std::vector<Vec2> A = {{0, -8}, {-8, 0.000732421875}, {-8, 1}, {-0.375, 2}, {0, 2.00146484375},
+                         {2.00244140625, 1}, {2, 0.003173828125}, {0, 0}, {0, -7.5625}};
+  std::vector<Vec2> B = {{1, 3.0029296875}, {0, 4.9406564584124654e-324}, {-8, -8}};
+  PolygonMorphOptions options;
+  options.method = GrowthMethod::Harmonic;
+  options.spacing = 2;
+  PolygonMorph m = morph_polygons(A, B, options);
+  EXPECT_GE(m.info().harmonic_fallbacks, 1);
+  std::vector<double> frame(2 * m.vertex_count());
+  for (double t : {0.0, 0.5, 1.0}) {
+    m.evaluate(t, Interpolation::Linear, frame.data());
+    for (double v : frame) EXPECT_TRUE(std::isfinite(v));
+  }
+}

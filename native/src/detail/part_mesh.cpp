@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <stdexcept>
+#include <set>
 #include <unordered_map>
 
 #include "detail/segment_grid.hpp"
@@ -60,12 +61,29 @@ void mark_domain(CDT& cdt) {
 
 }  // namespace
 
-PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool reject_crossings) {
   // The boundary cycle: x = O[0], O[1..], y = O.back(), then I's interior backwards.
   std::vector<Vec2> cycle(O.begin(), O.end());
   for (std::size_t j = I.size() - 2; j >= 1; --j) cycle.push_back(I[j]);
   const std::size_t n = cycle.size(), n_outer_edges = O.size() - 1;
   if (n < 3) throw std::runtime_error("part has fewer than 3 boundary vertices");
+
+  // Features far below the part's size cannot be refined in double precision: the midpoint of
+  // a 5e-324 edge is one of its ends, and CGAL's mesher then followed a null face (a fuzzed
+  // crash). A part with an edge, or a vertex near an edge, closer than 1e-10 of its size is not
+  // meshed (its caller falls back to another method).
+  const SegmentGrid grid(cycle);
+  {
+    double lo_x = cycle[0].x, hi_x = lo_x, lo_y = cycle[0].y, hi_y = lo_y;
+    for (Vec2 p : cycle) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+    const double feature = 1e-10 * std::hypot(hi_x - lo_x, hi_y - lo_y);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 p = cycle[k], q = cycle[(k + 1) % n];
+      const double d = distance(p, q);
+      if ((d > 0 && d < feature) || grid.other_edge_within(p, feature))
+        throw std::runtime_error("the part has a feature under 1e-10 of its size");
+    }
+  }
 
   CDT cdt;
   std::vector<CDT::Vertex_handle> handles(n);
@@ -91,6 +109,17 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   }
   for (std::size_t k = 0; k < n; ++k)
     if (handles[k] != handles[(k + 1) % n]) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
+  if (reject_crossings) {
+    // Constraints that cross get a new vertex; one that runs through a vertex is split there.
+    // Either way the CDT then holds more constrained edges than the cycle has distinct edges.
+    std::set<std::pair<CDT::Vertex_handle, CDT::Vertex_handle>> cycle_edges;
+    for (std::size_t k = 0; k < n; ++k)
+      if (handles[k] != handles[(k + 1) % n]) cycle_edges.insert(std::minmax(handles[k], handles[(k + 1) % n]));
+    std::size_t constrained = 0;
+    for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) constrained += cdt.is_constrained(*e);
+    if (cdt.number_of_vertices() != cycle_index.size() || constrained != cycle_edges.size())
+      throw ChainsCross("the part's chains cross or touch");
+  }
 
   // Refinement: no seeds, so the domain is the bounded region the constraints enclose.
   // B = 0.125 bounds the minimum angle near 20.7°, where CGAL's refinement is proven to
@@ -148,7 +177,6 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
         out.inner_pos[v] = cum_i[j] - along * (cum_i[j] - cum_i[j - 1]);
       }
     };
-    SegmentGrid grid(cycle);
     double lo_x = cycle[0].x, hi_x = lo_x, lo_y = cycle[0].y, hi_y = lo_y;
     for (Vec2 p : cycle) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
     const double tol = 1e-7 * std::hypot(hi_x - lo_x, hi_y - lo_y);

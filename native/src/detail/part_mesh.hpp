@@ -2,6 +2,7 @@
 // A quality triangulation of one part of the 2D morph (harmonic growing, issue 7): the disk
 // bounded by its outer chain O and inner chain I, which meet at the intersection vertices.
 #include <array>
+#include <stdexcept>
 #include <vector>
 
 #include "coremorph/vec2.hpp"
@@ -25,6 +26,12 @@ struct PartMesh {
 /// chain (ears, where u would be constant) get a centroid.
 /// O, I: chains from x to y (both ends shared). Throws std::runtime_error if the chains do not
 /// bound a disk CGAL can mesh (the caller then falls back to another method).
-PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I);
+/// reject_crossings: throw ChainsCross when the chains cross or touch beyond their shared
+/// vertices (thinned chains can; otherwise a crossing from rounding becomes a vertex).
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool reject_crossings = false);
+
+struct ChainsCross : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 }  // namespace coremorph::detail

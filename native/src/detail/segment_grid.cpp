@@ -76,6 +76,21 @@ EdgeHit SegmentGrid::nearest_within(Vec2 p, double r) const {
   return best;
 }
 
+bool SegmentGrid::other_edge_within(Vec2 p, double r) const {
+  const std::size_t n = poly_.size();
+  auto at_p = [&](Vec2 q) { return q.x == p.x && q.y == p.y; };
+  for (int y = cell_y(p.y - r); y <= cell_y(p.y + r); ++y)
+    for (int x = cell_x(p.x - r); x <= cell_x(p.x + r); ++x) {
+      const std::size_t c = std::size_t(y) * nx_ + x;
+      for (std::int32_t k = start_[c]; k < start_[c + 1]; ++k) {
+        const int e = items_[k];
+        const Vec2 a = poly_[e], b = poly_[(e + 1) % n];
+        if (!at_p(a) && !at_p(b) && point_segment(p, a, b, e).dist <= r) return true;
+      }
+    }
+  return false;
+}
+
 EdgeHit SegmentGrid::nearest(Vec2 p) const {
   if (poly_.empty()) return {};
   // Grow a square ring of cells until the best hit is closer than the ring's inner edge.

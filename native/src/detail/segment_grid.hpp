@@ -21,6 +21,8 @@ class SegmentGrid {
   EdgeHit nearest_within(Vec2 p, double r) const;
   /// Nearest edge overall.
   EdgeHit nearest(Vec2 p) const;
+  /// Whether an edge with neither end at p comes within r of p.
+  bool other_edge_within(Vec2 p, double r) const;
 
  private:
   EdgeHit test_cells(Vec2 p, int x0, int y0, int x1, int y1, EdgeHit best) const;
