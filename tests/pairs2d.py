@@ -90,6 +90,16 @@ def crescent_pairs():
     }
 
 
+def dense_pairs():
+    """Outlines with thousands of vertices (harmonic growing meshes their parts thinned)."""
+    return {
+        "dense crescent (2×3000)": (disk(3000), disk(3000, 1.0, (0.6, 0.0))),
+        "dense lobes (4000 + 4000)": (wavy_disk(4000, 1.0, 7, 0.15),
+                                       np.c_[1.0, 0.8] * wavy_disk(4000, 1.0, 5, 0.2, phase=0.3) + [0.5, 0.0]),
+        "dense wrapped crescent (1500 + 3000)": (disk(1500, 0.8), crescent(1500)),
+    }
+
+
 def _normalised(outline):
     lo, hi = outline.min(0), outline.max(0)
     return (outline - (lo + hi) / 2) / (hi - lo)[1]

@@ -9,7 +9,7 @@ import pytest
 
 import coremorph
 from conftest import SHARED_DATA
-from pairs2d import all_pairs, crescent_pairs, silhouette_pairs
+from pairs2d import all_pairs, crescent_pairs, dense_pairs, silhouette_pairs
 from polygon_metrics import diag, frame_measures, hausdorff
 
 OUT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "out")
@@ -91,6 +91,21 @@ def test_the_report_methods_expose_the_core_on_crescents(table):
     # The motivating case: Perimeter growing cuts across the core of two overlapping squares.
     assert table["perimeter"]["two squares"]["uncovered"] > 0.2
     assert table["harmonic"]["two squares"]["uncovered"] <= 0.005
+
+
+@pytest.mark.parametrize("name", list(dense_pairs()))
+def test_harmonic_on_dense_outlines_keeps_exact_ends_and_clean_frames(name):
+    # Parts with thousands of chain vertices are meshed with thinned chains (the speed target):
+    # every vertex still starts or ends exactly on its own outline.
+    a, b = dense_pairs()[name]
+    morph = coremorph.morph_polygons(a, b, method="harmonic")
+    assert morph.info["harmonic_fallbacks"] == 0
+    d = diag(a, b)
+    assert hausdorff(morph.at(0.0), a, per_edge=1) / d <= 1e-6
+    assert hausdorff(morph.at(1.0), b, per_edge=1) / d <= 1e-6
+    for t in TIMES:
+        f = frame_measures(morph.at(t), a, b)
+        assert f["outside"] <= 0.005 and f["uncovered"] <= 0.005 and f["fold"] <= 0.001, (t, f)
 
 
 def test_harmonic_is_2d_only():

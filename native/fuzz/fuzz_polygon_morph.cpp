@@ -29,6 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   PolygonMorphOptions options;
   options.method = GrowthMethod(flags % 4);  // perimeter, midpoint, projection, harmonic
   options.spacing = (flags & 0x10) ? 0.5 * (1 + in.below(4)) : 0.0;
+  // Dense outlines (about 1,000 vertices): harmonic growing then meshes its parts thinned.
+  if ((flags & 0x30) == 0x20) options.spacing = 0.04 * (1 + in.below(2));
   double unit = in.scale();
   options.spacing *= unit;
   std::vector<Vec2> a = polygon(in, unit), b = polygon(in, unit);

@@ -1,5 +1,6 @@
 // Harmonic growing of single parts: the fronts are level sets of the harmonic field, and two
 // fronts never cross.
+#include "detail/chain_thinning.hpp"
 #include "detail/harmonic_part.hpp"
 
 #include <gtest/gtest.h>
@@ -59,6 +60,19 @@ double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
 bool cross_properly(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double eps) {
   double d1 = orient(a, b, c), d2 = orient(a, b, d), d3 = orient(c, d, a), d4 = orient(c, d, b);
   return d1 * d2 < -eps && d3 * d4 < -eps;
+}
+
+// ∇u in the triangle holding p (u is linear on each triangle).
+Vec2 field_gradient(const detail::HarmonicField& f, Vec2 p) {
+  const auto& m = f.mesh;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    Vec2 a = m.vertices[m.triangles[t][0]], b = m.vertices[m.triangles[t][1]], c = m.vertices[m.triangles[t][2]];
+    double area = cross(b - a, c - a);
+    if (area == 0) continue;
+    double l0 = cross(b - p, c - p) / area, l1 = cross(c - p, a - p) / area, l2 = 1 - l0 - l1;
+    if (std::min({l0, l1, l2}) >= -1e-9) return f.grad[t];
+  }
+  return {0, 0};
 }
 
 }  // namespace
@@ -167,4 +181,59 @@ TEST(Harmonic, AreaTimingKeepsOneLevelPerFrontAndSweepsEvenly) {
       EXPECT_NEAR(polygon_area(rest) / total, 1 - t, 0.03) << "t = " << t << ", part with " << p.O.size() << " outer vertices";
     }
   }
+}
+
+// A dense part (thousands of chain vertices) is meshed with thinned chains: the mesh is much
+// smaller, yet every chain vertex is still exactly a head or a tail, the fronts lie on the
+// level sets of the thinned mesh's field once past the first ring of triangles, and fronts do
+// not cross.
+TEST(Harmonic, DenseChainsAreMeshedThinnedWithExactEnds) {
+  const double a = std::atan2(std::sqrt(1 - 0.09), 0.3), b = std::atan2(std::sqrt(1 - 0.09), -0.3);
+  Part p{arc({0, 0}, 1, a, 2 * M_PI - a, 1600), arc({0.6, 0}, 1, b, 2 * M_PI - b, 1200)};
+  p.I.front() = p.O.front(), p.I.back() = p.O.back();
+  auto [thin_o, thin_i] = detail::thin_for_meshing(p.O, p.I);
+  EXPECT_LT(thin_o.points.size(), p.O.size() / 4);
+  EXPECT_LT(thin_i.points.size(), p.I.size() / 4);
+  const detail::HarmonicField field = detail::solve_harmonic(thin_o.points, thin_i.points);
+  EXPECT_LT(field.mesh.vertices.size(), p.O.size() + p.I.size());
+
+  VertexTracks vt;
+  vt.tracks = detail::harmonic_part(p.O, p.I, vt);
+  vt.finalize();
+  const std::vector<Track>& tracks = vt.tracks;
+  ASSERT_EQ(tracks.size(), p.O.size() + p.I.size() - 4);
+  // Heads in O's order, tails in I's order, every vertex exactly (the down tracks come first
+  // where their heads are O's vertices, the up tracks' tails are I's vertices).
+  std::size_t o = 1, i = 1;
+  for (const Track& t : tracks) {
+    if (o + 1 < p.O.size() && t.head.x == p.O[o].x && t.head.y == p.O[o].y) ++o;
+    if (i + 1 < p.I.size() && t.tail.x == p.I[i].x && t.tail.y == p.I[i].y) ++i;
+  }
+  EXPECT_EQ(o, p.O.size() - 1) << "an outer vertex is no track's head";
+  EXPECT_EQ(i, p.I.size() - 1) << "an inner vertex is no track's tail";
+
+  // A track of a vertex the mesh left out starts at the vertex, within the thinning tolerance
+  // (5 % of the median edge length) of where its streamline starts, and joins the streamline
+  // at its first point inside: along that first segment it is off the level set by at most
+  // the tolerance. Near x and y the part is thin and those segments are long in u.
+  const double h = distance(p.O[0], p.O[1]), tol = 0.05 * h;
+  std::size_t off = 0, checked = 0;
+  double farthest = 0;
+  for (double t : {0.25, 0.5, 0.75}) {
+    std::vector<Vec2> f = front(p, vt, tracks, t);
+    for (std::size_t k = 8; k + 8 < f.size(); ++k) {  // the tracks next to x and y run into them
+      const double du = std::abs(detail::field_value(field, f[k]) - (1 - t));
+      ++checked;
+      if (du <= 1e-6) continue;
+      ++off;
+      farthest = std::max(farthest, du / norm(field_gradient(field, f[k])));  // distance to the level set, to first order
+    }
+    std::vector<Vec2> later = front(p, vt, tracks, t + 0.2);
+    for (std::size_t j = 0; j + 1 < f.size(); j += 7)  // a sample of segments: the test is quadratic
+      for (std::size_t k = 0; k + 1 < later.size(); ++k)
+        EXPECT_FALSE(cross_properly(f[j], f[j + 1], later[k], later[k + 1], 1e-18)) << "fronts at " << t << " and " << t + 0.2 << " cross";
+  }
+  EXPECT_LT(off, checked / 20) << "front points off the level set";
+  EXPECT_LE(farthest, 1.5 * tol) << off << " of " << checked << " front points off the level set";
+  std::printf("dense part: %zu of %zu front points off their level set, by at most %.3g edge lengths\n", off, checked, farthest / h);
 }

@@ -1,6 +1,7 @@
 // Harmonic growing of one part: cotangent Laplacian, sparse Cholesky, streamline tracing.
 #include "detail/harmonic_part.hpp"
 
+#include "detail/chain_thinning.hpp"
 #include "detail/two_threads.hpp"
 
 #include <Eigen/SparseCholesky>
@@ -81,12 +82,27 @@ class Tracer {
     return p;
   }
 
+  // From the point at parameter lambda on boundary edge (a, b) of the chain it starts on (a
+  // chain vertex the mesh left out, see chain_thinning).
+  Path from_boundary_point(int a, int b, double lambda, double s) const {
+    int enter = -1;
+    for (int i = topo_.start[a]; i < topo_.start[a + 1] && enter < 0; ++i)
+      for (int w : m_.triangles[topo_.incident[i]])
+        if (w == b) enter = topo_.incident[i];
+    if (enter < 0) throw std::runtime_error("a thinned chain point is on no boundary edge");
+    Path p;
+    push(p, lerp(m_.vertices[a], m_.vertices[b], lambda), s > 0 ? 1.0 : 0.0);
+    walk(p, State{-1, a, b, -1, lambda, enter}, s);
+    return p;
+  }
+
  private:
   struct State {
     int vertex;        // >= 0: at a vertex
     int a, b;          // else on edge (a, b) at lambda
     int came_from;     // triangle we arrived through (edge state), -1 at the start
     double lambda;
+    int enter = -1;    // edge state on the boundary, at the start: the triangle to enter
   };
 
   void push(Path& p, Vec2 q, double u) const {
@@ -192,7 +208,7 @@ class Tracer {
         continue;
       }
       // On edge (a, b): enter the triangle across it, or slide along the edge.
-      const int t = across(st.came_from, st.a, st.b);
+      const int t = st.enter >= 0 ? st.enter : across(st.came_from, st.a, st.b);
       if (t < 0) {
         if (on_target(st.a, s) && on_target(st.b, s)) {  // the other chain: the streamline ends
           p.end_a = st.a, p.end_b = st.b, p.end_lambda = st.lambda;
@@ -315,20 +331,31 @@ void make_monotone(std::vector<double>& v, const std::vector<char>& is_fixed) {
   }
 }
 
-}  // namespace
+// Where one chain vertex's streamline starts: every inner vertex of O traces down, every inner
+// vertex of I traces up.
+struct Seed {
+  bool down;
+  double pos;            // along the full chain it starts on (O down, I up)
+  Vec2 exact;            // the chain vertex: its track's head (down) or tail (up)
+  int vertex = -1;       // its mesh vertex; -1 when the thinned mesh left it out, and then
+  int a = -1, b = -1;    //   it starts on boundary edge (a, b) at lambda
+  double lambda = 0;
+  bool fixed = false;    // on both chains (a pinch): it stays where it is
+  double fixed_outer = 0, fixed_inner = 0;  // a pinch's places on O and I
+};
 
 // Streamlines of the exact field never cross. Traced ones can, by a hair, where they merge, and
 // plateau crossings can reorder them; the superpolygon needs its heads in O's order and its
 // tails in I's order. So the up-traced lines (tails fixed on I's vertices) keep I's order among
 // themselves, and the free ends (a down-trace's tail, an up-trace's head) are clamped between
-// their fixed neighbours and moved to that place on their chain.
-template <class Seed>
-void untangle(std::vector<std::size_t>& order, const std::vector<Seed>& seeds, const std::vector<char>& fixed,
-              std::vector<Streamline>& lines, const PartMesh& m, const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
+// their fixed neighbours. Every end is then put on the full chains: the seed's own vertex, and
+// the free end at its place on the other chain (a thinned mesh traced it on a thin edge).
+void untangle(std::vector<std::size_t>& order, const std::vector<Seed>& seeds, std::vector<Streamline>& lines,
+              const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   const std::size_t n = order.size();
-  auto is_up = [&](std::size_t i) { return !fixed[i] && !seeds[i].down; };
-  auto inner = [&](std::size_t i) { return fixed[i] ? m.inner_pos[seeds[i].vertex] : lines[i].inner_pos; };
-  auto outer = [&](std::size_t i) { return fixed[i] ? m.outer_pos[seeds[i].vertex] : lines[i].outer_pos; };
+  auto is_up = [&](std::size_t i) { return !seeds[i].fixed && !seeds[i].down; };
+  auto inner = [&](std::size_t i) { return seeds[i].fixed ? seeds[i].fixed_inner : lines[i].inner_pos; };
+  auto outer = [&](std::size_t i) { return seeds[i].fixed ? seeds[i].fixed_outer : lines[i].outer_pos; };
   std::vector<std::size_t> slots, ups;
   for (std::size_t k = 0; k < n; ++k)
     if (is_up(order[k])) slots.push_back(k), ups.push_back(order[k]);
@@ -340,25 +367,70 @@ void untangle(std::vector<std::size_t>& order, const std::vector<Seed>& seeds, c
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t s = order[k];
     o[k] = outer(s), i[k] = inner(s);
-    o_fixed[k] = fixed[s] || seeds[s].down;
-    i_fixed[k] = fixed[s] || !seeds[s].down;
+    o_fixed[k] = seeds[s].fixed || seeds[s].down;
+    i_fixed[k] = seeds[s].fixed || !seeds[s].down;
   }
   make_monotone(o, o_fixed);
   make_monotone(i, i_fixed);
   const Polyline po(O), pi(I);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t s = order[k];
-    if (fixed[s]) continue;
-    Streamline& line = lines[s];
-    if (!o_fixed[k] && o[k] != line.outer_pos) line.pts.front() = po.point_at(o[k]), line.outer_pos = o[k];
-    if (!i_fixed[k] && i[k] != line.inner_pos) line.pts.back() = pi.point_at(i[k]), line.inner_pos = i[k];
+    const Seed& seed = seeds[order[k]];
+    if (seed.fixed) continue;
+    Streamline& line = lines[order[k]];
+    line.outer_pos = o[k], line.inner_pos = i[k];
+    line.pts.front() = seed.down ? seed.exact : po.point_at(o[k]);
+    line.pts.back() = seed.down ? pi.point_at(i[k]) : seed.exact;
   }
 }
 
-HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
+// The boundary vertices of one chain in order along it: (arc length along the meshed chain,
+// mesh vertex). The intersection vertices and pinches are on both chains.
+std::vector<std::pair<double, int>> chain_vertices(const PartMesh& m, bool outer) {
+  std::vector<std::pair<double, int>> out;
+  const BoundaryRole role = outer ? BoundaryRole::Outer : BoundaryRole::Inner;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    if (m.role[v] == role || m.role[v] == BoundaryRole::Corner)
+      out.push_back({outer ? m.outer_pos[v] : m.inner_pos[v], int(v)});
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The seeds of one chain (O when down): on its mesh vertex when the mesh kept it, else on the
+// boundary edge holding its place along the thin chain.
+void add_seeds(std::vector<Seed>& seeds, const std::vector<Vec2>& chain, const ThinChain& thin,
+               const ThinChain& other, bool down, const PartMesh& m) {
+  const std::vector<std::pair<double, int>> along = chain_vertices(m, down);
+  const std::vector<int>& mesh_vertex = down ? m.outer_vertex : m.inner_vertex;
+  for (std::size_t k = 1; k + 1 < chain.size(); ++k) {
+    Seed seed{down, thin.full_cum[k], chain[k]};
+    const int j = thin.kept_index[k];
+    if (j >= 0) {
+      seed.vertex = mesh_vertex[std::size_t(j)];
+      if (m.role[std::size_t(seed.vertex)] == BoundaryRole::Corner) {
+        seed.fixed = true;
+        const double other_pos = other.full_position(down ? m.inner_pos[std::size_t(seed.vertex)] : m.outer_pos[std::size_t(seed.vertex)]);
+        seed.fixed_outer = down ? seed.pos : other_pos;
+        seed.fixed_inner = down ? other_pos : seed.pos;
+      }
+    } else {
+      const double s = thin.thin_position(int(k));
+      auto it = std::upper_bound(along.begin(), along.end(), std::pair{s, std::numeric_limits<int>::max()});
+      const std::size_t hi = std::clamp(std::size_t(it - along.begin()), std::size_t(1), along.size() - 1);
+      const auto [s0, a] = along[hi - 1];
+      const auto [s1, b] = along[hi];
+      seed.a = a, seed.b = b;
+      seed.lambda = s1 > s0 ? std::clamp((s - s0) / (s1 - s0), 0.0, 1.0) : 0.0;
+    }
+    seeds.push_back(seed);
+  }
+}
+
+}  // namespace
+
+HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool reject_crossings) {
   HarmonicField f;
   const auto t0 = std::chrono::steady_clock::now();
-  f.mesh = mesh_part(O, I);
+  f.mesh = mesh_part(O, I, reject_crossings);
   if (std::getenv("COREMORPH_TIMING"))
     std::fprintf(stderr, "coremorph:   part mesh %.1f ms\n",
                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -481,56 +553,54 @@ double AreaBelowLevel::operator()(double level) const {
 std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
                                  HarmonicTiming timing) {
   const auto t0 = std::chrono::steady_clock::now();
-  HarmonicField field = solve_harmonic(O, I);
+  // Dense chains are meshed thinned; should the thin chains cross, the part is meshed whole.
+  auto [thin_o, thin_i] = thin_for_meshing(O, I);
+  HarmonicField field;
+  if (thin_o.thinned() || thin_i.thinned()) {
+    try {
+      field = solve_harmonic(thin_o.points, thin_i.points, true);
+    } catch (const ChainsCross&) {
+      thin_o = ThinChain::whole(O), thin_i = ThinChain::whole(I);
+    }
+  }
+  if (field.mesh.vertices.empty()) field = solve_harmonic(O, I);
   const auto t1 = std::chrono::steady_clock::now();
   const PartMesh& m = field.mesh;
   Topology topo(m);
   Tracer tracer(field, topo);
 
-  // Seeds: every interior vertex of O traces down, every interior vertex of I traces up.
-  struct Seed {
-    int vertex;
-    bool down;
-    double pos;  // along O (down) or I (up)
-  };
   std::vector<Seed> seeds;
-  std::vector<double> cum_o(O.size(), 0.0), cum_i(I.size(), 0.0);
-  for (std::size_t k = 1; k < O.size(); ++k) cum_o[k] = cum_o[k - 1] + distance(O[k - 1], O[k]);
-  for (std::size_t k = 1; k < I.size(); ++k) cum_i[k] = cum_i[k - 1] + distance(I[k - 1], I[k]);
-  for (std::size_t k = 1; k + 1 < O.size(); ++k) seeds.push_back({m.outer_vertex[k], true, cum_o[k]});
-  for (std::size_t k = 1; k + 1 < I.size(); ++k) seeds.push_back({m.inner_vertex[k], false, cum_i[k]});
-
+  add_seeds(seeds, O, thin_o, thin_i, true, m);
+  add_seeds(seeds, I, thin_i, thin_o, false, m);
   std::vector<Streamline> lines(seeds.size());
-  std::vector<char> fixed(seeds.size(), 0);
   auto trace = [&](std::size_t begin, std::size_t step) {
     for (std::size_t i = begin; i < seeds.size(); i += step) {
       const Seed& s = seeds[i];
-      BoundaryRole r = m.role[s.vertex];
-      if (r != (s.down ? BoundaryRole::Outer : BoundaryRole::Inner)) {
-        fixed[i] = 1;  // a vertex on both chains (a pinch): it stays where it is
-        continue;
-      }
-      lines[i] = to_streamline(tracer.from_vertex(s.vertex, s.down ? 1.0 : -1.0), s.down, m);
-      (s.down ? lines[i].outer_pos : lines[i].inner_pos) = s.pos;
+      if (s.fixed) continue;
+      const double dir = s.down ? 1.0 : -1.0;
+      lines[i] = to_streamline(s.vertex >= 0 ? tracer.from_vertex(s.vertex, dir)
+                                             : tracer.from_boundary_point(s.a, s.b, s.lambda, dir),
+                               s.down, m);
+      // The free end's place, from the meshed chain's arc length to the full chain's.
+      if (s.down) lines[i].outer_pos = s.pos, lines[i].inner_pos = thin_i.full_position(lines[i].inner_pos);
+      else lines[i].inner_pos = s.pos, lines[i].outer_pos = thin_o.full_position(lines[i].outer_pos);
     }
   };
   on_two_threads([&](int k) { trace(std::size_t(k), 2); });
 
   if (std::getenv("COREMORPH_TIMING"))
-    std::fprintf(stderr, "coremorph:   harmonic part |O|=%zu |I|=%zu: %zu vertices, mesh+solve %.1f ms, trace %.1f ms\n",
-                 O.size(), I.size(), m.vertices.size(), std::chrono::duration<double, std::milli>(t1 - t0).count(),
+    std::fprintf(stderr, "coremorph:   harmonic part |O|=%zu |I|=%zu (meshed %zu, %zu): %zu vertices, mesh+solve %.1f ms, trace %.1f ms\n",
+                 O.size(), I.size(), thin_o.points.size(), thin_i.points.size(), m.vertices.size(),
+                 std::chrono::duration<double, std::milli>(t1 - t0).count(),
                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < seeds.size(); ++i) order.push_back(i);
   auto key = [&](std::size_t i) -> std::pair<double, double> {
-    if (fixed[i]) {
-      const Seed& s = seeds[i];
-      return {m.outer_pos[s.vertex], m.inner_pos[s.vertex]};
-    }
+    if (seeds[i].fixed) return {seeds[i].fixed_outer, seeds[i].fixed_inner};
     return {lines[i].outer_pos, lines[i].inner_pos};
   };
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
-  untangle(order, seeds, fixed, lines, m, O, I);
+  untangle(order, seeds, lines, O, I);
 
   if (timing == HarmonicTiming::Area) {
     // The same level curves on another clock: level u is reached when the share 1 - G(u) of
@@ -569,8 +639,8 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
   std::vector<Track> tracks;
   tracks.reserve(order.size());
   for (std::size_t i : order) {
-    if (fixed[i]) {
-      tracks.push_back(Track::fixed(m.vertices[seeds[i].vertex]));
+    if (seeds[i].fixed) {
+      tracks.push_back(Track::fixed(seeds[i].exact));
       continue;
     }
     Streamline& s = lines[i];
