@@ -554,7 +554,8 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
                                  HarmonicTiming timing) {
   const auto t0 = std::chrono::steady_clock::now();
   // Dense chains are meshed thinned; should the thin chains cross, the part is meshed whole.
-  auto [thin_o, thin_i] = thin_for_meshing(O, I);
+  std::pair<ThinChain, ThinChain> thin = thin_for_meshing(O, I);
+  ThinChain &thin_o = thin.first, &thin_i = thin.second;  // (lambdas cannot capture structured bindings before C++20)
   HarmonicField field;
   if (thin_o.thinned() || thin_i.thinned()) {
     try {
