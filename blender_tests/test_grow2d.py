@@ -35,6 +35,19 @@ def test_operator_is_registered_in_the_object_menu():
     assert "coremorph.grow" in {op.bl_idname for op in [bpy.types.COREMORPH_OT_grow]}
 
 
+def test_auto_grows_outlines_harmonically():
+    src = mesh_polygon("Square", SQUARE)
+    tgt = mesh_polygon("Bar", SQUARE_AND_BAR)
+    select(src, tgt)
+    assert bpy.context.scene.coremorph_grow.method == "auto"
+    assert run_grow() == {"FINISHED"}
+    result = bpy.context.active_object
+    assert result["coremorph_method"] == "harmonic"
+    morph = coremorph.morph_polygons(np.array(SQUARE, float), np.array(SQUARE_AND_BAR, float), method="harmonic")
+    np.testing.assert_allclose(evaluated_world_vertices(result, bpy.context.scene.frame_end)[:, :2], morph.at(1.0),
+                               atol=1e-5)
+
+
 @pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection", "harmonic"])
 def test_evaluated_ends_match_the_morph(method):
     scene = bpy.context.scene

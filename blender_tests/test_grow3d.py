@@ -100,6 +100,15 @@ def test_bad_meshes_are_reported_and_leave_the_file_unchanged(case, message):
     assert file_digest() == before
 
 
+def test_auto_grows_meshes_by_perimeter():
+    a = mesh_object("A", primitives.uv_sphere(1.0, rings=12, segments=24))
+    b = mesh_object("B", primitives.uv_sphere(1.0, center=(0.8, 0, 0), rings=12, segments=24))
+    select(a, b)
+    assert bpy.ops.coremorph.grow() == {"FINISHED"}  # method "auto", the panel's default
+    pieces = [o for o in bpy.context.selected_objects if "coremorph_method" in o]
+    assert pieces and all(o["coremorph_method"] == "perimeter" for o in pieces)
+
+
 def test_midpoint_is_refused_for_meshes():
     a = mesh_object("A", primitives.uv_sphere(1.0))
     b = mesh_object("B", primitives.uv_sphere(1.0, center=(0.8, 0, 0)))

@@ -46,6 +46,13 @@ def test_grow2d_writes_frames_from_source_to_target(tmp_path, inputs, method):
     assert svg.read_text().count("<path") >= 5
 
 
+def test_grow2d_grows_harmonically_by_default(tmp_path, inputs):
+    src, tgt = inputs
+    out = tmp_path / "morph.json"
+    assert run_cli("grow2d", str(src), str(tgt), "--frames", "3", "--out", str(out)).returncode == 0
+    assert json.loads(out.read_text())["method"] == "harmonic"
+
+
 def test_grow2d_reads_svg_paths_with_curves(tmp_path):
     svg = tmp_path / "blob.svg"
     svg.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path d="M 1 -1 C 3 -1 3 -3 1 -3 q -2 0 -2 1 z"/></svg>')

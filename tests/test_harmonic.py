@@ -108,6 +108,13 @@ def test_harmonic_on_dense_outlines_keeps_exact_ends_and_clean_frames(name):
         assert f["outside"] <= 0.005 and f["uncovered"] <= 0.005 and f["fold"] <= 0.001, (t, f)
 
 
+def test_harmonic_is_the_2d_default():
+    a, b = PAIRS["two squares"]
+    assert coremorph.morph_polygons(a, b).method == "harmonic"
+    np.testing.assert_array_equal(coremorph.morph_polygons(a, b).at(0.5),
+                                  coremorph.morph_polygons(a, b, method="harmonic").at(0.5))
+
+
 def test_harmonic_is_2d_only():
     cube = (np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float),
             np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],

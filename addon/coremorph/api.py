@@ -86,15 +86,16 @@ class PolygonMorph:
 def morph_polygons(
     source,
     target,
-    method: str = "perimeter",
+    method: str = "harmonic",
     spacing: Optional[float] = None,
     interpolation: str = "linear",
     timing: str = "area",
 ) -> PolygonMorph:
     """Growth morph from simple polygon `source` (N,2) to simple polygon `target` (M,2).
 
-    method: "perimeter" | "midpoint" | "projection" (report §4.2.1) | "harmonic" (streamlines of a
-        harmonic field: the front is a level curve that never folds or leaves the part).
+    method: "harmonic" (the default: streamlines of a harmonic field, so the front is a level curve
+        that never folds, never uncovers the core and never leaves A∪B) | "perimeter" |
+        "midpoint" | "projection" (the report's three, §4.2.1).
     spacing: optional equidistant resampling; edges are split into pieces no longer than this.
     interpolation: "linear" | "spline" (centripetal Catmull–Rom through the path points).
     timing (harmonic): "area" — each part's front is the level curve that has swept the share t

@@ -66,7 +66,8 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
             return self._run_3d(context, wm, source, target, meshes, frame_start, frame_end)
         a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
         wm.progress_update(20)
-        morph = api.morph_polygons(a, b, method=self.method, interpolation=self.interpolation, timing=self.timing,
+        method = properties.resolved_method(self.method, 2)
+        morph = api.morph_polygons(a, b, method=method, interpolation=self.interpolation, timing=self.timing,
                                    spacing=self.spacing if self.spacing > 0 else None)
         wm.progress_update(60)
         keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)
@@ -77,7 +78,7 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         collection = target.users_collection[0] if target.users_collection else context.scene.collection
         obj = bake.bake_polygon_morph(f"{source.name}→{target.name}", frames3d, times, frame_start,
                                       frame_end, collection, material=target.active_material)
-        obj["coremorph_method"] = self.method
+        obj["coremorph_method"] = method
         self._finish(context, source, target, [obj])
         for w in warnings:
             self.report({"WARNING"}, w)
@@ -160,12 +161,13 @@ class Grow3DJob:
     cancelled or failed job writes nothing. `options` carries the operator's settings."""
 
     def __init__(self, options, source, target, meshes, frame_start, frame_end):
-        if options.method not in api.METHODS_3D:
-            raise ValueError(f"{options.method} growing is 2D only; use perimeter or projection for meshes")
+        method = properties.resolved_method(options.method, 3)
+        if method not in api.METHODS_3D:
+            raise ValueError(f"{method} growing is 2D only; use perimeter or projection for meshes")
         self.source, self.target = source, target
-        self.method, self.keys_setting = options.method, options.shape_keys
+        self.method, self.keys_setting = method, options.shape_keys
         self.frame_start, self.frame_end = frame_start, frame_end
-        self.job = NativeJob(api.morph_meshes, meshes[0], meshes[1], method=options.method,
+        self.job = NativeJob(api.morph_meshes, meshes[0], meshes[1], method=method,
                              interpolation=options.interpolation,
                              edge_length=options.spacing if options.spacing > 0 else None)
 

@@ -19,7 +19,7 @@ class COREMORPH_PT_grow(bpy.types.Panel):
         col = layout.column()
         col.label(text="Select source, then target (active)")
         col.prop(settings, "method")
-        if settings.method == "harmonic":
+        if settings.method in ("auto", "harmonic"):
             col.prop(settings, "timing")
         col.prop(settings, "interpolation")
         col.prop(settings, "spacing")

@@ -4,6 +4,7 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
 METHOD_ITEMS = [
+    ("auto", "Auto", "Harmonic for outlines (2D), Perimeter for meshes (3D)"),
     ("perimeter", "Perimeter", "Vertices travel along the part's perimeter (report §4.2.1)"),
     ("midpoint", "Midpoint", "Vertices travel through midpoints of equal-distance pairs"),
     ("projection", "Projection", "Vertices go straight to their projected partners"),
@@ -20,6 +21,15 @@ INTERPOLATION_ITEMS = [
 ]
 
 
+# What Auto means: the best method each dimension has (harmonic growing is 2D only).
+AUTO_METHOD = {2: "harmonic", 3: "perimeter"}
+
+
+def resolved_method(method, dimension):
+    """The method the operator runs for `method` (an item of METHOD_ITEMS) on 2D or 3D input."""
+    return AUTO_METHOD[dimension] if method == "auto" else method
+
+
 GROW_OPTIONS = ("method", "timing", "interpolation", "spacing", "use_scene_range", "frame_start", "frame_end",
                 "shape_keys", "hide_inputs", "repair_voxel_size")
 
@@ -34,7 +44,7 @@ def copy_grow_options(source, target, only_unset=None):
 
 def _grow_options(extra):
     return dict(
-        method=EnumProperty(name="Method", items=METHOD_ITEMS, default="perimeter", **extra),
+        method=EnumProperty(name="Method", items=METHOD_ITEMS, default="auto", **extra),
         timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default="area", **extra),
         interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="linear", **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
