@@ -214,7 +214,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "(first closed path or polygon).")
     g2.add_argument("source")
     g2.add_argument("target")
-    g2.add_argument("--method", choices=METHODS_2D, default="harmonic")
+    g2.add_argument("--method", choices=METHODS_2D, default="harmonic",
+                    help="harmonic (default): fronts are level curves of a harmonic field; "
+                    "perimeter, midpoint, projection: the report's methods")
     g2.add_argument("--frames", type=int, default=30, help="frames from t=0 to t=1 inclusive")
     g2.add_argument("--out", required=True, help="output JSON with times and frames")
     g2.add_argument("--spacing", type=float, default=None, help="equidistant resampling spacing")
