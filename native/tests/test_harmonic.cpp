@@ -237,3 +237,14 @@ TEST(Harmonic, DenseChainsAreMeshedThinnedWithExactEnds) {
   EXPECT_LE(farthest, 1.5 * tol) << off << " of " << checked << " front points off the level set";
   std::printf("dense part: %zu of %zu front points off their level set, by at most %.3g edge lengths\n", off, checked, farthest / h);
 }
+
+// Chains that cross (thinned ones can, and so can chains rounding made cross) are not meshed:
+// an intersection vertex CGAL constructs can sit closer to another vertex than double precision
+// can refine around. harmonic_part then meshes the whole chains, or the part falls back.
+TEST(Harmonic, ChainsThatCrossOrTouchAreNotMeshed) {
+  const std::vector<Vec2> O = {{0, 0}, {1, 2}, {3, -1}, {4, 0}};
+  EXPECT_THROW(detail::mesh_part(O, {{0, 0}, {2, 1}, {4, 0}}), detail::ChainsCross);  // crosses O's middle edge
+  // Touching O's middle edge at (2, 0.5) is a feature of size 0: refused before CGAL sees it.
+  EXPECT_THROW(detail::mesh_part(O, {{0, 0}, {2, 0.5}, {4, 0}}), std::runtime_error);
+  EXPECT_NO_THROW(detail::mesh_part(O, {{0, 0}, {2, -3}, {4, 0}}));
+}

@@ -159,10 +159,10 @@ void add_seeds(std::vector<Seed>& seeds, const std::vector<Vec2>& chain, const T
 
 }  // namespace
 
-HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool reject_crossings) {
+HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   HarmonicField f;
   const auto t0 = std::chrono::steady_clock::now();
-  f.mesh = mesh_part(O, I, reject_crossings);
+  f.mesh = mesh_part(O, I);
   if (std::getenv("COREMORPH_TIMING"))
     std::fprintf(stderr, "coremorph:   part mesh %.1f ms\n",
                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -291,7 +291,7 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
   HarmonicField field;
   if (thin_o.thinned() || thin_i.thinned()) {
     try {
-      field = solve_harmonic(thin_o.points, thin_i.points, true);
+      field = solve_harmonic(thin_o.points, thin_i.points);
     } catch (const ChainsCross&) {
       thin_o = ThinChain::whole(O), thin_i = ThinChain::whole(I);
     }

@@ -17,9 +17,8 @@ struct HarmonicField {
   std::vector<Vec2> grad;    ///< per triangle (u is linear on each)
 };
 
-/// Meshes the part and solves for u (one sparse Cholesky factorisation). reject_crossings: see
-/// mesh_part (harmonic_part meshes thinned chains with it, and the whole chains if they cross).
-HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool reject_crossings = false);
+/// Meshes the part and solves for u (one sparse Cholesky factorisation). Throws as mesh_part.
+HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I);
 
 /// u at point p, by barycentric interpolation in the triangle holding it (tests; linear search).
 /// Returns -1 when p is in no triangle.

@@ -27,8 +27,8 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Vb = CGAL::Delaunay_mesh_vertex_base_2<K>;
 using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-// Exact_predicates_tag: should rounding make the chains cross, the crossing becomes a vertex
-// instead of a precondition violation.
+// Exact_predicates_tag: should the chains cross (thinned, or by rounding), the crossing becomes
+// a vertex instead of a precondition violation, and mesh_part then refuses the part.
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
 using Mesher = CGAL::Delaunay_mesher_2<CDT, Criteria>;
@@ -61,7 +61,7 @@ void mark_domain(CDT& cdt) {
 
 }  // namespace
 
-PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool reject_crossings) {
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   // The boundary cycle: x = O[0], O[1..], y = O.back(), then I's interior backwards.
   std::vector<Vec2> cycle(O.begin(), O.end());
   for (std::size_t j = I.size() - 2; j >= 1; --j) cycle.push_back(I[j]);
@@ -109,17 +109,17 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool 
   }
   for (std::size_t k = 0; k < n; ++k)
     if (handles[k] != handles[(k + 1) % n]) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
-  if (reject_crossings) {
-    // Constraints that cross get a new vertex; one that runs through a vertex is split there.
-    // Either way the CDT then holds more constrained edges than the cycle has distinct edges.
-    std::set<std::pair<CDT::Vertex_handle, CDT::Vertex_handle>> cycle_edges;
-    for (std::size_t k = 0; k < n; ++k)
-      if (handles[k] != handles[(k + 1) % n]) cycle_edges.insert(std::minmax(handles[k], handles[(k + 1) % n]));
-    std::size_t constrained = 0;
-    for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) constrained += cdt.is_constrained(*e);
-    if (cdt.number_of_vertices() != cycle_index.size() || constrained != cycle_edges.size())
-      throw ChainsCross("the part's chains cross or touch");
-  }
+  // Constraints that cross get a new vertex; one that runs through a vertex is split there.
+  // Either way the CDT then holds more constrained edges than the cycle has distinct edges,
+  // and the part is not meshed: an intersection vertex CGAL constructs can sit closer to
+  // another vertex than the feature guard above allows.
+  std::set<std::pair<CDT::Vertex_handle, CDT::Vertex_handle>> cycle_edges;
+  for (std::size_t k = 0; k < n; ++k)
+    if (handles[k] != handles[(k + 1) % n]) cycle_edges.insert(std::minmax(handles[k], handles[(k + 1) % n]));
+  std::size_t constrained = 0;
+  for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) constrained += cdt.is_constrained(*e);
+  if (cdt.number_of_vertices() != cycle_index.size() || constrained != cycle_edges.size())
+    throw ChainsCross("the part's chains cross or touch");
 
   // Refinement: no seeds, so the domain is the bounded region the constraints enclose.
   // B = 0.125 bounds the minimum angle near 20.7°, where CGAL's refinement is proven to

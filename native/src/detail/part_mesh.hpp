@@ -26,9 +26,9 @@ struct PartMesh {
 /// chain (ears, where u would be constant) get a centroid.
 /// O, I: chains from x to y (both ends shared). Throws std::runtime_error if the chains do not
 /// bound a disk CGAL can mesh (the caller then falls back to another method).
-/// reject_crossings: throw ChainsCross when the chains cross or touch beyond their shared
-/// vertices (thinned chains can; otherwise a crossing from rounding becomes a vertex).
-PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool reject_crossings = false);
+/// Throws ChainsCross when the chains cross or touch beyond their shared vertices (thinned
+/// chains can; so can chains that rounding made cross): such a part is not meshed.
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I);
 
 struct ChainsCross : std::runtime_error {
   using std::runtime_error::runtime_error;
