@@ -299,8 +299,8 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
   if (field.mesh.vertices.empty()) field = solve_harmonic(O, I);
   const auto t1 = std::chrono::steady_clock::now();
   const PartMesh& m = field.mesh;
-  MeshAdjacency topo(m);
-  Tracer tracer(field, topo);
+  const MeshAdjacency adjacency(m);
+  const Tracer tracer(field, adjacency);
 
   std::vector<Seed> seeds;
   add_seeds(seeds, O, thin_o, thin_i, true, m);

@@ -52,7 +52,7 @@ struct MeshAdjacency {
 // the flow of the next triangle points back, it slides along the shared edge to its lower end.
 class Tracer {
  public:
-  Tracer(const HarmonicField& f, const MeshAdjacency& topo) : f_(f), m_(f.mesh), topo_(topo) {}
+  Tracer(const HarmonicField& f, const MeshAdjacency& adjacency) : f_(f), m_(f.mesh), adjacency_(adjacency) {}
 
   struct Path {
     std::vector<Vec2> pts;
@@ -74,9 +74,9 @@ class Tracer {
   // chain vertex the mesh left out, see chain_thinning).
   Path from_boundary_point(int a, int b, double lambda, double s) const {
     int enter = -1;
-    for (int i = topo_.start[a]; i < topo_.start[a + 1] && enter < 0; ++i)
-      for (int w : m_.triangles[topo_.incident[i]])
-        if (w == b) enter = topo_.incident[i];
+    for (int i = adjacency_.start[a]; i < adjacency_.start[a + 1] && enter < 0; ++i)
+      for (int w : m_.triangles[adjacency_.incident[i]])
+        if (w == b) enter = adjacency_.incident[i];
     if (enter < 0) throw std::runtime_error("a thinned chain point is on no boundary edge");
     Path p;
     push(p, lerp(m_.vertices[a], m_.vertices[b], lambda), s > 0 ? 1.0 : 0.0);
@@ -149,8 +149,8 @@ class Tracer {
         const Vec2 pv = m_.vertices[v];
         // A triangle whose wedge at v holds its own descent direction.
         int chosen = -1, chosen_k = 0;
-        for (int i = topo_.start[v]; i < topo_.start[v + 1]; ++i) {
-          const int t = topo_.incident[i];
+        for (int i = adjacency_.start[v]; i < adjacency_.start[v + 1]; ++i) {
+          const int t = adjacency_.incident[i];
           const auto& tri = m_.triangles[t];
           int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
           Vec2 d = (-s) * f_.grad[t];
@@ -172,8 +172,8 @@ class Tracer {
         // No wedge holds its flow: slide along the steepest descending edge.
         int next = -1;
         double best = 0;
-        for (int i = topo_.start[v]; i < topo_.start[v + 1]; ++i)
-          for (int w : m_.triangles[topo_.incident[i]]) {
+        for (int i = adjacency_.start[v]; i < adjacency_.start[v + 1]; ++i)
+          for (int w : m_.triangles[adjacency_.incident[i]]) {
             if (w == v) continue;
             double drop = s * (f_.u[v] - f_.u[w]) / std::max(distance(pv, m_.vertices[w]), 1e-300);
             if (drop > best) best = drop, next = w;
@@ -252,7 +252,7 @@ class Tracer {
   int across(int t, int a, int b) const {
     const auto& tri = m_.triangles[t];
     for (int k = 0; k < 3; ++k)
-      if ((tri[k] == a && tri[(k + 1) % 3] == b) || (tri[k] == b && tri[(k + 1) % 3] == a)) return topo_.nbr[3 * t + k];
+      if ((tri[k] == a && tri[(k + 1) % 3] == b) || (tri[k] == b && tri[(k + 1) % 3] == a)) return adjacency_.nbr[3 * t + k];
     return -1;
   }
 
@@ -269,8 +269,8 @@ class Tracer {
         std::reverse(path.begin(), path.end());
         return path;
       }
-      for (int i = topo_.start[a]; i < topo_.start[a + 1]; ++i)
-        for (int w : m_.triangles[topo_.incident[i]])
+      for (int i = adjacency_.start[a]; i < adjacency_.start[a + 1]; ++i)
+        for (int w : m_.triangles[adjacency_.incident[i]])
           if (parent[w] == -2) parent[w] = a, queue.push_back(w);
     }
     return {};
@@ -278,7 +278,7 @@ class Tracer {
 
   const HarmonicField& f_;
   const PartMesh& m_;
-  const MeshAdjacency& topo_;
+  const MeshAdjacency& adjacency_;
 };
 
 }  // namespace coremorph::detail
