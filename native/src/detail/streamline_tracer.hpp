@@ -258,20 +258,32 @@ class Tracer {
 
   // Breadth-first from v to the nearest vertex below v (in s·u) or on the target chain; the
   // path excludes v. Empty when there is none.
+  // The search is local: its marks are stamped in per-thread arrays that outlive the call. A
+  // vector over all vertices filled at every escape made a fuzzed sliver (82k vertices, large
+  // plateaus) trace for 60 s under ASan.
   std::vector<int> escape(int v, double s) const {
-    std::vector<int> parent(m_.vertices.size(), -2), queue{v};
-    parent[v] = -1;
-    for (std::size_t q = 0; q < queue.size(); ++q) {
-      const int a = queue[q];
+    struct Scratch {
+      std::vector<unsigned> seen;  // == stamp: visited in this search
+      std::vector<int> parent, queue;
+      unsigned stamp = 0;
+    };
+    thread_local Scratch w;
+    const std::size_t V = m_.vertices.size();
+    if (w.seen.size() < V) w.seen.assign(V, 0), w.parent.resize(V);
+    if (++w.stamp == 0) std::fill(w.seen.begin(), w.seen.end(), 0u), w.stamp = 1;
+    w.queue.assign(1, v);
+    w.seen[std::size_t(v)] = w.stamp;
+    for (std::size_t q = 0; q < w.queue.size(); ++q) {
+      const int a = w.queue[q];
       if (a != v && (done(a, s) || s * f_.u[a] < s * f_.u[v])) {
         std::vector<int> path;
-        for (int w = a; w != v; w = parent[w]) path.push_back(w);
+        for (int x = a; x != v; x = w.parent[std::size_t(x)]) path.push_back(x);
         std::reverse(path.begin(), path.end());
         return path;
       }
       for (int i = adjacency_.start[a]; i < adjacency_.start[a + 1]; ++i)
-        for (int w : m_.triangles[adjacency_.incident[i]])
-          if (parent[w] == -2) parent[w] = a, queue.push_back(w);
+        for (int x : m_.triangles[adjacency_.incident[i]])
+          if (w.seen[std::size_t(x)] != w.stamp) w.seen[std::size_t(x)] = w.stamp, w.parent[std::size_t(x)] = a, w.queue.push_back(x);
     }
     return {};
   }
