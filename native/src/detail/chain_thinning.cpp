@@ -3,34 +3,16 @@
 #include <algorithm>
 #include <unordered_set>
 
+#include "detail/polyline.hpp"
 #include "detail/segment_grid.hpp"
+#include "detail/vec2_hash.hpp"
 
 namespace coremorph::detail {
 namespace {
 
-std::vector<double> arc_lengths(const std::vector<Vec2>& chain) {
-  std::vector<double> cum(chain.size(), 0.0);
-  for (std::size_t k = 1; k < chain.size(); ++k) cum[k] = cum[k - 1] + distance(chain[k - 1], chain[k]);
-  return cum;
-}
-
-double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 e = b - a;
-  const double len2 = dot(e, e);
-  const double u = len2 > 0 ? std::clamp(dot(p - a, e) / len2, 0.0, 1.0) : 0.0;
-  return distance(p, lerp(a, b, u));
-}
-
-struct PointHash {
-  std::size_t operator()(Vec2 p) const { return std::hash<double>()(p.x) * 31 + std::hash<double>()(p.y); }
-};
-struct PointEqual {
-  bool operator()(Vec2 a, Vec2 b) const { return a.x == b.x && a.y == b.y; }
-};
-
 ThinChain from_kept(const std::vector<Vec2>& chain, std::vector<int> kept) {
   ThinChain c;
-  c.full_cum = arc_lengths(chain);
+  c.full_cum = Polyline(chain).cum;
   c.kept = std::move(kept);
   c.kept_index.assign(chain.size(), -1);
   for (std::size_t j = 0; j < c.kept.size(); ++j) {
@@ -38,7 +20,7 @@ ThinChain from_kept(const std::vector<Vec2>& chain, std::vector<int> kept) {
     c.kept_index[std::size_t(c.kept[j])] = int(j);
   }
   // The same sum, in the same order, as the mesher's arc lengths along the chain it is given.
-  c.thin_cum = arc_lengths(c.points);
+  c.thin_cum = Polyline(c.points).cum;
   return c;
 }
 
@@ -58,7 +40,7 @@ std::vector<int> thin_one(const std::vector<Vec2>& chain, const std::vector<char
       const Vec2 from = chain[std::size_t(a)], to = chain[std::size_t(b + 1)];
       if (2 * distance(from, to) > std::min(narrowest, room[std::size_t(b + 1)])) break;
       bool close = true;
-      for (int k = a + 1; k <= b && close; ++k) close = distance_to_segment(chain[std::size_t(k)], from, to) <= tol;
+      for (int k = a + 1; k <= b && close; ++k) close = point_segment(chain[std::size_t(k)], from, to).dist <= tol;
       if (!close) break;
       ++b;
       narrowest = std::min(narrowest, room[std::size_t(b)]);
@@ -90,10 +72,8 @@ double ThinChain::thin_position(int k) const {
 double ThinChain::full_position(double s) const {
   if (!thinned()) return s;
   s = std::clamp(s, 0.0, thin_cum.back());
-  std::size_t j = std::size_t(std::upper_bound(thin_cum.begin(), thin_cum.end(), s) - thin_cum.begin());
-  j = std::min(j, thin_cum.size() - 1);
-  if (j > 0) --j;
-  if (j + 1 >= thin_cum.size()) return full_cum.back();
+  // The thin edge j holding s (thinned, so there are at least two kept vertices).
+  const std::size_t j = std::size_t(std::upper_bound(thin_cum.begin() + 1, thin_cum.end() - 1, s) - thin_cum.begin()) - 1;
   const double len = thin_cum[j + 1] - thin_cum[j];
   const double f = len > 0 ? (s - thin_cum[j]) / len : 0.0;
   const double from = full_cum[std::size_t(kept[j])], to = full_cum[std::size_t(kept[j + 1])];
@@ -104,7 +84,7 @@ std::pair<ThinChain, ThinChain> thin_chains(const std::vector<Vec2>& O, const st
                                             int max_run, double reach) {
   // Pinches: inner vertices of one chain that are vertices of the other.
   auto shared_with = [](const std::vector<Vec2>& chain, const std::vector<Vec2>& other) {
-    std::unordered_set<Vec2, PointHash, PointEqual> there(other.begin(), other.end());
+    std::unordered_set<Vec2, Vec2Hash, Vec2Equal> there(other.begin(), other.end());
     std::vector<char> keep(chain.size(), 0);
     for (std::size_t k = 0; k < chain.size(); ++k) keep[k] = there.count(chain[k]) > 0;
     return keep;

@@ -19,6 +19,7 @@
 #include <unordered_map>
 
 #include "detail/segment_grid.hpp"
+#include "detail/vec2_hash.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -32,15 +33,6 @@ using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<CDT>;
 using Mesher = CGAL::Delaunay_mesher_2<CDT, Criteria>;
-
-struct Vec2Hash {
-  std::size_t operator()(Vec2 p) const {
-    return std::hash<double>()(p.x) * 31 + std::hash<double>()(p.y);
-  }
-};
-struct Vec2Equal {
-  bool operator()(Vec2 a, Vec2 b) const { return a.x == b.x && a.y == b.y; }
-};
 
 // Faces inside the constraints: those not reachable from the infinite faces without crossing
 // a constrained edge (the polygon is simple, so that is its interior).
@@ -73,10 +65,11 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   // crash). A part with an edge, or a vertex near an edge, closer than 1e-10 of its size is not
   // meshed (its caller falls back to another method).
   const SegmentGrid grid(cycle);
+  double lo_x = cycle[0].x, hi_x = lo_x, lo_y = cycle[0].y, hi_y = lo_y;
+  for (Vec2 p : cycle) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+  const double size = std::hypot(hi_x - lo_x, hi_y - lo_y);  // the bounding box's diagonal
   {
-    double lo_x = cycle[0].x, hi_x = lo_x, lo_y = cycle[0].y, hi_y = lo_y;
-    for (Vec2 p : cycle) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
-    const double feature = 1e-10 * std::hypot(hi_x - lo_x, hi_y - lo_y);
+    const double feature = 1e-10 * size;
     for (std::size_t k = 0; k < n; ++k) {
       const Vec2 p = cycle[k], q = cycle[(k + 1) % n];
       const double d = distance(p, q);
@@ -107,15 +100,16 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
     auto [it, fresh] = cycle_index.emplace(handles[k], int(k));  // a repeated point keeps its first index
     if (!fresh && it->second < int(n_outer_edges) && k > n_outer_edges) pinches.push_back({it->second, int(k)});
   }
-  for (std::size_t k = 0; k < n; ++k)
-    if (handles[k] != handles[(k + 1) % n]) cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
   // Constraints that cross get a new vertex; one that runs through a vertex is split there.
   // Either way the CDT then holds more constrained edges than the cycle has distinct edges,
   // and the part is not meshed: an intersection vertex CGAL constructs can sit closer to
   // another vertex than the feature guard above allows.
   std::set<std::pair<CDT::Vertex_handle, CDT::Vertex_handle>> cycle_edges;
   for (std::size_t k = 0; k < n; ++k)
-    if (handles[k] != handles[(k + 1) % n]) cycle_edges.insert(std::minmax(handles[k], handles[(k + 1) % n]));
+    if (handles[k] != handles[(k + 1) % n]) {
+      cdt.insert_constraint(handles[k], handles[(k + 1) % n]);
+      cycle_edges.insert(std::minmax(handles[k], handles[(k + 1) % n]));
+    }
   std::size_t constrained = 0;
   for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) constrained += cdt.is_constrained(*e);
   if (cdt.number_of_vertices() != cycle_index.size() || constrained != cycle_edges.size())
@@ -177,9 +171,7 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
         out.inner_pos[v] = cum_i[j] - along * (cum_i[j] - cum_i[j - 1]);
       }
     };
-    double lo_x = cycle[0].x, hi_x = lo_x, lo_y = cycle[0].y, hi_y = lo_y;
-    for (Vec2 p : cycle) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
-    const double tol = 1e-7 * std::hypot(hi_x - lo_x, hi_y - lo_y);
+    const double tol = 1e-7 * size;
     for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
       const int i = index[v];
       auto input = cycle_index.find(v);

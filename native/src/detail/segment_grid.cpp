@@ -5,7 +5,6 @@
 #include <limits>
 
 namespace coremorph::detail {
-namespace {
 
 EdgeHit point_segment(Vec2 p, Vec2 a, Vec2 b, int edge) {
   Vec2 d = b - a;
@@ -13,8 +12,6 @@ EdgeHit point_segment(Vec2 p, Vec2 a, Vec2 b, int edge) {
   double u = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
   return {edge, u, distance(p, lerp(a, b, u))};
 }
-
-}  // namespace
 
 SegmentGrid::SegmentGrid(const std::vector<Vec2>& poly) : poly_(poly) {
   const std::size_t n = poly.size();

@@ -13,6 +13,9 @@ struct EdgeHit {
   double dist = 0;        ///< distance from the query point
 };
 
+/// Nearest point of segment (a, b) to p, as a hit on edge `edge`.
+EdgeHit point_segment(Vec2 p, Vec2 a, Vec2 b, int edge = -1);
+
 class SegmentGrid {
  public:
   explicit SegmentGrid(const std::vector<Vec2>& closed_polygon);
