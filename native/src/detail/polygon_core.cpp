@@ -26,6 +26,14 @@ CGAL::Polygon_2<K> to_cgal(const std::vector<Vec2>& pts) {
   return poly;
 }
 
+// The nearest double to an exact coordinate. CGAL::to_double on a lazy number returns its
+// interval's midpoint while the interval is narrower than 1e-5 of its value, which put the
+// intersection vertices of near-parallel edges 1e-7 off both inputs.
+double nearest_double(const Epeck::FT& v) {
+  const auto& approx = v.approx();
+  return approx.inf() == approx.sup() ? approx.inf() : CGAL::to_double(v.exact());
+}
+
 }  // namespace
 
 void check_simple(const std::vector<Vec2>& polygon, const std::string& which) {
@@ -50,7 +58,7 @@ std::vector<std::vector<Vec2>> intersect(const std::vector<Vec2>& A, const std::
     std::vector<Vec2> ring;
     ring.reserve(pwh.outer_boundary().size());
     for (const auto& p : pwh.outer_boundary().vertices())
-      ring.push_back({CGAL::to_double(p.x()), CGAL::to_double(p.y())});
+      ring.push_back({nearest_double(p.x()), nearest_double(p.y())});
     components.push_back(std::move(ring));
   }
   return components;
