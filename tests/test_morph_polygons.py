@@ -112,8 +112,13 @@ def test_in_between_frame_measurements_are_reported():
 
 def test_info_describes_the_decomposition():
     pairs = PAIRS
-    assert coremorph.morph_polygons(*pairs["crossing bars"]).info == {
-        "core_components": 1, "absorbed_parts": 2, "grown_parts": 2, "contained": False, "harmonic_fallbacks": 0}
+    info = coremorph.morph_polygons(*pairs["crossing bars"]).info
+    reasons = info.pop("harmonic_fallback_reasons")
+    assert info == {"core_components": 1, "absorbed_parts": 2, "grown_parts": 2, "contained": False,
+                    "harmonic_fallbacks": 0}
+    assert set(reasons) == {"degenerate", "sliver", "tiny_feature", "chains_cross", "refinement_cap",
+                            "boundary_lost", "solver", "streamline"}
+    assert sum(reasons.values()) == 0
     assert coremorph.morph_polygons(*pairs["U→bar (two cores)"]).info["core_components"] == 2
     assert coremorph.morph_polygons(*pairs["nested squares"]).info["contained"]
 

@@ -61,7 +61,9 @@ class PolygonMorph:
     @property
     def info(self) -> dict:
         """What the decomposition found: core_components, absorbed_parts, grown_parts, contained,
-        harmonic_fallbacks (parts that harmonic growing could not mesh or trace: Projection used)."""
+        harmonic_fallbacks (parts that harmonic growing could not mesh or trace: Projection used)
+        and harmonic_fallback_reasons (that count by reason: degenerate, sliver, tiny_feature,
+        chains_cross, refinement_cap, boundary_lost, solver, streamline)."""
         return dict(self._native.info)
 
     @property

@@ -61,6 +61,10 @@ void bind_polygon_morph(py::module_& m) {
         d["grown_parts"] = i.grown_parts;
         d["contained"] = i.contained;
         d["harmonic_fallbacks"] = i.harmonic_fallbacks;
+        py::dict reasons;
+        for (int k = 0; k < kHarmonicFallbackReasons; ++k)
+          reasons[harmonic_fallback_name(HarmonicFallback(k))] = i.harmonic_fallback_reasons[std::size_t(k)];
+        d["harmonic_fallback_reasons"] = reasons;
         return d;
       })
       .def("sample", [](const PolygonMorph& pm, const DoubleArray& times, const std::string& interp) {

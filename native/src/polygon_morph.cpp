@@ -26,6 +26,7 @@
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
 #include "detail/harmonic_part.hpp"
+#include "detail/part_not_meshed.hpp"
 #include "detail/part_tracks.hpp"
 #include "detail/polygon_core.hpp"
 #include "detail/segment_grid.hpp"
@@ -116,7 +117,7 @@ void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, HarmonicTiming timi
   struct Result {
     VertexTracks local;
     std::vector<Track> tracks;
-    bool fell_back = false;
+    int fallback = -1;  // a HarmonicFallback, when the part fell back
   };
   std::vector<Result> results(jobs.size());
   std::vector<std::size_t> order(jobs.size());
@@ -131,19 +132,20 @@ void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, HarmonicTiming timi
       Result& r = results[order[k]];
       try {
         r.tracks = detail::harmonic_part(job.O, job.I, r.local, timing);
-      } catch (const std::runtime_error& e) {
-        // A part CGAL cannot mesh or a stuck streamline: Projection growing instead.
+      } catch (const detail::PartNotMeshed& e) {
+        // A part CGAL cannot mesh in double precision, or a stuck streamline: Projection
+        // growing instead. Any other exception is a defect and surfaces.
         if (std::getenv("COREMORPH_DEBUG")) std::fprintf(stderr, "coremorph: harmonic part falls back: %s\n", e.what());
         r.local = VertexTracks();
         r.tracks = detail::absorb_part(job.O, job.I, GrowthMethod::Projection, r.local);
-        r.fell_back = true;
+        r.fallback = int(e.reason);
       }
     }
   };
   detail::on_two_threads([&](int) { work(); });
   for (std::size_t j = jobs.size(); j-- > 0;) {  // back to front: earlier positions stay valid
     Result& r = results[j];
-    info.harmonic_fallbacks += r.fell_back;
+    if (r.fallback >= 0) ++info.harmonic_fallbacks, ++info.harmonic_fallback_reasons[std::size_t(r.fallback)];
     const int offset = int(vt.spines.size());
     for (auto& sp : r.local.spines) vt.spines.push_back(std::move(sp));
     for (Track& t : r.tracks) {
@@ -166,15 +168,15 @@ std::vector<Vec2> prepared(const std::vector<Vec2>& in, double spacing, const st
 
 // The chain of polygon `poly` from position `from` forward to position `to` (positions from
 // detail::polygon_position), with the exact end points x and y. from == to: the whole loop.
+// The vertices strictly between are counted in integers: a span computed as
+// fmod(to - from + n, n) loses low bits to the + n, and then took in the vertex at `to` itself,
+// so that y stood twice at the chain's end (a zero-area part, on which CGAL's mesher crashed).
 std::vector<Vec2> chain(const std::vector<Vec2>& poly, double from, double to, Vec2 x, Vec2 y) {
-  const double n = double(poly.size());
-  double span = std::fmod(to - from + n, n);
-  if (span <= 0) span = n;
+  const std::int64_t n = std::int64_t(poly.size());
+  const double end = to > from ? to : to + double(n);  // unwrapped: from < end ≤ from + n
+  const std::int64_t first = std::int64_t(std::floor(from)) + 1, last = std::int64_t(std::ceil(end)) - 1;
   std::vector<Vec2> out{x};
-  for (std::size_t v = std::size_t(std::floor(from)) + 1;; ++v) {
-    if (double(v) - from >= span) break;  // v - from > 0 grows by one per vertex
-    out.push_back(poly[v % poly.size()]);
-  }
+  for (std::int64_t v = first; v <= last; ++v) out.push_back(poly[std::size_t(v % n)]);
   out.push_back(y);
   return out;
 }
@@ -202,6 +204,12 @@ HarmonicTiming parse_harmonic_timing(const std::string& name) {
   if (name == "area") return HarmonicTiming::Area;
   if (name == "level") return HarmonicTiming::Level;
   throw InputError("unknown harmonic timing '" + name + "' (expected area or level)");
+}
+
+const char* harmonic_fallback_name(HarmonicFallback reason) {
+  static const char* const names[kHarmonicFallbackReasons] = {
+      "degenerate", "sliver", "tiny_feature", "chains_cross", "refinement_cap", "boundary_lost", "solver", "streamline"};
+  return names[int(reason)];
 }
 
 Interpolation parse_interpolation(const std::string& name) {
@@ -286,7 +294,7 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
   if (start == m) {
     // No intersection vertices: one shape holds the other, or they are the same shape.
     if (side[0] == EdgeSide::Shared)
-      throw InputError("source and target are the same shape: nothing to morph");
+      throw InputError("source and target are the same shape (to 1e-10 of their size): nothing to morph");
     info.contained = true;
     if (side[0] == EdgeSide::OnBOnly) {  // B inside A: A shrinks onto B
       info.absorbed_parts = 1;

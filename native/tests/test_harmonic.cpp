@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 using namespace coremorph;
 
@@ -238,13 +239,40 @@ TEST(Harmonic, DenseChainsAreMeshedThinnedWithExactEnds) {
   std::printf("dense part: %zu of %zu front points off their level set, by at most %.3g edge lengths\n", off, checked, farthest / h);
 }
 
+// The reason mesh_part refuses a part, or "" when it meshes it.
+std::string refusal(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
+  try {
+    detail::mesh_part(O, I);
+    return "";
+  } catch (const detail::PartNotMeshed& e) {
+    return harmonic_fallback_name(e.reason);
+  }
+}
+
 // Chains that cross (thinned ones can, and so can chains rounding made cross) are not meshed:
 // an intersection vertex CGAL constructs can sit closer to another vertex than double precision
 // can refine around. harmonic_part then meshes the whole chains, or the part falls back.
 TEST(Harmonic, ChainsThatCrossOrTouchAreNotMeshed) {
   const std::vector<Vec2> O = {{0, 0}, {1, 2}, {3, -1}, {4, 0}};
-  EXPECT_THROW(detail::mesh_part(O, {{0, 0}, {2, 1}, {4, 0}}), detail::ChainsCross);  // crosses O's middle edge
+  EXPECT_EQ(refusal(O, {{0, 0}, {2, 1}, {4, 0}}), "chains_cross");  // crosses O's middle edge
   // Touching O's middle edge at (2, 0.5) is a feature of size 0: refused before CGAL sees it.
-  EXPECT_THROW(detail::mesh_part(O, {{0, 0}, {2, 0.5}, {4, 0}}), std::runtime_error);
-  EXPECT_NO_THROW(detail::mesh_part(O, {{0, 0}, {2, -3}, {4, 0}}));
+  EXPECT_EQ(refusal(O, {{0, 0}, {2, 0.5}, {4, 0}}), "tiny_feature");
+  EXPECT_EQ(refusal(O, {{0, 0}, {2, -3}, {4, 0}}), "");
+}
+
+// Parts that near-identical outlines make: CGAL's mesher is never handed a cycle of zero area
+// (it followed a null face on one: O = [x, y, y]), nor a sliver that would take it tens of
+// thousands of points to refine. Each is refused for its reason, before any meshing.
+TEST(Harmonic, DegenerateAndSliverPartsAreRefusedBeforeMeshing) {
+  const Vec2 x{1.1068338014614807, 0.1488550261658845}, y{1.1222086764024861, 0.17774039312338527};
+  EXPECT_EQ(refusal({x, y, y}, {x, y}), "degenerate");
+  EXPECT_EQ(refusal({{0, 0}, {1, 0}, {2, 0}}, {{0, 0}, {1, 0}, {2, 0}}), "degenerate");
+  EXPECT_EQ(refusal({{0, 0}, {1, 1e-12}, {2, 0}}, {{0, 0}, {2, 0}}), "sliver");
+  // The sliver triangle of the same pair: 1.4e-3 long, 1e-9 wide.
+  EXPECT_EQ(refusal({{0.60204298685093716, -0.3576561104402296}, {0.60264683592259183, -0.35640434610560223},
+                     {0.60264683617206172, -0.35640434538826432}},
+                    {{0.60204298685093716, -0.3576561104402296}, {0.60264683617206172, -0.35640434538826432}}),
+            "sliver");
+  // A thin rectangle 1e4 times longer than wide still meshes (about 11,000 points).
+  EXPECT_EQ(refusal({{0, 0}, {0, 1e-4}, {1, 1e-4}, {1, 0}}, {{0, 0}, {1, 0}}), "");
 }

@@ -5,6 +5,7 @@
 // paths at t gives one frame. Frame(0) traces the source A, frame(1) the target B. The parts
 // of A outside the core C = A∩B are absorbed into C while the parts of B outside A grow out
 // of it, all at once.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -35,13 +36,31 @@ struct PolygonMorphOptions {
   HarmonicTiming harmonic_timing = HarmonicTiming::Area;
 };
 
+/// Why harmonic growing left a part to Projection growing. Near-identical outlines make many
+/// parts thinner than double precision can mesh; each is counted by its reason.
+enum class HarmonicFallback {
+  Degenerate,     ///< zero area: fewer than 3 distinct boundary points, or all collinear
+  Sliver,         ///< so thin for its length that refinement would need more points than allowed
+  TinyFeature,    ///< an edge, or a vertex near an edge, below 1e-10 of the part's size
+  ChainsCross,    ///< its chains cross or touch beyond their ends (rounded intersection vertices)
+  RefinementCap,  ///< Delaunay refinement did not finish within its point budget
+  BoundaryLost,   ///< a refinement point on the boundary matched no chain edge
+  Solver,         ///< the Laplace system could not be solved
+  Streamline,     ///< a streamline did not reach the other chain
+};
+constexpr int kHarmonicFallbackReasons = 8;
+/// "degenerate", "sliver", "tiny_feature", "chains_cross", "refinement_cap", "boundary_lost",
+/// "solver", "streamline".
+const char* harmonic_fallback_name(HarmonicFallback reason);
+
 /// What the decomposition found, for reports and tests.
 struct PolygonMorphInfo {
   int core_components = 0;  ///< components of A∩B; the largest one is the morph's core
   int absorbed_parts = 0;   ///< parts of A outside the core
   int grown_parts = 0;      ///< parts of B outside the core
   bool contained = false;   ///< one shape contains the other: no intersection vertices
-  int harmonic_fallbacks = 0;  ///< harmonic parts that could not be meshed or traced (Projection used)
+  int harmonic_fallbacks = 0;  ///< harmonic parts grown by Projection instead (the sum of the reasons)
+  std::array<int, kHarmonicFallbackReasons> harmonic_fallback_reasons{};  ///< by HarmonicFallback
 };
 
 class VertexTracks;  // detail: the compact vertex paths

@@ -204,7 +204,7 @@ HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>
     if (ldlt.info() == Eigen::Success) x = ldlt.solve(rhs);
     if (ldlt.info() != Eigen::Success || !x.allFinite()) {
       Eigen::SparseLU<Eigen::SparseMatrix<double>> lu(L);
-      if (lu.info() != Eigen::Success) throw std::runtime_error("the harmonic field's system is singular");
+      if (lu.info() != Eigen::Success) throw PartNotMeshed(HarmonicFallback::Solver, "the harmonic field's system is singular");
       x = lu.solve(rhs);
     }
     for (std::size_t v = 0; v < V; ++v)
@@ -292,7 +292,8 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
   if (thin_o.thinned() || thin_i.thinned()) {
     try {
       field = solve_harmonic(thin_o.points, thin_i.points);
-    } catch (const ChainsCross&) {
+    } catch (const PartNotMeshed& e) {
+      if (e.reason != HarmonicFallback::ChainsCross) throw;
       thin_o = ThinChain::whole(O), thin_i = ThinChain::whole(I);
     }
   }

@@ -29,7 +29,7 @@ double field_value(const HarmonicField& field, Vec2 p);
 /// is a timed spine (its arc-length table holds the time τ at each point), so that all moving
 /// tracks of the part sit on one level curve of u at every time: u = 1 - τ (Level), or the
 /// level that has swept the share τ of the part's area (Area).
-/// Throws std::runtime_error when the part cannot be meshed or a streamline gets stuck.
+/// Throws PartNotMeshed when the part cannot be meshed or a streamline gets stuck.
 std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
                                  HarmonicTiming timing = HarmonicTiming::Level);
 

@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
-#include <stdexcept>
 #include <set>
 #include <unordered_map>
 
@@ -58,23 +57,38 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   std::vector<Vec2> cycle(O.begin(), O.end());
   for (std::size_t j = I.size() - 2; j >= 1; --j) cycle.push_back(I[j]);
   const std::size_t n = cycle.size(), n_outer_edges = O.size() - 1;
-  if (n < 3) throw std::runtime_error("part has fewer than 3 boundary vertices");
+  using F = HarmonicFallback;
+  if (n < 3) throw PartNotMeshed(F::Degenerate, "the part has fewer than 3 boundary vertices");
 
   // Features far below the part's size cannot be refined in double precision: the midpoint of
   // a 5e-324 edge is one of its ends, and CGAL's mesher then followed a null face (a fuzzed
   // crash). A part with an edge, or a vertex near an edge, closer than 1e-10 of its size is not
   // meshed (its caller falls back to another method).
   const SegmentGrid grid(cycle);
-  double lo_x = cycle[0].x, hi_x = lo_x, lo_y = cycle[0].y, hi_y = lo_y;
-  for (Vec2 p : cycle) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+  double lo_x = cycle[0].x, hi_x = lo_x, lo_y = cycle[0].y, hi_y = lo_y, area2 = 0, perimeter = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 p = cycle[k], q = cycle[(k + 1) % n];
+    lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+    area2 += cross(p, q), perimeter += distance(p, q);
+  }
   const double size = std::hypot(hi_x - lo_x, hi_y - lo_y);  // the bounding box's diagonal
+  // A cycle of zero area (its points collinear, or fewer than 3 distinct) gives a CDT of
+  // dimension 1, on which CGAL's mesher follows a null face.
+  if (!(std::abs(area2) > 0)) throw PartNotMeshed(F::Degenerate, "the part has zero area");
+  // Delaunay refinement puts about 0.15–0.65 · P²/A points into a part of perimeter P and area
+  // A (its width is about 2A/P and its points are spaced by that width). A part that would
+  // need more than the point budget below is left to the caller before any work is done: the
+  // slivers between near-identical outlines are 1e9 times longer than wide.
+  const std::size_t cap = 50 * n + 50000;
+  if (perimeter * perimeter > double(cap) * 0.5 * std::abs(area2))
+    throw PartNotMeshed(F::Sliver, "the part is a sliver: refining it would need over " + std::to_string(cap) + " points");
   {
     const double feature = 1e-10 * size;
     for (std::size_t k = 0; k < n; ++k) {
       const Vec2 p = cycle[k], q = cycle[(k + 1) % n];
       const double d = distance(p, q);
       if ((d > 0 && d < feature) || grid.other_edge_within(p, feature))
-        throw std::runtime_error("the part has a feature under 1e-10 of its size");
+        throw PartNotMeshed(F::TinyFeature, "the part has a feature under 1e-10 of its size");
     }
   }
 
@@ -112,8 +126,9 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
     }
   std::size_t constrained = 0;
   for (auto e = cdt.finite_edges_begin(); e != cdt.finite_edges_end(); ++e) constrained += cdt.is_constrained(*e);
+  if (cdt.dimension() != 2) throw PartNotMeshed(F::Degenerate, "the part's points are collinear");
   if (cdt.number_of_vertices() != cycle_index.size() || constrained != cycle_edges.size())
-    throw ChainsCross("the part's chains cross or touch");
+    throw PartNotMeshed(F::ChainsCross, "the part's chains cross or touch");
 
   // Refinement: no seeds, so the domain is the bounded region the constraints enclose.
   // B = 0.125 bounds the minimum angle near 20.7°, where CGAL's refinement is proven to
@@ -129,10 +144,9 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   }
   Mesher mesher(cdt, Criteria(sharpest < M_PI / 9 ? 0.02 : 0.125, 0.0));
   mesher.init();
-  const std::size_t cap = 50 * n + 50000;
   while (mesher.step_by_step_refine_mesh())  // one Steiner point per step (edges first)
     if (cdt.number_of_vertices() > cap)
-      throw std::runtime_error("the part's refinement exceeds " + std::to_string(cap) + " vertices");
+      throw PartNotMeshed(F::RefinementCap, "the part's refinement exceeds " + std::to_string(cap) + " vertices");
 
   auto extract = [&]() {
     PartMesh out;
@@ -144,7 +158,7 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
     }
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
       if (f->is_in_domain()) out.triangles.push_back({index[f->vertex(0)], index[f->vertex(1)], index[f->vertex(2)]});
-    if (out.triangles.empty()) throw std::runtime_error("part has no interior to mesh");
+    if (out.triangles.empty()) throw PartNotMeshed(F::Degenerate, "the part has no interior to mesh");
 
     // Roles and arc positions. Input vertices know their cycle index; Steiner points on the
     // boundary (the mesher splits constrained edges) lie on one cycle edge: the nearest one.
@@ -180,7 +194,7 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
       } else if (cdt.are_there_incident_constraints(v)) {
         Vec2 p{v->point().x(), v->point().y()};
         auto hit = grid.nearest_within(p, tol);
-        if (hit.edge < 0) throw std::runtime_error("a boundary Steiner point lies on no chain edge");
+        if (hit.edge < 0) throw PartNotMeshed(F::BoundaryLost, "a boundary Steiner point lies on no chain edge");
         // A Steiner point is never a cycle vertex, so along > 0 (it would not be a corner).
         place(i, std::size_t(hit.edge), std::max(hit.u, 1e-300));
       }

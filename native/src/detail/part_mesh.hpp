@@ -2,10 +2,10 @@
 // A quality triangulation of one part of the 2D morph (harmonic growing, issue 7): the disk
 // bounded by its outer chain O and inner chain I, which meet at the intersection vertices.
 #include <array>
-#include <stdexcept>
 #include <vector>
 
 #include "coremorph/vec2.hpp"
+#include "detail/part_not_meshed.hpp"
 
 namespace coremorph::detail {
 
@@ -24,14 +24,11 @@ struct PartMesh {
 /// Constrained Delaunay triangulation of the part O ∪ reverse(I), refined by CGAL's
 /// Delaunay_mesher_2 to a minimum angle near 20.7°; triangles with all three vertices on one
 /// chain (ears, where u would be constant) get a centroid.
-/// O, I: chains from x to y (both ends shared). Throws std::runtime_error if the chains do not
-/// bound a disk CGAL can mesh (the caller then falls back to another method).
-/// Throws ChainsCross when the chains cross or touch beyond their shared vertices (thinned
-/// chains can; so can chains that rounding made cross): such a part is not meshed.
+/// O, I: chains from x to y (both ends shared). Throws PartNotMeshed, with its reason, if the
+/// chains do not bound a disk that CGAL can mesh in double precision within its point budget
+/// (the caller then falls back to another method): zero area, a sliver, a feature below 1e-10
+/// of the part's size, or chains that cross or touch beyond their shared vertices (thinned
+/// chains can; so can chains that rounding made cross).
 PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I);
-
-struct ChainsCross : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 }  // namespace coremorph::detail

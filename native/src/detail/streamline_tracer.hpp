@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
-#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -77,7 +76,7 @@ class Tracer {
     for (int i = adjacency_.start[a]; i < adjacency_.start[a + 1] && enter < 0; ++i)
       for (int w : m_.triangles[adjacency_.incident[i]])
         if (w == b) enter = adjacency_.incident[i];
-    if (enter < 0) throw std::runtime_error("a thinned chain point is on no boundary edge");
+    if (enter < 0) throw PartNotMeshed(HarmonicFallback::BoundaryLost, "a thinned chain point is on no boundary edge");
     Path p;
     push(p, lerp(m_.vertices[a], m_.vertices[b], lambda), s > 0 ? 1.0 : 0.0);
     walk(p, State{-1, a, b, -1, lambda, enter}, s);
@@ -186,7 +185,7 @@ class Tracer {
           // that is strictly lower (or on the target chain). Each escape ends lower, so the
           // walk cannot cycle.
           std::vector<int> path = escape(v, s);
-          if (path.empty()) throw std::runtime_error("a streamline stopped at a vertex with no descent");
+          if (path.empty()) throw PartNotMeshed(HarmonicFallback::Streamline, "a streamline stopped at a vertex with no descent");
           for (int w : path) record(m_.vertices[w], f_.u[w]);
           next = path.back();
         } else {
@@ -226,7 +225,7 @@ class Tracer {
       record(m_.vertices[lower], f_.u[lower]);
       st = State{lower, -1, -1, -1, 0.0};
     }
-    throw std::runtime_error("a streamline did not reach the other chain");
+    throw PartNotMeshed(HarmonicFallback::Streamline, "a streamline did not reach the other chain");
   }
 
   // Moves to edge e of triangle t at parameter lambda (snapping to its ends).
