@@ -77,7 +77,7 @@ endif()
 
 # Fuzz targets (native/fuzz): with COREMORPH_FUZZ they link libFuzzer; in the normal test build
 # each one replays its seed corpus and every past finding (native/fuzz/regressions) as a test.
-set(COREMORPH_FUZZ_TARGETS polygon_morph mesh_morph mesh_reader face_warp)
+set(COREMORPH_FUZZ_TARGETS polygon_morph polygon_pairs mesh_morph mesh_pairs mesh_reader face_warp)
 if(COREMORPH_FUZZ)
   foreach(target ${COREMORPH_FUZZ_TARGETS})
     add_executable(fuzz_${target} native/fuzz/fuzz_${target}.cpp)

@@ -30,6 +30,12 @@ class FuzzInput {
     return unit * (double(int(b) - 128) / 16.0 + double(byte() % 16) / 4096.0);
   }
 
+  /// A relative noise level 1e-5 … 1e-15 (one decade per step), or 0 (1 in 12).
+  double noise_level() {
+    const int k = below(12);
+    return k == 11 ? 0.0 : std::pow(10.0, -5.0 - k);
+  }
+
   /// A scale for a whole input: 1 most of the time, else 1e-9 … 1e9.
   double scale() {
     static const double scales[] = {1.0, 1.0, 1.0, 1.0, 1e-9, 1e-6, 1e-3, 1e3, 1e6, 1e9};
@@ -53,6 +59,24 @@ class FuzzInput {
   const std::uint8_t* data_;
   std::size_t size_;
   std::size_t pos_ = 0;
+};
+
+/// Deterministic noise from a seed (SplitMix64): the fuzzer mutates the seed bytes, and a pair
+/// stays reproducible from its input file.
+class Noise {
+ public:
+  explicit Noise(std::uint64_t seed) : state_(seed) {}
+  /// Uniform in [-1, 1).
+  double next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return double(z >> 11) * 0x1.0p-52 - 1.0;
+  }
+
+ private:
+  std::uint64_t state_;
 };
 
 }  // namespace coremorph::fuzz

@@ -59,6 +59,21 @@ def mesh_seeds():
     write("mesh_morph", "soup_tetra", bytes([2]) + b"\0" + soup + primitive(1, 3, (0, 0, 0)))
 
 
+def pair_seeds():
+    """Near-identical and many-sliver pairs: flags, size, scale, noise level, seed, radii."""
+    radii = bytes((37 * k + 11) % 256 for k in range(200))
+    for method in range(4):
+        for mode in range(4):
+            # 200 vertices; unit scale; noise 1e-9 (level index 4); a fixed seed.
+            write("polygon_pairs", f"m{method}_mode{mode}", bytes([method | mode << 2]) + u16(197) + b"\0" + u16(4)
+                  + u16(5) + u16(0) + radii)
+    for method in range(2):
+        for mode in range(4):
+            # 162 vertices (two subdivisions); unit scale; noise 1e-9.
+            write("mesh_pairs", f"m{method}_mode{mode}", bytes([method | mode << 1]) + u16(2) + b"\0" + u16(4)
+                  + u16(5) + u16(0) + radii)
+
+
 def reader_seeds():
     off = b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
     obj = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1 4/1/1\nf -1 -2 -3\n"
@@ -91,5 +106,6 @@ def warp_seeds():
 if __name__ == "__main__":
     polygon_seeds()
     mesh_seeds()
+    pair_seeds()
     reader_seeds()
     warp_seeds()
