@@ -1,6 +1,7 @@
 // The _native extension module: plain arrays in, plain arrays out.
 #include <pybind11/pybind11.h>
 
+#include <csignal>
 #include <exception>
 #include <new>
 #include <string>
@@ -35,4 +36,9 @@ PYBIND11_MODULE(_native, m) {
   coremorph::bind_mesh_morph(m);
   coremorph::bind_face_composite(m);
   coremorph::bind_face_space(m);
+
+  // Hooks for tests only, apart from the API.
+  py::module_ testing = m.def_submodule("testing", "Test hooks; not part of the API.");
+  testing.def("crash", [] { std::raise(SIGSEGV); },
+              "Raises SIGSEGV in the native code, as a native defect would (tests of crash protection).");
 }

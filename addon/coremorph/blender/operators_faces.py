@@ -12,6 +12,7 @@ from .. import faces as facemod
 from .. import facespace, synthetic
 from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, face_objects, face_space
+from .recovery import recovery_copy
 
 
 class COREMORPH_OT_add_landmarks(bpy.types.Operator):
@@ -108,8 +109,9 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
             except ValueError as exc:
                 raise ValueError(str(exc)) from None
         try:
-            result = facemod.composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f),
-                                       names=[o.name for o in objs])
+            with recovery_copy(lambda m: self.report({"WARNING"}, m)):
+                result = facemod.composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f),
+                                           names=[o.name for o in objs])
         except ValueError as exc:
             # name the object rather than "face i"
             msg = str(exc)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 
 import bpy
@@ -10,6 +12,7 @@ from .. import api
 from ..jobs import Cancelled, NativeJob
 from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, properties, shapes2d, solids
+from .recovery import recovery_copy
 
 AUTO_KEY_LIMIT = 120
 
@@ -67,12 +70,13 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
         wm.progress_update(20)
         method = properties.resolved_method(self.method, 2)
-        morph = api.morph_polygons(a, b, method=method, interpolation=self.interpolation, timing=self.timing,
-                                   spacing=self.spacing if self.spacing > 0 else None)
-        wm.progress_update(60)
         keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)
         times = np.linspace(0.0, 1.0, keys + 1)
-        frames3d = plane.to_3d(morph.sample(times))
+        with recovery_copy(self._warn):
+            morph = api.morph_polygons(a, b, method=method, interpolation=self.interpolation, timing=self.timing,
+                                       spacing=self.spacing if self.spacing > 0 else None)
+            wm.progress_update(60)
+            frames3d = plane.to_3d(morph.sample(times))
         wm.progress_update(80)
         # Nothing in the file has changed so far: a failure above leaves the scene as it was.
         collection = target.users_collection[0] if target.users_collection else context.scene.collection
@@ -88,8 +92,12 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
 
     def _run_3d(self, context, wm, source, target, meshes, frame_start, frame_end):
         job = Grow3DJob(self, source, target, meshes, frame_start, frame_end)
-        job.job.run_here(lambda f: wm.progress_update(10 + 70 * f))  # execute(): on this thread
+        with recovery_copy(self._warn):
+            job.job.run_here(lambda f: wm.progress_update(10 + 70 * f))  # execute(): on this thread
         return self._complete(context, job, wm)
+
+    def _warn(self, message):
+        self.report({"WARNING"}, message)
 
     def _complete(self, context, job, wm=None):
         """Bakes a finished job's morph (or reports its failure): the only step that writes."""
@@ -119,6 +127,9 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        # The recovery copy lasts while the worker runs; modal() closes it.
+        self._recovery = contextlib.ExitStack()
+        self._recovery.enter_context(recovery_copy(self._warn))
         self._job.job.start()
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.1, window=context.window)
@@ -135,6 +146,7 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
                 wm.progress_update(10 + 70 * self._job.job.fraction)
             return {"RUNNING_MODAL"}
         wm.event_timer_remove(self._timer)
+        self._recovery.close()
         try:
             return self._complete(context, self._job)
         except (ValueError, RuntimeError) as exc:
