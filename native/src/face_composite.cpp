@@ -11,10 +11,10 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <thread>
 
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
+#include "detail/parallel.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -358,30 +358,18 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   // 4–5. Remesh every scan (two at a time) and average.
   out.remeshed.resize(n);
   out.placed.resize(n);
-  std::vector<std::exception_ptr> failures(n);
-  auto work = [&](int begin) {
-    for (int i = begin; i < n; i += 2) {
-      try {
-        std::vector<Vec2> scan2d = warped_2d(aligned[i], segs_of(out.aligned_landmarks[i]), i == opt.reference);
-        std::vector<double> depth;
-        for (const Vec3& p : aligned[i]) depth.push_back(frame.depth(p));
-        out.remeshed[i] = remesh(super2d, super_depth, super3d, super_adj, scan2d, depth, faces[i], aligned[i], out.placed[i]);
-      } catch (...) {
-        failures[i] = std::current_exception();
-      }
+  // Faces side by side; the lowest face that fails is reported, by number.
+  detail::parallel_for(std::size_t(n), 1, [&](std::size_t face) {
+    const int i = int(face);
+    try {
+      std::vector<Vec2> scan2d = warped_2d(aligned[i], segs_of(out.aligned_landmarks[i]), i == opt.reference);
+      std::vector<double> depth;
+      for (const Vec3& p : aligned[i]) depth.push_back(frame.depth(p));
+      out.remeshed[i] = remesh(super2d, super_depth, super3d, super_adj, scan2d, depth, faces[i], aligned[i], out.placed[i]);
+    } catch (const InputError& e) {
+      throw InputError("face " + std::to_string(i) + ": " + e.what());
     }
-  };
-  std::thread helper(work, 1);
-  work(0);
-  helper.join();
-  for (int i = 0; i < n; ++i)
-    if (failures[i]) {
-      try {
-        std::rethrow_exception(failures[i]);
-      } catch (const InputError& e) {
-        throw InputError("face " + std::to_string(i) + ": " + e.what());
-      }
-    }
+  });
   out.vertices.assign(S.vertices.size(), Vec3{0, 0, 0});
   for (int i = 0; i < n; ++i)
     for (std::size_t v = 0; v < out.vertices.size(); ++v)

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
+#include "detail/parallel.hpp"
 
 namespace coremorph {
 namespace {
@@ -101,21 +101,18 @@ Image warp_image(const Image& src, const std::vector<Segment>& src_segments, con
   Warper origin(dst, src_segments, params);
   const int fw = (width + field_step - 1) / field_step + 1, fh = (height + field_step - 1) / field_step + 1;
   cv::Mat fx(fh, fw, CV_32F), fy(fh, fw, CV_32F);
-  auto rows = [&](int begin) {
-    for (int r = begin; r < fh; r += 2)
-      for (int c = 0; c < fw; ++c) {
-        Vec2 o = origin({double(c * field_step), double(r * field_step)});
-        fx.at<float>(r, c) = float(o.x), fy.at<float>(r, c) = float(o.y);
-      }
-  };
-  std::thread helper(rows, 1);
-  rows(0);
-  helper.join();
+  detail::parallel_for(std::size_t(fh), 4, [&](std::size_t row) {
+    const int r = int(row);
+    for (int c = 0; c < fw; ++c) {
+      Vec2 o = origin({double(c * field_step), double(r * field_step)});
+      fx.at<float>(r, c) = float(o.x), fy.at<float>(r, c) = float(o.y);
+    }
+  });
   // Full-resolution maps by bilinear interpolation of the coarse field (samples at pixel
   // positions 0, step, 2·step …, so feature points keep their exact place).
   cv::Mat map_x(height, width, CV_32F), map_y(height, width, CV_32F);
-  auto upsample = [&](int begin) {
-    for (int y = begin; y < height; y += 2) {
+  detail::parallel_for(std::size_t(height), 16, [&](std::size_t row) {
+      const int y = int(row);
       int r = y / field_step;
       float fr = float(y - r * field_step) / float(field_step);
       for (int x = 0; x < width; ++x) {
@@ -129,11 +126,7 @@ Image warp_image(const Image& src, const std::vector<Segment>& src_segments, con
         map_x.at<float>(y, x) = field_step == 1 ? fx.at<float>(r, c) : bl(fx);
         map_y.at<float>(y, x) = field_step == 1 ? fy.at<float>(r, c) : bl(fy);
       }
-    }
-  };
-  std::thread helper2(upsample, 1);
-  upsample(0);
-  helper2.join();
+  });
   cv::Mat in(src.height, src.width, CV_8UC(src.channels), const_cast<std::uint8_t*>(src.pixels.data()));
   cv::Mat out;
   cv::remap(in, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);

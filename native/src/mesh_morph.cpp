@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <exception>
-#include <thread>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +19,7 @@
 #include "coremorph/errors.hpp"
 #include "detail/mesh_cgal.hpp"
 #include "detail/piece_tracks.hpp"
+#include "detail/sample_frames.hpp"
 
 namespace coremorph {
 namespace {
@@ -316,17 +317,8 @@ void MeshPiece::evaluate(double t, Interpolation interpolation, double* out) con
 }
 
 void MeshPiece::sample(const double* times, std::size_t count, Interpolation interpolation, double* out) const {
-  const std::size_t K = vertex_count();
-  auto run = [&](std::size_t begin) {
-    for (std::size_t k = begin; k < count; k += 2) evaluate(times[k], interpolation, out + 3 * K * k);
-  };
-  if (count < 2 || count * K < 20000) {
-    for (std::size_t k = 0; k < count; ++k) evaluate(times[k], interpolation, out + 3 * K * k);
-    return;
-  }
-  std::thread helper(run, 1);
-  run(0);
-  helper.join();
+  detail::sample_frames(times, count, 3 * vertex_count(), out,
+                        [&](double t, double* frame) { evaluate(t, interpolation, frame); });
 }
 
 std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {

@@ -16,12 +16,10 @@
 #include "coremorph/polygon_morph.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
-#include <thread>
 
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
@@ -30,7 +28,8 @@
 #include "detail/part_tracks.hpp"
 #include "detail/polygon_core.hpp"
 #include "detail/segment_grid.hpp"
-#include "detail/two_threads.hpp"
+#include "detail/parallel.hpp"
+#include "detail/sample_frames.hpp"
 #include "detail/vertex_track.hpp"
 
 namespace coremorph {
@@ -110,8 +109,8 @@ struct HarmonicJob {
   std::size_t insert_at;
 };
 
-// Harmonic tracks for every job, two parts at a time (meshing dominates and parts are
-// independent). Each job fills its own spines, which are then appended with an offset.
+// Harmonic tracks for every job, parts side by side (meshing dominates and parts are
+// independent), largest first. Each job fills its own spines, appended below with an offset.
 void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, HarmonicTiming timing, VertexTracks& vt,
                        PolygonMorphInfo& info) {
   struct Result {
@@ -125,9 +124,7 @@ void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, HarmonicTiming timi
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {  // largest first
     return jobs[a].O.size() + jobs[a].I.size() > jobs[b].O.size() + jobs[b].I.size();
   });
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next++) < order.size();) {
+  detail::parallel_for(order.size(), 1, [&](std::size_t k) {
       const HarmonicJob& job = jobs[order[k]];
       Result& r = results[order[k]];
       try {
@@ -140,9 +137,7 @@ void run_harmonic_jobs(const std::vector<HarmonicJob>& jobs, HarmonicTiming timi
         r.tracks = detail::absorb_part(job.O, job.I, GrowthMethod::Projection, r.local);
         r.fallback = int(e.reason);
       }
-    }
-  };
-  detail::on_two_threads([&](int) { work(); });
+  });
   for (std::size_t j = jobs.size(); j-- > 0;) {  // back to front: earlier positions stay valid
     Result& r = results[j];
     if (r.fallback >= 0) ++info.harmonic_fallbacks, ++info.harmonic_fallback_reasons[std::size_t(r.fallback)];
@@ -229,15 +224,8 @@ void PolygonMorph::evaluate(double t, Interpolation interpolation, double* out) 
 
 void PolygonMorph::sample(const double* times, std::size_t count, Interpolation interpolation,
                           double* out) const {
-  const std::size_t K = vertex_count();
-  auto run = [&](std::size_t begin, std::size_t step) {
-    for (std::size_t k = begin; k < count; k += step) evaluate(times[k], interpolation, out + 2 * K * k);
-  };
-  // Frames are independent: two threads on this two-core target once the work is worth it.
-  if (count < 2 || count * K < 20000) return run(0, 1);
-  std::thread helper(run, 1, 2);
-  run(0, 2);
-  helper.join();
+  detail::sample_frames(times, count, 2 * vertex_count(), out,
+                        [&](double t, double* frame) { evaluate(t, interpolation, frame); });
 }
 
 void PolygonMorph::paths(std::vector<std::int64_t>& offsets, std::vector<double>& points) const {

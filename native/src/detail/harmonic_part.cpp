@@ -4,7 +4,7 @@
 
 #include "detail/chain_thinning.hpp"
 #include "detail/streamline_tracer.hpp"
-#include "detail/two_threads.hpp"
+#include "detail/parallel.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -20,7 +20,6 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-#include <thread>
 
 namespace coremorph::detail {
 namespace {
@@ -307,10 +306,9 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
   add_seeds(seeds, O, thin_o, thin_i, true, m);
   add_seeds(seeds, I, thin_i, thin_o, false, m);
   std::vector<Streamline> lines(seeds.size());
-  auto trace = [&](std::size_t begin, std::size_t step) {
-    for (std::size_t i = begin; i < seeds.size(); i += step) {
+  parallel_for(seeds.size(), 16, [&](std::size_t i) {
       const Seed& s = seeds[i];
-      if (s.fixed) continue;
+      if (s.fixed) return;
       const double dir = s.down ? 1.0 : -1.0;
       lines[i] = to_streamline(s.vertex >= 0 ? tracer.from_vertex(s.vertex, dir)
                                              : tracer.from_boundary_point(s.a, s.b, s.lambda, dir),
@@ -318,9 +316,7 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
       // The free end's place, from the meshed chain's arc length to the full chain's.
       if (s.down) lines[i].outer_pos = s.pos, lines[i].inner_pos = thin_i.full_position(lines[i].inner_pos);
       else lines[i].inner_pos = s.pos, lines[i].outer_pos = thin_o.full_position(lines[i].outer_pos);
-    }
-  };
-  on_two_threads([&](int k) { trace(std::size_t(k), 2); });
+  });
 
   if (std::getenv("COREMORPH_TIMING"))
     std::fprintf(stderr, "coremorph:   harmonic part |O|=%zu |I|=%zu (meshed %zu, %zu): %zu vertices, mesh+solve %.1f ms, trace %.1f ms\n",

@@ -20,6 +20,7 @@
 #include "detail/mesh_cgal.hpp"
 
 #include "detail/coordinate_range.hpp"
+#include "detail/parallel.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -44,7 +45,7 @@
 #include <exception>
 #include <memory>
 #include <limits>
-#include <thread>
+
 #include <cstdio>
 #include <cstdlib>
 #include <chrono>
@@ -422,25 +423,13 @@ Mesh prepare(const TriangleMesh& input, const std::string& which, double edge_le
 
 CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
                                    std::vector<std::string>& repairs, const std::function<void(double)>& progress) {
-  // The inputs are validated on the two cores; a source error is reported first.
+  // The inputs are validated side by side; a source error is reported first (item 0).
   Mesh a, b;
   std::vector<std::string> repairs_b;
-  std::exception_ptr failure_b;
-  std::thread validate_b([&] {
-    try {
-      b = prepare(B, "target", edge_length, repairs_b);
-    } catch (...) {
-      failure_b = std::current_exception();
-    }
+  parallel_for(2, 1, [&](std::size_t i) {
+    if (i == 0) a = prepare(A, "source", edge_length, repairs);
+    else b = prepare(B, "target", edge_length, repairs_b);
   });
-  try {
-    a = prepare(A, "source", edge_length, repairs);
-  } catch (...) {
-    validate_b.join();
-    throw;
-  }
-  validate_b.join();
-  if (failure_b) std::rethrow_exception(failure_b);
   repairs.insert(repairs.end(), repairs_b.begin(), repairs_b.end());
   if (progress) progress(0.1);
   auto ecm_a = a.add_property_map<edge_descriptor, bool>("e:chain", false).first;
@@ -453,18 +442,11 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
                 CGAL::parameters::edge_is_constrained_map(ecm_b));
   auto t1 = std::chrono::steady_clock::now();
   CorefinedPair out;
-  // The two classifications only read the other mesh: run them on the two cores.
-  std::exception_ptr failure;
-  std::thread helper([&] {
-    try {
-      out.side_b = classify_faces(b, ecm_b, a, out.patch_b);
-    } catch (...) {
-      failure = std::current_exception();
-    }
+  // The two classifications only read the other mesh: side by side.
+  parallel_for(2, 1, [&](std::size_t i) {
+    if (i == 0) out.side_a = classify_faces(a, ecm_a, b, out.patch_a);
+    else out.side_b = classify_faces(b, ecm_b, a, out.patch_b);
   });
-  out.side_a = classify_faces(a, ecm_a, b, out.patch_a);
-  helper.join();
-  if (failure) std::rethrow_exception(failure);
   auto chains = [](const Mesh& m, const Mesh::Property_map<edge_descriptor, bool>& ecm) {
     std::vector<char> flag(m.number_of_vertices(), 0);
     for (auto e : m.edges())

@@ -1,0 +1,71 @@
+#pragma once
+// The one parallel primitive: every loop that runs on several threads goes through here. All
+// workers are joined before anything is rethrown, so an exception never reaches
+// std::terminate, which would take the host (Blender) down with it.
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace coremorph::detail {
+
+/// Threads a parallel loop uses: the hardware's, at least 1.
+inline std::size_t thread_count() {
+  return std::max<std::size_t>(1, std::thread::hardware_concurrency());
+}
+
+namespace parallel_internal {
+// Set on every thread while it works for a parallel_for: a nested parallel_for then runs on
+// that thread alone instead of multiplying threads.
+inline thread_local bool in_region = false;
+}  // namespace parallel_internal
+
+/// fn(i) for every i in [0, n), on up to thread_count() threads, in blocks of `grain` items
+/// handed out in order from a shared counter; n ≤ grain runs on the calling thread.
+/// If items throw, the exception of the lowest such item is rethrown once every worker has
+/// finished: blocks past it are skipped, the ones before it all run, so which error surfaces
+/// does not depend on timing.
+template <class Fn>
+void parallel_for(std::size_t n, std::size_t grain, Fn&& fn) {
+  grain = std::max<std::size_t>(grain, 1);
+  const std::size_t blocks = n / grain + (n % grain != 0);
+  const std::size_t threads = parallel_internal::in_region ? 1 : std::min(thread_count(), blocks);
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> stop{std::numeric_limits<std::size_t>::max()};  // lowest failed item
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&]() noexcept {
+    const bool outer = parallel_internal::in_region;
+    parallel_internal::in_region = true;
+    for (std::size_t b; (b = next++) < blocks;) {
+      const std::size_t begin = b * grain, end = std::min(n, begin + grain);
+      std::size_t i = begin;
+      try {
+        for (; i < end && i < stop.load(std::memory_order_relaxed); ++i) fn(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (i < stop.load()) stop = i, failure = std::current_exception();
+      }
+    }
+    parallel_internal::in_region = outer;
+  };
+  std::vector<std::thread> helpers;
+  helpers.reserve(threads - 1);
+  try {
+    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(worker);
+  } catch (...) {  // no thread could be started: the ones that did, and this one, do the work
+  }
+  worker();
+  for (std::thread& h : helpers) h.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace coremorph::detail
