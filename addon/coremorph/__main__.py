@@ -11,7 +11,8 @@ import sys
 import numpy as np
 
 from . import __version__
-from .api import INTERPOLATIONS, METHODS_2D, METHODS_3D, TIMINGS, morph_meshes, morph_polygons, read_mesh
+from .api import (DEFAULT_INTERPOLATION, DEFAULT_METHOD_2D, DEFAULT_METHOD_3D, DEFAULT_TIMING, INTERPOLATIONS,
+                  METHODS_2D, METHODS_3D, TIMINGS, morph_meshes, morph_polygons, read_mesh)
 
 
 def _grow2d(args) -> int:
@@ -214,14 +215,14 @@ def build_parser() -> argparse.ArgumentParser:
                         "(first closed path or polygon).")
     g2.add_argument("source")
     g2.add_argument("target")
-    g2.add_argument("--method", choices=METHODS_2D, default="harmonic",
-                    help="harmonic (default): fronts are level curves of a harmonic field; "
+    g2.add_argument("--method", choices=METHODS_2D, default=DEFAULT_METHOD_2D,
+                    help=f"default {DEFAULT_METHOD_2D}. harmonic: fronts are level curves of a harmonic field; "
                     "perimeter, midpoint, projection: the report's methods")
     g2.add_argument("--frames", type=int, default=30, help="frames from t=0 to t=1 inclusive")
     g2.add_argument("--out", required=True, help="output JSON with times and frames")
     g2.add_argument("--spacing", type=float, default=None, help="equidistant resampling spacing")
-    g2.add_argument("--interpolation", choices=INTERPOLATIONS, default="linear")
-    g2.add_argument("--timing", choices=TIMINGS, default="area",
+    g2.add_argument("--interpolation", choices=INTERPOLATIONS, default=DEFAULT_INTERPOLATION)
+    g2.add_argument("--timing", choices=TIMINGS, default=DEFAULT_TIMING,
                     help="harmonic: fronts that sweep even areas (area) or u = 1 - t (level)")
     g2.add_argument("--svg", default=None, help="also write a filmstrip of the frames")
     g2.set_defaults(run=_grow2d)
@@ -231,11 +232,11 @@ def build_parser() -> argparse.ArgumentParser:
                         "Writes DIR/frame_0000.obj … (the surface visible at each time) and DIR/morph.json.")
     g3.add_argument("source")
     g3.add_argument("target")
-    g3.add_argument("--method", choices=METHODS_3D, default="perimeter")
+    g3.add_argument("--method", choices=METHODS_3D, default=DEFAULT_METHOD_3D)
     g3.add_argument("--frames", type=int, default=24)
     g3.add_argument("--out", required=True, help="output directory")
     g3.add_argument("--edge-length", type=float, default=None, help="isotropic remeshing edge length")
-    g3.add_argument("--interpolation", choices=INTERPOLATIONS, default="linear")
+    g3.add_argument("--interpolation", choices=INTERPOLATIONS, default=DEFAULT_INTERPOLATION)
     g3.set_defaults(run=_grow3d)
 
     cp = sub.add_parser("composite", help="average face of textured face scans",

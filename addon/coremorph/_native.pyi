@@ -8,6 +8,21 @@ import numpy as np
 
 class InputError(ValueError): ...
 
+# Options: names in enum order and defaults, owned by the native code ---------------------
+GROWTH_METHODS_2D: Tuple[str, ...]
+GROWTH_METHODS_3D: Tuple[str, ...]
+HARMONIC_TIMINGS: Tuple[str, ...]
+INTERPOLATIONS: Tuple[str, ...]
+DEFAULT_METHOD_2D: str
+DEFAULT_METHOD_3D: str
+DEFAULT_TIMING: str
+DEFAULT_INTERPOLATION: str
+
+class testing:
+    """Test hooks; not part of the API."""
+    @staticmethod
+    def crash() -> None: ...
+
 # 2D growth morph ------------------------------------------------------------------------
 class PolygonMorph:
     @property

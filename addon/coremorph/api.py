@@ -8,10 +8,15 @@ import numpy as np
 
 from . import _native
 
-METHODS_2D = ("perimeter", "midpoint", "projection", "harmonic")
-METHODS_3D = ("perimeter", "projection")
-TIMINGS = ("area", "level")
-INTERPOLATIONS = ("linear", "spline")
+# The options' names and defaults are the native module's (one owner for each).
+METHODS_2D = _native.GROWTH_METHODS_2D
+METHODS_3D = _native.GROWTH_METHODS_3D
+TIMINGS = _native.HARMONIC_TIMINGS
+INTERPOLATIONS = _native.INTERPOLATIONS
+DEFAULT_METHOD_2D = _native.DEFAULT_METHOD_2D
+DEFAULT_METHOD_3D = _native.DEFAULT_METHOD_3D
+DEFAULT_TIMING = _native.DEFAULT_TIMING
+DEFAULT_INTERPOLATION = _native.DEFAULT_INTERPOLATION
 
 
 class VertexPaths(NamedTuple):
@@ -88,10 +93,10 @@ class PolygonMorph:
 def morph_polygons(
     source,
     target,
-    method: str = "harmonic",
+    method: str = DEFAULT_METHOD_2D,
     spacing: Optional[float] = None,
-    interpolation: str = "linear",
-    timing: str = "area",
+    interpolation: str = DEFAULT_INTERPOLATION,
+    timing: str = DEFAULT_TIMING,
 ) -> PolygonMorph:
     """Growth morph from simple polygon `source` (N,2) to simple polygon `target` (M,2).
 
@@ -195,9 +200,9 @@ class MeshMorph:
 def morph_meshes(
     source,
     target,
-    method: str = "perimeter",
+    method: str = DEFAULT_METHOD_3D,
     edge_length: Optional[float] = None,
-    interpolation: str = "linear",
+    interpolation: str = DEFAULT_INTERPOLATION,
     progress: Optional[Callable[[float], None]] = None,
 ) -> MeshMorph:
     """Growth morph from closed triangle mesh `source` to `target`, each a (V,3), (F,3) pair.

@@ -82,14 +82,19 @@ void bind_mesh_morph(py::module_& m) {
           p.sample(ts, std::size_t(T), mode, o);
         }
         return out;
-      }, py::arg("times"), py::arg("interpolation") = "linear");
+      }, py::arg("times"), py::arg("interpolation") = name(kDefaultInterpolation));
+
+  std::vector<std::string> methods_3d;
+  for (GrowthMethod g : kMeshGrowthMethods) methods_3d.push_back(name(g));
+  m.attr("GROWTH_METHODS_3D") = py::tuple(py::cast(methods_3d));
+  m.attr("DEFAULT_METHOD_3D") = name(MeshMorphOptions{}.method);
 
   py::class_<MeshMorph>(m, "MeshMorph", "A 3D growth morph: pieces, repairs, info.")
       .def_readonly("pieces", &MeshMorph::pieces)
       .def_readonly("repairs", &MeshMorph::repairs)
       .def_property_readonly("info", [](const MeshMorph& mm) {
         py::dict d;
-        d["chain_vertices"] = mm.info.chains_vertices;
+        d["chain_vertices"] = mm.info.chain_vertices;
         d["absorbed_parts"] = mm.info.absorbed_parts;
         d["grown_parts"] = mm.info.grown_parts;
         d["contained"] = mm.info.contained;
@@ -108,7 +113,7 @@ void bind_mesh_morph(py::module_& m) {
     MeshMorph result;
     bridge.run([&] { result = morph_meshes(a, b, opt); });
     return result;
-  }, py::arg("source"), py::arg("target"), py::arg("method") = "perimeter", py::arg("edge_length") = py::none(),
+  }, py::arg("source"), py::arg("target"), py::arg("method") = name(MeshMorphOptions{}.method), py::arg("edge_length") = py::none(),
      py::arg("progress") = py::none(), "Growth morph between closed triangle meshes (V,F) pairs.");
 
   m.def("closest_points", [](const py::tuple& mesh, const DoubleArray& queries) {

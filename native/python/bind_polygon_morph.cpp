@@ -28,6 +28,14 @@ std::vector<Vec2> to_points(const DoubleArray& a, const std::string& what) {
 }  // namespace
 
 void bind_polygon_morph(py::module_& m) {
+  // The options' names and defaults, owned here and read by the API, the CLI and Blender.
+  m.attr("GROWTH_METHODS_2D") = py::tuple(py::cast(std::vector<std::string>(std::begin(kGrowthMethodNames), std::end(kGrowthMethodNames))));
+  m.attr("HARMONIC_TIMINGS") = py::tuple(py::cast(std::vector<std::string>(std::begin(kHarmonicTimingNames), std::end(kHarmonicTimingNames))));
+  m.attr("INTERPOLATIONS") = py::tuple(py::cast(std::vector<std::string>(std::begin(kInterpolationNames), std::end(kInterpolationNames))));
+  m.attr("DEFAULT_METHOD_2D") = name(PolygonMorphOptions{}.method);
+  m.attr("DEFAULT_TIMING") = name(PolygonMorphOptions{}.harmonic_timing);
+  m.attr("DEFAULT_INTERPOLATION") = name(kDefaultInterpolation);
+
   m.def("silhouette", [](const DoubleArray& points, const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& tris,
                          int resolution, double tolerance) {
     std::vector<Vec2> pts = to_points(points, "points");
@@ -81,7 +89,7 @@ void bind_polygon_morph(py::module_& m) {
           pm.sample(ts, std::size_t(T), mode, o);
         }
         return out;
-      }, py::arg("times"), py::arg("interpolation") = "linear",
+      }, py::arg("times"), py::arg("interpolation") = name(kDefaultInterpolation),
          "Frames at the given times: (T, K, 2).")
       .def("paths", [](const PolygonMorph& pm) {
         std::vector<std::int64_t> offsets;
@@ -105,8 +113,8 @@ void bind_polygon_morph(py::module_& m) {
     std::vector<Vec2> a = to_points(source, "source"), b = to_points(target, "target");
     py::gil_scoped_release release;
     return morph_polygons(a, b, opt);
-  }, py::arg("source"), py::arg("target"), py::arg("method") = "perimeter",
-     py::arg("spacing") = py::none(), py::arg("timing") = "area",
+  }, py::arg("source"), py::arg("target"), py::arg("method") = name(PolygonMorphOptions{}.method),
+     py::arg("spacing") = py::none(), py::arg("timing") = name(PolygonMorphOptions{}.harmonic_timing),
      "Growth morph from polygon source (N,2) to polygon target (M,2).");
 }
 

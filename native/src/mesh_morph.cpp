@@ -373,7 +373,7 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
     throw InputError(chains ? "source and target touch but do not overlap: their core has zero volume"
                             : "source and target do not overlap");
   out.info.contained = !chains;
-  out.info.chains_vertices = int(std::count(cp.chain_a.begin(), cp.chain_a.end(), 1));
+  out.info.chain_vertices = int(std::count(cp.chain_a.begin(), cp.chain_a.end(), 1));
   auto patches = [](const std::vector<FaceSide>& side, const std::vector<int>& patch) {
     std::vector<int> ids;
     for (std::size_t f = 0; f < side.size(); ++f)

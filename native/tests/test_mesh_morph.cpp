@@ -52,7 +52,7 @@ TEST(MeshMorph, PerimeterEndsAreExactAndPiecesSwapHalfway) {
   EXPECT_EQ(m.pieces[0].visible_from(), 0.0);
   EXPECT_EQ(m.pieces[0].visible_to(), 0.5);
   EXPECT_EQ(m.pieces[1].visible_from(), 0.5);
-  EXPECT_GT(m.info.chains_vertices, 0);
+  EXPECT_GT(m.info.chain_vertices, 0);
   // At t = 0 piece 0 lies on A's surface; at t = 1 piece 1 on B's; both end on the boxes.
   for (const Vec3& p : frame(m.pieces[0], 0.0)) EXPECT_TRUE(inside_box(p, a, 1e-12));
   for (const Vec3& p : frame(m.pieces[1], 1.0)) EXPECT_TRUE(inside_box(p, b, 1e-12));

@@ -3,26 +3,33 @@
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
-METHOD_ITEMS = [
-    ("auto", "Auto", "Harmonic for outlines (2D), Perimeter for meshes (3D)"),
-    ("perimeter", "Perimeter", "Vertices travel along the part's perimeter (report §4.2.1)"),
-    ("midpoint", "Midpoint", "Vertices travel through midpoints of equal-distance pairs"),
-    ("projection", "Projection", "Vertices go straight to their projected partners"),
-    ("harmonic", "Harmonic", "2D: the outline moves as level curves of a harmonic field: it never folds, never "
+from .. import api
+
+# Labels and tooltips are the UI's; the names, their order and the defaults are the native
+# module's (through api), so a method added there shows up here or fails loudly.
+_LABELS = {
+    "perimeter": ("Perimeter", "Vertices travel along the part's perimeter (report §4.2.1)"),
+    "midpoint": ("Midpoint", "Vertices travel through midpoints of equal-distance pairs"),
+    "projection": ("Projection", "Vertices go straight to their projected partners"),
+    "harmonic": ("Harmonic", "2D: the outline moves as level curves of a harmonic field: it never folds, never "
                              "uncovers the core and never leaves the two shapes"),
-]
-TIMING_ITEMS = [
-    ("area", "Even Area", "Harmonic: each front sweeps an equal share of its part per frame"),
-    ("level", "Level u = 1 − t", "Harmonic: the front at time t is the level curve u = 1 − t"),
-]
-INTERPOLATION_ITEMS = [
-    ("linear", "Linear", "Piecewise linear along each vertex path"),
-    ("spline", "Spline", "Centripetal Catmull–Rom through each vertex path"),
-]
+    "area": ("Even Area", "Harmonic: each front sweeps an equal share of its part per frame"),
+    "level": ("Level u = 1 − t", "Harmonic: the front at time t is the level curve u = 1 − t"),
+    "linear": ("Linear", "Piecewise linear along each vertex path"),
+    "spline": ("Spline", "Centripetal Catmull–Rom through each vertex path"),
+}
 
 
-# What Auto means: the best method each dimension has (harmonic growing is 2D only).
-AUTO_METHOD = {2: "harmonic", 3: "perimeter"}
+def _items(names):
+    return [(n, *_LABELS[n]) for n in names]
+
+
+# What Auto means: the default method of each dimension.
+AUTO_METHOD = {2: api.DEFAULT_METHOD_2D, 3: api.DEFAULT_METHOD_3D}
+METHOD_ITEMS = [("auto", "Auto", f"{_LABELS[AUTO_METHOD[2]][0]} for outlines (2D), "
+                                 f"{_LABELS[AUTO_METHOD[3]][0]} for meshes (3D)")] + _items(api.METHODS_2D)
+TIMING_ITEMS = _items(api.TIMINGS)
+INTERPOLATION_ITEMS = _items(api.INTERPOLATIONS)
 
 
 def resolved_method(method, dimension):
@@ -45,8 +52,9 @@ def copy_grow_options(source, target, only_unset=None):
 def _grow_options(extra):
     return dict(
         method=EnumProperty(name="Method", items=METHOD_ITEMS, default="auto", **extra),
-        timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default="area", **extra),
-        interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default="linear", **extra),
+        timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default=api.DEFAULT_TIMING, **extra),
+        interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default=api.DEFAULT_INTERPOLATION,
+                                   **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
                               description="Resample outlines to this vertex spacing (0: off)", **extra),
         repair_voxel_size=FloatProperty(

@@ -40,14 +40,17 @@ struct TriangleMesh {
   std::vector<Tri> faces;
 };
 
+/// The growth methods 3D morphs offer (a subset of the 2D ones).
+inline constexpr GrowthMethod kMeshGrowthMethods[] = {GrowthMethod::Perimeter, GrowthMethod::Projection};
+
 struct MeshMorphOptions {
-  GrowthMethod method = GrowthMethod::Perimeter;  ///< Perimeter or Projection
+  GrowthMethod method = GrowthMethod::Perimeter;  ///< one of kMeshGrowthMethods
   double edge_length = 0.0;  ///< > 0: isotropic remeshing of both inputs to this edge length
   std::function<void(double)> progress;  ///< called with a fraction in [0,1]; may be empty
 };
 
 struct MeshMorphInfo {
-  int chains_vertices = 0;   ///< vertices on intersection chains (in A's corefined copy)
+  int chain_vertices = 0;    ///< vertices on intersection chains (in A's corefined copy)
   int absorbed_parts = 0;    ///< surface components of A outside B
   int grown_parts = 0;       ///< surface components of B outside A
   bool contained = false;

@@ -21,6 +21,15 @@ enum class Interpolation { Linear, Spline };
 /// has swept the share t of the part's area (even growth); Level: u = 1 - t exactly.
 enum class HarmonicTiming { Area, Level };
 
+/// The options' names, in enum order: the one place they are spelled. The Python API, the CLI
+/// and the Blender properties read them (and the defaults below) from the native module.
+inline constexpr const char* kGrowthMethodNames[] = {"perimeter", "midpoint", "projection", "harmonic"};
+inline constexpr const char* kInterpolationNames[] = {"linear", "spline"};
+inline constexpr const char* kHarmonicTimingNames[] = {"area", "level"};
+
+const char* name(GrowthMethod method);
+const char* name(Interpolation interpolation);
+const char* name(HarmonicTiming timing);
 /// Parses "perimeter" | "midpoint" | "projection" | "harmonic"; throws InputError otherwise.
 GrowthMethod parse_growth_method(const std::string& name);
 /// Parses "linear" | "spline"; throws InputError otherwise.
@@ -28,8 +37,13 @@ Interpolation parse_interpolation(const std::string& name);
 /// Parses "area" | "level"; throws InputError otherwise.
 HarmonicTiming parse_harmonic_timing(const std::string& name);
 
+/// Interpolation along vertex paths when none is named (2D and 3D).
+inline constexpr Interpolation kDefaultInterpolation = Interpolation::Linear;
+
 struct PolygonMorphOptions {
-  GrowthMethod method = GrowthMethod::Perimeter;
+  /// Harmonic: the front is a level curve of a harmonic field, so it never folds, never
+  /// uncovers the core and never leaves A∪B.
+  GrowthMethod method = GrowthMethod::Harmonic;
   /// Equidistant resampling: every edge is split into equal pieces no longer than this.
   /// Corners are kept, so the ends of the morph stay exact. 0 disables it.
   double spacing = 0.0;
