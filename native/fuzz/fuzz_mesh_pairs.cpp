@@ -1,5 +1,5 @@
 // Fuzz target: the 3D growth morph on near-identical closed meshes. A is a star-shaped
-// icosphere (12, 42 or 162 vertices on rays from the origin, so it is embedded by
+// icosphere (12 or 42 vertices on rays from the origin, so it is embedded by
 // construction) with radii from the bytes; B is, by mode:
 //   0  A plus relative noise (1e-5 … 1e-15): a duplicated and nudged object;
 //   1  the same with its vertices renumbered and its faces shuffled;
@@ -84,7 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   MeshMorphOptions options;
   options.method = (flags & 1) ? GrowthMethod::Projection : GrowthMethod::Perimeter;
   const int mode = (flags >> 1) % 4;
-  TriangleMesh a = icosphere(in.below(3));
+  TriangleMesh a = icosphere(in.below(2));  // 12 or 42 vertices: fast enough to fuzz under ASan
   const double unit = in.scale(), level = in.noise_level();
   fuzz::Noise noise(std::uint64_t(in.u16()) | std::uint64_t(in.u16()) << 16);
   for (Vec3& v : a.vertices) {

@@ -1,5 +1,5 @@
 // Fuzz target: the 2D growth morph on pairs that users make by accident and that random
-// polygons almost never hit. A is a star-shaped polygon (simple by construction, 3 … 130
+// polygons almost never hit. A is a star-shaped polygon (simple by construction, 3 … 50
 // vertices); B is, by mode:
 //   0  A plus relative noise (1e-5 … 1e-15): a duplicated and nudged object;
 //   1  the same, reversed and with its start index shifted;
@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   PolygonMorphOptions options;
   options.method = GrowthMethod(flags % 4);  // perimeter, midpoint, projection, harmonic
   const int mode = (flags >> 2) % 4;
-  const int n = 3 + in.below(128);
+  const int n = 3 + in.below(48);  // small enough for 10^5 runs in 30 minutes under ASan
   const double unit = in.scale(), level = in.noise_level();
   fuzz::Noise noise(std::uint64_t(in.u16()) | std::uint64_t(in.u16()) << 16);
   std::vector<Vec2> a = star(in, noise, n);
