@@ -25,10 +25,7 @@ case "$target" in
 esac
 
 scripts/setup.sh clang-14 libclang-rt-14-dev >/dev/null
-flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -g"
-COREMORPH_BUILD_DIR="$root/build-fuzz" scripts/build.sh \
-  -DCMAKE_CXX_COMPILER=clang++-14 -DCOREMORPH_PYTHON=OFF -DCOREMORPH_TESTS=OFF -DCOREMORPH_FUZZ=ON \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined"
+COREMORPH_PRESET=fuzz scripts/build.sh  # CMakePresets.json
 # The inputs are small, so one run should never need more than a few hundred MB or seconds.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}

@@ -15,19 +15,18 @@ mode=${1:-all}
 scripts/setup.sh || exit 1
 status=0
 
+jobs=$(nproc)
+
 sanitized_build() {
-  # vptr checks are off: CGAL's arrangement (DCEL) iterators downcast by design and flood it.
-  local flags="-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-  COREMORPH_BUILD_DIR="$root/build-sanitize" COREMORPH_BUILD_TYPE=Release scripts/build.sh \
-    -DCOREMORPH_PYTHON="$1" -DCOREMORPH_MODULE_DIR="$root/build-sanitize/addon/coremorph" \
-    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-    -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
+  # The sanitize preset (CMakePresets.json). vptr checks are off: CGAL's arrangement (DCEL)
+  # iterators downcast by design and flood it.
+  COREMORPH_PRESET=sanitize scripts/build.sh -DCOREMORPH_PYTHON="$1"
 }
 
 sanitized_ctest() {
   echo "== ctest under ASan + UBSan"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir "$root/build-sanitize" --output-on-failure -j2 || status=1
+    ctest --test-dir "$root/build-sanitize" --output-on-failure -j"$jobs" || status=1
 }
 
 if [ "$mode" = "--sanitize" ]; then
@@ -53,9 +52,8 @@ if [ "$mode" != "--fast" ]; then
 fi
 
 scripts/build.sh || exit 1
-build=${COREMORPH_BUILD_DIR:-$root/build}
 echo "== ctest (C++)"
-ctest --test-dir "$build" --output-on-failure -j2 || status=1
+ctest --test-dir "$root/build" --output-on-failure -j"$jobs" || status=1
 echo "== pytest (Python API and CLI)"
 /usr/bin/python3 -m pytest -q -p no:cacheprovider tests || status=1
 echo "== pytest inside Blender (add-on)"
