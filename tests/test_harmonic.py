@@ -1,4 +1,4 @@
-"""Harmonic growing (issue 7): exact ends, and in-between frames that keep the core covered,
+"""Harmonic growing: exact ends, and in-between frames that keep the core covered,
 stay inside A∪B and never fold, measured against the report's three methods on 20+ pairs."""
 
 import json

@@ -322,7 +322,7 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
       std::vector<Vec2> I(len + 1);
       for (std::size_t k = 0; k <= len; ++k) I[k] = C[(i + k) % m];
       if (options.method == GrowthMethod::Harmonic) {
-        // Deferred: the parts are meshed and solved on the two cores below.
+        // Deferred: the parts are meshed and solved side by side below.
         jobs.push_back({std::move(O), std::move(I), absorbed, vt->tracks.size()});
         ++(absorbed ? info.absorbed_parts : info.grown_parts);
         done += len;

@@ -1,5 +1,5 @@
 #pragma once
-// Thinning a part's chains before it is meshed (harmonic growing, issue 7). A dense outline
+// Thinning a part's chains before it is meshed (harmonic growing). A dense outline
 // (10,000 vertices) would make the quality mesh, the solve and every streamline pay for
 // vertices the field does not need: the chains are meshed with a subset of their vertices,
 // and each left-out vertex starts its streamline from its place on the thin edge that replaces

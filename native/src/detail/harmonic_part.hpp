@@ -1,5 +1,5 @@
 #pragma once
-// Harmonic growing of one part (issue 7). The part is triangulated (part_mesh), Laplace's
+// Harmonic growing of one part. The part is triangulated (part_mesh), Laplace's
 // equation is solved with cotangent weights for u = 1 on the outer chain O and u = 0 on the
 // inner chain I, and every vertex moves along a streamline of ∇u. At time t every moving
 // vertex sits on the level set u = 1 - t, so a frame is one level curve: the front never

@@ -1,5 +1,5 @@
 #pragma once
-// A quality triangulation of one part of the 2D morph (harmonic growing, issue 7): the disk
+// A quality triangulation of one part of the 2D morph (harmonic growing): the disk
 // bounded by its outer chain O and inner chain I, which meet at the intersection vertices.
 #include <array>
 #include <vector>

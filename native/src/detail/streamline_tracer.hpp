@@ -1,5 +1,5 @@
 #pragma once
-// Streamlines of a harmonic field on a part's triangle mesh (harmonic growing, issue 7): the
+// Streamlines of a harmonic field on a part's triangle mesh (harmonic growing): the
 // walk down (or up) the piecewise-linear field u, from a chain vertex or a point on a chain's
 // boundary edge to the other chain.
 #include <algorithm>
