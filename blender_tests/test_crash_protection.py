@@ -18,13 +18,13 @@ CHILD = """
 import sys
 sys.path[:0] = [{addon!r}, {here!r}]
 import bpy, coremorph
-from coremorph import _native, api
+from coremorph import _native, morph
 from helpers import mesh_polygon, select
 coremorph.register()
 bpy.ops.wm.read_homefile(use_empty=True)
 mesh_polygon("Hours of work", [(0, 0), (3, 0), (3, 3), (0, 3)], z=2.0)
 {inputs}
-api.{call} = lambda *args, **kwargs: _native.testing.crash()
+morph.{call} = lambda *args, **kwargs: _native.testing.crash()
 bpy.ops.coremorph.grow()
 print("the crash did not happen")
 """

@@ -181,7 +181,7 @@ def test_stimulus_rendering_writes_views_and_a_manifest(tmp_path):
 
 
 def test_any_face_key_can_be_symmetrized_exactly_on_a_symmetric_supermesh():
-    from coremorph.blender import face_space
+    from coremorph.blender import face_space_keys as face_space
 
     objs, _ = face_objects_in_scene(3)
     template = synthetic.face(99, strength=0.0, vary_uvs=False)

@@ -87,12 +87,12 @@ def bench_grow3d(repeat):
 
 
 def bench_composite(repeat):
-    from coremorph import faces, synthetic
+    from coremorph import face_composite, synthetic
 
     print("composite: building 15 faces of ~36k vertices with 2048x2048 textures ...")
     inputs = [synthetic.face(seed, subdivisions=9, texture_size=2048) for seed in range(15)]
     print(f"  {len(inputs[0]['vertices'])} vertices, {len(inputs[0]['triangles'])} triangles per face")
-    t_comp = best_of(lambda: faces.composite(inputs), repeat)
+    t_comp = best_of(lambda: face_composite.composite(inputs), repeat)
     images = [f["image"] for f in inputs]
     t_avg = best_of(lambda: np.mean(np.stack(images), axis=0).astype(np.uint8), repeat)
     print(f"composite (mesh and texture): {t_comp * 1e3:.0f} ms (target < 3000 ms)")

@@ -4,7 +4,6 @@ A sphere grows a curved horn: Perimeter growing in the top row, Projection growi
 The data is built in. Saves OUT/demo_3d.blend and renders the contact sheet OUT/demo_3d.png.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -69,13 +68,7 @@ def light_and_camera(scene):
 
 
 def main():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--out", default="out")
-    parser.add_argument("--frames", type=int, default=8)
-    args = parser.parse_args(argv)
-    out = os.path.abspath(args.out)
-    os.makedirs(out, exist_ok=True)
+    args, out = render_sheet.script_args(frames=8)
     scene = build_scene()
     light_and_camera(scene)
     render_sheet.setup_cycles(scene, width=200, height=400, samples=12)

@@ -4,7 +4,6 @@ A letter C (DejaVu Serif) grows into a G with each of the four growth methods, o
 method. Saves OUT/demo_2d.blend and renders a Cycles contact sheet OUT/demo_2d.png.
 """
 
-import argparse
 import os
 import sys
 
@@ -50,13 +49,7 @@ def build_scene():
 
 
 def main():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--out", default="out")
-    parser.add_argument("--frames", type=int, default=8, help="frames in the contact sheet")
-    args = parser.parse_args(argv)
-    out = os.path.abspath(args.out)
-    os.makedirs(out, exist_ok=True)
+    args, out = render_sheet.script_args(frames=8)
 
     scene = build_scene()
     render_sheet.white_world(scene)

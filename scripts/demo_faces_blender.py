@@ -5,7 +5,6 @@ averaged into a Composite object. Saves OUT/demo_composite.blend and renders the
 of four inputs and the composite (last) to OUT/demo_composite.png.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -22,12 +21,7 @@ from coremorph.blender import face_objects  # noqa: E402
 
 
 def main():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--out", default="out")
-    args = parser.parse_args(argv)
-    out = os.path.abspath(args.out)
-    os.makedirs(out, exist_ok=True)
+    _args, out = render_sheet.script_args()
 
     scene = render_sheet.fresh_scene()
     faces = [face_objects.create_face_object(f"Face{k}", synthetic.face(k, strength=1.5, subdivisions=3, texture_size=512),

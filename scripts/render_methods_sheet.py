@@ -8,7 +8,6 @@ the core shows grey through it and one that leaves A∪B shows blue on white. Wr
 OUT/methods_crescent.png (columns: frames from t = 0 to 1).
 """
 
-import argparse
 import os
 import sys
 
@@ -55,13 +54,7 @@ def build_scene(frames):
 
 
 def main():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--out", default="out")
-    parser.add_argument("--frames", type=int, default=7, help="columns in the sheet")
-    args = parser.parse_args(argv)
-    out = os.path.abspath(args.out)
-    os.makedirs(out, exist_ok=True)
+    args, out = render_sheet.script_args(frames=7, frames_help="columns in the sheet")
     scene = build_scene(48)
     render_sheet.white_world(scene)
     render_sheet.top_camera(scene, center=(0.45, -1.5 * ROW), ortho_scale=4 * ROW)

@@ -1,9 +1,25 @@
 """Contact sheets in background Blender: render chosen frames with Cycles, tile them into a PNG."""
 
+import argparse
 import os
+import sys
 
 import bpy
 import numpy as np
+
+
+def script_args(frames=None, frames_help="frames in the contact sheet"):
+    """(args, out): the arguments after Blender's "--" (--out, and --frames when `frames` is
+    its default), and --out as an absolute folder that exists."""
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--out", default="out")
+    if frames is not None:
+        parser.add_argument("--frames", type=int, default=frames, help=frames_help)
+    args = parser.parse_args(argv)
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    return args, out
 
 
 def setup_cycles(scene, width, height, samples=8):

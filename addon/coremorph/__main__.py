@@ -11,7 +11,7 @@ import sys
 import numpy as np
 
 from . import __version__
-from .api import (DEFAULT_INTERPOLATION, DEFAULT_METHOD_2D, DEFAULT_METHOD_3D, DEFAULT_TIMING, INTERPOLATIONS,
+from .morph import (DEFAULT_INTERPOLATION, DEFAULT_METHOD_2D, DEFAULT_METHOD_3D, DEFAULT_TIMING, INTERPOLATIONS,
                   METHODS_2D, METHODS_3D, TIMINGS, morph_meshes, morph_polygons, read_mesh)
 
 
@@ -83,7 +83,7 @@ def _load_faces(args):
     import json
     import os
 
-    from . import faces as facemod
+    from . import face_composite as facemod
     from .io.landmarks import read_landmarks, sidecar_path
     from .io.textured_obj import read_textured_obj
 
@@ -115,7 +115,7 @@ def _load_faces(args):
 
 
 def _run_composite(args, inputs, names, template, supermesh=None, weights=None):
-    from . import faces as facemod
+    from . import face_composite as facemod
 
     bar = _ProgressLine(args.command)
     try:
@@ -164,7 +164,7 @@ def _facespace(args) -> int:
     import json
     import os
 
-    from . import facespace
+    from . import face_space
     from .io.textured_obj import write_textured_obj
 
     inputs, names, template = _load_faces(args)
@@ -175,7 +175,7 @@ def _facespace(args) -> int:
     write = lambda name, v, tex=None: write_textured_obj(os.path.join(args.out, name + ".obj"), v, result.triangles,
                                                          result.uvs, tex, name=name)
     if args.action == "pca":
-        space = facespace.shape_space(result, args.components)
+        space = face_space.shape_space(result, args.components)
         for k, (sd, comp) in enumerate(zip(space.stddev, space.components)):
             for sign, label in ((3, "plus3sd"), (-3, "minus3sd")):
                 write(f"pc{k + 1:02d}_{label}", result.vertices + sign * sd * comp.reshape(-1, 3))
@@ -186,12 +186,12 @@ def _facespace(args) -> int:
         for k, e in enumerate(space.explained):
             print(f"PC{k + 1}: {100 * e:.1f}% of the variance", file=sys.stderr)
     elif args.action == "traits":
-        scores = facespace.read_scores(args.scores, names)
+        scores = face_space.read_scores(args.scores, names)
         doc = {}
         for trait, table in scores.items():
-            high, low = facespace.trait_groups(table, names, k=args.k)
+            high, low = face_space.trait_groups(table, names, k=args.k)
             for label, group in (("high", high), ("low", low)):
-                shape, tex = facespace.group_composite(result, group)
+                shape, tex = face_space.group_composite(result, group)
                 write(f"{trait}_{label}", shape, tex)
             doc[trait] = {"high": [names[i] for i in high], "low": [names[i] for i in low]}
             print(f"{trait}: high {', '.join(doc[trait]['high'])}; low {', '.join(doc[trait]['low'])}", file=sys.stderr)
@@ -200,7 +200,7 @@ def _facespace(args) -> int:
     else:  # symmetrize
         shape = result.vertices if args.face is None else result.remeshed[args.face]
         label = "composite" if args.face is None else names[args.face]
-        write(f"{label}_symmetric", facespace.symmetrize(result, shape), result.texture if args.face is None else None)
+        write(f"{label}_symmetric", face_space.symmetrize(result, shape), result.texture if args.face is None else None)
     return 0
 
 

@@ -16,29 +16,7 @@ import numpy as np
 import bpy
 
 from . import compat
-
-
-def _new_mesh(name: str, co: np.ndarray, triangles=None):
-    """A mesh of one n-gon through co (triangles=None) or of the given (F,3) triangles."""
-    mesh = bpy.data.meshes.new(name)
-    k = len(co)
-    mesh.vertices.add(k)
-    mesh.vertices.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
-    if triangles is None:
-        loops = np.arange(k, dtype=np.int32)
-        starts, totals = np.array([0], np.int32), np.array([k], np.int32)
-    else:
-        tri = np.asarray(triangles, np.int32)
-        loops = tri.reshape(-1)
-        starts = np.arange(0, 3 * len(tri), 3, dtype=np.int32)
-        totals = np.full(len(tri), 3, np.int32)
-    mesh.loops.add(len(loops))
-    mesh.loops.foreach_set("vertex_index", loops)
-    mesh.polygons.add(len(starts))
-    mesh.polygons.foreach_set("loop_start", starts)
-    mesh.polygons.foreach_set("loop_total", totals)
-    mesh.update(calc_edges=True)
-    return mesh
+from .mesh_data import new_mesh
 
 
 def scene_frames(frame_start: int, frame_end: int, times) -> np.ndarray:
@@ -95,7 +73,7 @@ def _animate(obj, frames3d: np.ndarray, frames: np.ndarray) -> None:
 def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame_start: int,
                        frame_end: int, collection, material=None):
     """A new object whose shape keys play frames3d (T,K,3) at times (T,)."""
-    mesh = _new_mesh(name, frames3d[0])
+    mesh = new_mesh(name, frames3d[0])
     obj = bpy.data.objects.new(name, mesh)
     try:
         if material is not None:
@@ -118,7 +96,7 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
             count = max(1, int(round(key_count * (t1 - t0))))
             times = np.linspace(t0, t1, count + 1)
             frames3d = piece.sample(times)
-            mesh = _new_mesh(f"{name} {index}", frames3d[0], piece.faces)
+            mesh = new_mesh(f"{name} {index}", frames3d[0], piece.faces)
             mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
             obj = bpy.data.objects.new(f"{name} {index}", mesh)
             objects.append(obj)

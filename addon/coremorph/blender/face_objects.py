@@ -8,6 +8,8 @@ import numpy as np
 
 import bpy
 
+from .mesh_data import new_mesh
+
 LANDMARK_PROP = "coremorph_landmark"
 
 
@@ -99,11 +101,11 @@ def face_data(obj, depsgraph, need_image=True) -> dict:
 
 
 def create_face_object(name: str, face: dict, collection, landmark_size: float = 0.3):
-    """A textured face object from a face dict (as coremorph.faces takes), with landmark empties."""
-    from . import bake
+    """A textured face object from a face dict (as coremorph.face_composite takes), with landmark
+    empties."""
     from .operators_faces import textured_material
 
-    mesh = bake._new_mesh(name, np.asarray(face["vertices"], float), face["triangles"])
+    mesh = new_mesh(name, np.asarray(face["vertices"], float), face["triangles"])
     tris = np.asarray(face["triangles"], np.int64)
     uvs = np.asarray(face["uvs"], float)
     corner = uvs[tris] if uvs.ndim == 2 else uvs

@@ -8,10 +8,11 @@ import bpy
 from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty
 from mathutils import Vector
 
-from .. import faces as facemod
-from .. import facespace, synthetic
+from .. import face_composite as facemod
+from .. import face_space, synthetic
 from .operator_base import ReportingOperator, active_object, selected_objects
-from . import bake, face_objects, face_space
+from . import bake, face_objects, face_space_keys
+from .mesh_data import new_mesh
 from .recovery import recovery_copy
 
 
@@ -118,19 +119,19 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
             for i, o in enumerate(objs):
                 msg = msg.replace(f"face {i}:", f"{o.name}:").replace(f"face {i} ", f"{o.name} ")
             raise ValueError(msg) from None
-        scores = facespace.read_scores(bpy.path.abspath(self.scores_csv), result.names) if self.scores_csv else None
+        scores = face_space.read_scores(bpy.path.abspath(self.scores_csv), result.names) if self.scores_csv else None
         if self.face_space:  # check what can fail before anything is created
-            facespace.shape_space(result, self.pca_components or None)
+            face_space.shape_space(result, self.pca_components or None)
             for table in (scores or {}).values():
-                facespace.trait_groups(table, result.names, k=self.trait_k or None)
+                face_space.trait_groups(table, result.names, k=self.trait_k or None)
         # Nothing in the file has changed so far.
         obj = build_composite_object("Composite", result, [o.name for o in objs],
                                      ref.users_collection[0] if ref.users_collection else context.scene.collection)
         if self.face_space:
             try:
-                info = face_space.build_face_space(obj, result, self.pca_components or None, self.texture_pca,
+                info = face_space_keys.build_face_space(obj, result, self.pca_components or None, self.texture_pca,
                                                    scores, self.trait_k or None, self.regions, self.falloff)
-                face_space.symmetrize_key(obj, "Basis").name = "symmetric"
+                face_space_keys.symmetrize_key(obj, "Basis").name = "symmetric"
             except Exception:
                 bake.remove_object(obj)
                 raise
@@ -146,7 +147,7 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
 
 def build_composite_object(name, result, face_names, collection):
     """The Composite object: average mesh with UVs and texture, one shape key per input face."""
-    mesh = bake._new_mesh(name, result.vertices, result.triangles)
+    mesh = new_mesh(name, result.vertices, result.triangles)
     obj = bpy.data.objects.new(name, mesh)
     image = None
     try:
@@ -236,7 +237,7 @@ class COREMORPH_OT_symmetrize_key(ReportingOperator, bpy.types.Operator):
 
     def _run(self, context, wm):
         obj = _shape_keys(context)
-        kb = face_space.symmetrize_key(obj, obj.active_shape_key.name)
+        kb = face_space_keys.symmetrize_key(obj, obj.active_shape_key.name)
         self.report({"INFO"}, f"added {kb.name}")
         return {"FINISHED"}
 

@@ -8,7 +8,7 @@ import numpy as np
 
 import bpy
 
-from .. import api
+from .. import morph
 from ..jobs import Cancelled, NativeJob
 from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, properties, shapes2d, solids
@@ -73,10 +73,10 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)
         times = np.linspace(0.0, 1.0, keys + 1)
         with recovery_copy(self._warn):
-            morph = api.morph_polygons(a, b, method=method, interpolation=self.interpolation, timing=self.timing,
+            result = morph.morph_polygons(a, b, method=method, interpolation=self.interpolation, timing=self.timing,
                                        spacing=self.spacing if self.spacing > 0 else None)
             wm.progress_update(60)
-            frames3d = plane.to_3d(morph.sample(times))
+            frames3d = plane.to_3d(result.sample(times))
         wm.progress_update(80)
         # Nothing in the file has changed so far: a failure above leaves the scene as it was.
         collection = target.users_collection[0] if target.users_collection else context.scene.collection
@@ -86,8 +86,8 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         self._finish(context, source, target, [obj])
         for w in warnings:
             self.report({"WARNING"}, w)
-        self.report({"INFO"}, f"{obj.name}: {morph.vertex_count} vertices, {keys} shape keys "
-                              f"({morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown)")
+        self.report({"INFO"}, f"{obj.name}: {result.vertex_count} vertices, {keys} shape keys "
+                              f"({result.info['absorbed_parts']} parts absorbed, {result.info['grown_parts']} grown)")
         return {"FINISHED"}
 
     def _run_3d(self, context, wm, source, target, meshes, frame_start, frame_end):
@@ -102,15 +102,15 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
     def _complete(self, context, job, wm=None):
         """Bakes a finished job's morph (or reports its failure): the only step that writes."""
         try:
-            objects, morph = job.finish(context, progress=(lambda f: wm.progress_update(80 + 20 * f)) if wm else None)
+            objects, result = job.finish(context, progress=(lambda f: wm.progress_update(80 + 20 * f)) if wm else None)
         except Cancelled:
             self.report({"INFO"}, "Growth Morph cancelled: nothing was created")
             return {"CANCELLED"}
         self._finish(context, job.source, job.target, objects)
-        for r in morph.repairs:
+        for r in result.repairs:
             self.report({"WARNING"}, f"repaired: {r}")
         self.report({"INFO"}, f"{job.source.name}→{job.target.name}: {len(objects)} pieces, "
-                              f"{morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown")
+                              f"{result.info['absorbed_parts']} parts absorbed, {result.info['grown_parts']} grown")
         return {"FINISHED"}
 
     # A 3D morph in a window runs on a worker thread; Esc cancels it without leaving anything.
@@ -174,27 +174,27 @@ class Grow3DJob:
 
     def __init__(self, options, source, target, meshes, frame_start, frame_end):
         method = properties.resolved_method(options.method, 3)
-        if method not in api.METHODS_3D:
+        if method not in morph.METHODS_3D:
             raise ValueError(f"{method} growing is 2D only; use perimeter or projection for meshes")
         self.source, self.target = source, target
         self.method, self.keys_setting = method, options.shape_keys
         self.frame_start, self.frame_end = frame_start, frame_end
-        self.job = NativeJob(api.morph_meshes, meshes[0], meshes[1], method=method,
+        self.job = NativeJob(morph.morph_meshes, meshes[0], meshes[1], method=method,
                              interpolation=options.interpolation,
                              edge_length=options.spacing if options.spacing > 0 else None)
 
     def finish(self, context, progress=None):
-        """(objects, morph); raises the job's error, Cancelled if it was cancelled."""
-        morph = self.job.wait()
+        """(objects, the MeshMorph); raises the job's error, Cancelled if it was cancelled."""
+        result = self.job.wait()
         keys = self.keys_setting or min(self.frame_end - self.frame_start, AUTO_KEY_LIMIT)
         target = self.target
         collection = target.users_collection[0] if target.users_collection else context.scene.collection
-        objects = bake.bake_mesh_morph(f"{self.source.name}→{target.name}", morph, keys, self.frame_start,
+        objects = bake.bake_mesh_morph(f"{self.source.name}→{target.name}", result, keys, self.frame_start,
                                        self.frame_end, collection, material=target.active_material,
                                        progress=progress)
         for obj in objects:
             obj["coremorph_method"] = self.method
-        return objects, morph
+        return objects, result
 
 
 def menu_entry(self, context):

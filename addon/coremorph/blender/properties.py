@@ -3,10 +3,10 @@
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
-from .. import api
+from .. import morph
 
 # Labels and tooltips are the UI's; the names, their order and the defaults are the native
-# module's (through api), so a method added there shows up here or fails loudly.
+# module's (through morph.py), so a method added there shows up here or fails loudly.
 _LABELS = {
     "perimeter": ("Perimeter", "Vertices travel along the part's perimeter (report §4.2.1)"),
     "midpoint": ("Midpoint", "Vertices travel through midpoints of equal-distance pairs"),
@@ -25,11 +25,11 @@ def _items(names):
 
 
 # What Auto means: the default method of each dimension.
-AUTO_METHOD = {2: api.DEFAULT_METHOD_2D, 3: api.DEFAULT_METHOD_3D}
+AUTO_METHOD = {2: morph.DEFAULT_METHOD_2D, 3: morph.DEFAULT_METHOD_3D}
 METHOD_ITEMS = [("auto", "Auto", f"{_LABELS[AUTO_METHOD[2]][0]} for outlines (2D), "
-                                 f"{_LABELS[AUTO_METHOD[3]][0]} for meshes (3D)")] + _items(api.METHODS_2D)
-TIMING_ITEMS = _items(api.TIMINGS)
-INTERPOLATION_ITEMS = _items(api.INTERPOLATIONS)
+                                 f"{_LABELS[AUTO_METHOD[3]][0]} for meshes (3D)")] + _items(morph.METHODS_2D)
+TIMING_ITEMS = _items(morph.TIMINGS)
+INTERPOLATION_ITEMS = _items(morph.INTERPOLATIONS)
 
 
 def resolved_method(method, dimension):
@@ -52,8 +52,8 @@ def copy_grow_options(source, target, only_unset=None):
 def _grow_options(extra):
     return dict(
         method=EnumProperty(name="Method", items=METHOD_ITEMS, default="auto", **extra),
-        timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default=api.DEFAULT_TIMING, **extra),
-        interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default=api.DEFAULT_INTERPOLATION,
+        timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default=morph.DEFAULT_TIMING, **extra),
+        interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default=morph.DEFAULT_INTERPOLATION,
                                    **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
                               description="Resample outlines to this vertex spacing (0: off)", **extra),

@@ -7,7 +7,7 @@
 - vertex groups eyes, nose, mouth and rest, and region-masked keys "face: NAME [region]";
 - "trait: NAME" (−1 low … +1 high, ±2 extrapolates) with its hidden partner "trait: NAME
   offset", driven by |value|, so that ±1 are exactly the high and low group composites (see
-  facespace.trait_blend); "trait: NAME [region]" does the same on one region;
+  face_space.trait_blend); "trait: NAME [region]" does the same on one region;
 - the mirror map of the supermesh is stored on the mesh (attributes coremorph_mirror_0..2 and
   coremorph_mirror_w0..2), so that any key can be symmetrized later (symmetrize_key);
 - the material adds, to the composite texture, each key's texture difference scaled by the
@@ -21,7 +21,7 @@ import numpy as np
 
 import bpy
 
-from .. import facespace
+from .. import face_space
 
 MAX_LIVE_TEXTURES = 32
 TEXTURE_SIZE = 512
@@ -103,7 +103,7 @@ class LiveTexture:
 
 
 def _texture_delta(image_u8, base_linear):
-    small = facespace.downsample(np.asarray(image_u8)[..., :3], TEXTURE_SIZE)
+    small = face_space.downsample(np.asarray(image_u8)[..., :3], TEXTURE_SIZE)
     return srgb_to_linear(small) - base_linear
 
 
@@ -123,7 +123,7 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
     basis = result.vertices
     report = {"explained": [], "traits": {}}
     live = LiveTexture(obj) if live_texture and result.texture is not None else None
-    base_lin = None if live is None else srgb_to_linear(facespace.downsample(result.texture[..., :3], TEXTURE_SIZE))
+    base_lin = None if live is None else srgb_to_linear(face_space.downsample(result.texture[..., :3], TEXTURE_SIZE))
 
     face_blocks = [kb for kb in key.key_blocks if kb.name.startswith("face: ")]
     for i, kb in enumerate(face_blocks):
@@ -131,9 +131,9 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
         if live is not None:
             live.add(kb.name, _texture_delta(result.warped_textures[i], base_lin), key, kb.name)
 
-    space = facespace.shape_space(result, pca_components)
+    space = face_space.shape_space(result, pca_components)
     report["explained"] = [float(e) for e in space.explained]
-    tex_space = facespace.texture_space(result, pca_components, size=TEXTURE_SIZE) if texture_pca and live else None
+    tex_space = face_space.texture_space(result, pca_components, size=TEXTURE_SIZE) if texture_pca and live else None
     for k in range(len(space.stddev)):
         name = f"PC{k + 1}"
         _add_key(obj, name, basis + space.stddev[k] * space.components[k].reshape(-1, 3), slider=(-3.0, 3.0))
@@ -144,7 +144,7 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
     obj["coremorph_explained_variance"] = report["explained"]
 
     if regions:
-        weights = facespace.region_weights(result, falloff)
+        weights = face_space.region_weights(result, falloff)
         for region, w in weights.items():
             group = obj.vertex_groups.get(region) or obj.vertex_groups.new(name=region)
             for value in np.unique(np.round(w, 4)):  # one add() per distinct weight, not per vertex
@@ -155,9 +155,9 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
                 _add_key(obj, f"{kb.name} [{region}]", result.remeshed[i], vertex_group=region, slider=(-1.0, 2.0))
 
     for trait, table in (scores or {}).items():
-        high, low = facespace.trait_groups(table, result.names, k=trait_k)
-        hs, ht = facespace.group_composite(result, high)
-        ls, lt = facespace.group_composite(result, low)
+        high, low = face_space.trait_groups(table, result.names, k=trait_k)
+        hs, ht = face_space.group_composite(result, high)
+        ls, lt = face_space.group_composite(result, low)
         report["traits"][trait] = ([result.names[i] for i in high], [result.names[i] for i in low])
         main = f"trait: {trait}"
         for suffix, group in [("", "")] + ([(f" [{r}]", r) for r in ("eyes", "nose", "mouth", "rest")] if regions else []):
@@ -166,8 +166,8 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
             offset = _add_key(obj, f"{name} offset", (hs + ls) / 2, vertex_group=group, slider=(0.0, 2.0))
             _drive_with_key(offset, "value", key, name, expression="abs(v)")
         if live is not None and ht is not None:
-            lh = srgb_to_linear(facespace.downsample(ht, TEXTURE_SIZE))
-            ll = srgb_to_linear(facespace.downsample(lt, TEXTURE_SIZE))
+            lh = srgb_to_linear(face_space.downsample(ht, TEXTURE_SIZE))
+            ll = srgb_to_linear(face_space.downsample(lt, TEXTURE_SIZE))
             live.add(main, (lh - ll) / 2, key, main)
             live.add(f"{main} offset", (lh + ll) / 2 - base_lin, key, main, expression="abs(v)")
     obj["coremorph_traits"] = {t: {"high": h, "low": l} for t, (h, l) in report["traits"].items()}
@@ -177,7 +177,7 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
 
 def store_mirror_map(obj, result):
     """Keeps the supermesh's mirror partners and the landmarks' nearest vertices on the mesh."""
-    idx, w, exact = facespace.mirror_map(result)
+    idx, w, exact = face_space.mirror_map(result)
     mesh = obj.data
     k = idx.shape[1]
     for j in range(3):
@@ -215,9 +215,9 @@ def symmetrize_key(obj, block_name):
         mesh.attributes[f"coremorph_mirror_w{j}"].data.foreach_get("value", b)
         w[:, j] = b
     marks = {name: shape[i] for name, i in obj["coremorph_landmark_vertices"].items()}
-    plane = facespace.mirror_plane(marks)
+    plane = face_space.mirror_plane(marks)
     partner = (shape[idx] * w[..., None]).sum(1)
-    sym = 0.5 * (shape + facespace.reflect(partner, plane))
+    sym = 0.5 * (shape + face_space.reflect(partner, plane))
     out = obj.shape_key_add(name=f"{block_name} symmetric", from_mix=False)
     out.data.foreach_set("co", sym.reshape(-1))
     return out

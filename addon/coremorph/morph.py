@@ -1,4 +1,4 @@
-"""The plain-Python API: thin facades over the native core. No bpy here."""
+"""Growth morphs, the plain-Python API (no bpy): 2D and 3D, thin facades over the native core."""
 
 from __future__ import annotations
 

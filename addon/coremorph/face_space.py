@@ -10,7 +10,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _native
-from .faces import CompositeResult
+from .face_composite import CompositeResult
 
 # ----------------------------------------------------------------------------- PCA
 
