@@ -29,9 +29,12 @@ add_library(coremorph_core STATIC
   native/src/detail/chain_thinning.cpp
   native/src/mesh_morph.cpp
   native/src/mesh_io.cpp
+  native/src/mesh_queries.cpp
   native/src/detail/mesh_cgal.cpp
+  native/src/detail/mesh_validation.cpp
   native/src/detail/piece_tracks.cpp
   native/src/face_composite.cpp
+  native/src/detail/supermesh_remesh.cpp
   native/src/image_warp.cpp
   native/src/silhouette.cpp
   native/src/face_space.cpp

@@ -74,7 +74,7 @@ def bench_grow3d(repeat):
     a = primitives.uv_sphere(1.0, rings=158, segments=316)
     b = primitives.torus(0.9, 0.45, center=(0.5, 0.1, 0.2), rings=316, segments=158)
     print(f"grow3d: source {len(a[1])} and target {len(b[1])} triangles, best of {repeat}")
-    baseline = min(_native.boolean_operations_seconds(a, b) for _ in range(repeat))
+    baseline = min(_native.testing.boolean_operations_seconds(a, b) for _ in range(repeat))
     print(f"CGAL corefine_and_compute_boolean_operations (4 outputs): {baseline * 1e3:.0f} ms")
     for method in ("perimeter", "projection"):
         t = best_of(lambda: coremorph.morph_meshes(a, b, method=method), repeat)

@@ -17,6 +17,7 @@
 
 #include "coremorph/errors.hpp"
 #include "coremorph/mesh_morph.hpp"
+#include "coremorph/mesh_queries.hpp"
 #include "fuzz_input.hpp"
 
 using namespace coremorph;

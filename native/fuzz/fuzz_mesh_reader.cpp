@@ -8,7 +8,7 @@
 #include <string>
 
 #include "coremorph/errors.hpp"
-#include "coremorph/mesh_morph.hpp"
+#include "coremorph/mesh_io.hpp"
 
 using namespace coremorph;
 

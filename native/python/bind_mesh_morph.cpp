@@ -6,7 +6,10 @@
 
 #include "bindings.hpp"
 #include "coremorph/errors.hpp"
+#include "coremorph/mesh_io.hpp"
 #include "coremorph/mesh_morph.hpp"
+#include "coremorph/mesh_queries.hpp"
+#include "coremorph/testing.hpp"
 
 namespace coremorph {
 namespace {
@@ -148,10 +151,11 @@ void bind_mesh_morph(py::module_& m) {
     return self_intersecting_pairs(tm);
   }, py::arg("mesh"), "Intersecting face pairs, without adjacent or collapsed faces.");
 
-  m.def("boolean_operations_seconds", [](const py::tuple& a, const py::tuple& b) {
+  py::module_ hooks = m.attr("testing");
+  hooks.def("boolean_operations_seconds", [](const py::tuple& a, const py::tuple& b) {
     TriangleMesh ma = to_mesh(a, "source"), mb = to_mesh(b, "target");
     py::gil_scoped_release release;
-    return boolean_operations_seconds(ma, mb);
+    return testing::boolean_operations_seconds(ma, mb);
   }, py::arg("source"), py::arg("target"), "Benchmark baseline: CGAL's four Boolean operations, seconds.");
 
   m.def("read_mesh", [](const std::string& path) {

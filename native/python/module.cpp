@@ -32,13 +32,12 @@ PYBIND11_MODULE(_native, m) {
       PyErr_SetString(PyExc_RuntimeError, (std::string("coremorph internal error: ") + e.what()).c_str());
     }
   });
+  // Hooks for tests and benchmarks only, apart from the API; the bind_* functions add theirs.
+  py::module_ testing = m.def_submodule("testing", "Test and benchmark hooks; not part of the API.");
+  testing.def("crash", [] { std::raise(SIGSEGV); },
+              "Raises SIGSEGV in the native code, as a native defect would (tests of crash protection).");
   coremorph::bind_polygon_morph(m);
   coremorph::bind_mesh_morph(m);
   coremorph::bind_face_composite(m);
   coremorph::bind_face_space(m);
-
-  // Hooks for tests only, apart from the API.
-  py::module_ testing = m.def_submodule("testing", "Test hooks; not part of the API.");
-  testing.def("crash", [] { std::raise(SIGSEGV); },
-              "Raises SIGSEGV in the native code, as a native defect would (tests of crash protection).");
 }

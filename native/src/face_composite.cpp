@@ -15,12 +15,16 @@
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
 #include "detail/parallel.hpp"
+#include "detail/supermesh_remesh.hpp"
 
 #include <opencv2/imgproc.hpp>
 
 namespace coremorph {
 namespace {
 
+using detail::Hit;
+using detail::lift;
+using detail::locate_all;
 using Eigen::Vector3d;
 
 Vector3d ev(const Vec3& p) { return {p[0], p[1], p[2]}; }
@@ -79,121 +83,6 @@ Similarity fit_similarity(const std::vector<Vec3>& from, const std::vector<Vec3>
   s.sR = m.topLeftCorner<3, 3>();
   s.t = m.topRightCorner<3, 1>();
   return s;
-}
-
-// Uniform grid over 2D triangles: the point location of remeshing, expected O(1) per query.
-class TriangleGrid {
- public:
-  TriangleGrid(const std::vector<Vec2>& pts, const std::vector<Tri>& tris) : pts_(pts), tris_(tris) {
-    lo_ = hi_ = pts.empty() ? Vec2{} : pts[0];
-    for (Vec2 p : pts) lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)}, hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
-    double w = std::max(hi_.x - lo_.x, 1e-300), h = std::max(hi_.y - lo_.y, 1e-300);
-    n_ = std::max(1, int(std::sqrt(double(tris.size()) / 2.0)));
-    cw_ = w / n_, ch_ = h / n_;
-    cells_.assign(std::size_t(n_) * n_, {});
-    for (std::size_t k = 0; k < tris.size(); ++k) {
-      Vec2 a = pts[tris[k][0]], b = pts[tris[k][1]], c = pts[tris[k][2]];
-      int x0 = cx(std::min({a.x, b.x, c.x})), x1 = cx(std::max({a.x, b.x, c.x}));
-      int y0 = cy(std::min({a.y, b.y, c.y})), y1 = cy(std::max({a.y, b.y, c.y}));
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) cells_[std::size_t(y) * n_ + x].push_back(int(k));
-    }
-  }
-  // Every triangle holding p (with a small tolerance), with barycentric coordinates.
-  template <class Fn>
-  void locate(Vec2 p, Fn&& fn) const {
-    if (p.x < lo_.x - cw_ || p.x > hi_.x + cw_ || p.y < lo_.y - ch_ || p.y > hi_.y + ch_) return;
-    for (int k : cells_[std::size_t(cy(p.y)) * n_ + cx(p.x)]) {
-      Vec2 a = pts_[tris_[k][0]], b = pts_[tris_[k][1]], c = pts_[tris_[k][2]];
-      double det = cross(b - a, c - a);
-      if (det == 0) continue;
-      double l1 = cross(p - a, c - a) / det, l2 = cross(b - a, p - a) / det, l0 = 1 - l1 - l2;
-      const double eps = -1e-10;
-      if (l0 >= eps && l1 >= eps && l2 >= eps) fn(k, std::array<double, 3>{l0, l1, l2});
-    }
-  }
-
- private:
-  int cx(double x) const { return std::clamp(int((x - lo_.x) / cw_), 0, n_ - 1); }
-  int cy(double y) const { return std::clamp(int((y - lo_.y) / ch_), 0, n_ - 1); }
-  const std::vector<Vec2>& pts_;
-  const std::vector<Tri>& tris_;
-  Vec2 lo_, hi_;
-  int n_ = 1;
-  double cw_ = 1, ch_ = 1;
-  std::vector<std::vector<int>> cells_;
-};
-
-struct Hit {
-  int tri = -1;
-  std::array<double, 3> bary{};
-};
-
-// For each query point, the triangle holding it whose depth is nearest the query's own depth:
-// where the projected surface folds (the sides of a face), that picks the right layer.
-std::vector<Hit> locate_all(const std::vector<Vec2>& queries, const std::vector<double>& query_depth,
-                            const std::vector<Vec2>& pts2d, const std::vector<double>& depth, const std::vector<Tri>& tris) {
-  TriangleGrid grid(pts2d, tris);
-  std::vector<Hit> out(queries.size());
-  for (std::size_t q = 0; q < queries.size(); ++q) {
-    double best = std::numeric_limits<double>::infinity();
-    grid.locate(queries[q], [&](int k, const std::array<double, 3>& l) {
-      double d = l[0] * depth[tris[k][0]] + l[1] * depth[tris[k][1]] + l[2] * depth[tris[k][2]];
-      if (std::abs(d - query_depth[q]) < best) best = std::abs(d - query_depth[q]), out[q] = {k, l};
-    });
-  }
-  return out;
-}
-
-Vec3 lift(const Hit& h, const std::vector<Vec3>& v, const std::vector<Tri>& tris) {
-  const Tri& t = tris[h.tri];
-  Vec3 p{0, 0, 0};
-  for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < 3; ++k) p[c] += h.bary[k] * v[t[k]][c];
-  return p;
-}
-
-// Remeshing (§7.2.1): supermesh vertex → triangle of the warped scan → barycentric lift onto
-// the scan's own (aligned) triangle. Vertices outside the scan take the mean translation of
-// their already-placed neighbours, wave by wave, until every vertex is set.
-std::vector<Vec3> remesh(const std::vector<Vec2>& super2d, const std::vector<double>& super_depth,
-                         const std::vector<Vec3>& super3d, const std::vector<std::vector<int>>& super_adj,
-                         const std::vector<Vec2>& scan2d, const std::vector<double>& scan_depth, const FaceScan& scan,
-                         const std::vector<Vec3>& scan3d, double& placed_share) {
-  std::vector<Hit> hits = locate_all(super2d, super_depth, scan2d, scan_depth, scan.faces);
-  const std::size_t n = super2d.size();
-  std::vector<Vec3> out(n);
-  std::vector<char> placed(n, 0);
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < n; ++v)
-    if (hits[v].tri >= 0) out[v] = lift(hits[v], scan3d, scan.faces), placed[v] = 1, ++count;
-  placed_share = n ? double(count) / double(n) : 0.0;
-  if (count == 0) throw InputError("a face does not overlap the reference at all after warping");
-  std::vector<std::size_t> wave;
-  while (count < n) {
-    wave.clear();
-    for (std::size_t v = 0; v < n; ++v)
-      if (!placed[v])
-        for (int w : super_adj[v])
-          if (placed[w]) { wave.push_back(v); break; }
-    if (wave.empty()) break;  // parts of the supermesh not connected to any placed vertex
-    std::vector<Vec3> moved(wave.size());
-    for (std::size_t k = 0; k < wave.size(); ++k) {
-      std::size_t v = wave[k];
-      Vec3 shift{0, 0, 0};
-      int m = 0;
-      for (int w : super_adj[v])
-        if (placed[w]) {
-          for (int c = 0; c < 3; ++c) shift[c] += out[w][c] - super3d[w][c];
-          ++m;
-        }
-      for (int c = 0; c < 3; ++c) moved[k][c] = super3d[v][c] + shift[c] / m;
-    }
-    for (std::size_t k = 0; k < wave.size(); ++k) out[wave[k]] = moved[k], placed[wave[k]] = 1, ++count;
-  }
-  for (std::size_t v = 0; v < n; ++v)
-    if (!placed[v]) out[v] = super3d[v];
-  return out;
 }
 
 // Closest point of p on the mesh: triangle and barycentric coordinates (brute force; used for
@@ -288,10 +177,11 @@ void check_scan(const FaceScan& f, const std::string& which) {
     for (Vec2 t : uv)
       if (!std::isfinite(t.x) || !std::isfinite(t.y)) throw InputError(which + ": a UV coordinate is not finite");
 }
-}  // namespace
 
-CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
-                          const FaceScan* supermesh, const CompositeOptions& opt) {
+// The inputs' checks, before any work: counts, reference, weights (returned normalised to sum
+// 1), landmark counts, segments, and every scan.
+std::vector<double> checked_inputs(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
+                                   const FaceScan* supermesh, const CompositeOptions& opt) {
   const int n = int(faces.size());
   if (n < 2) throw InputError("a composite needs at least 2 faces, got " + std::to_string(n));
   if (opt.reference < 0 || opt.reference >= n)
@@ -306,11 +196,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   }
   if (wsum <= 0) throw InputError("weights must not all be zero");
   for (double& x : w) x /= wsum;
-  auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
-
-  const FaceScan& ref = faces[opt.reference];
-  const FaceScan& S = supermesh ? *supermesh : ref;
-  const std::size_t L = ref.landmarks.size();
+  const std::size_t L = faces[opt.reference].landmarks.size();
   for (int i = 0; i < n; ++i)
     if (faces[i].landmarks.size() != L) throw InputError("face " + std::to_string(i) + " has a different number of landmarks");
   for (auto [a, b] : segments)
@@ -319,6 +205,62 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
                        std::to_string(L) + ")");
   for (int i = 0; i < n; ++i) check_scan(faces[i], "face " + std::to_string(i));
   if (supermesh) check_scan(*supermesh, "supermesh");
+  return w;
+}
+
+// The average texture, in the reference's UV space, carried into the supermesh's: each
+// supermesh vertex sits on the reference at a known triangle, so it has a reference UV, and
+// every texel of a supermesh triangle samples the average there.
+Image to_supermesh_uv(const Image& avg, const FaceScan& ref, const FaceScan& S, const std::vector<Vec2>& super2d,
+                      const std::vector<double>& super_depth, const Frame& frame) {
+  const int W = avg.width, H = avg.height, C = avg.channels;
+  std::vector<Vec2> ref2d;
+  std::vector<double> ref_depth;
+  for (const Vec3& p : ref.vertices) ref2d.push_back(frame.to2d(p)), ref_depth.push_back(frame.depth(p));
+  std::vector<Hit> on_ref = locate_all(super2d, super_depth, ref2d, ref_depth, ref.faces);
+  std::vector<Vec2> ref_uv(S.vertices.size(), Vec2{-1, -1});
+  for (std::size_t v = 0; v < on_ref.size(); ++v)
+    if (on_ref[v].tri >= 0) ref_uv[v] = corner_uv(on_ref[v], ref.corner_uvs);
+  Image tex{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
+  auto sample = [&](Vec2 px, int c) {  // bilinear, clamped
+    double x = std::clamp(px.x, 0.0, double(W - 1)), y = std::clamp(px.y, 0.0, double(H - 1));
+    int x0 = int(x), y0 = int(y), x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
+    double fx = x - x0, fy = y - y0;
+    auto at = [&](int xx, int yy) { return double(avg.pixels[(std::size_t(yy) * W + xx) * C + c]); };
+    return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+  };
+  for (std::size_t f = 0; f < S.faces.size(); ++f) {
+    const Tri& t = S.faces[f];
+    if (ref_uv[t[0]].x < 0 || ref_uv[t[1]].x < 0 || ref_uv[t[2]].x < 0) continue;  // off the reference
+    Vec2 p[3];
+    for (int k = 0; k < 3; ++k) p[k] = uv_to_pixel(S.corner_uvs[f][k], W, H);
+    int x0 = std::max(0, int(std::floor(std::min({p[0].x, p[1].x, p[2].x})))), x1 = std::min(W - 1, int(std::ceil(std::max({p[0].x, p[1].x, p[2].x}))));
+    int y0 = std::max(0, int(std::floor(std::min({p[0].y, p[1].y, p[2].y})))), y1 = std::min(H - 1, int(std::ceil(std::max({p[0].y, p[1].y, p[2].y}))));
+    double det = cross(p[1] - p[0], p[2] - p[0]);
+    if (det == 0) continue;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        Vec2 q{double(x), double(y)};
+        double l1 = cross(q - p[0], p[2] - p[0]) / det, l2 = cross(p[1] - p[0], q - p[0]) / det, l0 = 1 - l1 - l2;
+        if (l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9) continue;
+        Vec2 uv = l0 * ref_uv[t[0]] + l1 * ref_uv[t[1]] + l2 * ref_uv[t[2]];
+        Vec2 src = uv_to_pixel(uv, W, H);
+        for (int c = 0; c < C; ++c) tex.pixels[(std::size_t(y) * W + x) * C + c] = std::uint8_t(std::lround(sample(src, c)));
+      }
+  }
+  return tex;
+}
+
+}  // namespace
+
+CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
+                          const FaceScan* supermesh, const CompositeOptions& opt) {
+  const std::vector<double> w = checked_inputs(faces, segments, supermesh, opt);
+  const int n = int(faces.size());
+  auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
+  const FaceScan& ref = faces[opt.reference];
+  const FaceScan& S = supermesh ? *supermesh : ref;
+  const std::size_t L = ref.landmarks.size();
 
   // 1. Align every scan (and the supermesh) to the reference by its landmarks.
   CompositeResult out;
@@ -355,7 +297,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   for (const Vec3& p : super3d) super_depth.push_back(frame.depth(p));
   report(0.1);
 
-  // 4–5. Remesh every scan (two at a time) and average.
+  // 4–5. Remesh every scan onto the supermesh, and average.
   out.remeshed.resize(n);
   out.placed.resize(n);
   // Faces side by side; the lowest face that fails is reported, by number.
@@ -365,7 +307,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
       std::vector<Vec2> scan2d = warped_2d(aligned[i], segs_of(out.aligned_landmarks[i]), i == opt.reference);
       std::vector<double> depth;
       for (const Vec3& p : aligned[i]) depth.push_back(frame.depth(p));
-      out.remeshed[i] = remesh(super2d, super_depth, super3d, super_adj, scan2d, depth, faces[i], aligned[i], out.placed[i]);
+      out.remeshed[i] = detail::remesh(super2d, super_depth, super3d, super_adj, scan2d, depth, faces[i], aligned[i], out.placed[i]);
     } catch (const InputError& e) {
       throw InputError("face " + std::to_string(i) + ": " + e.what());
     }
@@ -425,46 +367,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   Image avg{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C)};
   cv::Mat avg_view(H, W, CV_8UC(C), avg.pixels.data());
   acc.convertTo(avg_view, CV_8U);  // rounds and saturates
-  if (!supermesh) {
-    out.texture = std::move(avg);
-  } else {
-    // Each supermesh vertex sits on the reference at a known triangle: its reference UV.
-    std::vector<Vec2> ref2d;
-    std::vector<double> ref_depth;
-    for (const Vec3& p : ref.vertices) ref2d.push_back(frame.to2d(p)), ref_depth.push_back(frame.depth(p));
-    std::vector<Hit> on_ref = locate_all(super2d, super_depth, ref2d, ref_depth, ref.faces);
-    std::vector<Vec2> ref_uv(S.vertices.size(), Vec2{-1, -1});
-    for (std::size_t v = 0; v < on_ref.size(); ++v)
-      if (on_ref[v].tri >= 0) ref_uv[v] = corner_uv(on_ref[v], ref.corner_uvs);
-    Image tex{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
-    auto sample = [&](Vec2 px, int c) {  // bilinear, clamped
-      double x = std::clamp(px.x, 0.0, double(W - 1)), y = std::clamp(px.y, 0.0, double(H - 1));
-      int x0 = int(x), y0 = int(y), x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
-      double fx = x - x0, fy = y - y0;
-      auto at = [&](int xx, int yy) { return double(avg.pixels[(std::size_t(yy) * W + xx) * C + c]); };
-      return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
-    };
-    for (std::size_t f = 0; f < S.faces.size(); ++f) {
-      const Tri& t = S.faces[f];
-      if (ref_uv[t[0]].x < 0 || ref_uv[t[1]].x < 0 || ref_uv[t[2]].x < 0) continue;  // off the reference
-      Vec2 p[3];
-      for (int k = 0; k < 3; ++k) p[k] = uv_to_pixel(S.corner_uvs[f][k], W, H);
-      int x0 = std::max(0, int(std::floor(std::min({p[0].x, p[1].x, p[2].x})))), x1 = std::min(W - 1, int(std::ceil(std::max({p[0].x, p[1].x, p[2].x}))));
-      int y0 = std::max(0, int(std::floor(std::min({p[0].y, p[1].y, p[2].y})))), y1 = std::min(H - 1, int(std::ceil(std::max({p[0].y, p[1].y, p[2].y}))));
-      double det = cross(p[1] - p[0], p[2] - p[0]);
-      if (det == 0) continue;
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          Vec2 q{double(x), double(y)};
-          double l1 = cross(q - p[0], p[2] - p[0]) / det, l2 = cross(p[1] - p[0], q - p[0]) / det, l0 = 1 - l1 - l2;
-          if (l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9) continue;
-          Vec2 uv = l0 * ref_uv[t[0]] + l1 * ref_uv[t[1]] + l2 * ref_uv[t[2]];
-          Vec2 src = uv_to_pixel(uv, W, H);
-          for (int c = 0; c < C; ++c) tex.pixels[(std::size_t(y) * W + x) * C + c] = std::uint8_t(std::lround(sample(src, c)));
-        }
-    }
-    out.texture = std::move(tex);
-  }
+  out.texture = supermesh ? to_supermesh_uv(avg, ref, S, super2d, super_depth, frame) : std::move(avg);
   report(1.0);
   return out;
 }

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "coremorph/errors.hpp"
-#include "coremorph/mesh_morph.hpp"
+#include "coremorph/mesh_io.hpp"
 
 namespace coremorph {
 namespace {

@@ -20,6 +20,7 @@
 #include "detail/mesh_cgal.hpp"
 #include "detail/piece_tracks.hpp"
 #include "detail/sample_frames.hpp"
+#include "detail/union_find.hpp"
 
 namespace coremorph {
 namespace {
@@ -186,13 +187,6 @@ PartMatch match_part(const std::vector<Vec3>& outer, const std::vector<Vec3>& in
   return m;
 }
 
-struct UnionFind {
-  std::vector<int> up;
-  explicit UnionFind(int n) : up(n) { std::iota(up.begin(), up.end(), 0); }
-  int find(int x) { return up[x] == x ? x : up[x] = find(up[x]); }
-  void join(int a, int b) { up[find(a)] = find(b); }
-};
-
 // Projection growing. Every moving vertex of A and of B gets a partner vertex on the other
 // mesh through its part's correspondence. A single supermesh with one path per vertex cannot
 // show C_in exactly at the ends (a C_out vertex reaches one C_in vertex only; measured 2–18 %
@@ -210,7 +204,7 @@ void projection_partners(const CorefinedPair& cp, std::vector<Vec3>& partner_a, 
 
   // A part joins the patches that meet at its chains: A-outside with B-inside (absorbed), or
   // B-outside with A-inside (grown). Chain points are bit-identical in A and B.
-  UnionFind parts(na + nb);
+  detail::UnionFind parts(std::size_t(na + nb));
   std::unordered_map<Vec3, std::vector<int>, PointKey> chain_patches;
   auto note_chain = [&](const TriangleMesh& m, const std::vector<char>& chain, const std::vector<int>& patch, int offset) {
     for (std::size_t f = 0; f < m.faces.size(); ++f)
@@ -319,23 +313,6 @@ void MeshPiece::evaluate(double t, Interpolation interpolation, double* out) con
 void MeshPiece::sample(const double* times, std::size_t count, Interpolation interpolation, double* out) const {
   detail::sample_frames(times, count, 3 * vertex_count(), out,
                         [&](double t, double* frame) { evaluate(t, interpolation, frame); });
-}
-
-std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {
-  return detail::closest_points(mesh, queries);
-}
-
-std::size_t self_intersecting_pairs(const TriangleMesh& mesh) { return detail::self_intersecting_pairs(mesh); }
-
-double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B) {
-  std::vector<std::string> repairs;
-  return detail::boolean_operations_seconds(detail::prepared_mesh(A, "source", 0.0, repairs),
-                                            detail::prepared_mesh(B, "target", 0.0, repairs));
-}
-
-std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {
-  std::vector<std::string> repairs;
-  return detail::points_inside(detail::prepared_mesh(mesh, "mesh", 0.0, repairs), queries);
 }
 
 MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, const MeshMorphOptions& options) {

@@ -110,6 +110,15 @@ TEST(MeshMorph, BadInputIsRefusedWithCounts) {
   TriangleMesh degenerate = a;
   degenerate.faces[0] = {0, 0, 1};
   expect_error(a, degenerate, "degenerate face");
+  // Three tetrahedra in a chain, each touching the next at one vertex: two vertices where
+  // faces meet in two fans (and the message's plural is "vertices").
+  TriangleMesh chain;
+  chain.vertices = {{0, 0, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}, {2, 0, 0}, {1, 1, 0}, {1, 0, 1},
+                    {3, 0, 0}, {2, 1, 0}, {2, 0, 1}};
+  for (std::array<int, 4> tet : {std::array<int, 4>{0, 1, 2, 3}, {0, 4, 5, 6}, {4, 7, 8, 9}})
+    for (Tri f : {Tri{0, 2, 1}, Tri{0, 1, 3}, Tri{0, 3, 2}, Tri{1, 2, 3}})
+      chain.faces.push_back({tet[std::size_t(f[0])], tet[std::size_t(f[1])], tet[std::size_t(f[2])]});
+  expect_error(chain, a, "2 vertices where faces meet in more than one fan");
 }
 
 // Fuzzing finding (native/fuzz/regressions/mesh_morph): at 1e-6 scale, a tetrahedron touching

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "coremorph/image_warp.hpp"
-#include "coremorph/mesh_morph.hpp"
+#include "coremorph/types.hpp"
 
 namespace coremorph {
 

@@ -28,17 +28,9 @@
 #include <vector>
 
 #include "coremorph/polygon_morph.hpp"
+#include "coremorph/types.hpp"
 
 namespace coremorph {
-
-using Vec3 = std::array<double, 3>;
-using Tri = std::array<int, 3>;
-
-/// V: #V×3 vertex positions; F: #F×3 vertex indices (counter-clockwise seen from outside).
-struct TriangleMesh {
-  std::vector<Vec3> vertices;
-  std::vector<Tri> faces;
-};
 
 /// The growth methods 3D morphs offer (a subset of the 2D ones).
 inline constexpr GrowthMethod kMeshGrowthMethods[] = {GrowthMethod::Perimeter, GrowthMethod::Projection};
@@ -90,21 +82,5 @@ struct MeshMorph {
 /// input: empty, non-finite, degenerate faces, open, non-manifold, self-intersecting,
 /// non-orientable, not overlapping, or touching with a zero-volume core.
 MeshMorph morph_meshes(const TriangleMesh& A, const TriangleMesh& B, const MeshMorphOptions& options = {});
-
-/// Closest point on a triangle soup's surface for each query (degenerate faces are skipped).
-std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
-
-/// For each query point: strictly inside the closed mesh (Side_of_triangle_mesh).
-std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
-
-/// Pairs of faces that intersect, counting neither faces that share a vertex nor collapsed
-/// (zero-area) faces. The faces must form a combinatorial 2-manifold; positions may fold.
-std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
-
-/// Seconds of CGAL's corefine_and_compute_boolean_operations alone on A, B (benchmarks).
-double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B);
-
-/// Reads OFF, OBJ, PLY or STL as a triangle soup (polygons are fan-triangulated).
-TriangleMesh read_mesh(const std::string& path);
 
 }  // namespace coremorph

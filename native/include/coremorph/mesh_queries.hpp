@@ -1,0 +1,22 @@
+#pragma once
+// Queries on triangle meshes, for measuring morphs (coremorph.measure) and for tests.
+#include <cstddef>
+#include <vector>
+
+#include "coremorph/types.hpp"
+
+namespace coremorph {
+
+/// Closest point on a triangle soup's surface for each query: #Q×3 in, #Q×3 out. Degenerate
+/// faces are skipped.
+std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
+
+/// For each query point: strictly inside the closed mesh (Side_of_triangle_mesh). The mesh
+/// must be closed; throws InputError otherwise.
+std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
+
+/// Pairs of faces that intersect, counting neither faces that share a vertex nor collapsed
+/// (zero-area) faces. The faces must form a combinatorial 2-manifold; positions may fold.
+std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
+
+}  // namespace coremorph

@@ -1,0 +1,122 @@
+// Point location on 2D triangles and the remeshing of the supermesh onto one scan.
+#include "detail/supermesh_remesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "coremorph/errors.hpp"
+
+namespace coremorph::detail {
+namespace {
+
+// Uniform grid over 2D triangles: the point location of remeshing, expected O(1) per query.
+class TriangleGrid {
+ public:
+  TriangleGrid(const std::vector<Vec2>& pts, const std::vector<Tri>& tris) : pts_(pts), tris_(tris) {
+    lo_ = hi_ = pts.empty() ? Vec2{} : pts[0];
+    for (Vec2 p : pts) lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y)}, hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y)};
+    double w = std::max(hi_.x - lo_.x, 1e-300), h = std::max(hi_.y - lo_.y, 1e-300);
+    n_ = std::max(1, int(std::sqrt(double(tris.size()) / 2.0)));
+    cw_ = w / n_, ch_ = h / n_;
+    cells_.assign(std::size_t(n_) * n_, {});
+    for (std::size_t k = 0; k < tris.size(); ++k) {
+      Vec2 a = pts[tris[k][0]], b = pts[tris[k][1]], c = pts[tris[k][2]];
+      int x0 = cx(std::min({a.x, b.x, c.x})), x1 = cx(std::max({a.x, b.x, c.x}));
+      int y0 = cy(std::min({a.y, b.y, c.y})), y1 = cy(std::max({a.y, b.y, c.y}));
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) cells_[std::size_t(y) * n_ + x].push_back(int(k));
+    }
+  }
+  // Every triangle holding p (with a small tolerance), with barycentric coordinates.
+  template <class Fn>
+  void locate(Vec2 p, Fn&& fn) const {
+    if (p.x < lo_.x - cw_ || p.x > hi_.x + cw_ || p.y < lo_.y - ch_ || p.y > hi_.y + ch_) return;
+    for (int k : cells_[std::size_t(cy(p.y)) * n_ + cx(p.x)]) {
+      Vec2 a = pts_[tris_[k][0]], b = pts_[tris_[k][1]], c = pts_[tris_[k][2]];
+      double det = cross(b - a, c - a);
+      if (det == 0) continue;
+      double l1 = cross(p - a, c - a) / det, l2 = cross(b - a, p - a) / det, l0 = 1 - l1 - l2;
+      const double eps = -1e-10;
+      if (l0 >= eps && l1 >= eps && l2 >= eps) fn(k, std::array<double, 3>{l0, l1, l2});
+    }
+  }
+
+ private:
+  int cx(double x) const { return std::clamp(int((x - lo_.x) / cw_), 0, n_ - 1); }
+  int cy(double y) const { return std::clamp(int((y - lo_.y) / ch_), 0, n_ - 1); }
+  const std::vector<Vec2>& pts_;
+  const std::vector<Tri>& tris_;
+  Vec2 lo_, hi_;
+  int n_ = 1;
+  double cw_ = 1, ch_ = 1;
+  std::vector<std::vector<int>> cells_;
+};
+
+}  // namespace
+
+std::vector<Hit> locate_all(const std::vector<Vec2>& queries, const std::vector<double>& query_depth,
+                            const std::vector<Vec2>& pts2d, const std::vector<double>& depth, const std::vector<Tri>& tris) {
+  TriangleGrid grid(pts2d, tris);
+  std::vector<Hit> out(queries.size());
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    double best = std::numeric_limits<double>::infinity();
+    grid.locate(queries[q], [&](int k, const std::array<double, 3>& l) {
+      double d = l[0] * depth[tris[k][0]] + l[1] * depth[tris[k][1]] + l[2] * depth[tris[k][2]];
+      if (std::abs(d - query_depth[q]) < best) best = std::abs(d - query_depth[q]), out[q] = {k, l};
+    });
+  }
+  return out;
+}
+
+Vec3 lift(const Hit& h, const std::vector<Vec3>& v, const std::vector<Tri>& tris) {
+  const Tri& t = tris[h.tri];
+  Vec3 p{0, 0, 0};
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < 3; ++k) p[c] += h.bary[k] * v[t[k]][c];
+  return p;
+}
+
+// Supermesh vertex → triangle of the warped scan → barycentric lift onto the scan's own
+// (aligned) triangle; then the waves of neighbours' mean translation.
+std::vector<Vec3> remesh(const std::vector<Vec2>& super2d, const std::vector<double>& super_depth,
+                         const std::vector<Vec3>& super3d, const std::vector<std::vector<int>>& super_adj,
+                         const std::vector<Vec2>& scan2d, const std::vector<double>& scan_depth, const FaceScan& scan,
+                         const std::vector<Vec3>& scan3d, double& placed_share) {
+  std::vector<Hit> hits = locate_all(super2d, super_depth, scan2d, scan_depth, scan.faces);
+  const std::size_t n = super2d.size();
+  std::vector<Vec3> out(n);
+  std::vector<char> placed(n, 0);
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < n; ++v)
+    if (hits[v].tri >= 0) out[v] = lift(hits[v], scan3d, scan.faces), placed[v] = 1, ++count;
+  placed_share = n ? double(count) / double(n) : 0.0;
+  if (count == 0) throw InputError("a face does not overlap the reference at all after warping");
+  std::vector<std::size_t> wave;
+  while (count < n) {
+    wave.clear();
+    for (std::size_t v = 0; v < n; ++v)
+      if (!placed[v])
+        for (int w : super_adj[v])
+          if (placed[w]) { wave.push_back(v); break; }
+    if (wave.empty()) break;  // parts of the supermesh not connected to any placed vertex
+    std::vector<Vec3> moved(wave.size());
+    for (std::size_t k = 0; k < wave.size(); ++k) {
+      std::size_t v = wave[k];
+      Vec3 shift{0, 0, 0};
+      int m = 0;
+      for (int w : super_adj[v])
+        if (placed[w]) {
+          for (int c = 0; c < 3; ++c) shift[c] += out[w][c] - super3d[w][c];
+          ++m;
+        }
+      for (int c = 0; c < 3; ++c) moved[k][c] = super3d[v][c] + shift[c] / m;
+    }
+    for (std::size_t k = 0; k < wave.size(); ++k) out[wave[k]] = moved[k], placed[wave[k]] = 1, ++count;
+  }
+  for (std::size_t v = 0; v < n; ++v)
+    if (!placed[v]) out[v] = super3d[v];
+  return out;
+}
+
+}  // namespace coremorph::detail
