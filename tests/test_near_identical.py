@@ -11,6 +11,7 @@ import pytest
 import coremorph
 from coremorph import api, measure, primitives
 from conftest import SHARED_DATA
+from coremorph.io.glyphs import glyph_polygon
 from polygon_metrics import diag, hausdorff
 
 NOISE = [1e-12, 1e-11, 1e-10, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5]
@@ -88,6 +89,23 @@ def test_intersection_vertices_lie_on_both_outlines():
     d = diag(a, b)
     assert hausdorff(frames[0], a) <= 1e-12 * d
     assert hausdorff(frames[1], b) <= 1e-12 * d
+
+
+@pytest.mark.parametrize("glyph, font", [("G", "DejaVuSerif"), ("S", "DejaVuSans"), ("3", "DejaVuSerif")])
+def test_a_glyph_and_its_nudged_copy_morph_with_exact_ends(glyph, font):
+    # What an artist makes by duplicating a text object and nudging it: the glyph's outline
+    # against a noisy copy of itself, as it is and reversed with a shifted start.
+    a = glyph_polygon(glyph, font)
+    rng = np.random.default_rng(3)
+    for noise in (1e-9, 1e-6):
+        b = a + rng.normal(0, noise * diag(a, a), a.shape)
+        for target in (b, np.roll(b[::-1], 7, axis=0)):
+            for method in api.METHODS_2D:
+                frames = coremorph.morph_polygons(a, target, method=method).sample([0.0, 0.5, 1.0])
+                d = diag(a, target)
+                assert np.isfinite(frames).all()
+                assert hausdorff(frames[0], a) <= END_TOLERANCE * d, (glyph, noise, method)
+                assert hausdorff(frames[-1], target) <= END_TOLERANCE * d, (glyph, noise, method)
 
 
 @pytest.mark.parametrize("method", api.METHODS_3D)
