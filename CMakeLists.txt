@@ -52,6 +52,7 @@ if(COREMORPH_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_native
     native/python/module.cpp
+    native/python/array_convert.cpp
     native/python/bind_polygon_morph.cpp
     native/python/bind_mesh_morph.cpp
     native/python/bind_face_composite.cpp

@@ -55,8 +55,8 @@ def main():
         lo, hi = np.minimum(a.min(0), b.min(0)) - 0.05, np.maximum(a.max(0), b.max(0)) + 0.05
         tiles, folds = zip(*(tile(f, lo, hi) for f in morph.sample(TIMES)))
         rows.append(np.concatenate(tiles, 1))
-        print(f"{make.__name__} noise {noise:g}: {morph.info['absorbed_parts'] + morph.info['grown_parts']} parts, "
-              f"{morph.info['harmonic_fallbacks']} fall back, fold pixels per frame {list(folds)}")
+        print(f"{make.__name__} noise {noise:g}: {morph.info.absorbed_parts + morph.info.grown_parts} parts, "
+              f"{morph.info.harmonic_fallbacks} fall back, fold pixels per frame {list(folds)}")
     write_png(out, np.concatenate(rows, 0))
     print(out)
 

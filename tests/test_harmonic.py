@@ -22,7 +22,7 @@ PAIRS = {**all_pairs(), **crescent_pairs(), **silhouette_pairs(SHARED_DATA)}
 # the arch of the n); the morph keeps the largest component, so the rest is absorbed and grows
 # back, and its absorbed and grown parts overlap over the smaller components, so their fronts
 # can cross there. These pairs are held to exact ends only; their figures are reported.
-MULTI_CORE = {name for name, (a, b) in PAIRS.items() if coremorph.morph_polygons(a, b).info["core_components"] > 1}
+MULTI_CORE = {name for name, (a, b) in PAIRS.items() if coremorph.morph_polygons(a, b).info.core_components > 1}
 
 
 def measure(method):
@@ -36,7 +36,7 @@ def measure(method):
             "outside": max(f["outside"] for f in frames),
             "uncovered": max(f["uncovered"] for f in frames),
             "fold": max(f["fold"] for f in frames),
-            "fallbacks": morph.info["harmonic_fallbacks"],
+            "fallbacks": morph.info.harmonic_fallbacks,
         }
     return rows
 
@@ -99,7 +99,7 @@ def test_harmonic_on_dense_outlines_keeps_exact_ends_and_clean_frames(name):
     # every vertex still starts or ends exactly on its own outline.
     a, b = dense_pairs()[name]
     morph = coremorph.morph_polygons(a, b, method="harmonic")
-    assert morph.info["harmonic_fallbacks"] == 0
+    assert morph.info.harmonic_fallbacks == 0
     d = diag(a, b)
     assert hausdorff(morph.at(0.0), a, per_edge=1) / d <= 1e-6
     assert hausdorff(morph.at(1.0), b, per_edge=1) / d <= 1e-6

@@ -67,7 +67,7 @@ def test_pieces_swap_halfway_and_meet_at_the_chains():
     assert [len(morph.visible_pieces(t)) for t in (0.0, 0.3, 0.5, 0.7, 1.0)] == [1, 1, 2, 1, 1]
     # at t=½ both pieces are collapsed: every moved vertex sits on a chain vertex of both
     chain = set(map(tuple, np.round(morph.pieces[0].at(0.5), 12))) & set(map(tuple, np.round(morph.pieces[1].at(0.5), 12)))
-    assert len(chain) >= morph.info["chain_vertices"] * 0.9
+    assert len(chain) >= morph.info.chain_vertices * 0.9
     # the sphere part away from the horn is shared and never moves
     p0 = morph.pieces[0]
     still = np.all(p0.at(0.0) == p0.at(0.5), axis=1)
@@ -85,7 +85,7 @@ def test_topological_distance_is_signed_by_side():
     z = v[:, 2]
     assert (d0[(z > 0.5) | (z < -1.2)] > 0).all()
     assert (d0[(z > -0.8) & (z < 0.0)] < 0).all()
-    assert (d0 == 0).sum() >= morph.info["chain_vertices"]
+    assert (d0 == 0).sum() >= morph.info.chain_vertices
     # BFS: neighbours differ by at most one step on each side
     f = morph.pieces[0].faces
     for i, j in ((0, 1), (1, 2), (2, 0)):

@@ -112,15 +112,20 @@ def test_in_between_frame_measurements_are_reported():
 
 def test_info_describes_the_decomposition():
     pairs = PAIRS
-    info = coremorph.morph_polygons(*pairs["crossing bars"]).info
+    typed = coremorph.morph_polygons(*pairs["crossing bars"]).info
+    assert (typed.absorbed_parts, typed.grown_parts) == (2, 2) and typed["grown_parts"] == 2
+    assert repr(typed).startswith("PolygonMorphInfo(core_components=1, ")
+    with pytest.raises(KeyError):
+        typed["no_such_field"]
+    info = typed.as_dict()
     reasons = info.pop("harmonic_fallback_reasons")
     assert info == {"core_components": 1, "absorbed_parts": 2, "grown_parts": 2, "contained": False,
                     "harmonic_fallbacks": 0}
     assert set(reasons) == {"degenerate", "sliver", "tiny_feature", "chains_cross", "refinement_cap",
                             "boundary_lost", "solver", "streamline"}
     assert sum(reasons.values()) == 0
-    assert coremorph.morph_polygons(*pairs["U→bar (two cores)"]).info["core_components"] == 2
-    assert coremorph.morph_polygons(*pairs["nested squares"]).info["contained"]
+    assert coremorph.morph_polygons(*pairs["U→bar (two cores)"]).info.core_components == 2
+    assert coremorph.morph_polygons(*pairs["nested squares"]).info.contained
 
 
 def test_sample_matches_at_and_has_the_right_shape():

@@ -53,7 +53,7 @@ def check_ends_or_value_error(make, method, noise, scale):
     assert hausdorff(frames[0], a) <= END_TOLERANCE * d
     assert hausdorff(frames[-1], b) <= END_TOLERANCE * d
     info = morph.info
-    assert info["harmonic_fallbacks"] == sum(info["harmonic_fallback_reasons"].values())
+    assert info.harmonic_fallbacks == sum(info.harmonic_fallback_reasons.values())
     return info
 
 
@@ -65,7 +65,7 @@ def test_near_identical_outlines_morph_with_exact_ends(make, method):
         for scale in SCALES:
             info = check_ends_or_value_error(make, method, noise, scale)
             if info is not None:
-                fell_back += info["harmonic_fallbacks"]
+                fell_back += info.harmonic_fallbacks
     if method != "harmonic":
         assert fell_back == 0
     # Harmonic growing gives the slivers up for a named reason, never silently.
@@ -74,10 +74,10 @@ def test_near_identical_outlines_morph_with_exact_ends(make, method):
 def test_sliver_parts_fall_back_for_a_named_reason():
     a, b = trefoil_flower(1e-9)
     info = coremorph.morph_polygons(a, b, method="harmonic").info
-    reasons = info["harmonic_fallback_reasons"]
-    assert info["absorbed_parts"] + info["grown_parts"] > 50
+    reasons = info.harmonic_fallback_reasons
+    assert info.absorbed_parts + info.grown_parts > 50
     assert reasons["sliver"] > 0
-    assert info["harmonic_fallbacks"] <= info["absorbed_parts"] + info["grown_parts"]
+    assert info.harmonic_fallbacks <= info.absorbed_parts + info.grown_parts
 
 
 def test_intersection_vertices_lie_on_both_outlines():

@@ -33,8 +33,8 @@ def _grow2d(args) -> int:
         write_filmstrip(args.svg, frames, times, source, target)
     info = morph.info
     print(f"{args.out}: {args.frames} frames of {morph.vertex_count} vertices "
-          f"({info['absorbed_parts']} parts absorbed, {info['grown_parts']} grown, "
-          f"{info['core_components']} core component(s))", file=sys.stderr)
+          f"({info.absorbed_parts} parts absorbed, {info.grown_parts} grown, "
+          f"{info.core_components} core component(s))", file=sys.stderr)
     return 0
 
 
@@ -74,7 +74,7 @@ def _grow3d(args) -> int:
     for r in morph.repairs:
         print(f"repaired: {r}", file=sys.stderr)
     print(f"{args.out}: {args.frames} frames, {len(morph.pieces)} pieces "
-          f"({morph.info['absorbed_parts']} parts absorbed, {morph.info['grown_parts']} grown)", file=sys.stderr)
+          f"({morph.info.absorbed_parts} parts absorbed, {morph.info.grown_parts} grown)", file=sys.stderr)
     return 0
 
 

@@ -64,12 +64,13 @@ class PolygonMorph:
         return self._native.vertex_count
 
     @property
-    def info(self) -> dict:
-        """What the decomposition found: core_components, absorbed_parts, grown_parts, contained,
-        harmonic_fallbacks (parts that harmonic growing could not mesh or trace: Projection used)
-        and harmonic_fallback_reasons (that count by reason: degenerate, sliver, tiny_feature,
-        chains_cross, refinement_cap, boundary_lost, solver, streamline)."""
-        return dict(self._native.info)
+    def info(self) -> "_native.PolygonMorphInfo":
+        """What the decomposition found, as attributes: core_components, absorbed_parts,
+        grown_parts, contained, harmonic_fallbacks (parts that harmonic growing could not mesh or
+        trace: Projection used) and harmonic_fallback_reasons (that count by reason: degenerate,
+        sliver, tiny_feature, chains_cross, refinement_cap, boundary_lost, solver, streamline).
+        `info.as_dict()` gives a plain dict; `info["name"]` also works."""
+        return self._native.info
 
     @property
     def paths(self) -> VertexPaths:
@@ -173,13 +174,14 @@ class MeshPiece:
 
 
 class MeshMorph:
-    """A 3D growth morph: `pieces`, what validation `repairs`ed, and decomposition `info`."""
+    """A 3D growth morph: `pieces`, what validation `repairs`ed, and decomposition `info`
+    (chain_vertices, absorbed_parts, grown_parts, contained; `info.as_dict()` for a dict)."""
 
     def __init__(self, native, method: str, interpolation: str):
         self.method = method
         self.pieces = [MeshPiece(p, interpolation) for p in native.pieces]
         self.repairs = list(native.repairs)
-        self.info = dict(native.info)
+        self.info = native.info
 
     def visible_pieces(self, t: float):
         return [p for p in self.pieces if p.is_visible(t)]

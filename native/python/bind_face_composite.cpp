@@ -15,7 +15,6 @@ namespace coremorph {
 namespace {
 
 using U8Array = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
-using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
 
 Image to_image(const U8Array& a, const std::string& what) {
   if (a.ndim() != 3 || (a.shape(2) != 3 && a.shape(2) != 4) || a.shape(0) < 1 || a.shape(1) < 1)
@@ -31,36 +30,12 @@ py::array_t<std::uint8_t> from_image(const Image& img) {
   return out;
 }
 
-std::vector<Vec3> to_vec3(const DoubleArray& a, const std::string& what) {
-  check_shape(a, 3, what);
-  std::vector<Vec3> out(std::size_t(a.shape(0)));
-  auto r = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) out[std::size_t(i)] = {r(i, 0), r(i, 1), r(i, 2)};
-  return out;
-}
-
-py::array_t<double> from_vec3(const std::vector<Vec3>& v) {
-  py::array_t<double> out({py::ssize_t(v.size()), py::ssize_t(3)});
-  std::memcpy(out.mutable_data(), v.data(), v.size() * sizeof(Vec3));
-  return out;
-}
-
 // A face: dict with vertices (V,3), triangles (F,3), corner_uvs (F,3,2), image, landmarks (L,3).
 FaceScan to_face(const py::dict& d, const std::string& what) {
   FaceScan f;
   f.vertices = to_vec3(d["vertices"].cast<DoubleArray>(), what + " vertices");
   IndexArray tri = d["triangles"].cast<IndexArray>();
-  if (tri.ndim() != 2 || tri.shape(1) != 3) throw InputError(what + " triangles must be an (F, 3) array");
-  auto t = tri.unchecked<2>();
-  for (py::ssize_t i = 0; i < tri.shape(0); ++i) {
-    Tri x;
-    for (int k = 0; k < 3; ++k) {
-      auto idx = t(i, k);
-      if (idx < 0 || idx >= py::ssize_t(f.vertices.size())) throw InputError(what + ": a triangle refers to a missing vertex");
-      x[k] = int(idx);
-    }
-    f.faces.push_back(x);
-  }
+  f.faces = to_triangles(tri, f.vertices.size(), what);
   DoubleArray uv = d["corner_uvs"].cast<DoubleArray>();
   if (uv.ndim() != 3 || uv.shape(0) != tri.shape(0) || uv.shape(1) != 3 || uv.shape(2) != 2)
     throw InputError(what + " UVs must be (F, 3, 2) per corner");
@@ -96,9 +71,7 @@ void bind_face_composite(py::module_& m) {
     py::dict out;
     out["vertices"] = from_vec3(r.vertices);
     out["supermesh_vertices"] = from_vec3(r.supermesh_vertices);
-    py::array_t<std::int32_t> tri({py::ssize_t(r.faces.size()), py::ssize_t(3)});
-    std::memcpy(tri.mutable_data(), r.faces.data(), r.faces.size() * sizeof(Tri));
-    out["triangles"] = tri;
+    out["triangles"] = from_triangles(r.faces);
     py::array_t<double> uv({py::ssize_t(r.corner_uvs.size()), py::ssize_t(3), py::ssize_t(2)});
     std::memcpy(uv.mutable_data(), r.corner_uvs.data(), r.corner_uvs.size() * sizeof(CornerUVs));
     out["corner_uvs"] = uv;

@@ -1,19 +1,14 @@
 #pragma once
 // One bind_<area>() per public header; module.cpp calls them all.
-#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <functional>
 #include <optional>
 #include <string>
 
+#include "array_convert.hpp"
+
 namespace coremorph {
-
-namespace py = pybind11;
-using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-/// Rows of an (N, cols) float64 array; throws InputError naming `what` on a wrong shape.
-void check_shape(const DoubleArray& a, py::ssize_t cols, const std::string& what);
 
 /// A Python progress callback made safe to call from native code running without the GIL:
 /// it re-acquires the GIL, and a Python error stops further calls and is raised by
@@ -60,6 +55,28 @@ class ProgressBridge {
   std::optional<py::function> fn_;
   std::optional<py::error_already_set> error_;
 };
+
+/// Gives a bound info struct the record behaviour users expect: as_dict(), mapping access by
+/// field name (so scripts written against the earlier dicts keep working) and a repr.
+template <class T, class ToDict>
+void add_record_methods(py::class_<T>& cls, ToDict to_dict) {
+  cls.def("as_dict", to_dict, "The fields as a plain dict (for JSON).")
+      .def("__getitem__", [to_dict](const T& self, const std::string& key) -> py::object {
+        py::dict d = to_dict(self);
+        if (!d.contains(key)) throw py::key_error(key);
+        return d[py::str(key)];
+      })
+      .def("__eq__", [to_dict](const T& a, const T& b) { return to_dict(a).equal(to_dict(b)); })
+      .def("__repr__", [to_dict](const T& self) {
+        std::string out = std::string(py::str(py::type::of<T>().attr("__name__"))) + "(";
+        bool first = true;
+        for (auto item : to_dict(self)) {
+          out += (first ? "" : ", ") + std::string(py::str(item.first)) + "=" + std::string(py::repr(item.second));
+          first = false;
+        }
+        return out + ")";
+      });
+}
 
 void bind_polygon_morph(py::module_& m);
 void bind_mesh_morph(py::module_& m);

@@ -87,7 +87,7 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         for w in warnings:
             self.report({"WARNING"}, w)
         self.report({"INFO"}, f"{obj.name}: {result.vertex_count} vertices, {keys} shape keys "
-                              f"({result.info['absorbed_parts']} parts absorbed, {result.info['grown_parts']} grown)")
+                              f"({result.info.absorbed_parts} parts absorbed, {result.info.grown_parts} grown)")
         return {"FINISHED"}
 
     def _run_3d(self, context, wm, source, target, meshes, frame_start, frame_end):
@@ -110,7 +110,7 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         for r in result.repairs:
             self.report({"WARNING"}, f"repaired: {r}")
         self.report({"INFO"}, f"{job.source.name}→{job.target.name}: {len(objects)} pieces, "
-                              f"{result.info['absorbed_parts']} parts absorbed, {result.info['grown_parts']} grown")
+                              f"{result.info.absorbed_parts} parts absorbed, {result.info.grown_parts} grown")
         return {"FINISHED"}
 
     # A 3D morph in a window runs on a worker thread; Esc cancels it without leaving anything.

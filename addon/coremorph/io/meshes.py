@@ -31,7 +31,7 @@ def write_mesh_frames(out_dir: str, morph, times) -> None:
         "pieces": [{"faces": int(len(p.faces)), "vertices": int(p.vertex_count), "visible": list(p.visible)}
                    for p in morph.pieces],
         "repairs": morph.repairs,
-        "info": morph.info,
+        "info": morph.info.as_dict(),
     }
     with open(os.path.join(out_dir, "morph.json"), "w", encoding="utf-8") as fh:
         json.dump(doc, fh, indent=1)
