@@ -15,7 +15,9 @@
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
 #include "detail/parallel.hpp"
+#include "detail/principal_axes.hpp"
 #include "detail/supermesh_remesh.hpp"
+#include "detail/vertex_neighbours.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -42,12 +44,8 @@ struct Frame {  // the common image plane: origin, in-plane axes, normal toward 
 Frame view_frame(const FaceScan& ref, const std::vector<std::pair<int, int>>& segments,
                  const std::optional<Vec3>& view) {
   Frame f;
-  f.o.setZero();
-  for (const Vec3& p : ref.landmarks) f.o += ev(p);
-  f.o /= double(ref.landmarks.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : ref.landmarks) cov += (ev(p) - f.o) * (ev(p) - f.o).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const detail::PrincipalAxes pca = detail::principal_axes(ref.landmarks);
+  f.o = pca.centroid;
   // Toward the viewer: the side the surface faces (area-weighted mean face normal).
   Vector3d facing = Vector3d::Zero();
   for (const Tri& t : ref.faces)
@@ -55,15 +53,15 @@ Frame view_frame(const FaceScan& ref, const std::vector<std::pair<int, int>>& se
   if (view) {
     f.n = ev(*view).normalized();
   } else {
-    if (es.eigenvalues()(1) <= 1e-9 * es.eigenvalues()(2))
+    if (pca.variances(1) <= 1e-9 * pca.variances(2))
       throw InputError("reference landmarks are collinear: give a view direction");
-    f.n = es.eigenvectors().col(0);
+    f.n = pca.axes.col(0);
     if (f.n.dot(facing) < 0) f.n = -f.n;
   }
   const auto& s0 = segments.front();
   Vector3d along = ev(ref.landmarks[s0.second]) - ev(ref.landmarks[s0.first]);
   f.u = (along - along.dot(f.n) * f.n);
-  if (f.u.norm() < 1e-12) f.u = es.eigenvectors().col(2) - es.eigenvectors().col(2).dot(f.n) * f.n;
+  if (f.u.norm() < 1e-12) f.u = pca.axes.col(2) - pca.axes.col(2).dot(f.n) * f.n;
   f.u.normalize();
   f.v = f.n.cross(f.u);
   return f;
@@ -124,14 +122,6 @@ Vec2 corner_uv(const Hit& h, const std::vector<CornerUVs>& uvs) {
 }
 
 Vec2 uv_to_pixel(Vec2 uv, int w, int h) { return {uv.x * w - 0.5, (1.0 - uv.y) * h - 0.5}; }
-
-std::vector<std::vector<int>> adjacency(std::size_t n, const std::vector<Tri>& faces) {
-  std::vector<std::vector<int>> adj(n);
-  for (const Tri& t : faces)
-    for (int e = 0; e < 3; ++e) adj[t[e]].push_back(t[(e + 1) % 3]), adj[t[(e + 1) % 3]].push_back(t[e]);
-  for (auto& a : adj) std::sort(a.begin(), a.end()), a.erase(std::unique(a.begin(), a.end()), a.end());
-  return adj;
-}
 
 Image to_channels(const Image& in, int channels) {
   if (in.channels == channels) return in;
@@ -292,7 +282,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
     return out2d;
   };
   std::vector<Vec2> super2d = warped_2d(super3d, supermesh ? segs_of(super_landmarks) : ref_segs, supermesh == nullptr);
-  auto super_adj = adjacency(S.vertices.size(), S.faces);
+  auto super_adj = detail::vertex_neighbours(S.vertices.size(), S.faces);
   std::vector<double> super_depth;
   for (const Vec3& p : super3d) super_depth.push_back(frame.depth(p));
   report(0.1);

@@ -7,9 +7,6 @@
 #include <algorithm>
 #include <exception>
 
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -19,8 +16,12 @@
 #include "coremorph/errors.hpp"
 #include "detail/mesh_cgal.hpp"
 #include "detail/piece_tracks.hpp"
+#include "detail/point_hash.hpp"
+#include "detail/principal_axes.hpp"
 #include "detail/sample_frames.hpp"
+#include "detail/stage_timer.hpp"
 #include "detail/union_find.hpp"
+#include "detail/vertex_neighbours.hpp"
 
 namespace coremorph {
 namespace {
@@ -33,31 +34,6 @@ double dist2(const Vec3& a, const Vec3& b) {
   return x * x + y * y + z * z;
 }
 
-// Exact coordinates as a key: corefinement gives both meshes bit-identical chain points.
-struct PointKey {
-  std::size_t operator()(const Vec3& p) const {
-    std::uint64_t h = 1469598103934665603ull, w;
-    for (double c : p) {
-      std::memcpy(&w, &c, sizeof w);
-      h = (h ^ w) * 1099511628211ull;
-    }
-    return std::size_t(h);
-  }
-};
-using PointIndex = std::unordered_map<Vec3, int, PointKey>;
-
-std::vector<std::vector<int>> adjacency(const TriangleMesh& m, const std::vector<FaceSide>& side) {
-  std::vector<std::vector<int>> adj(m.vertices.size());
-  for (std::size_t f = 0; f < m.faces.size(); ++f) {
-    if (side[f] == detail::kShared) continue;
-    for (int e = 0; e < 3; ++e) {
-      int a = m.faces[f][e], b = m.faces[f][(e + 1) % 3];
-      adj[a].push_back(b), adj[b].push_back(a);
-    }
-  }
-  for (auto& n : adj) std::sort(n.begin(), n.end()), n.erase(std::unique(n.begin(), n.end()), n.end());
-  return adj;
-}
 
 // Perimeter growing on one corefined mesh: multi-source BFS from the chain vertices gives the
 // topological distance; each vertex's path follows BFS parents (the nearest vertex one level
@@ -74,7 +50,7 @@ std::shared_ptr<PieceTracks> perimeter_piece(const TriangleMesh& m, const std::v
   tracks->grows.assign(n, growing);
   tracks->t0 = t0, tracks->t1 = t1;
 
-  auto adj = adjacency(m, side);
+  auto adj = detail::vertex_neighbours(m.vertices.size(), m.faces, [&side](std::size_t f) { return side[f] != detail::kShared; });
   std::vector<int> level(n, -1), frontier, next;
   for (int v = 0; v < n; ++v)
     if (chain[v] && !adj[v].empty()) level[v] = 0, frontier.push_back(v);
@@ -120,23 +96,10 @@ std::shared_ptr<PieceTracks> perimeter_piece(const TriangleMesh& m, const std::v
 // define a plane; then the plane is fitted to all of the part's vertices instead.
 void fit_plane(const std::vector<Vec3>& chain_pts, const std::vector<Vec3>& all_pts, Eigen::Vector3d& origin,
                Eigen::Vector3d& u, Eigen::Vector3d& v) {
-  auto pca = [&](const std::vector<Vec3>& pts, Eigen::Vector3d& c, Eigen::Matrix3d& axes, Eigen::Vector3d& var) {
-    c.setZero();
-    for (const Vec3& p : pts) c += Eigen::Vector3d(p[0], p[1], p[2]);
-    c /= double(std::max<std::size_t>(pts.size(), 1));
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const Vec3& p : pts) {
-      Eigen::Vector3d d = Eigen::Vector3d(p[0], p[1], p[2]) - c;
-      cov += d * d.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    axes = es.eigenvectors(), var = es.eigenvalues();  // ascending
-  };
-  Eigen::Matrix3d axes;
-  Eigen::Vector3d var;
-  pca(chain_pts, origin, axes, var);
-  if (chain_pts.size() < 3 || var(1) <= 1e-6 * var(2)) pca(all_pts, origin, axes, var);
-  u = axes.col(2), v = axes.col(1);
+  detail::PrincipalAxes pca = detail::principal_axes(chain_pts);
+  if (chain_pts.size() < 3 || pca.variances(1) <= 1e-6 * pca.variances(2)) pca = detail::principal_axes(all_pts);
+  origin = pca.centroid;
+  u = pca.axes.col(2), v = pca.axes.col(1);
 }
 
 struct Projected {
@@ -205,7 +168,7 @@ void projection_partners(const CorefinedPair& cp, std::vector<Vec3>& partner_a, 
   // A part joins the patches that meet at its chains: A-outside with B-inside (absorbed), or
   // B-outside with A-inside (grown). Chain points are bit-identical in A and B.
   detail::UnionFind parts(std::size_t(na + nb));
-  std::unordered_map<Vec3, std::vector<int>, PointKey> chain_patches;
+  std::unordered_map<Vec3, std::vector<int>, detail::ExactPointHash, detail::ExactPointEqual> chain_patches;
   auto note_chain = [&](const TriangleMesh& m, const std::vector<char>& chain, const std::vector<int>& patch, int offset) {
     for (std::size_t f = 0; f < m.faces.size(); ++f)
       for (int v : m.faces[f])
@@ -328,15 +291,8 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
     });
   };
   MeshMorph out;
-  // COREMORPH_TIMING=1 prints the time of each stage to stderr (for benchmarks).
-  const bool timing = std::getenv("COREMORPH_TIMING") != nullptr;
-  auto clock = std::chrono::steady_clock::now();
-  auto lap = [&](const char* what) {
-    if (!timing) return;
-    auto now = std::chrono::steady_clock::now();
-    std::fprintf(stderr, "coremorph: %-28s %7.3f s\n", what, std::chrono::duration<double>(now - clock).count());
-    clock = now;
-  };
+  detail::StageTimer timer;
+  auto lap = [&timer](const char* what) { timer.report("%-28s %7.3f s\n", what, timer.lap()); };
   CorefinedPair cp = detail::prepare_and_corefine(source, target, options.edge_length, out.repairs, progress(0.0, 0.8));
   lap("validation and corefinement");
 

@@ -5,7 +5,7 @@
 
 #include "detail/polyline.hpp"
 #include "detail/segment_grid.hpp"
-#include "detail/vec2_hash.hpp"
+#include "detail/point_hash.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -84,7 +84,7 @@ std::pair<ThinChain, ThinChain> thin_chains(const std::vector<Vec2>& O, const st
                                             int max_run, double reach) {
   // Pinches: inner vertices of one chain that are vertices of the other.
   auto shared_with = [](const std::vector<Vec2>& chain, const std::vector<Vec2>& other) {
-    std::unordered_set<Vec2, Vec2Hash, Vec2Equal> there(other.begin(), other.end());
+    std::unordered_set<Vec2, ExactPointHash, ExactPointEqual> there(other.begin(), other.end());
     std::vector<char> keep(chain.size(), 0);
     for (std::size_t k = 0; k < chain.size(); ++k) keep[k] = there.count(chain[k]) > 0;
     return keep;

@@ -5,6 +5,7 @@
 #include "detail/chain_thinning.hpp"
 #include "detail/streamline_tracer.hpp"
 #include "detail/parallel.hpp"
+#include "detail/stage_timer.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -12,9 +13,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -160,11 +158,9 @@ void add_seeds(std::vector<Seed>& seeds, const std::vector<Vec2>& chain, const T
 
 HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   HarmonicField f;
-  const auto t0 = std::chrono::steady_clock::now();
+  StageTimer timer;
   f.mesh = mesh_part(O, I);
-  if (std::getenv("COREMORPH_TIMING"))
-    std::fprintf(stderr, "coremorph:   part mesh %.1f ms\n",
-                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  timer.report("  part mesh %.1f ms\n", 1e3 * timer.lap());
   const PartMesh& m = f.mesh;
   const std::size_t V = m.vertices.size();
   f.u.assign(V, 0.0);
@@ -283,7 +279,7 @@ double AreaBelowLevel::operator()(double level) const {
 
 std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
                                  HarmonicTiming timing) {
-  const auto t0 = std::chrono::steady_clock::now();
+  StageTimer timer;
   // Dense chains are meshed thinned; should the thin chains cross, the part is meshed whole.
   std::pair<ThinChain, ThinChain> thin = thin_for_meshing(O, I);
   ThinChain &thin_o = thin.first, &thin_i = thin.second;  // (lambdas cannot capture structured bindings before C++20)
@@ -297,7 +293,7 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
     }
   }
   if (field.mesh.vertices.empty()) field = solve_harmonic(O, I);
-  const auto t1 = std::chrono::steady_clock::now();
+  const double solve_seconds = timer.lap();
   const PartMesh& m = field.mesh;
   const MeshAdjacency adjacency(m);
   const Tracer tracer(field, adjacency);
@@ -318,11 +314,9 @@ std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<V
       else lines[i].inner_pos = s.pos, lines[i].outer_pos = thin_o.full_position(lines[i].outer_pos);
   });
 
-  if (std::getenv("COREMORPH_TIMING"))
-    std::fprintf(stderr, "coremorph:   harmonic part |O|=%zu |I|=%zu (meshed %zu, %zu): %zu vertices, mesh+solve %.1f ms, trace %.1f ms\n",
-                 O.size(), I.size(), thin_o.points.size(), thin_i.points.size(), m.vertices.size(),
-                 std::chrono::duration<double, std::milli>(t1 - t0).count(),
-                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count());
+  timer.report("  harmonic part |O|=%zu |I|=%zu (meshed %zu, %zu): %zu vertices, mesh+solve %.1f ms, trace %.1f ms\n",
+               O.size(), I.size(), thin_o.points.size(), thin_i.points.size(), m.vertices.size(), 1e3 * solve_seconds,
+               1e3 * timer.lap());
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < seeds.size(); ++i) order.push_back(i);
   auto key = [&](std::size_t i) -> std::pair<double, double> {

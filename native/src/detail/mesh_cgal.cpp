@@ -22,6 +22,7 @@
 #include "detail/coordinate_range.hpp"
 #include "detail/mesh_validation.hpp"
 #include "detail/parallel.hpp"
+#include "detail/stage_timer.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -47,9 +48,6 @@
 #include <memory>
 #include <limits>
 
-#include <cstdio>
-#include <cstdlib>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -271,10 +269,10 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
   ProgressVisitor visitor;
   visitor.progress = &progress;
   // Preconditions (closed, manifold, outward, no self-intersection) hold: prepared_mesh.
-  auto t0 = std::chrono::steady_clock::now();
+  StageTimer timer;
   PMP::corefine(a, b, CGAL::parameters::edge_is_constrained_map(ecm_a).visitor(visitor),
                 CGAL::parameters::edge_is_constrained_map(ecm_b));
-  auto t1 = std::chrono::steady_clock::now();
+  const double corefine_seconds = timer.lap();
   CorefinedPair out;
   // The two classifications only read the other mesh: side by side.
   parallel_for(2, 1, [&](std::size_t i) {
@@ -291,10 +289,7 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
   out.chain_b = chains(b, ecm_b);
   out.A = to_soup(a);
   out.B = to_soup(b);
-  if (std::getenv("COREMORPH_TIMING"))
-    std::fprintf(stderr, "coremorph:   corefine alone %.3f s, classify and copy %.3f s\n",
-                 std::chrono::duration<double>(t1 - t0).count(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+  timer.report("  corefine alone %.3f s, classify and copy %.3f s\n", corefine_seconds, timer.lap());
   if (progress) progress(1.0);
   return out;
 }
@@ -375,9 +370,9 @@ double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B) 
   outputs[PMP::Corefinement::INTERSECTION] = &out_inter;
   outputs[PMP::Corefinement::TM1_MINUS_TM2] = &out_ab;
   outputs[PMP::Corefinement::TM2_MINUS_TM1] = &out_ba;
-  auto start = std::chrono::steady_clock::now();
+  StageTimer timer;
   PMP::corefine_and_compute_boolean_operations(a, b, outputs);
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return timer.lap();
 }
 
 }  // namespace coremorph::detail

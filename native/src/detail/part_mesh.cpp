@@ -18,7 +18,7 @@
 #include <unordered_map>
 
 #include "detail/segment_grid.hpp"
-#include "detail/vec2_hash.hpp"
+#include "detail/point_hash.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -105,7 +105,7 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
     points.reserve(n);
     for (Vec2 p : cycle) points.push_back(K::Point_2(p.x, p.y));
     cdt.insert(points.begin(), points.end());
-    std::unordered_map<Vec2, CDT::Vertex_handle, Vec2Hash, Vec2Equal> at;
+    std::unordered_map<Vec2, CDT::Vertex_handle, ExactPointHash, ExactPointEqual> at;
     at.reserve(n);
     for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) at.emplace(Vec2{v->point().x(), v->point().y()}, v);
     for (std::size_t k = 0; k < n; ++k) handles[k] = at.at(cycle[k]);
