@@ -184,3 +184,13 @@ def test_templates_from_json_are_checked():
         faces.FaceTemplate.from_dict({"landmarks": ["a", "a"], "segments": [["a", "a"]]})
     with pytest.raises(ValueError, match="template must be"):
         faces.FaceTemplate.from_dict({"points": []})
+
+
+@pytest.mark.parametrize("source, target, message", [
+    (np.zeros((4, 3)), np.zeros((3, 3)), "as many points"),
+    (np.eye(2, 3), np.eye(2, 3), "at least 3 points"),
+    ([[0, 0, 0], [1, 0, 0], [0, np.nan, 0]], np.eye(3), "not finite"),
+])
+def test_similarity_refuses_points_it_cannot_fit(source, target, message):
+    with pytest.raises(ValueError, match=message):
+        faces.similarity(source, target)

@@ -136,6 +136,14 @@ Image to_channels(const Image& in, int channels) {
 }  // namespace
 
 std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
+  if (from.size() != to.size())
+    throw InputError("similarity needs as many points to map onto as to map (" + std::to_string(from.size()) + " vs " +
+                     std::to_string(to.size()) + ")");
+  if (from.size() < 3) throw InputError("similarity needs at least 3 points, got " + std::to_string(from.size()));
+  for (const auto* pts : {&from, &to})
+    for (const Vec3& p : *pts)
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        throw InputError("similarity: a point is not finite");
   Similarity s = fit_similarity(from, to);
   std::array<double, 12> m{};
   for (int r = 0; r < 3; ++r) {

@@ -47,12 +47,21 @@ struct CompositeResult {
                                        ///< composite's UV space when the supermesh is the reference)
 };
 
-/// segments: pairs of landmark indices. supermesh: defaults to the reference face.
+/// The weighted average of n ≥ 2 faces in one topology, with its texture.
+/// faces: n scans with the same #L landmarks; segments: the template's feature segments as
+/// pairs of landmark indices (≥ 1); supermesh: the topology of the result (its landmarks in the
+/// same template), or the reference face when null.
+/// Throws InputError for fewer than 2 faces, a reference or segment index out of range, weights
+/// that are not one finite non-negative number per face with a positive sum, non-finite
+/// points, triangles that refer to missing vertices, UVs not one triple per triangle,
+/// collinear reference landmarks without a view direction, or a landmark that lies off its
+/// scan. Calls options.progress from the calling thread's work (it may throw to stop).
 CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
                           const FaceScan* supermesh, const CompositeOptions& options);
 
-/// Similarity transform (Umeyama) taking `from` onto `to` (≥ 3 non-collinear points):
-/// x ↦ s·R·x + t, returned as a 3×4 row-major matrix [sR | t].
+/// Similarity transform (Umeyama) taking `from` onto `to`: x ↦ s·R·x + t, returned as a 3×4
+/// row-major matrix [sR | t]. from, to: #P×3 corresponding points, #P ≥ 3, not collinear.
+/// Throws InputError for unequal counts, fewer than 3 points or non-finite points.
 std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vector<Vec3>& to);
 
 }  // namespace coremorph

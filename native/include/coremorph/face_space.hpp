@@ -13,8 +13,9 @@ struct Pca {
   std::vector<double> explained;                ///< k: share of the total variance, decreasing
 };
 
-/// PCA of n samples of d values (row-major). k ≤ n − 1 components. The SVD is of the n×n Gram
-/// matrix (Eigen BDCSVD), so d can be large (textures) without a d×n decomposition.
+/// PCA of n samples of d values: samples is n×d, row-major; k ≤ n − 1 components. The SVD is
+/// of the n×n Gram matrix (Eigen BDCSVD), so d can be large (textures) without a d×n
+/// decomposition. Throws InputError for n < 2 or k > n − 1.
 Pca pca(const double* samples, std::size_t n, std::size_t d, std::size_t k);
 Pca pca(const float* samples, std::size_t n, std::size_t d, std::size_t k);
 

@@ -27,13 +27,15 @@ struct Image {
 };
 
 /// Maps point x from the layout of segments `from` to the layout of segments `to`.
-/// from, to: the same number of corresponding segments (≥ 1).
+/// from, to: the same number of corresponding segments (≥ 1). Throws InputError for unequal
+/// or no segments, a zero-length or non-finite segment, bad params, or a non-finite x.
 Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segment>& to, const WarpParams& params);
 
 /// Reverse-mapping warp: the output (width×height) has its features on `dst`; each output
 /// pixel takes its colour from `src` at the point whose features are `src_segments`.
-/// The displacement field is computed natively on two threads every `field_step` pixels
+/// The displacement field is computed natively, in parallel, every `field_step` pixels
 /// (≤ 0: max(1, size/512)), upsampled, and applied with cv::remap (bilinear, border replicated).
+/// Throws InputError for an empty src, a non-positive output size, or bad segments as above.
 Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,
                  int width, int height, const WarpParams& params, int field_step = 0);
 

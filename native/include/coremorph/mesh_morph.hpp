@@ -63,7 +63,7 @@ class MeshPiece {
   const std::vector<int>& topological_distance() const;
   /// Vertex positions at global time t (clamped to the piece's interval): out is K×3.
   void evaluate(double t, Interpolation interpolation, double* out) const;
-  /// Positions at `count` times: out is count×K×3 (frames are computed on two threads).
+  /// Positions at `count` times: out is count×K×3 (frames are computed in parallel).
   void sample(const double* times, std::size_t count, Interpolation interpolation, double* out) const;
 
  private:
