@@ -211,3 +211,21 @@ def test_extreme_coordinate_scales(scale):
         d = measure.bbox_diagonal(a, b)
         assert measure.hausdorff(m.surface_at(0.0), a, samples=2000) <= 1e-6 * d
         assert measure.hausdorff(m.surface_at(1.0), b, samples=2000) <= 1e-6 * d
+
+
+def test_every_piece_face_lies_in_the_input_face_it_names():
+    a = primitives.uv_sphere(rings=10, segments=20)
+    b = primitives.uv_sphere(center=(0.9, 0, 0.1), rings=10, segments=20)
+    morph = coremorph.morph_meshes(a, b)
+    for piece, (v, f), t in zip(morph.pieces, (a, b), (0.0, 1.0)):
+        src = piece.source_faces
+        assert src.shape == (len(piece.faces),) and src.min() >= 0 and src.max() < len(f)
+        assert len(piece.faces) > len(f)  # corefinement split faces, and each piece names its origin
+        rest = piece.at(t)
+        tri = v[f[src]]
+        normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        normal /= np.linalg.norm(normal, axis=1)[:, None]
+        for k in range(3):
+            assert np.abs(((rest[piece.faces[:, k]] - tri[:, 0]) * normal).sum(1)).max() < 1e-9
+    remeshed = coremorph.morph_meshes(a, b, edge_length=0.2)
+    assert all((p.source_faces == -1).all() for p in remeshed.pieces)

@@ -1,6 +1,6 @@
 """Type stub for the compiled coremorph._native module (see native/python/).
 
-Use the coremorph package (api.py, faces.py, facespace.py): it validates and documents."""
+Use the coremorph package (morph.py, face_composite.py, face_space.py): it validates and documents."""
 
 from typing import Callable, List, Optional, Sequence, Tuple
 
@@ -25,19 +25,31 @@ class testing:
     @staticmethod
     def boolean_operations_seconds(source: "Mesh", target: "Mesh") -> float: ...
 
+class _Record:
+    def as_dict(self) -> dict: ...
+    def __getitem__(self, field: str): ...
+
 # 2D growth morph ------------------------------------------------------------------------
+class PolygonMorphInfo(_Record):
+    core_components: int
+    absorbed_parts: int
+    grown_parts: int
+    contained: bool
+    harmonic_fallbacks: int
+    harmonic_fallback_reasons: dict  # reason name -> count
+
 class PolygonMorph:
     @property
     def vertex_count(self) -> int: ...
     @property
-    def info(self) -> dict: ...
+    def info(self) -> PolygonMorphInfo: ...
     def sample(self, times: np.ndarray, interpolation: str = "linear") -> np.ndarray:
         """Frames at the given times: (T, K, 2) float64."""
     def paths(self) -> Tuple[np.ndarray, np.ndarray]:
         """(offsets (K+1,) int64, points (P, 2) float64)."""
 
 def morph_polygons(
-    source: np.ndarray, target: np.ndarray, method: str = "perimeter", spacing: Optional[float] = None,
+    source: np.ndarray, target: np.ndarray, method: str = "harmonic", spacing: Optional[float] = None,
     timing: str = "area",
 ) -> PolygonMorph: ...
 def silhouette(points: np.ndarray, triangles: np.ndarray, resolution: int = 512, tolerance: float = 0.5) -> np.ndarray: ...
@@ -47,16 +59,23 @@ Mesh = Tuple[np.ndarray, np.ndarray]  # vertices (V,3) float64, triangles (F,3) 
 
 class MeshPiece:
     faces: np.ndarray  # (F,3) int32
+    source_faces: np.ndarray  # (F,) int32: the input face each lies in, -1 after remeshing
     visible: Tuple[float, float]
     vertex_count: int
     topological_distance: np.ndarray  # (K,) int32
     def sample(self, times: np.ndarray, interpolation: str = "linear") -> np.ndarray:
         """Positions (T, K, 3) float64."""
 
+class MeshMorphInfo(_Record):
+    chain_vertices: int
+    absorbed_parts: int
+    grown_parts: int
+    contained: bool
+
 class MeshMorph:
     pieces: List[MeshPiece]
     repairs: List[str]
-    info: dict
+    info: MeshMorphInfo
 
 def morph_meshes(source: Mesh, target: Mesh, method: str = "perimeter", edge_length: Optional[float] = None,
                  progress: Optional[Callable[[float], None]] = None) -> MeshMorph: ...

@@ -141,12 +141,15 @@ class MeshPiece:
     """One mesh of a 3D growth morph: fixed faces, vertices that move along vertex paths.
 
     visible: (t0, t1), the closed time interval in which the piece is shown.
+    source_faces: (F,) the face of the piece's input (A for piece 0, B for piece 1) that each
+        face lies in, so that materials and UVs carry over; -1 where unknown (after remeshing).
     """
 
     def __init__(self, native, interpolation: str):
         self._native = native
         self.interpolation = interpolation
         self.faces = native.faces  # (F,3) int32
+        self.source_faces = native.source_faces  # (F,) int32
         self.visible = tuple(native.visible)
 
     @property

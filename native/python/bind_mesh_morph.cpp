@@ -35,6 +35,9 @@ TriangleMesh to_mesh(const py::tuple& vf, const std::string& what) {
 void bind_mesh_morph(py::module_& m) {
   py::class_<MeshPiece>(m, "MeshPiece", "One mesh of a 3D growth morph: fixed faces, moving vertices.")
       .def_property_readonly("faces", [](const MeshPiece& p) { return from_triangles(p.faces()); })
+      .def_property_readonly("source_faces", [](const MeshPiece& p) {
+        return py::array_t<std::int32_t>(py::ssize_t(p.source_faces().size()), p.source_faces().data());
+      }, "(F,) the input face each face lies in (A's for piece 0, B's for piece 1); -1 after remeshing.")
       .def_property_readonly("visible", [](const MeshPiece& p) { return py::make_tuple(p.visible_from(), p.visible_to()); })
       .def_property_readonly("vertex_count", &MeshPiece::vertex_count)
       .def_property_readonly("topological_distance", [](const MeshPiece& p) {

@@ -262,8 +262,11 @@ std::shared_ptr<PieceTracks> halfway_piece(const TriangleMesh& m, const std::vec
 
 }  // namespace
 
-MeshPiece::MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceTracks> tracks)
-    : faces_(std::move(faces)), t0_(t0), t1_(t1), tracks_(std::move(tracks)) {}
+MeshPiece::MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceTracks> tracks,
+                     std::vector<int> source_faces)
+    : faces_(std::move(faces)), source_faces_(std::move(source_faces)), t0_(t0), t1_(t1), tracks_(std::move(tracks)) {
+  if (source_faces_.empty()) source_faces_.assign(faces_.size(), -1);
+}
 
 std::size_t MeshPiece::vertex_count() const { return tracks_->pos.size(); }
 
@@ -321,14 +324,14 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
     std::vector<Vec3> partner_a, partner_b;
     std::vector<char> moves_a, moves_b;
     projection_partners(cp, partner_a, partner_b, moves_a, moves_b);
-    out.pieces.emplace_back(cp.A.faces, 0.0, 0.5, halfway_piece(cp.A, partner_a, moves_a, false, 0.0, 0.5));
-    out.pieces.emplace_back(cp.B.faces, 0.5, 1.0, halfway_piece(cp.B, partner_b, moves_b, true, 0.5, 1.0));
+    out.pieces.emplace_back(cp.A.faces, 0.0, 0.5, halfway_piece(cp.A, partner_a, moves_a, false, 0.0, 0.5), cp.origin_a);
+    out.pieces.emplace_back(cp.B.faces, 0.5, 1.0, halfway_piece(cp.B, partner_b, moves_b, true, 0.5, 1.0), cp.origin_b);
   } else {
     auto a = perimeter_piece(cp.A, cp.chain_a, cp.side_a, cp.B, false, 0.0, 0.5);
     progress(0.8, 1.0)(0.5);
     auto b = perimeter_piece(cp.B, cp.chain_b, cp.side_b, cp.A, true, 0.5, 1.0);
-    out.pieces.emplace_back(cp.A.faces, 0.0, 0.5, a);
-    out.pieces.emplace_back(cp.B.faces, 0.5, 1.0, b);
+    out.pieces.emplace_back(cp.A.faces, 0.0, 0.5, a, cp.origin_a);
+    out.pieces.emplace_back(cp.B.faces, 0.5, 1.0, b, cp.origin_b);
   }
   lap("paths");
   if (options.progress) options.progress(1.0);

@@ -53,8 +53,12 @@ class PieceTracks;  // detail
 /// One visible mesh of the morph: fixed faces, moving vertices, a visibility interval.
 class MeshPiece {
  public:
-  MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceTracks> tracks);
+  MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceTracks> tracks,
+            std::vector<int> source_faces = {});
   const std::vector<Tri>& faces() const { return faces_; }
+  /// Per face, the face of the piece's input (A for piece 0, B for piece 1) that it lies in, so
+  /// that materials and UVs carry over; -1 where that is unknown (after remeshing).
+  const std::vector<int>& source_faces() const { return source_faces_; }
   double visible_from() const { return t0_; }
   double visible_to() const { return t1_; }
   std::size_t vertex_count() const;
@@ -68,6 +72,7 @@ class MeshPiece {
 
  private:
   std::vector<Tri> faces_;
+  std::vector<int> source_faces_;
   double t0_, t1_;
   std::shared_ptr<const PieceTracks> tracks_;
 };

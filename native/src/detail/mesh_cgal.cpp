@@ -93,8 +93,19 @@ TriangleMesh to_soup(const Mesh& mesh) {
   return out;
 }
 
-struct ProgressVisitor : PMP::Corefinement::Default_visitor<Mesh> {
+// Each mesh's "f:origin" face property names the input face a face lies in. Corefinement
+// splits faces; their pieces inherit it (CGAL copies the visitor, so it keeps no pointers to
+// either mesh's maps).
+constexpr const char* kOrigin = "f:origin";
+
+struct CorefineVisitor : PMP::Corefinement::Default_visitor<Mesh> {
   const std::function<void(double)>* progress = nullptr;
+  int splitting = -1;  // the origin of the face being split
+  void before_subface_creations(face_descriptor f, Mesh& tm) { splitting = origin_map(tm)[f]; }
+  void after_subface_created(face_descriptor f, Mesh& tm) { origin_map(tm)[f] = splitting; }
+  static Mesh::Property_map<face_descriptor, int> origin_map(Mesh& tm) {
+    return tm.add_property_map<face_descriptor, int>(kOrigin, -1).first;
+  }
   mutable std::size_t faces_total = 1, faces_done = 0;
   void report(double f) const {
     if (progress && *progress) (*progress)(std::clamp(f, 0.0, 1.0));
@@ -236,6 +247,9 @@ Mesh prepare(const TriangleMesh& input, const std::string& which, double edge_le
     PMP::reverse_face_orientations(mesh);
     repairs.push_back(which + " mesh: flipped its faces to point outward");
   }
+  // Faces were added in the soup's order, which is the input's (validation removes none).
+  auto origin = mesh.add_property_map<face_descriptor, int>(kOrigin, -1).first;
+  for (auto f : mesh.faces()) origin[f] = edge_length > 0 ? -1 : int(f.idx());
   if (edge_length > 0) {
     PMP::isotropic_remeshing(faces(mesh), edge_length, mesh, CGAL::parameters::number_of_iterations(3));
     mesh.collect_garbage();
@@ -266,7 +280,7 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
   if (progress) progress(0.1);
   auto ecm_a = a.add_property_map<edge_descriptor, bool>("e:chain", false).first;
   auto ecm_b = b.add_property_map<edge_descriptor, bool>("e:chain", false).first;
-  ProgressVisitor visitor;
+  CorefineVisitor visitor;
   visitor.progress = &progress;
   // Preconditions (closed, manifold, outward, no self-intersection) hold: prepared_mesh.
   StageTimer timer;
@@ -289,6 +303,15 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
   out.chain_b = chains(b, ecm_b);
   out.A = to_soup(a);
   out.B = to_soup(b);
+  auto origins = [](Mesh& m) {
+    const auto map = CorefineVisitor::origin_map(m);
+    std::vector<int> origin;
+    origin.reserve(m.number_of_faces());
+    for (auto f : m.faces()) origin.push_back(map[f]);
+    return origin;
+  };
+  out.origin_a = origins(a);
+  out.origin_b = origins(b);
   timer.report("  corefine alone %.3f s, classify and copy %.3f s\n", corefine_seconds, timer.lap());
   if (progress) progress(1.0);
   return out;

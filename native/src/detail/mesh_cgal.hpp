@@ -24,6 +24,7 @@ struct CorefinedPair {
   std::vector<char> chain_a, chain_b;  ///< per vertex: lies on an intersection edge
   std::vector<FaceSide> side_a, side_b;  ///< per face: inside / outside the other mesh
   std::vector<int> patch_a, patch_b;     ///< per face: surface patch between chains
+  std::vector<int> origin_a, origin_b;   ///< per face: the input face it lies in (-1 if remeshed)
 };
 
 /// Validates and repairs A and B (as prepared_mesh does, on two threads), corefines them and
