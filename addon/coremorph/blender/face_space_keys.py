@@ -22,6 +22,7 @@ import numpy as np
 import bpy
 
 from .. import face_space
+from . import drivers
 
 MAX_LIVE_TEXTURES = 32
 TEXTURE_SIZE = 512
@@ -47,20 +48,7 @@ def _delta_image(name, delta_linear):
 
 def _drive_with_key(socket_owner, path, key, block_name, expression=None):
     """Drives socket_owner.path from key_blocks[block_name].value (or an expression of it, v)."""
-    fc = socket_owner.driver_add(path)
-    drv = fc.driver
-    var = drv.variables.new()
-    var.name = "v"
-    var.type = "SINGLE_PROP"
-    var.targets[0].id_type = "KEY"
-    var.targets[0].id = key
-    var.targets[0].data_path = f'key_blocks["{block_name}"].value'
-    if expression:
-        drv.type = "SCRIPTED"
-        drv.expression = expression
-    else:
-        drv.type = "SUM"
-    return fc
+    return drivers.drive(socket_owner, path, key, f'key_blocks["{block_name}"].value', expression)
 
 
 class LiveTexture:
