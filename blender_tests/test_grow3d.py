@@ -47,7 +47,7 @@ def test_pieces_show_a_at_the_start_and_b_at_the_end_in_world_space(method):
     tgt = mesh_object("Horned", b_mesh, tf)
     select(src, tgt)
     assert bpy.ops.coremorph.grow(method=method) == {"FINISHED"}
-    pieces = sorted((o for o in bpy.data.objects if o.name.startswith("Head→Horned")), key=lambda o: o.name)
+    pieces = sorted((o for o in bpy.data.objects if o.name.startswith("Head→Horned") and o.type == "MESH"), key=lambda o: o.name)
     assert len(pieces) == 2
     morph = coremorph.morph_meshes(world(a_mesh, tf), world(b_mesh, tf), method=method)
     # frame_start: piece 0 shows A exactly; frame_end: piece 1 shows B; the other is hidden
@@ -122,11 +122,12 @@ def test_a_cancelled_morph_leaves_the_file_unchanged():
     background has no event loop. Nothing is baked, and the file is as it was."""
     from types import SimpleNamespace
 
+    from coremorph.blender import solids
     from coremorph.blender.operators_grow import Grow3DJob
 
-    meshes = (primitives.uv_sphere(1.0, rings=120, segments=240),
-              primitives.uv_sphere(1.0, center=(0.8, 0.1, 0.0), rings=120, segments=240))
-    a, b = mesh_object("A", meshes[0]), mesh_object("B", meshes[1])  # at the origin: world = local
+    a = mesh_object("A", primitives.uv_sphere(1.0, rings=120, segments=240))
+    b = mesh_object("B", primitives.uv_sphere(1.0, center=(0.8, 0.1, 0.0), rings=120, segments=240))
+    meshes = solids.solid_inputs(a, b, bpy.context.evaluated_depsgraph_get())
     options = SimpleNamespace(method="perimeter", interpolation="linear", spacing=0.0, shape_keys=4)
     before = file_digest()
     job = Grow3DJob(options, a, b, meshes, 1, 24)
@@ -153,7 +154,7 @@ def test_voxel_repair_makes_a_self_intersecting_scan_usable_and_leaves_the_input
     with pytest.raises(RuntimeError, match="self-intersects"):
         bpy.ops.coremorph.grow()
     assert bpy.ops.coremorph.grow(repair_voxel_size=0.1) == {"FINISHED"}
-    pieces = [o for o in bpy.data.objects if o.name.startswith("Twin→Ball")]
+    pieces = [o for o in bpy.data.objects if o.name.startswith("Twin→Ball") and o.type == "MESH"]
     assert len(pieces) == 2
     assert len(bpy.data.meshes) == meshes_before + 2  # the two pieces; the repair copies are gone
     for o in (src, tgt):

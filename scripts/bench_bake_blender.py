@@ -1,5 +1,5 @@
 """Run by `scripts/bench.py grow3d` in background Blender: the time to write a 3D morph into
-Blender (objects, 16 shape keys per piece, keyframes) for about 200,000 vertices in all."""
+Blender (objects, 16 shape keys per piece, their Growth drivers) for about 200,000 vertices in all."""
 
 import os
 import sys
@@ -25,6 +25,6 @@ for _ in range(3):
     objs = bake.bake_mesh_morph("bench", morph, 32, 1, 33, bpy.context.scene.collection)
     best = min(best, time.perf_counter() - t0)
     keys = [len(o.data.shape_keys.key_blocks) - 1 for o in objs]
-    for o in objs:
+    for o in objs + [objs[0].parent]:  # the pieces, then the empty that holds their growth
         bake.remove_object(o)
 print(f"BAKE vertices={vertices} keys_per_piece={keys} seconds={best:.3f}")

@@ -1,12 +1,11 @@
-"""Writes growth morphs into Blender: new objects with shape keys and keyframes.
+"""Writes growth morphs into Blender: new objects with shape keys, driven by one Growth property.
 
-Shape keys: Basis is the first sampled frame; key i is the frame at time t_i. Key i is keyed
-0 → 1 → 0 at the scene frames of t_{i-1}, t_i, t_{i+1} with linear interpolation, so that
-between two keys the shape blends linearly from one sampled frame to the next. At the first
-frame every key is 0 (the Basis); at the last the last key is 1.
+Shape keys: Basis is the first sampled frame; key i is the frame at time t_i. Each key's value
+is driven by the result's `growth` (see growth.py), which is keyed linearly over the frame
+range, so that between two keys the shape blends linearly from one sampled frame to the next.
 
-3D pieces are shown only during their time interval: hide_viewport and hide_render are keyed
-with constant interpolation.
+A 3D morph's pieces are children of an empty that holds `growth`; each piece is shown only
+during its time interval.
 """
 
 from __future__ import annotations
@@ -15,59 +14,29 @@ import numpy as np
 
 import bpy
 
-from . import compat
+from . import growth
+from . import looks as looks_
 from .mesh_data import new_mesh
 
 
-def scene_frames(frame_start: int, frame_end: int, times) -> np.ndarray:
-    """Scene frames of morph times in [0, 1]."""
-    return frame_start + (frame_end - frame_start) * np.asarray(times, float)
-
-
-def write_value_keys(key, names, frames) -> None:
-    """Keys key_blocks[names[i]].value as a 0→1→0 hat over frames[i], frames[i+1], frames[i+2]."""
-    n = len(names)
-    for i, name in enumerate(names):
-        fc = compat.ensure_fcurve(key, f'key_blocks["{name}"].value', action_name=f"{key.name}Action")
-        pts = [(frames[i], 0.0), (frames[i + 1], 1.0)]
-        if i + 1 < n:
-            pts.append((frames[i + 2], 0.0))
-        fc.keyframe_points.add(len(pts))
-        fc.keyframe_points.foreach_set("co", np.array(pts, float).reshape(-1))
-        for kp in fc.keyframe_points:  # at most three per key: not a per-vertex loop
-            kp.interpolation = "LINEAR"
-        fc.extrapolation = "CONSTANT"
-        fc.update()
-
-
-def write_visibility_keys(obj, frame_show: float, frame_hide: float, frame_start: float, frame_end: float) -> None:
-    """Shows obj from frame_show to frame_hide (inclusive), hidden elsewhere in the range."""
-    for path in ("hide_viewport", "hide_render"):
-        fc = compat.ensure_fcurve(obj, path, action_name=f"{obj.name}Visibility")
-        pts = []
-        if frame_show > frame_start:
-            pts += [(frame_start, 1.0), (frame_show, 0.0)]
-        else:
-            pts += [(frame_start, 0.0)]
-        if frame_hide < frame_end:
-            pts += [(min(frame_hide + 1, frame_end), 1.0)]
-        fc.keyframe_points.add(len(pts))
-        fc.keyframe_points.foreach_set("co", np.array(pts, float).reshape(-1))
-        for kp in fc.keyframe_points:
-            kp.interpolation = "CONSTANT"
-        fc.update()
-
-
-def _animate(obj, frames3d: np.ndarray, frames: np.ndarray) -> None:
-    obj.shape_key_add(name="Basis", from_mix=False)
+def _animate(obj, frames3d: np.ndarray, times: np.ndarray, holder, rest=None) -> None:
+    """Shape keys for frames3d (T,K,3) at times (T,), driven by holder's growth. Basis is the
+    first frame, or `rest` (K,3) when given: then every frame gets a key."""
+    times = np.asarray(times, float)
+    if rest is None:
+        obj.shape_key_add(name="Basis", from_mix=False)
+        keyed, key_times, basis_time = frames3d[1:], times[1:], times[0]
+    else:
+        obj.shape_key_add(name="Basis", from_mix=False).data.foreach_set("co", np.asarray(rest, np.float64).reshape(-1))
+        keyed, key_times, basis_time = frames3d, times, None
     names = []
-    for k, co in enumerate(frames3d[1:], 1):
+    for k, co in enumerate(keyed, 1):
         kb = obj.shape_key_add(name=f"grow {k:03d}", from_mix=False)
         kb.data.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
         names.append(kb.name)
     key = obj.data.shape_keys
     key.use_relative = True
-    write_value_keys(key, names, frames)
+    growth.drive_frame_keys(key, names, key_times, holder, basis_time)
 
 
 def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame_start: int,
@@ -78,7 +47,8 @@ def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame
     try:
         if material is not None:
             mesh.materials.append(material)
-        _animate(obj, frames3d, scene_frames(frame_start, frame_end, times))
+        growth.add(obj, frame_start, frame_end)
+        _animate(obj, frames3d, times, obj)
         collection.objects.link(obj)
     except Exception:
         remove_object(obj)
@@ -87,34 +57,48 @@ def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame
 
 
 def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_end: int, collection,
-                    material=None, progress=None):
-    """One object per piece of a 3D morph, with shape keys, value and visibility keyframes."""
-    objects = []
+                    looks=(), progress=None):
+    """One object per piece of a 3D morph, with driven shape keys and visibility, parented to
+    an empty named `name` that holds their growth. looks[i], if given, is the Looks of piece
+    i's input (A, then B): its materials and UVs carry over. Returns the pieces.
+
+    Each piece's Basis is its rest shape, its input (A for piece 0, B for piece 1), so that
+    generated texture coordinates come from the whole shape, not a collapsed frame."""
+    holder = bpy.data.objects.new(name, None)
+    objects = [holder]
     try:
+        holder.empty_display_size = 0.25 * _extent(morph)
+        growth.add(holder, frame_start, frame_end)
+        collection.objects.link(holder)
         for index, piece in enumerate(morph.pieces):
             t0, t1 = piece.visible
             count = max(1, int(round(key_count * (t1 - t0))))
             times = np.linspace(t0, t1, count + 1)
             frames3d = piece.sample(times)
-            mesh = new_mesh(f"{name} {index}", frames3d[0], piece.faces)
+            rest = piece.at(0.0 if index == 0 else 1.0)  # clamped into its interval: A, or B
+            mesh = new_mesh(f"{name} {index}", rest, piece.faces)
             mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
+            if index < len(looks) and looks[index] is not None:
+                looks_.apply(mesh, looks[index], piece.faces, piece.source_faces, rest)
             obj = bpy.data.objects.new(f"{name} {index}", mesh)
             objects.append(obj)
-            if material is not None:
-                mesh.materials.append(material)
-            frames = scene_frames(frame_start, frame_end, times)
-            _animate(obj, frames3d, frames)
-            if (t0, t1) != (0.0, 1.0):
-                write_visibility_keys(obj, frames[0], frames[-1], frame_start, frame_end)
-            obj["coremorph_visible"] = [t0, t1]
+            obj.parent = holder  # both at the identity: the piece's world space is unchanged
+            same_as_first = np.array_equal(rest, frames3d[0])
+            _animate(obj, frames3d, times, holder, rest=None if same_as_first else rest)
+            growth.drive_visibility(obj, t0, t1, holder)
             collection.objects.link(obj)
             if progress:
                 progress((index + 1) / len(morph.pieces))
     except Exception:
-        for obj in objects:
+        for obj in reversed(objects):
             remove_object(obj)
         raise
-    return objects
+    return objects[1:]
+
+
+def _extent(morph) -> float:
+    ends = np.vstack([p.at(p.visible[1]) for p in morph.pieces])
+    return float(np.linalg.norm(ends.max(axis=0) - ends.min(axis=0))) or 1.0
 
 
 def remove_object(obj) -> None:

@@ -16,13 +16,29 @@ def ensure_action(id_data, name: str):
     return ad.action
 
 
-def ensure_fcurve(id_data, data_path: str, action_name: str):
-    """An F-curve for `data_path` on `id_data`'s action."""
+def ensure_fcurve(id_data, data_path: str, action_name: str, index: int = 0):
+    """An F-curve for `data_path` (component `index`) on `id_data`'s action."""
     action = ensure_action(id_data, action_name)
     if hasattr(action, "fcurve_ensure_for_datablock"):  # Blender 4.4+
-        return action.fcurve_ensure_for_datablock(id_data, data_path)
-    fc = action.fcurves.find(data_path)
-    return fc if fc is not None else action.fcurves.new(data_path)
+        return action.fcurve_ensure_for_datablock(id_data, data_path, index=index)
+    fc = action.fcurves.find(data_path, index=index)
+    return fc if fc is not None else action.fcurves.new(data_path, index=index)
+
+
+def find_fcurve(action, id_data, data_path: str, index: int = 0):
+    """The F-curve animating id_data.data_path in `action`, or None."""
+    if hasattr(action, "fcurves"):  # up to Blender 4.x
+        return action.fcurves.find(data_path, index=index)
+    from bpy_extras import anim_utils  # Blender 5.0+: F-curves live in the slot's channel bag
+
+    bag = anim_utils.action_get_channelbag_for_slot(action, id_data.animation_data.action_slot)
+    return bag.fcurves.find(data_path, index=index) if bag is not None else None
+
+
+def set_property_range(id_data, name: str, low: float, high: float, description: str) -> None:
+    """The slider range and tooltip of custom property id_data[name] (Blender 3.0+ API)."""
+    ui = id_data.id_properties_ui(name)
+    ui.update(min=low, max=high, soft_min=low, soft_max=high, description=description)
 
 
 def object_menu():

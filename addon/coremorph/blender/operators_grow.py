@@ -11,7 +11,7 @@ import bpy
 from .. import morph
 from ..jobs import Cancelled, NativeJob
 from .operator_base import ReportingOperator, active_object, selected_objects
-from . import bake, properties, shapes2d, solids
+from . import bake, growth, properties, shapes2d, solids
 from .recovery import recovery_copy
 
 AUTO_KEY_LIMIT = 120
@@ -80,8 +80,9 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         wm.progress_update(80)
         # Nothing in the file has changed so far: a failure above leaves the scene as it was.
         collection = target.users_collection[0] if target.users_collection else context.scene.collection
+        # The source's look, or the target's when the source has none.
         obj = bake.bake_polygon_morph(f"{source.name}→{target.name}", frames3d, times, frame_start,
-                                      frame_end, collection, material=target.active_material)
+                                      frame_end, collection, material=source.active_material or target.active_material)
         obj["coremorph_method"] = method
         self._finish(context, source, target, [obj])
         for w in warnings:
@@ -164,7 +165,10 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
             o.select_set(False)
         for obj in objects:
             obj.select_set(True)
-        context.view_layer.objects.active = objects[-1]
+        # Active: the object with the Growth slider (a 3D morph's empty, parent of its pieces).
+        holder = growth.holder_of(objects[-1]) or objects[-1]
+        holder.select_set(True)
+        context.view_layer.objects.active = holder
 
 
 class Grow3DJob:
@@ -179,7 +183,8 @@ class Grow3DJob:
         self.source, self.target = source, target
         self.method, self.keys_setting = method, options.shape_keys
         self.frame_start, self.frame_end = frame_start, frame_end
-        self.job = NativeJob(morph.morph_meshes, meshes[0], meshes[1], method=method,
+        self.looks = [m.looks for m in meshes]
+        self.job = NativeJob(morph.morph_meshes, meshes[0].mesh, meshes[1].mesh, method=method,
                              interpolation=options.interpolation,
                              edge_length=options.spacing if options.spacing > 0 else None)
 
@@ -189,12 +194,34 @@ class Grow3DJob:
         keys = self.keys_setting or min(self.frame_end - self.frame_start, AUTO_KEY_LIMIT)
         target = self.target
         collection = target.users_collection[0] if target.users_collection else context.scene.collection
+        # Piece 0 shows A, piece 1 shows B: each keeps its input's materials and UVs.
         objects = bake.bake_mesh_morph(f"{self.source.name}→{target.name}", result, keys, self.frame_start,
-                                       self.frame_end, collection, material=target.active_material,
-                                       progress=progress)
+                                       self.frame_end, collection, looks=self.looks, progress=progress)
         for obj in objects:
             obj["coremorph_method"] = self.method
         return objects, result
+
+
+class COREMORPH_OT_bake_growth(ReportingOperator, bpy.types.Operator):
+    """Replace the Growth drivers of the active morph result by keyframes on every frame, for exporters that ignore drivers (glTF, USD, Alembic)"""
+
+    bl_idname = "coremorph.bake_growth"
+    bl_label = "Bake Growth to Keyframes"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = active_object(context)
+        holder = growth.holder_of(obj) if obj is not None else None
+        return holder is not None and not holder.get(growth.BAKED)
+
+    def _run(self, context, wm):
+        holder = growth.holder_of(active_object(context))
+        result = [holder] + [o for o in holder.children if growth.INTERVAL in o.keys()]
+        scene = context.scene
+        growth.bake(holder, result, scene.frame_start, scene.frame_end)
+        self.report({"INFO"}, f"{holder.name}: growth baked to keyframes on frames {scene.frame_start}–{scene.frame_end}")
+        return {"FINISHED"}
 
 
 def menu_entry(self, context):
@@ -202,4 +229,4 @@ def menu_entry(self, context):
     self.layout.operator(COREMORPH_OT_grow.bl_idname, icon="MOD_SIMPLEDEFORM")
 
 
-CLASSES = (COREMORPH_OT_grow,)
+CLASSES = (COREMORPH_OT_grow, COREMORPH_OT_bake_growth)

@@ -2,8 +2,8 @@
 
 import bpy
 
-from . import properties
-from .operators_grow import COREMORPH_OT_grow
+from . import growth, properties
+from .operators_grow import COREMORPH_OT_bake_growth, COREMORPH_OT_grow
 
 
 class COREMORPH_PT_grow(bpy.types.Panel):
@@ -33,6 +33,30 @@ class COREMORPH_PT_grow(bpy.types.Panel):
         col.prop(settings, "hide_inputs")
         op = col.operator(COREMORPH_OT_grow.bl_idname, icon="MOD_SIMPLEDEFORM")
         properties.copy_grow_options(settings, op)
+
+
+class COREMORPH_PT_growth(bpy.types.Panel):
+    """The active morph result's Growth: one value to animate, ease or hold."""
+
+    bl_label = "Growth"
+    bl_idname = "COREMORPH_PT_growth"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "coremorph"
+
+    @classmethod
+    def poll(cls, context):
+        obj = getattr(context, "active_object", None)
+        return obj is not None and growth.holder_of(obj) is not None
+
+    def draw(self, context):
+        holder = growth.holder_of(context.active_object)
+        col = self.layout.column()
+        col.prop(holder, growth.PATH, text="Growth", slider=True)
+        if holder.get(growth.BAKED):
+            col.label(text="Baked to keyframes", icon="KEYFRAME")
+        else:
+            col.operator(COREMORPH_OT_bake_growth.bl_idname, icon="KEYFRAME")
 
 
 class COREMORPH_PT_faces(bpy.types.Panel):
@@ -76,4 +100,4 @@ class COREMORPH_PT_faces(bpy.types.Panel):
                 box.prop(kb, "value", text=kb.name[7:], slider=True)
 
 
-CLASSES = (COREMORPH_PT_grow, COREMORPH_PT_faces)
+CLASSES = (COREMORPH_PT_grow, COREMORPH_PT_growth, COREMORPH_PT_faces)

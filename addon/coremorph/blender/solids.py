@@ -2,12 +2,27 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
+from . import looks as looks_
 
-def world_triangles(obj, depsgraph):
-    """(vertices (V,3) world space, triangles (F,3)) of the evaluated object, or None if it is
-    not a mesh with faces."""
+
+class Solid(NamedTuple):
+    """A morph input: its world-space triangles, and the looks that its pieces carry over."""
+
+    vertices: np.ndarray  # (V,3)
+    triangles: np.ndarray  # (F,3)
+    looks: looks_.Looks
+
+    @property
+    def mesh(self):
+        return self.vertices, self.triangles
+
+
+def evaluated_solid(obj, depsgraph):
+    """The evaluated object as a Solid, or None if it is not a mesh with faces."""
     if obj.type != "MESH":
         return None
     evaluated = obj.evaluated_get(depsgraph)
@@ -20,19 +35,27 @@ def world_triangles(obj, depsgraph):
         mesh.vertices.foreach_get("co", co)
         tris = np.empty(len(mesh.loop_triangles) * 3, np.int64)
         mesh.loop_triangles.foreach_get("vertices", tris)
+        m = np.array(obj.matrix_world)
+        world = co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
+        tris = tris.reshape(-1, 3)
+        return Solid(world, tris, looks_.read(obj, mesh, world, tris))
     finally:
         evaluated.to_mesh_clear()
-    m = np.array(obj.matrix_world)
-    world = co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
-    return world, tris.reshape(-1, 3)
+
+
+def world_triangles(obj, depsgraph):
+    """(vertices (V,3) world space, triangles (F,3)) of the evaluated object, or None if it is
+    not a mesh with faces."""
+    solid = evaluated_solid(obj, depsgraph)
+    return solid.mesh if solid is not None else None
 
 
 def solid_inputs(source, target, depsgraph):
-    """Both inputs as triangle meshes when both are meshes and one of them is a solid (not
-    flat), else None: then they are flat shapes for the 2D morph. Closedness is checked natively."""
+    """Both inputs as Solids when both are meshes and one of them is a solid (not flat), else
+    None: then they are flat shapes for the 2D morph. Closedness is checked natively."""
     from .. import outline
 
-    meshes = [world_triangles(o, depsgraph) for o in (source, target)]
+    meshes = [evaluated_solid(o, depsgraph) for o in (source, target)]
     if any(m is None for m in meshes):
         return None
 
@@ -45,14 +68,14 @@ def solid_inputs(source, target, depsgraph):
     return meshes
 
 
-def voxel_remeshed(mesh, voxel_size, depsgraph_owner):
+def voxel_remeshed(solid: Solid, voxel_size, depsgraph_owner) -> Solid:
     """The repair path for self-intersecting (or open, or non-manifold) inputs: Blender's voxel
     remesh of a temporary copy, whose surface is closed, manifold and free of self-intersections.
-    mesh: (vertices (V,3) world space, triangles (F,3)). The temporary datablocks are removed
-    again, whatever happens; the inputs are never touched."""
+    It keeps the input's materials, all on the first slot, and no UVs. The temporary datablocks
+    are removed again, whatever happens; the inputs are never touched."""
     import bpy
 
-    v, f = mesh
+    v, f = solid.mesh
     data = bpy.data.meshes.new("coremorph repair")
     obj = None
     try:
@@ -70,4 +93,4 @@ def voxel_remeshed(mesh, voxel_size, depsgraph_owner):
         bpy.data.meshes.remove(data)
     if out is None or not len(out[1]):
         raise ValueError(f"voxel repair at size {voxel_size} left nothing: use a smaller voxel size")
-    return out
+    return Solid(out[0], out[1], looks_.plain(out[0], out[1], solid.looks.materials))

@@ -1,0 +1,82 @@
+"""Materials and UVs of 3D morph inputs, carried over to the pieces that show them.
+
+Each piece face lies in one face of its input (piece.source_faces, from corefinement). It takes
+that face's material index, and its corners take UVs interpolated in that face at their rest
+positions (A for piece 0, B for piece 1), so unsplit faces keep their UVs exactly.
+"""
+
+from __future__ import annotations
+
+from typing import List, NamedTuple, Optional
+
+import numpy as np
+
+
+class Looks(NamedTuple):
+    """What an input mesh looks like, per triangle of its evaluated world-space triangulation."""
+
+    materials: List  # the object's material slots (entries may be None)
+    material_index: np.ndarray  # (F,) int
+    corner_uvs: Optional[np.ndarray]  # (F,3,2) of the active UV map, or None
+    uv_name: Optional[str]
+    vertices: np.ndarray  # (V,3) world space, the triangles' corners
+    triangles: np.ndarray  # (F,3)
+
+
+def read(obj, mesh, vertices: np.ndarray, triangles: np.ndarray) -> Looks:
+    """The looks of evaluated `mesh` (its loop triangles computed) of object `obj`."""
+    n = len(mesh.loop_triangles)
+    material_index = np.empty(n, np.int32)
+    mesh.loop_triangles.foreach_get("material_index", material_index)
+    uv_layer = mesh.uv_layers.active
+    corner_uvs = None
+    if uv_layer is not None:
+        loops = np.empty(3 * n, np.int64)
+        mesh.loop_triangles.foreach_get("loops", loops)
+        uv = np.empty(2 * len(mesh.loops))
+        uv_layer.data.foreach_get("uv", uv)
+        corner_uvs = uv.reshape(-1, 2)[loops].reshape(n, 3, 2)
+    return Looks([slot.material for slot in obj.material_slots], material_index, corner_uvs,
+                 uv_layer.name if uv_layer is not None else None, vertices, triangles)
+
+
+def plain(vertices: np.ndarray, triangles: np.ndarray, materials=()) -> Looks:
+    """Looks of a mesh without UVs (a voxel-repaired copy): its materials, all on index 0."""
+    return Looks(list(materials), np.zeros(len(triangles), np.int32), None, None, vertices, triangles)
+
+
+def barycentric(points: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """(N,3) barycentric coordinates of points (N,3) in triangles (N,3,3), projected to their planes."""
+    a = corners[:, 0]
+    e1, e2, d = corners[:, 1] - a, corners[:, 2] - a, points - a
+    d11, d12, d22 = (e1 * e1).sum(1), (e1 * e2).sum(1), (e2 * e2).sum(1)
+    p1, p2 = (d * e1).sum(1), (d * e2).sum(1)
+    det = d11 * d22 - d12 * d12
+    det = np.where(det > 0, det, 1.0)  # a degenerate source face: the first corner's UV
+    v = (d22 * p1 - d12 * p2) / det
+    w = (d11 * p2 - d12 * p1) / det
+    return np.stack([1.0 - v - w, v, w], axis=1)
+
+
+def apply(mesh, looks: Looks, faces: np.ndarray, source_faces: np.ndarray, rest: np.ndarray) -> None:
+    """Gives a piece's new mesh its input's materials, material indices and UVs.
+
+    faces (F,3) and rest (K,3): the piece's triangles and rest positions; source_faces (F,):
+    the input triangle each lies in (-1: unknown, material 0 and UV (0, 0)).
+    """
+    for material in looks.materials:
+        mesh.materials.append(material)
+    known = source_faces >= 0
+    src = np.where(known, source_faces, 0)
+    if looks.materials:
+        index = np.where(known, looks.material_index[src], 0).astype(np.int32)
+        mesh.polygons.foreach_set("material_index", index)
+    if looks.corner_uvs is None:
+        return
+    corners = rest[np.asarray(faces).reshape(-1)]  # (3F,3), in loop order
+    owner = np.repeat(src, 3)
+    weights = barycentric(corners, looks.vertices[looks.triangles[owner]])
+    uv = (weights[:, :, None] * looks.corner_uvs[owner]).sum(axis=1)
+    uv[~np.repeat(known, 3)] = 0.0
+    layer = mesh.uv_layers.new(name=looks.uv_name or "UVMap")
+    layer.data.foreach_set("uv", uv.reshape(-1))

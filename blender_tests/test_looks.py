@@ -1,0 +1,141 @@
+"""3D morph pieces keep their inputs' looks: materials, per-face material indices and UVs."""
+
+import os
+import tempfile
+
+import bpy
+import numpy as np
+
+from helpers import select
+
+START, END = 1, 11
+
+
+def uv_sphere(name, location, material_names):
+    """A UV sphere with its generated UV map; faces above z = location.z use the second material."""
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=24, ring_count=12, radius=1.0, location=location)
+    obj = bpy.context.active_object
+    obj.name = name
+    for m in material_names:
+        obj.data.materials.append(bpy.data.materials.get(m) or bpy.data.materials.new(m))
+    if len(material_names) > 1:
+        for poly in obj.data.polygons:
+            poly.material_index = 1 if poly.center.z > 0 else 0
+    return obj
+
+
+def grown(a, b):
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = START, END
+    select(a, b)
+    assert bpy.ops.coremorph.grow(method="perimeter", shape_keys=4) == {"FINISHED"}
+    return sorted(bpy.context.active_object.children, key=lambda o: o.name)
+
+
+def corner_table(obj):
+    """{rounded corner position: uv} over the triangles of obj's mesh (world space)."""
+    mesh = obj.data
+    mesh.calc_loop_triangles()
+    m = np.array(obj.matrix_world)
+    uv = mesh.uv_layers.active.data
+    out = {}
+    for tri in mesh.loop_triangles:
+        for v, loop in zip(tri.vertices, tri.loops):
+            p = np.array(mesh.vertices[v].co) @ m[:3, :3].T + m[:3, 3]
+            out.setdefault(tuple(np.round(p, 6)), []).append(tuple(uv[loop].uv))
+    return out
+
+
+def test_pieces_carry_their_inputs_materials_and_face_material_indices():
+    a = uv_sphere("A", (0, 0, 0), ["a low", "a high"])
+    b = uv_sphere("B", (0.9, 0, 0), ["b"])
+    pieces = grown(a, b)
+    assert [m.name for m in pieces[0].data.materials] == ["a low", "a high"]
+    assert [m.name for m in pieces[1].data.materials] == ["b"]
+    # A face of piece 0 lies in one face of A: it takes that face's material index.
+    rest = pieces[0].data.shape_keys.key_blocks["Basis"].data
+    index = np.array([p.material_index for p in pieces[0].data.polygons])
+    centre_z = np.array([np.mean([rest[v].co.z for v in p.vertices]) for p in pieces[0].data.polygons])
+    away = np.abs(centre_z) > 0.05  # clear of the equator, where A's two materials meet
+    assert set(index[away & (centre_z > 0)]) == {1} and set(index[away & (centre_z < 0)]) == {0}
+
+
+def test_unsplit_faces_keep_their_uvs_and_split_faces_interpolate_them():
+    a = uv_sphere("A", (0, 0, 0), ["a"])
+    b = uv_sphere("B", (0.9, 0, 0.1), ["b"])
+    table = corner_table(a)
+    pieces = grown(a, b)
+    piece = pieces[0]
+    assert piece.data.uv_layers.active is not None and piece.data.uv_layers.active.name == a.data.uv_layers.active.name
+    rest = piece.data.shape_keys.key_blocks["Basis"].data
+    uv = piece.data.uv_layers.active.data
+    matched = 0
+    for poly in piece.data.polygons:
+        for v, loop in zip(poly.vertices, poly.loop_indices):
+            key = tuple(np.round(np.array(rest[v].co), 6))
+            if key in table:  # an original corner: its UV is one of that corner's own
+                matched += 1
+                got = np.array(uv[loop].uv)
+                assert min(np.abs(got - np.array(c)).max() for c in table[key]) < 1e-6
+    assert matched > 0.5 * 3 * len(piece.data.polygons)
+    # corners made by corefinement lie inside A's faces: their UVs lie inside A's UV range
+    all_uv = np.array([tuple(d.uv) for d in uv])
+    assert all_uv.min() >= -1e-9 and all_uv.max() <= 1 + 1e-9
+
+
+def solid_colour_material(name, rgb):
+    """An emission material whose colour comes through the UV map from a one-colour image."""
+    image = bpy.data.images.new(name, 8, 8)
+    image.pixels.foreach_set(np.tile([*rgb, 1.0], 64).astype(np.float32))
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    nodes.clear()
+    tex = nodes.new("ShaderNodeTexImage")
+    tex.image = image
+    uv = nodes.new("ShaderNodeUVMap")
+    emit = nodes.new("ShaderNodeEmission")
+    out = nodes.new("ShaderNodeOutputMaterial")
+    links.new(uv.outputs["UV"], tex.inputs["Vector"])
+    links.new(tex.outputs["Color"], emit.inputs["Color"])
+    links.new(emit.outputs["Emission"], out.inputs["Surface"])
+    return mat
+
+
+def mean_render_colour(frame, path):
+    scene = bpy.context.scene
+    scene.frame_set(frame)
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    img = bpy.data.images.load(path)
+    px = np.array(img.pixels[:], np.float32).reshape(-1, 4)
+    bpy.data.images.remove(img)
+    covered = px[:, 3] > 0.5
+    return px[covered, :3].mean(axis=0)
+
+
+def test_a_render_shows_a_texture_at_the_start_and_b_texture_at_the_end():
+    a = uv_sphere("A", (0, 0, 0), [])
+    b = uv_sphere("B", (0.9, 0, 0), [])
+    a.data.materials.append(solid_colour_material("red", (0.8, 0.05, 0.05)))
+    b.data.materials.append(solid_colour_material("blue", (0.05, 0.05, 0.8)))
+    grown(a, b)
+    scene = bpy.context.scene
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = 4
+    scene.cycles.use_denoising = False
+    scene.render.film_transparent = True
+    scene.render.resolution_x = scene.render.resolution_y = 48
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.image_settings.color_mode = "RGBA"
+    cam = bpy.data.objects.new("cam", bpy.data.cameras.new("cam"))
+    scene.collection.objects.link(cam)
+    cam.location = (0.45, -6, 0)
+    cam.rotation_euler = (np.pi / 2, 0, 0)
+    scene.camera = cam
+    with tempfile.TemporaryDirectory() as tmp:
+        start = mean_render_colour(START, os.path.join(tmp, "start.png"))
+        end = mean_render_colour(END, os.path.join(tmp, "end.png"))
+    assert start[0] > 3 * start[2], start  # A's red
+    assert end[2] > 3 * end[0], end  # B's blue
