@@ -94,19 +94,23 @@ TriangleMesh to_soup(const Mesh& mesh) {
 }
 
 // Each mesh's "f:origin" face property names the input face a face lies in. Corefinement
-// splits faces; their pieces inherit it (CGAL copies the visitor, so it keeps no pointers to
-// either mesh's maps).
+// splits faces; their pieces inherit it. CGAL copies the visitor: it holds the two meshes'
+// property handles, which stay valid while the meshes live.
 constexpr const char* kOrigin = "f:origin";
+using OriginMap = Mesh::Property_map<face_descriptor, int>;
+
+OriginMap origin_map(Mesh& m) { return m.add_property_map<face_descriptor, int>(kOrigin, -1).first; }
 
 struct CorefineVisitor : PMP::Corefinement::Default_visitor<Mesh> {
+  CorefineVisitor(Mesh& a, Mesh& b) : mesh_a(&a), origin_a(origin_map(a)), origin_b(origin_map(b)) {}
   const std::function<void(double)>* progress = nullptr;
-  int splitting = -1;  // the origin of the face being split
-  void before_subface_creations(face_descriptor f, Mesh& tm) { splitting = origin_map(tm)[f]; }
-  void after_subface_created(face_descriptor f, Mesh& tm) { origin_map(tm)[f] = splitting; }
-  static Mesh::Property_map<face_descriptor, int> origin_map(Mesh& tm) {
-    return tm.add_property_map<face_descriptor, int>(kOrigin, -1).first;
-  }
   mutable std::size_t faces_total = 1, faces_done = 0;
+  const Mesh* mesh_a;
+  OriginMap origin_a, origin_b;
+  int splitting = -1;  // the origin of the face being split
+  OriginMap& origins(const Mesh& tm) { return &tm == mesh_a ? origin_a : origin_b; }
+  void before_subface_creations(face_descriptor f, Mesh& tm) { splitting = origins(tm)[f]; }
+  void after_subface_created(face_descriptor f, Mesh& tm) { origins(tm)[f] = splitting; }
   void report(double f) const {
     if (progress && *progress) (*progress)(std::clamp(f, 0.0, 1.0));
   }
@@ -248,7 +252,7 @@ Mesh prepare(const TriangleMesh& input, const std::string& which, double edge_le
     repairs.push_back(which + " mesh: flipped its faces to point outward");
   }
   // Faces were added in the soup's order, which is the input's (validation removes none).
-  auto origin = mesh.add_property_map<face_descriptor, int>(kOrigin, -1).first;
+  OriginMap origin = origin_map(mesh);
   for (auto f : mesh.faces()) origin[f] = edge_length > 0 ? -1 : int(f.idx());
   if (edge_length > 0) {
     PMP::isotropic_remeshing(faces(mesh), edge_length, mesh, CGAL::parameters::number_of_iterations(3));
@@ -280,7 +284,7 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
   if (progress) progress(0.1);
   auto ecm_a = a.add_property_map<edge_descriptor, bool>("e:chain", false).first;
   auto ecm_b = b.add_property_map<edge_descriptor, bool>("e:chain", false).first;
-  CorefineVisitor visitor;
+  CorefineVisitor visitor(a, b);
   visitor.progress = &progress;
   // Preconditions (closed, manifold, outward, no self-intersection) hold: prepared_mesh.
   StageTimer timer;
@@ -304,7 +308,7 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
   out.A = to_soup(a);
   out.B = to_soup(b);
   auto origins = [](Mesh& m) {
-    const auto map = CorefineVisitor::origin_map(m);
+    const OriginMap map = origin_map(m);
     std::vector<int> origin;
     origin.reserve(m.number_of_faces());
     for (auto f : m.faces()) origin.push_back(map[f]);
