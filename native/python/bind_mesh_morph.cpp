@@ -53,19 +53,12 @@ void bind_mesh_morph(py::module_& m) {
   m.attr("GROWTH_METHODS_3D") = py::tuple(py::cast(methods_3d));
   m.attr("DEFAULT_METHOD_3D") = name(MeshMorphOptions{}.method);
 
-  py::class_<MeshMorphInfo> info(m, "MeshMorphInfo", "What the 3D decomposition found.");
-  info.def_readonly("chain_vertices", &MeshMorphInfo::chain_vertices, "Vertices on intersection chains (A's copy).")
-      .def_readonly("absorbed_parts", &MeshMorphInfo::absorbed_parts, "Surface components of A outside B.")
-      .def_readonly("grown_parts", &MeshMorphInfo::grown_parts, "Surface components of B outside A.")
-      .def_readonly("contained", &MeshMorphInfo::contained, "One mesh contains the other.");
-  add_record_methods(info, [](const MeshMorphInfo& i) {
-    py::dict d;
-    d["chain_vertices"] = i.chain_vertices;
-    d["absorbed_parts"] = i.absorbed_parts;
-    d["grown_parts"] = i.grown_parts;
-    d["contained"] = i.contained;
-    return d;
-  });
+  RecordBinder<MeshMorphInfo>(m, "MeshMorphInfo", "What the 3D decomposition found.")
+      .field("chain_vertices", &MeshMorphInfo::chain_vertices, "Vertices on intersection chains (A's copy).")
+      .field("absorbed_parts", &MeshMorphInfo::absorbed_parts, "Surface components of A outside B.")
+      .field("grown_parts", &MeshMorphInfo::grown_parts, "Surface components of B outside A.")
+      .field("contained", &MeshMorphInfo::contained, "One mesh contains the other.")
+      .done();
 
   py::class_<MeshMorph>(m, "MeshMorph", "A 3D growth morph: pieces, repairs, info.")
       .def_readonly("pieces", &MeshMorph::pieces)

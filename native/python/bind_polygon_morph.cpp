@@ -41,25 +41,15 @@ void bind_polygon_morph(py::module_& m) {
   }, py::arg("points"), py::arg("triangles"), py::arg("resolution") = 512, py::arg("tolerance") = 0.5,
      "Largest outer outline (N, 2), counter-clockwise, of the union of 2D triangles.");
 
-  py::class_<PolygonMorphInfo> info(m, "PolygonMorphInfo", "What the 2D decomposition found.");
-  info.def_readonly("core_components", &PolygonMorphInfo::core_components, "Components of A∩B.")
-      .def_readonly("absorbed_parts", &PolygonMorphInfo::absorbed_parts, "Parts of A outside the core.")
-      .def_readonly("grown_parts", &PolygonMorphInfo::grown_parts, "Parts of B outside the core.")
-      .def_readonly("contained", &PolygonMorphInfo::contained, "One shape contains the other.")
-      .def_readonly("harmonic_fallbacks", &PolygonMorphInfo::harmonic_fallbacks,
-                    "Harmonic parts grown by Projection instead (the sum of the reasons).")
-      .def_property_readonly("harmonic_fallback_reasons", &fallback_reasons,
-                             "Those fallbacks counted by reason name.");
-  add_record_methods(info, [](const PolygonMorphInfo& i) {
-    py::dict d;
-    d["core_components"] = i.core_components;
-    d["absorbed_parts"] = i.absorbed_parts;
-    d["grown_parts"] = i.grown_parts;
-    d["contained"] = i.contained;
-    d["harmonic_fallbacks"] = i.harmonic_fallbacks;
-    d["harmonic_fallback_reasons"] = fallback_reasons(i);
-    return d;
-  });
+  RecordBinder<PolygonMorphInfo>(m, "PolygonMorphInfo", "What the 2D decomposition found.")
+      .field("core_components", &PolygonMorphInfo::core_components, "Components of A∩B.")
+      .field("absorbed_parts", &PolygonMorphInfo::absorbed_parts, "Parts of A outside the core.")
+      .field("grown_parts", &PolygonMorphInfo::grown_parts, "Parts of B outside the core.")
+      .field("contained", &PolygonMorphInfo::contained, "One shape contains the other.")
+      .field("harmonic_fallbacks", &PolygonMorphInfo::harmonic_fallbacks,
+             "Harmonic parts grown by Projection instead (the sum of the reasons).")
+      .computed("harmonic_fallback_reasons", &fallback_reasons, "Those fallbacks counted by reason name.")
+      .done();
 
   py::class_<PolygonMorph>(m, "PolygonMorph", "Vertex paths of a 2D growth morph.")
       .def_property_readonly("vertex_count", &PolygonMorph::vertex_count)

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "array_convert.hpp"
 
@@ -56,27 +57,56 @@ class ProgressBridge {
   std::optional<py::error_already_set> error_;
 };
 
-/// Gives a bound info struct the record behaviour users expect: as_dict(), mapping access by
-/// field name (so scripts written against the earlier dicts keep working) and a repr.
-template <class T, class ToDict>
-void add_record_methods(py::class_<T>& cls, ToDict to_dict) {
-  cls.def("as_dict", to_dict, "The fields as a plain dict (for JSON).")
-      .def("__getitem__", [to_dict](const T& self, const std::string& key) -> py::object {
-        py::dict d = to_dict(self);
-        if (!d.contains(key)) throw py::key_error(key);
-        return d[py::str(key)];
-      })
-      .def("__eq__", [to_dict](const T& a, const T& b) { return to_dict(a).equal(to_dict(b)); })
-      .def("__repr__", [to_dict](const T& self) {
-        std::string out = std::string(py::str(py::type::of<T>().attr("__name__"))) + "(";
-        bool first = true;
-        for (auto item : to_dict(self)) {
-          out += (first ? "" : ", ") + std::string(py::str(item.first)) + "=" + std::string(py::repr(item.second));
-          first = false;
-        }
-        return out + ")";
-      });
-}
+/// Binds a plain info struct as a read-only record: each field() is an attribute, and done()
+/// adds what users expect of a record: as_dict() (for JSON), mapping access by field name (so
+/// scripts written against the earlier dicts keep working), == and a repr.
+template <class T>
+class RecordBinder {
+ public:
+  RecordBinder(py::module_& m, const char* name, const char* doc) : cls_(m, name, doc) {}
+
+  template <class M>
+  RecordBinder& field(const char* name, M T::*member, const char* doc) {
+    cls_.def_readonly(name, member, doc);
+    fields_.emplace_back(name);
+    return *this;
+  }
+  template <class Getter>
+  RecordBinder& computed(const char* name, Getter getter, const char* doc) {
+    cls_.def_property_readonly(name, getter, doc);
+    fields_.emplace_back(name);
+    return *this;
+  }
+  void done() {
+    auto to_dict = [fields = fields_](const py::object& self) {
+      py::dict d;
+      for (const std::string& f : fields) d[py::str(f)] = self.attr(f.c_str());
+      return d;
+    };
+    cls_.def("as_dict", to_dict, "The fields as a plain dict (for JSON).")
+        .def("__getitem__", [to_dict](const py::object& self, const std::string& key) -> py::object {
+          py::dict d = to_dict(self);
+          if (!d.contains(key)) throw py::key_error(key);
+          return d[py::str(key)];
+        })
+        .def("__eq__", [to_dict](const py::object& a, const py::object& b) {
+          return py::isinstance<T>(b) && to_dict(a).equal(to_dict(b));
+        })
+        .def("__repr__", [to_dict](const py::object& self) {
+          std::string out = std::string(py::str(self.get_type().attr("__name__"))) + "(";
+          bool first = true;
+          for (auto item : to_dict(self)) {
+            out += (first ? "" : ", ") + std::string(py::str(item.first)) + "=" + std::string(py::repr(item.second));
+            first = false;
+          }
+          return out + ")";
+        });
+  }
+
+ private:
+  py::class_<T> cls_;
+  std::vector<std::string> fields_;
+};
 
 void bind_polygon_morph(py::module_& m);
 void bind_mesh_morph(py::module_& m);
