@@ -229,3 +229,10 @@ def test_panels_draw_without_errors():
         holder = type("P", (), {"layout": Layout()})()
         cls.draw(holder, bpy.context)
         assert "operator" in holder.layout.calls
+    assert not panels.COREMORPH_PT_growth.poll(bpy.context)  # not a morph result
+    select(src, mesh_polygon("Bar", SQUARE_AND_BAR))
+    assert run_grow(shape_keys=4) == {"FINISHED"}
+    assert panels.COREMORPH_PT_growth.poll(bpy.context)
+    holder = type("P", (), {"layout": Layout()})()
+    panels.COREMORPH_PT_growth.draw(holder, bpy.context)
+    assert holder.layout.calls.count("prop") == 1 and "operator" in holder.layout.calls

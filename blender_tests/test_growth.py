@@ -164,6 +164,17 @@ def test_3d_pieces_keep_their_inputs_materials():
     assert [p.active_material for p in pieces] == [red, blue]
 
 
+def test_a_3d_input_without_material_borrows_the_other_one():
+    blue = bpy.data.materials.new("blue")
+    src = mesh_object("Head", primitives.uv_sphere(rings=10, segments=20))
+    tgt = mesh_object("Horned", primitives.sphere_with_horn(rings=10, segments=20))
+    tgt.data.materials.append(blue)
+    select(src, tgt)
+    assert bpy.ops.coremorph.grow(method="perimeter") == {"FINISHED"}
+    pieces = sorted(bpy.context.active_object.children, key=lambda o: o.name)
+    assert [p.active_material for p in pieces] == [blue, blue]
+
+
 @pytest.mark.parametrize("dimension", [2, 3])
 def test_a_result_removed_on_failure_leaves_no_growth_behind(dimension, monkeypatch):
     from coremorph.blender import bake

@@ -80,3 +80,13 @@ def apply(mesh, looks: Looks, faces: np.ndarray, source_faces: np.ndarray, rest:
     uv[~np.repeat(known, 3)] = 0.0
     layer = mesh.uv_layers.new(name=looks.uv_name or "UVMap")
     layer.data.foreach_set("uv", uv.reshape(-1))
+
+
+def borrow_missing_materials(both: List[Looks]) -> List[Looks]:
+    """Looks of A and B, where an input without materials takes the other's first, as 2D
+    results do: then the swap between pieces shows no change of colour."""
+    out = list(both)
+    for i, j in ((0, 1), (1, 0)):
+        if not both[i].materials and both[j].materials:
+            out[i] = both[i]._replace(materials=[both[j].materials[0]])
+    return out

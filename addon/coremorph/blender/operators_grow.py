@@ -11,7 +11,7 @@ import bpy
 from .. import morph
 from ..jobs import Cancelled, NativeJob
 from .operator_base import ReportingOperator, active_object, selected_objects
-from . import bake, growth, properties, shapes2d, solids
+from . import bake, growth, looks, properties, shapes2d, solids
 from .recovery import recovery_copy
 
 AUTO_KEY_LIMIT = 120
@@ -183,7 +183,7 @@ class Grow3DJob:
         self.source, self.target = source, target
         self.method, self.keys_setting = method, options.shape_keys
         self.frame_start, self.frame_end = frame_start, frame_end
-        self.looks = [m.looks for m in meshes]
+        self.looks = looks.borrow_missing_materials([m.looks for m in meshes])
         self.job = NativeJob(morph.morph_meshes, meshes[0].mesh, meshes[1].mesh, method=method,
                              interpolation=options.interpolation,
                              edge_length=options.spacing if options.spacing > 0 else None)
