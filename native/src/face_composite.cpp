@@ -323,8 +323,19 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
     std::vector<double> lm_depth;
     for (const Vec3& p : ref.landmarks) lm2d.push_back(frame.to2d(p)), lm_depth.push_back(frame.depth(p));
     std::vector<Hit> hits = locate_all(lm2d, lm_depth, super2d, super_depth, S.faces);
-    for (std::size_t k = 0; k < L; ++k)
+    // Landmarks on the face's border (the jaw line) can miss the layout by a hair: they take
+    // its nearest point, within 2 % of the landmarks' extent; beyond that no input covers them.
+    double extent = 0;
+    for (const Vec2& a : lm2d)
+      for (const Vec2& b : lm2d) extent = std::max(extent, std::hypot(a.x - b.x, a.y - b.y));
+    for (std::size_t k = 0; k < L; ++k) {
+      double dist = 0;
+      if (hits[k].tri < 0) {
+        hits[k] = detail::nearest_triangle(lm2d[k], super2d, S.faces, dist);
+        if (dist > 0.02 * extent) hits[k].tri = -1;
+      }
       out.landmarks.push_back(hits[k].tri >= 0 ? lift(hits[k], out.vertices, S.faces) : Vec3{NAN, NAN, NAN});
+    }
   }
   report(0.5);
   if (!opt.texture) return out;

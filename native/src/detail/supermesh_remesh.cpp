@@ -69,6 +69,38 @@ std::vector<Hit> locate_all(const std::vector<Vec2>& queries, const std::vector<
   return out;
 }
 
+Hit nearest_triangle(Vec2 q, const std::vector<Vec2>& pts2d, const std::vector<Tri>& tris, double& distance) {
+  Hit best;
+  distance = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < tris.size(); ++f) {
+    const Vec2 a = pts2d[tris[f][0]], b = pts2d[tris[f][1]], c = pts2d[tris[f][2]];
+    const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (!(std::abs(area) > 0)) continue;
+    // Inside (barycentrics ≥ 0): distance 0; else the nearest point on one of the edges.
+    const double u = ((b.x - q.x) * (c.y - q.y) - (b.y - q.y) * (c.x - q.x)) / area;
+    const double v = ((c.x - q.x) * (a.y - q.y) - (c.y - q.y) * (a.x - q.x)) / area;
+    std::array<double, 3> bary{u, v, 1 - u - v};
+    double d = 0;
+    if (bary[0] < 0 || bary[1] < 0 || bary[2] < 0) {
+      d = std::numeric_limits<double>::infinity();
+      const Vec2 corner[3] = {a, b, c};
+      for (int e = 0; e < 3; ++e) {
+        const Vec2 p = corner[e], r = corner[(e + 1) % 3];
+        const double len2 = (r.x - p.x) * (r.x - p.x) + (r.y - p.y) * (r.y - p.y);
+        const double t = len2 > 0 ? std::clamp(((q.x - p.x) * (r.x - p.x) + (q.y - p.y) * (r.y - p.y)) / len2, 0.0, 1.0) : 0.0;
+        const double dx = p.x + t * (r.x - p.x) - q.x, dy = p.y + t * (r.y - p.y) - q.y;
+        if (const double de = std::sqrt(dx * dx + dy * dy); de < d) {
+          d = de;
+          bary = {0, 0, 0};
+          bary[e] = 1 - t, bary[(e + 1) % 3] = t;
+        }
+      }
+    }
+    if (d < distance) distance = d, best.tri = int(f), best.bary = bary;
+  }
+  return best;
+}
+
 Vec3 lift(const Hit& h, const std::vector<Vec3>& v, const std::vector<Tri>& tris) {
   const Tri& t = tris[h.tri];
   Vec3 p{0, 0, 0};

@@ -20,6 +20,10 @@ struct Hit {
 std::vector<Hit> locate_all(const std::vector<Vec2>& queries, const std::vector<double>& query_depth,
                             const std::vector<Vec2>& pts2d, const std::vector<double>& depth, const std::vector<Tri>& tris);
 
+/// The closest point of the triangles (pts2d, tris) to q, as a hit; `distance` gets its
+/// distance. Brute force, for the few queries locate_all misses (points on a mesh's border).
+Hit nearest_triangle(Vec2 q, const std::vector<Vec2>& pts2d, const std::vector<Tri>& tris, double& distance);
+
 /// The point of the hit triangle of (v, tris) at its barycentric coordinates.
 Vec3 lift(const Hit& h, const std::vector<Vec3>& v, const std::vector<Tri>& tris);
 
