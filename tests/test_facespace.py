@@ -111,4 +111,5 @@ def test_score_tables_and_groups_are_checked(tmp_path, result):
 
 def test_mirror_plane_needs_left_right_pairs():
     with pytest.raises(ValueError, match="cannot be estimated"):
-        facespace.mirror_plane({"eye_l_outer": np.zeros(3), "eye_r_outer": np.zeros(3), "nose_tip": np.ones(3)})
+        facespace.mirror_plane({"eye_l_outer": np.zeros(3), "eye_r_outer": np.zeros(3), "nose_tip": np.ones(3)},
+                               faces.DEFAULT_TEMPLATE.mirror_pairs)

@@ -19,7 +19,8 @@ __version__ = ".".join(map(str, bl_info["version"]))
 import sys as _sys  # noqa: E402
 
 from .morph import MeshMorph, MeshPiece, PolygonMorph, VertexPaths, morph_meshes, morph_polygons, read_mesh  # noqa: E402
-from .face_composite import DEFAULT_TEMPLATE, CompositeResult, FaceTemplate, composite  # noqa: E402
+from .face_composite import CompositeResult, composite  # noqa: E402
+from .face_templates import DEFAULT_TEMPLATE, IBUG68_TEMPLATE, FaceTemplate  # noqa: E402
 from .jobs import Cancelled, NativeJob  # noqa: E402
 from . import face_composite, face_space, morph  # noqa: E402
 
@@ -28,7 +29,7 @@ api, faces, facespace = morph, face_composite, face_space
 for _old, _module in (("api", morph), ("faces", face_composite), ("facespace", face_space)):
     _sys.modules[f"{__name__}.{_old}"] = _module
 
-__all__ = ["Cancelled", "CompositeResult", "DEFAULT_TEMPLATE", "FaceTemplate", "MeshMorph", "MeshPiece", "NativeJob", "PolygonMorph",
+__all__ = ["Cancelled", "CompositeResult", "DEFAULT_TEMPLATE", "FaceTemplate", "IBUG68_TEMPLATE", "MeshMorph", "MeshPiece", "NativeJob", "PolygonMorph",
            "VertexPaths", "composite", "morph_meshes", "morph_polygons", "read_mesh", "register", "unregister"]
 
 

@@ -2,57 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _native, outline
-
-
-@dataclass(frozen=True)
-class FaceTemplate:
-    """Named landmarks and the feature segments between them (pairs of names)."""
-
-    landmarks: Tuple[str, ...]
-    segments: Tuple[Tuple[str, str], ...]
-
-    def __post_init__(self):
-        seen = set()
-        for name in self.landmarks:
-            if name in seen:
-                raise ValueError(f"template: duplicate landmark name {name!r}")
-            seen.add(name)
-        if not self.segments:
-            raise ValueError("template: no feature segments")
-        for a, b in self.segments:
-            for n in (a, b):
-                if n not in seen:
-                    raise ValueError(f"template: segment uses unknown landmark {n!r}")
-            if a == b:
-                raise ValueError(f"template: segment {a!r}–{b!r} joins a landmark to itself")
-
-    @classmethod
-    def from_dict(cls, doc) -> "FaceTemplate":
-        try:
-            return cls(tuple(doc["landmarks"]), tuple((str(a), str(b)) for a, b in doc["segments"]))
-        except (KeyError, TypeError, ValueError) as exc:
-            if isinstance(exc, ValueError) and str(exc).startswith("template:"):
-                raise
-            raise ValueError('template must be {"landmarks": [names], "segments": [[a, b], ...]}') from None
-
-    def segment_indices(self) -> List[Tuple[int, int]]:
-        index = {n: k for k, n in enumerate(self.landmarks)}
-        return [(index[a], index[b]) for a, b in self.segments]
-
-
-# The report's five segments (§7.2.2) over eyes, eyebrows, nose and mouth.
-DEFAULT_TEMPLATE = FaceTemplate(
-    landmarks=("eye_r_outer", "eye_l_outer", "brow_l_outer", "brow_l_inner", "brow_r_inner", "brow_r_outer",
-               "nose_bridge", "nose_tip", "mouth_r", "mouth_l"),
-    segments=(("eye_r_outer", "eye_l_outer"), ("brow_l_outer", "brow_l_inner"), ("brow_r_inner", "brow_r_outer"),
-              ("nose_bridge", "nose_tip"), ("mouth_r", "mouth_l")),
-)
+from . import _native, face_templates, outline
+from .face_templates import DEFAULT_TEMPLATE, IBUG68_TEMPLATE, TEMPLATES, FaceTemplate  # noqa: F401 (public names)
 
 
 def _corner_uvs(face: dict, n_vertices: int, triangles: np.ndarray, what: str) -> np.ndarray:
@@ -93,7 +48,11 @@ def _native_face(face: dict, template: FaceTemplate, what: str, need_image: bool
     rows = []
     for name in template.landmarks:
         if name not in marks:
-            raise ValueError(f"{what}: landmark {name!r} is missing")
+            hint = ""
+            for other_name, other in face_templates.TEMPLATES.items():
+                if other is not template and set(other.landmarks) <= set(marks):
+                    hint = f" (its landmarks are the {other_name} layout: use template {other_name!r}, --template {other_name})"
+            raise ValueError(f"{what}: landmark {name!r} is missing{hint}")
         p = np.asarray(marks[name], float)
         if p.shape != (3,) or not np.all(np.isfinite(p)):
             raise ValueError(f"{what}: landmark {name!r} must be three finite numbers")
@@ -133,14 +92,18 @@ class CompositeResult:
         return f"<CompositeResult V={len(self.vertices)} faces={len(self.remeshed)} texture={None if self.texture is None else self.texture.shape}>"
 
 
+# Beier–Neely (a, b, p); a is relative to the landmarks' extent (native WarpParams' defaults).
+DEFAULT_WARP = (0.001, 2.0, 0.5)
+
+
 def composite(
     faces: Sequence[dict],
     reference: int = 0,
     weights=None,
-    template: Optional[FaceTemplate] = None,
+    template: Union[None, str, FaceTemplate] = None,
     supermesh: Optional[dict] = None,
     progress: Optional[Callable[[float], None]] = None,
-    warp: Tuple[float, float, float] = (0.001, 2.0, 0.5),
+    warp: Tuple[float, float, float] = DEFAULT_WARP,
     view_direction=None,
     texture: bool = True,
     names: Optional[Sequence[str]] = None,
@@ -151,9 +114,11 @@ def composite(
     (H,W,3|4 uint8), landmarks {name: (3,)}. The supermesh (default: the reference face) is
     such a dict too; its image may be absent. warp = Beier–Neely (a, b, p), with a relative to
     the landmarks' extent. names: one per face (for trait tables); default face0, face1 ….
+    template: a FaceTemplate, "default" (the report's five segments), "ibug68" (68 points,
+    p00–p67, dense segments) or a JSON file path.
     Raises ValueError naming the face and the problem.
     """
-    template = template or DEFAULT_TEMPLATE
+    template = face_templates.resolve(template)
     faces = list(faces)
     if len(faces) < 2:
         raise ValueError(f"a composite needs at least 2 faces, got {len(faces)}")

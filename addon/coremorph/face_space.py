@@ -67,15 +67,6 @@ def downsample(image: np.ndarray, size: int) -> np.ndarray:
 # ----------------------------------------------------------------------------- regions
 
 
-# Region → the template segments it gathers; "rest" is what the others leave.
-REGIONS = {
-    "eyes": (("eye_r_outer", "eye_l_outer"), ("brow_l_outer", "brow_l_inner"), ("brow_r_inner", "brow_r_outer")),
-    "nose": (("nose_bridge", "nose_tip"),),
-    "mouth": (("mouth_r", "mouth_l"),),
-}
-REGION_RADIUS = {"eyes": 0.22, "nose": 0.22, "mouth": 0.25}  # × inter-ocular distance
-
-
 def _segment_distance(points, a, b):
     d = b - a
     t = np.clip(((points - a) @ d) / max(d @ d, 1e-300), 0, 1)
@@ -83,18 +74,25 @@ def _segment_distance(points, a, b):
 
 
 def region_weights(result: CompositeResult, falloff: float = 0.5) -> Dict[str, np.ndarray]:
-    """Per-vertex weights in [0, 1] for eyes, nose, mouth and rest, from the composite's
-    landmarks. Each region is 1 within its radius and falls to 0 over `falloff` (× the
-    inter-ocular distance) with a smoothstep, so region blends have soft borders."""
+    """Per-vertex weights in [0, 1] for the template's regions (eyes, nose, mouth for the
+    built-in ones) and "rest", from the composite's landmarks. Each region is 1 within its
+    radius of its segments and falls to 0 over `falloff` (× the inter-ocular distance) with a
+    smoothstep, so region blends have soft borders."""
+    template = result.template
+    template.needs("regions", "region weights")
+    template.needs("interocular", "region weights")
     lm = result.landmarks
-    if any(not np.all(np.isfinite(lm[n])) for pair in sum(REGIONS.values(), ()) for n in pair):
+    regions = template.region_segments()
+    if any(not np.all(np.isfinite(lm[n])) for segs in regions.values() for pair in segs for n in pair):
         raise ValueError("the composite's landmarks are incomplete; regions need all of them")
-    iod = float(np.linalg.norm(lm["eye_l_outer"] - lm["eye_r_outer"]))
+    a, b = template.interocular
+    iod = float(np.linalg.norm(lm[a] - lm[b]))
+    radius = dict(template.region_radius)
     v = result.vertices
     out = {}
-    for region, segments in REGIONS.items():
+    for region, segments in regions.items():
         d = np.min([_segment_distance(v, lm[a], lm[b]) for a, b in segments], axis=0) / iod
-        x = np.clip((d - REGION_RADIUS[region]) / max(falloff, 1e-9), 0, 1)
+        x = np.clip((d - radius.get(region, 0.2)) / max(falloff, 1e-9), 0, 1)
         out[region] = 1 - x * x * (3 - 2 * x)
     out["rest"] = np.clip(1 - np.max(list(out.values()), axis=0), 0, 1)
     return out
@@ -161,13 +159,9 @@ def group_composite(result: CompositeResult, indices: Sequence[int]):
 
 # ----------------------------------------------------------------------------- symmetry
 
-MIRROR_PAIRS = (("eye_l_outer", "eye_r_outer"), ("brow_l_outer", "brow_r_outer"),
-                ("brow_l_inner", "brow_r_inner"), ("mouth_l", "mouth_r"))
-
-
-def mirror_plane(landmarks: Dict[str, np.ndarray]) -> Tuple[np.ndarray, np.ndarray]:
-    """(point, unit normal) of the face's mirror plane, from its left/right landmark pairs."""
-    pairs = [(landmarks[a], landmarks[b]) for a, b in MIRROR_PAIRS if a in landmarks and b in landmarks]
+def mirror_plane(landmarks: Dict[str, np.ndarray], mirror_pairs) -> Tuple[np.ndarray, np.ndarray]:
+    """(point, unit normal) of the face's mirror plane, from its (left, right) landmark pairs."""
+    pairs = [(landmarks[a], landmarks[b]) for a, b in mirror_pairs if a in landmarks and b in landmarks]
     dirs = [(l - r) / np.linalg.norm(l - r) for l, r in pairs if np.linalg.norm(l - r) > 0]
     if len(dirs) < 2:
         raise ValueError("the mirror plane cannot be estimated: fewer than 2 distinct left/right landmark pairs")
@@ -196,7 +190,8 @@ def mirror_map(result: CompositeResult, tol: float = 1e-6):
     size = float(np.linalg.norm(rest.max(0) - rest.min(0)))
     # A first plane from the landmarks, then refitted to the vertex pairs it finds, so that a
     # symmetric supermesh gets its exact symmetry plane.
-    plane = mirror_plane(_landmarks_on(result, rest))
+    result.template.needs("mirror_pairs", "symmetry")
+    plane = mirror_plane(_landmarks_on(result, rest), result.template.mirror_pairs)
     for _ in range(3):
         _, j = tree.query(reflect(rest, plane))
         gap = rest - rest[j]
@@ -229,7 +224,7 @@ def symmetrize(result: CompositeResult, vertices=None, return_plane: bool = Fals
     result is exactly symmetric about that plane; return_plane=True also returns it."""
     shape = result.vertices if vertices is None else np.asarray(vertices, float)
     idx, w, _ = mirror_map(result)
-    plane = mirror_plane(_landmarks_on(result, shape))
+    plane = mirror_plane(_landmarks_on(result, shape), result.template.mirror_pairs)
     partner = (shape[idx] * w[..., None]).sum(1)
     sym = 0.5 * (shape + reflect(partner, plane))
     return (sym, plane) if return_plane else sym

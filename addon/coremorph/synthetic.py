@@ -18,6 +18,19 @@ LANDMARK_VERTICES = {
 }
 
 
+# Canonical-face vertex of each point of the 68-point iBUG layout (face_templates.IBUG68_TEMPLATE),
+# p00 … p67. Checked on the model: mirror pairs are exact mirror images, midline points lie on
+# its plane of symmetry (tests/test_face_templates.py).
+IBUG68_VERTICES = dict(zip((f"p{k:02d}" for k in range(68)), (
+    234, 93, 132, 58, 172, 136, 150, 176, 152, 400, 379, 365, 397, 288, 361, 323, 454,  # jaw
+    70, 63, 105, 66, 107, 336, 296, 334, 293, 300,  # brows
+    168, 197, 5, 4, 98, 97, 2, 326, 327,  # nose bridge and base
+    33, 160, 158, 133, 153, 144, 362, 385, 387, 263, 373, 380,  # eyes
+    61, 40, 37, 0, 267, 270, 291, 321, 314, 17, 84, 91,  # outer lips
+    78, 81, 13, 311, 308, 402, 14, 178)))  # inner lips
+TEMPLATE_VERTICES = {"default": LANDMARK_VERTICES, "ibug68": IBUG68_VERTICES}
+
+
 @lru_cache(maxsize=1)
 def _canonical():
     from .io.textured_obj import read_textured_obj
@@ -29,10 +42,16 @@ def _canonical():
     return d["vertices"], d["triangles"], uv
 
 
-def canonical_landmarks() -> dict:
-    """The default template's landmarks on the canonical face (cm)."""
+def canonical_landmarks(template: str = "default") -> dict:
+    """A built-in template's landmarks on the canonical face (cm)."""
     v, _, _ = _canonical()
-    return {n: v[i] for n, i in LANDMARK_VERTICES.items()}
+    return {n: v[i] for n, i in _vertices_of(template).items()}
+
+
+def _vertices_of(template: str) -> dict:
+    if template not in TEMPLATE_VERTICES:
+        raise ValueError(f"no built-in face landmarks for template {template!r} (have: {', '.join(TEMPLATE_VERTICES)})")
+    return TEMPLATE_VERTICES[template]
 
 
 def subdivide(vertices, triangles, uvs, k: int):
@@ -118,9 +137,11 @@ def texture_for(uvs_of_landmarks: dict, size: int, rng, tone) -> np.ndarray:
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
-def face(seed: int, strength: float = 1.0, subdivisions: int = 1, texture_size: int = 256, vary_uvs: bool = True) -> dict:
+def face(seed: int, strength: float = 1.0, subdivisions: int = 1, texture_size: int = 256, vary_uvs: bool = True,
+         template: str = "default") -> dict:
     """A derived face: the canonical shape with smooth random feature changes (cm), a UV layout
-    moved by a smooth random warp, and a matching procedural texture."""
+    moved by a smooth random warp, and a matching procedural texture. Its landmarks follow the
+    built-in `template` ("default" or "ibug68")."""
     rng = np.random.default_rng(seed)
     v, f, uv = _canonical()
     v = v + strength * _bumps(v, rng, 6, 0.25, 2.5)
@@ -132,9 +153,8 @@ def face(seed: int, strength: float = 1.0, subdivisions: int = 1, texture_size: 
         rot = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]])
         uv = (uv - centre) @ rot.T * scale + centre + rng.normal(0, 0.015 * strength, 2)
         uv = uv + 0.01 * strength * np.sin(uv[:, ::-1] * 2 * np.pi + rng.uniform(0, 6, 2))
-    names = LANDMARK_VERTICES
-    lm = {n: v[i] for n, i in names.items()}
-    lm_uv = {n: uv[i] for n, i in names.items()}
+    lm = {n: v[i] for n, i in _vertices_of(template).items()}
+    lm_uv = {n: uv[i] for n, i in LANDMARK_VERTICES.items()}  # the texture's features
     tone = np.array([205, 160, 130]) + rng.normal(0, 12, 3)
     return {"vertices": v, "triangles": f, "uvs": uv, "landmarks": lm,
             "image": texture_for(lm_uv, texture_size, rng, tone)}

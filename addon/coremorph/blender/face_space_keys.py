@@ -22,6 +22,7 @@ import numpy as np
 import bpy
 
 from .. import face_space
+from ..face_templates import DEFAULT_TEMPLATE
 from . import drivers
 
 MAX_LIVE_TEXTURES = 32
@@ -131,6 +132,7 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
             live.add(name, delta.astype(np.float32), key, name)
     obj["coremorph_explained_variance"] = report["explained"]
 
+    region_names = [r for r, _ in result.template.regions] + ["rest"] if regions else []
     if regions:
         weights = face_space.region_weights(result, falloff)
         for region, w in weights.items():
@@ -148,7 +150,7 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
         ls, lt = face_space.group_composite(result, low)
         report["traits"][trait] = ([result.names[i] for i in high], [result.names[i] for i in low])
         main = f"trait: {trait}"
-        for suffix, group in [("", "")] + ([(f" [{r}]", r) for r in ("eyes", "nose", "mouth", "rest")] if regions else []):
+        for suffix, group in [("", "")] + [(f" [{r}]", r) for r in region_names]:
             name = main + suffix
             _add_key(obj, name, basis + (hs - ls) / 2, vertex_group=group, slider=(-2.0, 2.0))
             offset = _add_key(obj, f"{name} offset", (hs + ls) / 2, vertex_group=group, slider=(0.0, 2.0))
@@ -178,6 +180,7 @@ def store_mirror_map(obj, result):
     near = {n: int(np.argmin(np.linalg.norm(result.vertices - p, axis=1))) for n, p in result.landmarks.items()
             if np.all(np.isfinite(p))}
     obj["coremorph_landmark_vertices"] = near
+    obj["coremorph_mirror_pairs"] = [list(p) for p in result.template.mirror_pairs]
     obj["coremorph_mirror_exact"] = bool(exact)
 
 
@@ -203,7 +206,8 @@ def symmetrize_key(obj, block_name):
         mesh.attributes[f"coremorph_mirror_w{j}"].data.foreach_get("value", b)
         w[:, j] = b
     marks = {name: shape[i] for name, i in obj["coremorph_landmark_vertices"].items()}
-    plane = face_space.mirror_plane(marks)
+    pairs = obj.get("coremorph_mirror_pairs")
+    plane = face_space.mirror_plane(marks, [tuple(p) for p in pairs] if pairs else DEFAULT_TEMPLATE.mirror_pairs)
     partner = (shape[idx] * w[..., None]).sum(1)
     sym = 0.5 * (shape + face_space.reflect(partner, plane))
     out = obj.shape_key_add(name=f"{block_name} symmetric", from_mix=False)
