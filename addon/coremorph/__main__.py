@@ -80,7 +80,6 @@ def _grow3d(args) -> int:
 
 def _load_faces(args):
     """The FACE.obj inputs (with landmarks) of `composite` and `facespace`, and the template."""
-    import json
     import os
 
     from . import face_composite as facemod
@@ -89,19 +88,14 @@ def _load_faces(args):
 
     if args.landmarks and len(args.landmarks) != len(args.faces):
         raise ValueError(f"--landmarks: give one file per face ({len(args.faces)}), got {len(args.landmarks)}")
-    template = None
-    if args.template:
-        try:
-            with open(args.template, encoding="utf-8") as fh:
-                template = facemod.FaceTemplate.from_dict(json.load(fh))
-        except (OSError, json.JSONDecodeError) as exc:
-            raise ValueError(f"{args.template}: cannot read template ({exc})") from None
+    template = facemod.face_templates.resolve(args.template)
 
     def load(path, landmark_path):
         mesh = read_textured_obj(path)
         landmark_path = landmark_path or sidecar_path(path)
         if landmark_path is None:
-            raise ValueError(f"{path}: no landmarks (give --landmarks, or put {os.path.basename(os.path.splitext(path)[0])}.landmarks.json beside it)")
+            stem = os.path.basename(os.path.splitext(path)[0])
+            raise ValueError(f"{path}: no landmarks (give --landmarks, or put {stem}.landmarks.json or {stem}.pts beside it)")
         if mesh["corner_uvs"] is None:
             raise ValueError(f"{path} has no UVs")
         if mesh["image"] is None:
@@ -245,10 +239,12 @@ def build_parser() -> argparse.ArgumentParser:
                         "Writes DIR/composite.obj/.mtl/.png and DIR/remeshed_XX.obj.")
     cp.add_argument("faces", nargs="+", metavar="FACE.obj")
     cp.add_argument("--out", required=True, help="output directory")
-    cp.add_argument("--landmarks", nargs="+", default=None, help="one landmark file (JSON or .pp) per face")
+    cp.add_argument("--landmarks", nargs="+", default=None, help="one landmark file (JSON, .pp or .pts) per face")
     cp.add_argument("--reference", type=int, default=0)
     cp.add_argument("--weights", default=None, help="comma-separated weights, one per face")
-    cp.add_argument("--template", default=None, help='JSON {"landmarks": [...], "segments": [[a, b], ...]}')
+    cp.add_argument("--template", default=None,
+                    help='"default", "ibug68" (68 points p00–p67, as .pts files number them) or a JSON file '
+                         '{"landmarks": [...], "segments": [[a, b], ...]}')
     cp.add_argument("--supermesh", default=None, help="OBJ with UVs (and a .landmarks.json beside it)")
     cp.set_defaults(run=_composite)
 
@@ -262,7 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
     fs.add_argument("--out", required=True)
     fs.add_argument("--landmarks", nargs="+", default=None)
     fs.add_argument("--reference", type=int, default=0)
-    fs.add_argument("--template", default=None)
+    fs.add_argument("--template", default=None, help='"default", "ibug68" or a JSON file, as for composite')
     fs.add_argument("--components", type=int, default=None, help="pca: number of components (default faces − 1)")
     fs.add_argument("--scores", default=None, help="traits: CSV with a face column (file stems) and trait columns")
     fs.add_argument("--k", type=int, default=None, help="traits: faces per group (default a third)")
