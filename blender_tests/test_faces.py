@@ -201,7 +201,7 @@ def test_any_face_key_can_be_symmetrized_exactly_on_a_symmetric_supermesh():
 
     idx, _, _ = facespace.mirror_map(result)
     marks = {n: sym[i] for n, i in comp["coremorph_landmark_vertices"].items()}
-    plane = facespace.mirror_plane(marks)
+    plane = facespace.mirror_plane(marks, result.template.mirror_pairs)
     size = float(np.ptp(sym, axis=0).max())
     # float32 storage: symmetric to within a few single-precision steps
     assert np.abs(facespace.reflect(sym, plane)[idx[:, 0]] - sym).max() <= 1e-5 * size
@@ -224,3 +224,32 @@ def test_weight_operators_normalise_reset_and_report():
         bpy.ops.coremorph.normalise_weights()
     with pytest.raises(RuntimeError, match="no mirror map"):
         bpy.ops.coremorph.symmetrize_key()
+
+
+def test_ibug68_faces_with_a_supermesh_object_and_redo_with_new_warp_constants():
+    coll = bpy.context.scene.collection
+    objs = [face_objects.create_face_object(f"Face{k}", synthetic.face(k, template="ibug68"), coll) for k in range(3)]
+    super_data = synthetic.face(99, strength=0.0, vary_uvs=False, template="ibug68")
+    face_objects.create_face_object("Super", super_data, coll)
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite(template="ibug68", supermesh="Super") == {"FINISHED"}
+    comp = bpy.data.objects["Composite"]
+    assert len(comp.data.vertices) == len(super_data["vertices"])
+    assert {g.name for g in comp.vertex_groups} >= {"eyes", "nose", "mouth", "rest"}
+    assert len(comp["coremorph_landmark_vertices"]) == 68
+    first = evaluated_world_vertices(comp, 1)
+    # Redo re-runs the operator with the new options (its undo step is not there in background).
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite(template="ibug68", supermesh="Super", warp_b=0.5, face_space=False) == {"FINISHED"}
+    again = evaluated_world_vertices(bpy.data.objects["Composite.001"], 1)
+    assert np.abs(again - first).max() > 1e-4  # the warp constants reach the composite
+    select_faces(objs, objs[0])
+    with pytest.raises(RuntimeError, match="no object named 'Nobody'"):
+        bpy.ops.coremorph.composite(template="ibug68", supermesh="Nobody")
+
+
+def test_add_landmarks_places_the_68_ibug_points():
+    obj = face_objects.create_face_object("Bare", dict(synthetic.face(0), landmarks={}), bpy.context.scene.collection)
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.coremorph.add_landmarks(template="ibug68") == {"FINISHED"}
+    assert sorted(face_objects.landmark_empties(obj)) == [f"p{k:02d}" for k in range(68)]

@@ -5,15 +5,19 @@ from __future__ import annotations
 import numpy as np
 
 import bpy
-from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 from mathutils import Vector
 
 from .. import face_composite as facemod
-from .. import face_space, synthetic
+from .. import face_space, face_templates, synthetic
 from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, face_objects, face_space_keys
 from .mesh_data import new_mesh
 from .recovery import recovery_copy
+
+
+BUILT_IN_TEMPLATES = [("default", "Default (10 points)", "The report's ten landmarks and five segments"),
+                      ("ibug68", "iBUG 68", "The 68-point iBUG/dlib layout (p00–p67, as .pts files number them), dense segments")]
 
 
 class COREMORPH_OT_add_landmarks(bpy.types.Operator):
@@ -22,6 +26,8 @@ class COREMORPH_OT_add_landmarks(bpy.types.Operator):
     bl_idname = "coremorph.add_landmarks"
     bl_label = "Add Face Landmarks"
     bl_options = {"REGISTER", "UNDO"}
+
+    template: EnumProperty(name="Template", items=BUILT_IN_TEMPLATES, description="The landmark layout to place")
 
     @classmethod
     def poll(cls, context):
@@ -34,11 +40,12 @@ class COREMORPH_OT_add_landmarks(bpy.types.Operator):
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        names = facemod.DEFAULT_TEMPLATE.landmarks
+        names = face_templates.TEMPLATES[self.template].landmarks
         missing = [n for n in names if n not in existing]
         # Estimate missing places from the canonical face, fitted to the landmarks there are
         # (a similarity from ≥ 3 of them), else to the object's bounding box.
-        canon = synthetic.canonical_landmarks()
+        canon = synthetic.canonical_landmarks(self.template)
+        existing = {n: e for n, e in existing.items() if n in canon}
         world = np.array(obj.matrix_world)
         if len(existing) >= 3:
             src = np.array([canon[n] for n in existing])
@@ -92,6 +99,19 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
     scores_csv: StringProperty(name="Trait Scores", subtype="FILE_PATH", default="",
                                description="CSV: face (object name), then one column per trait")
     trait_k: IntProperty(name="Group Size", default=0, min=0, description="Faces per trait group (0: a third)")
+    template: EnumProperty(name="Template", items=BUILT_IN_TEMPLATES + [("FILE", "JSON File", "A template file")],
+                           description="Which landmark layout the faces' empties follow")
+    template_path: StringProperty(name="Template File", subtype="FILE_PATH", default="",
+                                  description='JSON {"landmarks": [...], "segments": [[a, b], ...]}')
+    supermesh: StringProperty(name="Supermesh", default="",
+                              description="A mesh object (with UVs and landmark empties) whose topology the Composite "
+                                          "takes; empty: the reference face")
+    warp_a: FloatProperty(name="Warp a", default=facemod.DEFAULT_WARP[0], min=1e-6, max=1.0, precision=4,
+                          description="Beier–Neely a, relative to the landmarks' extent: small holds points to their segments")
+    warp_b: FloatProperty(name="Warp b", default=facemod.DEFAULT_WARP[1], min=0.0, max=4.0,
+                          description="Beier–Neely b: how fast a segment's pull falls off with distance")
+    warp_p: FloatProperty(name="Warp p", default=facemod.DEFAULT_WARP[2], min=0.0, max=2.0,
+                          description="Beier–Neely p: how much longer segments pull harder")
 
     @classmethod
     def poll(cls, context):
@@ -103,16 +123,19 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
         if len(objs) < 2:
             raise ValueError("select at least 2 face meshes (the active one is the reference)")
         depsgraph = context.evaluated_depsgraph_get()
-        data = []
-        for o in objs:
-            try:
-                data.append(face_objects.face_data(o, depsgraph))
-            except ValueError as exc:
-                raise ValueError(str(exc)) from None
+        template = face_templates.resolve(bpy.path.abspath(self.template_path) if self.template == "FILE" else self.template)
+        data = [face_objects.face_data(o, depsgraph) for o in objs]
+        supermesh = None
+        if self.supermesh:
+            holder = bpy.data.objects.get(self.supermesh)
+            if holder is None:
+                raise ValueError(f"supermesh: no object named {self.supermesh!r}")
+            supermesh = face_objects.face_data(holder, depsgraph, need_image=False)
         try:
             with recovery_copy(lambda m: self.report({"WARNING"}, m)):
                 result = facemod.composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f),
-                                           names=[o.name for o in objs])
+                                           names=[o.name for o in objs], template=template, supermesh=supermesh,
+                                           warp=(self.warp_a, self.warp_b, self.warp_p))
         except ValueError as exc:
             # name the object rather than "face i"
             msg = str(exc)
