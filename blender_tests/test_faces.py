@@ -141,7 +141,7 @@ def test_face_space_keys_groups_traits_and_live_texture(tmp_path):
     group = comp.vertex_groups["nose"].index
     weight = np.array([next((g.weight for g in v.groups if g.group == group), 0.0) for v in comp.data.vertices])
     assert np.abs(moved[weight == 0]).max() <= 1e-5
-    assert np.abs(moved[weight == 1]).max() > 1e-3
+    assert np.abs(moved[weight == weight.max()]).max() > 1e-3  # its core (shared where regions overlap)
     keys["face: Face1 [nose]"].value = 0.0
     # the material follows the face keys. The key's geometry is pinned by an empty vertex
     # group, so any change in the render comes from the driven texture mix alone.
@@ -253,3 +253,19 @@ def test_add_landmarks_places_the_68_ibug_points():
     bpy.context.view_layer.objects.active = obj
     assert bpy.ops.coremorph.add_landmarks(template="ibug68") == {"FINISHED"}
     assert sorted(face_objects.landmark_empties(obj)) == [f"p{k:02d}" for k in range(68)]
+
+
+def test_all_region_keys_of_one_face_give_that_face():
+    objs, data = face_objects_in_scene(3)
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite() == {"FINISHED"}
+    comp = bpy.data.objects["Composite"]
+    keys = comp.data.shape_keys.key_blocks
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    expected = faces.composite([face_objects.face_data(o, depsgraph) for o in objs])
+    for k in keys[1:]:
+        k.value = 0.0
+    for region in ("eyes", "nose", "mouth", "rest"):
+        keys[f"face: Face1 [{region}]"].value = 1.0
+    size = float(np.ptp(expected.vertices, axis=0).max())
+    np.testing.assert_allclose(evaluated_world_vertices(comp, 1), expected.remeshed[1], atol=1e-5 * size)

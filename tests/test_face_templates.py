@@ -75,7 +75,7 @@ def test_face_space_works_on_the_ibug68_template(ibug_result):
     assert set(weights) == {"eyes", "nose", "mouth", "rest"}
     for region, landmark in (("eyes", "p37"), ("nose", "p30"), ("mouth", "p51")):
         k = int(np.argmin(np.linalg.norm(r.vertices - r.landmarks[landmark], axis=1)))
-        assert weights[region][k] == 1.0 and weights["rest"][k] == 0.0, region
+        assert weights[region][k] == max(w[k] for w in weights.values()) and weights["rest"][k] == 0.0, region
     idx, _, exact = facespace.mirror_map(r)
     assert exact
     sym, plane = facespace.symmetrize(r, r.remeshed[1], return_plane=True)

@@ -57,11 +57,14 @@ def test_regions_are_zero_outside_and_blend_smoothly():
     assert set(weights) == {"eyes", "nose", "mouth", "rest"}
     edges = np.concatenate([r.triangles[:, [0, 1]], r.triangles[:, [1, 2]], r.triangles[:, [2, 0]]])
     displacement = np.tile([0.0, 0.0, 1.0], (len(r.vertices), 1))  # isolates what the mask adds
-    features = np.max([weights[n] for n in ("eyes", "nose", "mouth")], axis=0)
-    np.testing.assert_allclose(weights["rest"], 1 - features)  # rest: what the features leave
+    features = np.sum([weights[n] for n in ("eyes", "nose", "mouth")], axis=0)
+    np.testing.assert_allclose(weights["rest"], 1 - features, atol=1e-12)  # rest: what the features leave
+    np.testing.assert_allclose(np.sum(list(weights.values()), axis=0), 1.0, atol=1e-12)  # a partition of unity
+    assert ((weights["eyes"] > 0) & (weights["nose"] > 0)).any()  # borders do overlap, and share
     for name in ("eyes", "nose", "mouth"):
         w = weights[name]
-        assert 0 < (w > 0.5).mean() < 1, name
+        others = np.max([weights[n] for n in weights if n != name], axis=0)
+        assert 0 < (w > others).mean() < 1, name  # each region leads somewhere, not everywhere
         masked = w[:, None] * displacement
         assert np.all(masked[w == 0] == 0)
         # the jump the mask adds between neighbours: |Δw| times the displacement there

@@ -77,7 +77,9 @@ def region_weights(result: CompositeResult, falloff: float = 0.5) -> Dict[str, n
     """Per-vertex weights in [0, 1] for the template's regions (eyes, nose, mouth for the
     built-in ones) and "rest", from the composite's landmarks. Each region is 1 within its
     radius of its segments and falls to 0 over `falloff` (× the inter-ocular distance) with a
-    smoothstep, so region blends have soft borders."""
+    smoothstep, so region blends have soft borders. The weights are a partition of unity:
+    where borders overlap the regions share in proportion, so every vertex's weights sum to 1
+    and setting all of one face's region keys to 1 gives that face."""
     template = result.template
     template.needs("regions", "region weights")
     template.needs("interocular", "region weights")
@@ -94,7 +96,13 @@ def region_weights(result: CompositeResult, falloff: float = 0.5) -> Dict[str, n
         d = np.min([_segment_distance(v, lm[a], lm[b]) for a, b in segments], axis=0) / iod
         x = np.clip((d - radius.get(region, 0.2)) / max(falloff, 1e-9), 0, 1)
         out[region] = 1 - x * x * (3 - 2 * x)
-    out["rest"] = np.clip(1 - np.max(list(out.values()), axis=0), 0, 1)
+    # A partition of unity: where the regions ask for more than 1 in all, they share it in
+    # proportion (continuous, unlike giving the strongest its full weight); rest takes what
+    # is left.
+    total = np.sum(list(out.values()), axis=0)
+    share = 1.0 / np.maximum(total, 1.0)
+    out = {n: w * share for n, w in out.items()}
+    out["rest"] = 1.0 - np.minimum(total, 1.0)
     return out
 
 # ----------------------------------------------------------------------------- traits

@@ -134,12 +134,14 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
 
     region_names = [r for r, _ in result.template.regions] + ["rest"] if regions else []
     if regions:
-        weights = face_space.region_weights(result, falloff)
+        weights = {r: np.round(w, 4) for r, w in face_space.region_weights(result, falloff).items()}
+        # rest from the rounded others, so that a face's region keys still sum to the face
+        weights["rest"] = np.clip(1.0 - np.sum([w for r, w in weights.items() if r != "rest"], axis=0), 0.0, 1.0)
         for region, w in weights.items():
             group = obj.vertex_groups.get(region) or obj.vertex_groups.new(name=region)
-            for value in np.unique(np.round(w, 4)):  # one add() per distinct weight, not per vertex
+            for value in np.unique(w):  # one add() per distinct weight, not per vertex
                 if value > 0:
-                    group.add(np.nonzero(np.round(w, 4) == value)[0].tolist(), float(value), "REPLACE")
+                    group.add(np.nonzero(w == value)[0].tolist(), float(value), "REPLACE")
         for i, kb in enumerate(face_blocks):
             for region in weights:
                 _add_key(obj, f"{kb.name} [{region}]", result.remeshed[i], vertex_group=region, slider=(-1.0, 2.0))
