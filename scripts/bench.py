@@ -6,6 +6,7 @@
                                 and the time to write the result into Blender
     scripts/bench.py composite  15 faces of ~36k vertices with 2048² textures
     scripts/bench.py facespace  one frame of a 45k-vertex Composite with face, PC and region keys
+    scripts/bench.py photos     15 photographs at 1024² with the 68-point template
 """
 
 import argparse
@@ -99,6 +100,19 @@ def bench_composite(repeat):
     print(f"plain per-pixel average of the 15 images (numpy): {t_avg * 1e3:.0f} ms; ratio {t_comp / t_avg:.1f}x")
 
 
+def bench_photos(repeat):
+    from coremorph import photo_composite, synthetic
+
+    photos = [synthetic.photo(seed, 1024) for seed in range(15)]
+    images, marks = zip(*photos)
+    print(f"photos: 15 photographs at 1024x1024, 68 landmarks (63 segments), best of {repeat}")
+    t_avg = best_of(lambda: np.mean(np.stack(images), axis=0).astype(np.uint8), repeat)
+    for warp, target in (("triangles", 1.0), ("beier_neely", None)):
+        t = best_of(lambda: photo_composite.composite_images(images, marks, warp=warp), repeat if warp == "triangles" else 1)
+        goal = f" (target < {target:.0f} s)" if target else ""
+        print(f"composite_images, {warp:<11}: {t * 1e3:.0f} ms{goal}; {t / t_avg:.1f}x the plain per-pixel mean ({t_avg * 1e3:.0f} ms)")
+
+
 def bench_facespace(repeat):
     found = run_blender_bench("bench_facespace_blender.py",
                               r"FACESPACE vertices=(\d+) keys=(\d+) nonzero=(\d+) median_ms=([\d.]+) build_s=([\d.]+)")
@@ -138,12 +152,13 @@ print(f"{{len(a[1]) + len(b[1]):>10}} {{dt:>8.1f}} {{len(calls):>9}} {{peak:>12.
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("bench", choices=["grow2d", "grow3d", "large3d", "composite", "facespace"])
+    benches = {"grow2d": bench_grow2d, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite,
+               "facespace": bench_facespace, "photos": bench_photos}
+    parser.add_argument("bench", choices=list(benches))
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}")
-    {"grow2d": bench_grow2d, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite,
-     "facespace": bench_facespace}[args.bench](args.repeat)
+    benches[args.bench](args.repeat)
 
 
 if __name__ == "__main__":

@@ -135,13 +135,7 @@ def _composite(args) -> int:
             raise ValueError(f"{args.supermesh}: a supermesh needs landmarks beside it (.landmarks.json)")
         supermesh = {"vertices": s["vertices"], "triangles": s["triangles"], "uvs": s["corner_uvs"],
                      "landmarks": read_landmarks(lm)}
-    weights = None
-    if args.weights:
-        try:
-            weights = [float(w) for w in args.weights.split(",")]
-        except ValueError:
-            raise ValueError(f"--weights must be comma-separated numbers, got {args.weights!r}") from None
-    result = _run_composite(args, inputs, names, template, supermesh, weights)
+    result = _run_composite(args, inputs, names, template, supermesh, _weights(args))
     os.makedirs(args.out, exist_ok=True)
     write_textured_obj(os.path.join(args.out, "composite.obj"), result.vertices, result.triangles, result.uvs,
                        result.texture, name="composite")
@@ -151,6 +145,41 @@ def _composite(args) -> int:
         json.dump({"landmarks": {k: [float(x) for x in v] for k, v in result.landmarks.items()}}, fh, indent=1)
     print(f"{args.out}: composite of {len(inputs)} faces, {len(result.vertices)} vertices, "
           f"texture {result.texture.shape[1]}x{result.texture.shape[0]}", file=sys.stderr)
+    return 0
+
+
+def _weights(args):
+    if not args.weights:
+        return None
+    try:
+        return [float(w) for w in args.weights.split(",")]
+    except ValueError:
+        raise ValueError(f"--weights must be comma-separated numbers, got {args.weights!r}") from None
+
+
+def _composite2d(args) -> int:
+    import os
+
+    from . import _native, photo_composite
+    from .io.landmarks import write_pts
+
+    if args.landmarks is None:
+        paths = [os.path.splitext(p)[0] + ".pts" for p in args.images]
+        missing = [p for p in paths if not os.path.isfile(p)]
+        if missing:
+            raise ValueError(f"{missing[0]}: no landmarks (give --landmarks, or put a .pts file beside each image)")
+    else:
+        paths = args.landmarks
+    names = [os.path.splitext(os.path.basename(p))[0] for p in args.images]
+    result = photo_composite.composite_images(args.images, paths, weights=_weights(args), reference=args.reference,
+                                              template=args.template, warp=args.warp, names=names)
+    os.makedirs(args.out, exist_ok=True)
+    _native.write_image(os.path.join(args.out, "composite.png"), result.image)
+    write_pts(os.path.join(args.out, "composite.pts"), result.landmarks)
+    for i, im in enumerate(result.warped):
+        _native.write_image(os.path.join(args.out, f"warped_{i:02d}.png"), im)
+    print(f"{args.out}: composite of {len(result.warped)} photographs, {result.image.shape[1]}x{result.image.shape[0]}, "
+          f"{len(result.landmarks)} landmarks ({args.warp} warp)", file=sys.stderr)
     return 0
 
 
@@ -247,6 +276,23 @@ def build_parser() -> argparse.ArgumentParser:
                          '{"landmarks": [...], "segments": [[a, b], ...]}')
     cp.add_argument("--supermesh", default=None, help="OBJ with UVs (and a .landmarks.json beside it)")
     cp.set_defaults(run=_composite)
+
+    c2 = sub.add_parser("composite2d", help="average face of photographs",
+                        description="Average of face photographs (report Fig. 7.9): their landmarks are "
+                        "aligned, each image is warped onto the mean landmarks, and the warped images are "
+                        "averaged. Landmarks come from --landmarks or IMAGE.pts beside each image. Writes "
+                        "DIR/composite.png, DIR/composite.pts and DIR/warped_XX.png.")
+    c2.add_argument("images", nargs="+", metavar="IMAGE")
+    c2.add_argument("--out", required=True, help="output directory")
+    c2.add_argument("--landmarks", nargs="+", default=None, help="one landmark file (.pts, JSON or .pp) per image")
+    c2.add_argument("--reference", type=int, default=0, help="the image whose size and frame the composite keeps")
+    c2.add_argument("--weights", default=None, help="comma-separated weights, one per image")
+    c2.add_argument("--template", default=None, help='"default", "ibug68" (the default for 68 points) or a JSON file')
+    from .photo_composite import DEFAULT_IMAGE_WARP, WARPS
+
+    c2.add_argument("--warp", choices=WARPS, default=DEFAULT_IMAGE_WARP,
+                    help="piecewise affine on the landmarks' triangulation (sharper), or Beier–Neely on the template's segments")
+    c2.set_defaults(run=_composite2d)
 
     fs = sub.add_parser("facespace", help="PCA, trait groups or symmetry over face scans",
                         description="Builds the composite of FACE.obj files (as `composite` does), then: "

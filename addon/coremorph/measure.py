@@ -61,3 +61,18 @@ def self_intersecting_pairs(vertices, triangles) -> int:
 def bbox_diagonal(*meshes) -> float:
     pts = np.vstack([np.asarray(m[0], float) for m in meshes])
     return float(np.linalg.norm(pts.max(0) - pts.min(0)))
+
+
+def mean_gradient(image, region) -> float:
+    """Sharpness of a picture: the mean magnitude of the grey-level gradient (per pixel, 0–255
+    scale) over the pixels inside the convex hull of `region` (N,2) pixel positions."""
+    from scipy.spatial import Delaunay  # Debian: python3-scipy
+
+    grey = np.asarray(image, float)[..., :3].mean(axis=2)
+    gy, gx = np.gradient(grey)
+    h, w = grey.shape
+    ys, xs = np.mgrid[:h, :w]
+    inside = Delaunay(np.asarray(region, float)).find_simplex(np.c_[xs.ravel(), ys.ravel()]) >= 0
+    if not inside.any():
+        raise ValueError("the region covers no pixel")
+    return float(np.hypot(gx, gy).ravel()[inside].mean())

@@ -158,3 +158,12 @@ def face(seed: int, strength: float = 1.0, subdivisions: int = 1, texture_size: 
     tone = np.array([205, 160, 130]) + rng.normal(0, 12, 3)
     return {"vertices": v, "triangles": f, "uvs": uv, "landmarks": lm,
             "image": texture_for(lm_uv, texture_size, rng, tone)}
+
+
+def photo(seed: int, size: int = 512, template: str = "ibug68", strength: float = 1.0):
+    """A built-in "photograph": a derived face's texture, which shows its features where its
+    landmarks' UVs are, and those landmarks as pixel positions (x right, y down): (image, (L, 2))."""
+    f = face(seed, strength=strength, texture_size=size, template=template)
+    marks = np.array([f["uvs"][i] for i in _vertices_of(template).values()])
+    pixels = np.c_[marks[:, 0] * size - 0.5, (1.0 - marks[:, 1]) * size - 0.5]
+    return f["image"], pixels

@@ -107,6 +107,20 @@ void bind_face_composite(py::module_& m) {
   }, py::arg("image"), py::arg("src_segments"), py::arg("dst_segments"), py::arg("width"), py::arg("height"),
      py::arg("warp"), py::arg("field_step") = 0, "Beier–Neely reverse-mapping warp; segments (x0,y0,x1,y1) in pixels.");
 
+  m.def("warp_image_triangles", [](const U8Array& img, const DoubleArray& src, const DoubleArray& dst,
+                                   const IndexArray& triangles, int width, int height) {
+    Image in = to_image(img, "image");
+    std::vector<Vec2> s = to_vec2(src, "source points"), d = to_vec2(dst, "target points");
+    std::vector<Tri> t = to_triangles(triangles, d.size(), "warp");
+    Image out;
+    {
+      py::gil_scoped_release release;
+      out = warp_image_triangles(in, s, d, t, width, height);
+    }
+    return from_image(out);
+  }, py::arg("image"), py::arg("src_points"), py::arg("dst_points"), py::arg("triangles"), py::arg("width"),
+     py::arg("height"), "Piecewise-affine warp; points (N,2) in pixels, triangles (T,3) on the target points.");
+
   m.def("similarity", [](const DoubleArray& from, const DoubleArray& to) {
     auto m = similarity(to_vec3(from, "from"), to_vec3(to, "to"));
     py::array_t<double> out({py::ssize_t(3), py::ssize_t(4)});

@@ -83,6 +83,16 @@ struct Warper {
   }
 };
 
+// src sampled at (map_x, map_y) per output pixel: bilinear, borders replicated.
+Image remapped(const Image& src, const cv::Mat& map_x, const cv::Mat& map_y) {
+  cv::Mat in(src.height, src.width, CV_8UC(src.channels), const_cast<std::uint8_t*>(src.pixels.data()));
+  cv::Mat out;
+  cv::remap(in, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  Image result{map_x.cols, map_x.rows, src.channels, {}};
+  result.pixels.assign(out.data, out.data + std::size_t(map_x.cols) * map_x.rows * src.channels);
+  return result;
+}
+
 }  // namespace
 
 Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segment>& to, const WarpParams& params) {
@@ -127,12 +137,47 @@ Image warp_image(const Image& src, const std::vector<Segment>& src_segments, con
         map_y.at<float>(y, x) = field_step == 1 ? fy.at<float>(r, c) : bl(fy);
       }
   });
-  cv::Mat in(src.height, src.width, CV_8UC(src.channels), const_cast<std::uint8_t*>(src.pixels.data()));
-  cv::Mat out;
-  cv::remap(in, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  Image result{width, height, src.channels, {}};
-  result.pixels.assign(out.data, out.data + std::size_t(width) * height * src.channels);
-  return result;
+  return remapped(src, map_x, map_y);
+}
+
+Image warp_image_triangles(const Image& src, const std::vector<Vec2>& src_points, const std::vector<Vec2>& dst_points,
+                           const std::vector<std::array<int, 3>>& triangles, int width, int height) {
+  if (src.width <= 0 || src.height <= 0 || src.channels <= 0) throw InputError("cannot warp an empty image");
+  if (width <= 0 || height <= 0) throw InputError("warp output size must be positive");
+  if (src_points.size() != dst_points.size() || src_points.size() < 3)
+    throw InputError("a triangle warp needs the same number (≥ 3) of source and target points");
+  for (std::size_t k = 0; k < src_points.size(); ++k)
+    if (!std::isfinite(src_points[k].x) || !std::isfinite(src_points[k].y) || !std::isfinite(dst_points[k].x) ||
+        !std::isfinite(dst_points[k].y))
+      throw InputError("warp point " + std::to_string(k) + " is not finite");
+  const int n = int(src_points.size());
+  for (const auto& t : triangles)
+    for (int v : t)
+      if (v < 0 || v >= n) throw InputError("a warp triangle refers to point " + std::to_string(v) + " of " + std::to_string(n));
+  // Each output pixel inside a target triangle maps back by that triangle's affine map;
+  // pixels no triangle covers keep the identity.
+  cv::Mat map_x(height, width, CV_32F), map_y(height, width, CV_32F);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) map_x.at<float>(y, x) = float(x), map_y.at<float>(y, x) = float(y);
+  for (const auto& t : triangles) {
+    const Vec2 a = dst_points[t[0]], b = dst_points[t[1]], c = dst_points[t[2]];
+    const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (!(std::abs(area) > 1e-12)) continue;
+    const double eps = 1e-9;  // pixels on a shared edge go to one of its triangles, either is right
+    const int x0 = std::max(0, int(std::floor(std::min({a.x, b.x, c.x})))), x1 = std::min(width - 1, int(std::ceil(std::max({a.x, b.x, c.x}))));
+    const int y0 = std::max(0, int(std::floor(std::min({a.y, b.y, c.y})))), y1 = std::min(height - 1, int(std::ceil(std::max({a.y, b.y, c.y}))));
+    const Vec2 sa = src_points[t[0]], sb = src_points[t[1]], sc = src_points[t[2]];
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double u = ((b.x - x) * (c.y - y) - (b.y - y) * (c.x - x)) / area;
+        const double v = ((c.x - x) * (a.y - y) - (c.y - y) * (a.x - x)) / area;
+        const double w = 1 - u - v;
+        if (u < -eps || v < -eps || w < -eps) continue;
+        map_x.at<float>(y, x) = float(u * sa.x + v * sb.x + w * sc.x);
+        map_y.at<float>(y, x) = float(u * sa.y + v * sb.y + w * sc.y);
+      }
+  }
+  return remapped(src, map_x, map_y);
 }
 
 }  // namespace coremorph

@@ -1,5 +1,6 @@
 #pragma once
 // Beier–Neely feature-based warping (report §7.2.2) for points and images.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -38,5 +39,14 @@ Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segm
 /// Throws InputError for an empty src, a non-positive output size, or bad segments as above.
 Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,
                  int width, int height, const WarpParams& params, int field_step = 0);
+
+/// Piecewise-affine warp: each output pixel inside a target triangle (dst_points, triangles)
+/// takes its colour from src at the same barycentric place in the source triangle
+/// (src_points); pixels no triangle covers keep their own place. Bilinear, borders replicated.
+/// src_points, dst_points: #P pixel positions (x right, y down), #P ≥ 3; triangles: #T index
+/// triples. Throws InputError for an empty src, a non-positive size, unequal or non-finite
+/// points, or an index out of range.
+Image warp_image_triangles(const Image& src, const std::vector<Vec2>& src_points, const std::vector<Vec2>& dst_points,
+                           const std::vector<std::array<int, 3>>& triangles, int width, int height);
 
 }  // namespace coremorph
