@@ -91,13 +91,21 @@ def bench_composite(repeat):
     from coremorph import face_composite, synthetic
 
     print("composite: building 15 faces of ~36k vertices with 2048x2048 textures ...")
-    inputs = [synthetic.face(seed, subdivisions=9, texture_size=2048) for seed in range(15)]
-    print(f"  {len(inputs[0]['vertices'])} vertices, {len(inputs[0]['triangles'])} triangles per face")
-    t_comp = best_of(lambda: face_composite.composite(inputs), repeat)
-    images = [f["image"] for f in inputs]
+    images = None
+    for template in ("default", "ibug68"):
+        inputs = [synthetic.face(seed, subdivisions=9, texture_size=2048, template=template) for seed in range(15)]
+        segments = len(face_composite.face_templates.resolve(template).segments)
+        if images is None:
+            print(f"  {len(inputs[0]['vertices'])} vertices, {len(inputs[0]['triangles'])} triangles per face")
+            images = [f["image"] for f in inputs]
+        t_check = best_of(lambda: [face_composite._native_face(f, face_composite.face_templates.resolve(template), "face", True)
+                                   for f in inputs], repeat)
+        t_comp = best_of(lambda: face_composite.composite(inputs, template=template), repeat)
+        goal = 1.5 if template == "default" else 2.5
+        print(f"composite, {template} template ({segments} segments): {t_comp * 1e3:.0f} ms (target < {goal} s); "
+              f"input checks in Python {t_check * 1e3:.0f} ms ({100 * t_check / t_comp:.0f} %)")
     t_avg = best_of(lambda: np.mean(np.stack(images), axis=0).astype(np.uint8), repeat)
-    print(f"composite (mesh and texture): {t_comp * 1e3:.0f} ms (target < 3000 ms)")
-    print(f"plain per-pixel average of the 15 images (numpy): {t_avg * 1e3:.0f} ms; ratio {t_comp / t_avg:.1f}x")
+    print(f"plain per-pixel average of the 15 images (numpy): {t_avg * 1e3:.0f} ms")
 
 
 def bench_photos(repeat):

@@ -6,7 +6,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _native, face_templates, outline
+from . import _native, face_templates
 from .face_templates import DEFAULT_TEMPLATE, IBUG68_TEMPLATE, TEMPLATES, FaceTemplate  # noqa: F401 (public names)
 
 
@@ -32,9 +32,7 @@ def _native_face(face: dict, template: FaceTemplate, what: str, need_image: bool
         raise ValueError(f"{what} vertices must be a finite (V, 3) array")
     if f.ndim != 2 or f.shape[1] != 3 or f.min() < 0 or f.max() >= len(v):
         raise ValueError(f"{what} triangles must be (F, 3) indices of its vertices")
-    loops, _ = outline.closed_loops(outline.boundary_edges(np.arange(0, 3 * len(f), 3), np.full(len(f), 3), f.reshape(-1)))
-    if len(loops) > 1:
-        raise ValueError(f"{what} has holes in its surface: {len(loops)} boundary loops where one (the face border) is expected")
+    # Holes (more than one boundary loop) are refused natively, in linear time.
     image = face.get("image")
     if need_image:
         if image is None:

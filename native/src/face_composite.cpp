@@ -17,6 +17,7 @@
 #include "detail/parallel.hpp"
 #include "detail/principal_axes.hpp"
 #include "detail/supermesh_remesh.hpp"
+#include "detail/union_find.hpp"
 #include "detail/vertex_neighbours.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -154,6 +155,32 @@ std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vect
 }
 
 namespace {
+// The number of boundary loops: components of the edges that only one triangle uses.
+std::size_t boundary_loops(const std::vector<Tri>& faces, std::size_t vertex_count) {
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * faces.size());
+  for (const Tri& t : faces)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t a = std::uint64_t(t[k]), b = std::uint64_t(t[(k + 1) % 3]);
+      edges.push_back(std::min(a, b) << 32 | std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  detail::UnionFind loops(vertex_count);
+  std::vector<char> on_boundary(vertex_count, 0);
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) {
+      const int a = int(edges[i] >> 32), b = int(edges[i] & 0xffffffffu);
+      loops.join(a, b), on_boundary[std::size_t(a)] = on_boundary[std::size_t(b)] = 1;
+    }
+    i = j;
+  }
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < vertex_count; ++v) count += on_boundary[v] && loops.find(int(v)) == int(v);
+  return count;
+}
+
 // Finite coordinates in range, valid indices, one UV triple per face (fuzzing found NaN
 // landmarks reaching an int conversion in the triangle grid).
 void check_scan(const FaceScan& f, const std::string& which) {
@@ -174,6 +201,9 @@ void check_scan(const FaceScan& f, const std::string& which) {
   for (const CornerUVs& uv : f.corner_uvs)
     for (Vec2 t : uv)
       if (!std::isfinite(t.x) || !std::isfinite(t.y)) throw InputError(which + ": a UV coordinate is not finite");
+  if (const std::size_t loops = boundary_loops(f.faces, f.vertices.size()); loops > 1)
+    throw InputError(which + " has holes in its surface: " + std::to_string(loops) +
+                     " boundary loops where one (the face border) is expected");
 }
 
 // The inputs' checks, before any work: counts, reference, weights (returned normalised to sum
