@@ -269,3 +269,27 @@ def test_all_region_keys_of_one_face_give_that_face():
         keys[f"face: Face1 [{region}]"].value = 1.0
     size = float(np.ptp(expected.vertices, axis=0).max())
     np.testing.assert_allclose(evaluated_world_vertices(comp, 1), expected.remeshed[1], atol=1e-5 * size)
+
+
+def test_photo_composite_makes_a_textured_plane_from_image_files(tmp_path):
+    from coremorph import _native, photo_composite
+    from coremorph.io.landmarks import write_pts
+
+    names = []
+    for k in range(3):
+        image, marks = synthetic.photo(k, 128)
+        _native.write_image(str(tmp_path / f"photo{k}.png"), image)
+        write_pts(str(tmp_path / f"photo{k}.pts"), marks)
+        names.append(f"photo{k}.png")
+    before = len(bpy.data.objects)
+    assert bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=[{"name": n} for n in names]) == {"FINISHED"}
+    obj = bpy.context.active_object
+    assert obj.name == "Photo Composite" and len(bpy.data.objects) == before + 1
+    expected = photo_composite.composite_images([str(tmp_path / n) for n in names],
+                                                [str(tmp_path / f"photo{k}.pts") for k in range(3)])
+    got = face_objects.image_to_array(face_objects.face_image(obj))[..., :3].astype(int)
+    assert np.abs(got - expected.image.astype(int)).max() <= 1
+    (tmp_path / "photo2.pts").unlink()
+    with pytest.raises(RuntimeError, match="photo2.png: no landmarks beside it"):
+        bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=[{"name": n} for n in names])
+    assert len(bpy.data.objects) == before + 1  # a failure adds nothing

@@ -72,6 +72,7 @@ class COREMORPH_PT_faces(bpy.types.Panel):
         col.operator("coremorph.add_landmarks", icon="EMPTY_AXIS")
         col.label(text="Active face = reference")
         col.operator("coremorph.composite", icon="USER")
+        col.operator("coremorph.composite_photos", icon="IMAGE_DATA")
         obj = getattr(context, "active_object", None)
         key = obj.data.shape_keys if obj is not None and obj.type == "MESH" else None
         if key is None or "coremorph_faces" not in obj:

@@ -1,0 +1,94 @@
+"""The Photo Composite operator: face photographs with landmark files in, a textured plane out."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+import bpy
+from bpy.props import CollectionProperty, EnumProperty, StringProperty
+
+from .. import photo_composite
+from . import bake, face_objects
+from .mesh_data import new_mesh
+from .operator_base import ReportingOperator, selected_objects
+from .operators_faces import BUILT_IN_TEMPLATES, textured_material
+
+LANDMARK_ENDINGS = (".pts", ".landmarks.json", ".pp")
+
+
+def landmark_file(image_path: str) -> str:
+    """IMAGE.pts (or IMAGE.landmarks.json, IMAGE.pp) beside an image; ValueError if none."""
+    stem = os.path.splitext(image_path)[0]
+    for ending in LANDMARK_ENDINGS:
+        if os.path.isfile(stem + ending):
+            return stem + ending
+    raise ValueError(f"{os.path.basename(image_path)}: no landmarks beside it ({', '.join('NAME' + e for e in LANDMARK_ENDINGS)})")
+
+
+class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):
+    """Average face photographs (each with its landmark file beside it, such as IMAGE.pts) into a textured plane"""
+
+    bl_idname = "coremorph.composite_photos"
+    bl_label = "Photo Composite"
+    bl_options = {"REGISTER", "UNDO"}
+
+    directory: StringProperty(subtype="DIR_PATH")
+    files: CollectionProperty(type=bpy.types.OperatorFileListElement)
+    filter_image: bpy.props.BoolProperty(default=True, options={"HIDDEN"})
+    filter_folder: bpy.props.BoolProperty(default=True, options={"HIDDEN"})
+    template: EnumProperty(name="Template", items=[("AUTO", "Auto", "iBUG 68 for 68 points, else the default")] + BUILT_IN_TEMPLATES)
+    warp: EnumProperty(name="Warp", items=[
+        ("triangles", "Triangles", "Piecewise affine on the landmarks' triangulation (sharper, fast)"),
+        ("beier_neely", "Beier–Neely", "The report's field warp on the template's segments")],
+        default=photo_composite.DEFAULT_IMAGE_WARP)
+
+    def invoke(self, context, event):
+        context.window_manager.fileselect_add(self)
+        return {"RUNNING_MODAL"}
+
+    def _run(self, context, wm):
+        paths = [os.path.join(bpy.path.abspath(self.directory), f.name) for f in self.files if f.name]
+        if not paths:
+            raise ValueError("choose at least one photograph")
+        marks = [landmark_file(p) for p in paths]
+        names = [os.path.splitext(os.path.basename(p))[0] for p in paths]
+        result = photo_composite.composite_images(paths, marks, template=None if self.template == "AUTO" else self.template,
+                                                  warp=self.warp, names=names)
+        wm.progress_update(80)
+        # Nothing in the file has changed so far.
+        obj = photo_plane("Photo Composite", result, context.scene.collection)
+        for o in selected_objects(context):
+            o.select_set(False)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        self.report({"INFO"}, f"{obj.name}: average of {len(paths)} photographs, "
+                              f"{result.image.shape[1]}×{result.image.shape[0]} ({self.warp} warp)")
+        return {"FINISHED"}
+
+
+def photo_plane(name: str, result, collection):
+    """A plane of the composite's aspect (height 1) showing its image, with the mean landmarks
+    (pixels, (L, 2)) in a custom property."""
+    h, w = result.image.shape[:2]
+    half_w, half_h = 0.5 * w / h, 0.5
+    mesh = new_mesh(name, np.array([(-half_w, 0, -half_h), (half_w, 0, -half_h), (half_w, 0, half_h), (-half_w, 0, half_h)]))
+    obj = bpy.data.objects.new(name, mesh)
+    image = None
+    try:
+        mesh.uv_layers.new(name="UVMap").data.foreach_set("uv", np.array([0, 0, 1, 0, 1, 1, 0, 1], float))
+        image = face_objects.array_to_image(f"{name} image", result.image)
+        mesh.materials.append(textured_material(f"{name} material", image))
+        obj["coremorph_photos"] = list(result.names)
+        obj["coremorph_landmarks_px"] = result.landmarks.reshape(-1).tolist()
+        collection.objects.link(obj)
+    except Exception:
+        bake.remove_object(obj)
+        if image is not None:
+            bpy.data.images.remove(image)
+        raise
+    return obj
+
+
+CLASSES = (COREMORPH_OT_composite_photos,)
