@@ -10,6 +10,8 @@ during its time interval.
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 
 import bpy
@@ -99,6 +101,20 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
 def _extent(morph) -> float:
     ends = np.vstack([p.at(p.visible[1]) for p in morph.pieces])
     return float(np.linalg.norm(ends.max(axis=0) - ends.min(axis=0))) or 1.0
+
+
+@contextlib.contextmanager
+def removed_on_failure(obj):
+    """For building a new object: if the block raises, obj (with its mesh, key and actions) and
+    every image appended to the yielded list are removed again, so the file is as it was."""
+    images = []
+    try:
+        yield images
+    except Exception:
+        remove_object(obj)
+        for image in images:
+            bpy.data.images.remove(image)
+        raise
 
 
 def remove_object(obj) -> None:

@@ -172,25 +172,19 @@ def build_composite_object(name, result, face_names, collection):
     """The Composite object: average mesh with UVs and texture, one shape key per input face."""
     mesh = new_mesh(name, result.vertices, result.triangles)
     obj = bpy.data.objects.new(name, mesh)
-    image = None
-    try:
+    with bake.removed_on_failure(obj) as images:
         uv = mesh.uv_layers.new(name="UVMap")
         uv.data.foreach_set("uv", np.asarray(result.uvs, float).reshape(-1))
         mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
         if result.texture is not None:
-            image = face_objects.array_to_image(f"{name} texture", result.texture)
-            mesh.materials.append(textured_material(f"{name} material", image))
+            images.append(face_objects.array_to_image(f"{name} texture", result.texture))
+            mesh.materials.append(textured_material(f"{name} material", images[-1]))
         obj.shape_key_add(name="Basis", from_mix=False)
         for face_name, co in zip(face_names, result.remeshed):
             kb = obj.shape_key_add(name=f"face: {face_name}", from_mix=False)
             kb.data.foreach_set("co", np.asarray(co, float).reshape(-1))
         obj["coremorph_faces"] = list(face_names)
         collection.objects.link(obj)
-    except Exception:
-        bake.remove_object(obj)
-        if image is not None:
-            bpy.data.images.remove(image)
-        raise
     return obj
 
 

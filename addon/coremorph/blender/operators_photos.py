@@ -75,19 +75,13 @@ def photo_plane(name: str, result, collection):
     half_w, half_h = 0.5 * w / h, 0.5
     mesh = new_mesh(name, np.array([(-half_w, 0, -half_h), (half_w, 0, -half_h), (half_w, 0, half_h), (-half_w, 0, half_h)]))
     obj = bpy.data.objects.new(name, mesh)
-    image = None
-    try:
+    with bake.removed_on_failure(obj) as images:
         mesh.uv_layers.new(name="UVMap").data.foreach_set("uv", np.array([0, 0, 1, 0, 1, 1, 0, 1], float))
-        image = face_objects.array_to_image(f"{name} image", result.image)
-        mesh.materials.append(textured_material(f"{name} material", image))
+        images.append(face_objects.array_to_image(f"{name} image", result.image))
+        mesh.materials.append(textured_material(f"{name} material", images[-1]))
         obj["coremorph_photos"] = list(result.names)
         obj["coremorph_landmarks_px"] = result.landmarks.reshape(-1).tolist()
         collection.objects.link(obj)
-    except Exception:
-        bake.remove_object(obj)
-        if image is not None:
-            bpy.data.images.remove(image)
-        raise
     return obj
 
 
