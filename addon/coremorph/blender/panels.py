@@ -6,12 +6,17 @@ from . import growth, properties
 from .operators_grow import COREMORPH_OT_bake_growth, COREMORPH_OT_grow
 
 
-class COREMORPH_PT_grow(bpy.types.Panel):
-    bl_label = "Growth Morph"
-    bl_idname = "COREMORPH_PT_grow"
+class SidebarPanel:
+    """Where every coremorph panel lives: the 3D Viewport's sidebar, tab "coremorph"."""
+
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
     bl_category = "coremorph"
+
+
+class COREMORPH_PT_grow(SidebarPanel, bpy.types.Panel):
+    bl_label = "Growth Morph"
+    bl_idname = "COREMORPH_PT_grow"
 
     def draw(self, context):
         layout = self.layout
@@ -35,14 +40,11 @@ class COREMORPH_PT_grow(bpy.types.Panel):
         properties.copy_grow_options(settings, op)
 
 
-class COREMORPH_PT_growth(bpy.types.Panel):
+class COREMORPH_PT_growth(SidebarPanel, bpy.types.Panel):
     """The active morph result's Growth: one value to animate, ease or hold."""
 
     bl_label = "Growth"
     bl_idname = "COREMORPH_PT_growth"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "coremorph"
 
     @classmethod
     def poll(cls, context):
@@ -59,12 +61,9 @@ class COREMORPH_PT_growth(bpy.types.Panel):
             col.operator(COREMORPH_OT_bake_growth.bl_idname, icon="KEYFRAME")
 
 
-class COREMORPH_PT_faces(bpy.types.Panel):
+class COREMORPH_PT_faces(SidebarPanel, bpy.types.Panel):
     bl_label = "Face Composite"
     bl_idname = "COREMORPH_PT_faces"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "coremorph"
 
     def draw(self, context):
         col = self.layout.column()
