@@ -1,8 +1,10 @@
-// Fuzz target: Beier–Neely warping and the composite's remeshing on random landmark sets.
+// Fuzz target: Beier–Neely and piecewise-affine warping, and the composite's remeshing, on
+// random landmark sets.
 // Two small height-field faces get landmarks from the bytes (repeated, collinear, off the
 // surface, far away, non-finite); the warp maps points and a small image between random
 // segment layouts, and the composite remeshes one face onto the other. Bad input must come
 // back as InputError; a crash, another exception or a non-finite result is a finding.
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <vector>
@@ -50,6 +52,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (out.pixels.size() != std::size_t(out.width) * out.height * out.channels) std::abort();
     }
   } catch (const InputError&) {
+  }
+  if (flags & 16) {
+    // The triangle warp on the segments' endpoints (far, repeated, collinear points; any index).
+    std::vector<Vec2> src_pts, dst_pts;
+    for (int s = 0; s < segments; ++s) src_pts.push_back(from[s].p), src_pts.push_back(from[s].q);
+    for (int s = 0; s < segments; ++s) dst_pts.push_back(to[s].p), dst_pts.push_back(to[s].q);
+    std::vector<std::array<int, 3>> tris(std::size_t(1 + in.below(6)));
+    for (auto& t : tris)
+      for (int& v : t) v = int(in.below(2 * segments + 2)) - 1;
+    Image src{4 + in.below(16), 4 + in.below(16), 3, {}};
+    src.pixels.assign(std::size_t(src.width) * src.height * 3, 91);
+    try {
+      Image out = warp_image_triangles(src, src_pts, dst_pts, tris, 4 + in.below(40), 4 + in.below(40));
+      if (out.pixels.size() != std::size_t(out.width) * out.height * 3) std::abort();
+    } catch (const InputError&) {
+    }
   }
 
   if (flags & 2) {

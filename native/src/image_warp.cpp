@@ -164,8 +164,13 @@ Image warp_image_triangles(const Image& src, const std::vector<Vec2>& src_points
     const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
     if (!(std::abs(area) > 1e-12)) continue;
     const double eps = 1e-9;  // pixels on a shared edge go to one of its triangles, either is right
-    const int x0 = std::max(0, int(std::floor(std::min({a.x, b.x, c.x})))), x1 = std::min(width - 1, int(std::ceil(std::max({a.x, b.x, c.x}))));
-    const int y0 = std::max(0, int(std::floor(std::min({a.y, b.y, c.y})))), y1 = std::min(height - 1, int(std::ceil(std::max({a.y, b.y, c.y}))));
+    // The bounding box, clamped to the image in double first (far points must not overflow int).
+    auto clamped = [](double v, int hi) { return int(std::clamp(v, 0.0, double(hi))); };
+    const int x0 = clamped(std::floor(std::min({a.x, b.x, c.x})), width - 1), x1 = clamped(std::ceil(std::max({a.x, b.x, c.x})), width - 1);
+    const int y0 = clamped(std::floor(std::min({a.y, b.y, c.y})), height - 1), y1 = clamped(std::ceil(std::max({a.y, b.y, c.y})), height - 1);
+    if (std::max({a.x, b.x, c.x}) < 0 || std::min({a.x, b.x, c.x}) > width - 1 || std::max({a.y, b.y, c.y}) < 0 ||
+        std::min({a.y, b.y, c.y}) > height - 1)
+      continue;  // off the image
     const Vec2 sa = src_points[t[0]], sb = src_points[t[1]], sc = src_points[t[2]];
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
