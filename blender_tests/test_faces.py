@@ -232,8 +232,9 @@ def test_ibug68_faces_with_a_supermesh_object_and_redo_with_new_warp_constants()
     super_data = synthetic.face(99, strength=0.0, vary_uvs=False, template="ibug68")
     face_objects.create_face_object("Super", super_data, coll)
     select_faces(objs, objs[0])
-    assert bpy.ops.coremorph.composite(template="ibug68", supermesh="Super") == {"FINISHED"}
+    assert bpy.ops.coremorph.composite(template="ibug68", supermesh="Super", texture_size=64) == {"FINISHED"}
     comp = bpy.data.objects["Composite"]
+    assert tuple(face_objects.face_image(comp).size) == (64, 64)
     assert len(comp.data.vertices) == len(super_data["vertices"])
     assert {g.name for g in comp.vertex_groups} >= {"eyes", "nose", "mouth", "rest"}
     assert len(comp["coremorph_landmark_vertices"]) == 68

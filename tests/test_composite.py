@@ -194,3 +194,18 @@ def test_templates_from_json_are_checked():
 def test_similarity_refuses_points_it_cannot_fit(source, target, message):
     with pytest.raises(ValueError, match=message):
         faces.similarity(source, target)
+
+
+def test_the_texture_size_can_be_chosen():
+    inputs = [synthetic.face(s, texture_size=256) for s in range(3)]
+    small = faces.composite(inputs, texture_size=128)
+    wide = faces.composite(inputs, texture_size=(320, 192))
+    full = faces.composite(inputs)
+    assert small.texture.shape == (128, 128, 3) and wide.texture.shape == (192, 320, 3)
+    np.testing.assert_array_equal(small.vertices, full.vertices)  # the mesh does not depend on it
+    # the same picture at half the size: close to the full-size composite downsampled
+    half = full.texture.reshape(128, 2, 128, 2, 3).mean(axis=(1, 3))
+    assert np.abs(small.texture.astype(float) - half).mean() < 4.0
+    for bad in (8, 9000, (100, "x"), 12.5):
+        with pytest.raises(ValueError, match="texture_size"):
+            faces.composite(inputs, texture_size=bad)

@@ -63,6 +63,19 @@ def _native_face(face: dict, template: FaceTemplate, what: str, need_image: bool
             "image": image, "landmarks": lm}
 
 
+def _texture_size(value):
+    if value is None:
+        return (0, 0)
+    sizes = (value, value) if np.isscalar(value) else tuple(value)
+    try:
+        w, h = (int(x) for x in sizes)
+    except (TypeError, ValueError):
+        raise ValueError(f"texture_size must be a number or (width, height), got {value!r}") from None
+    if not (16 <= w <= 8192 and 16 <= h <= 8192) or (w, h) != tuple(float(x) for x in sizes):
+        raise ValueError(f"texture_size must be whole numbers in [16, 8192], got {value!r}")
+    return (w, h)
+
+
 def similarity(source, target) -> np.ndarray:
     """Umeyama similarity (3, 4) = [sR | t] taking points source (N,3) onto target (N,3)."""
     return _native.similarity(np.asarray(source, float), np.asarray(target, float))
@@ -105,6 +118,7 @@ def composite(
     view_direction=None,
     texture: bool = True,
     names: Optional[Sequence[str]] = None,
+    texture_size=None,
 ) -> CompositeResult:
     """Average face of `faces` (report ch. 7): align, project, warp, remesh, average.
 
@@ -113,7 +127,8 @@ def composite(
     such a dict too; its image may be absent. warp = Beier–Neely (a, b, p), with a relative to
     the landmarks' extent. names: one per face (for trait tables); default face0, face1 ….
     template: a FaceTemplate, "default" (the report's five segments), "ibug68" (68 points,
-    p00–p67, dense segments) or a JSON file path.
+    p00–p67, dense segments) or a JSON file path. texture_size: the composite texture's size,
+    one number (square) or (width, height), in [16, 8192]; default the reference image's.
     Raises ValueError naming the face and the problem.
     """
     template = face_templates.resolve(template)
@@ -128,8 +143,9 @@ def composite(
     native_faces = [_native_face(f, template, f"face {i}", texture) for i, f in enumerate(faces)]
     native_super = None if supermesh is None else _native_face(supermesh, template, "supermesh", False)
     view = None if view_direction is None else tuple(float(x) for x in view_direction)
+    size = _texture_size(texture_size)
     raw = _native.composite(native_faces, template.segment_indices(), native_super, int(reference), list(w / w.sum()),
-                            tuple(float(x) for x in warp), view, bool(texture), progress)
+                            tuple(float(x) for x in warp), view, bool(texture), progress, size)
     if names is not None and len(names) != len(faces):
         raise ValueError(f"names: one per face is needed ({len(faces)}), got {len(names)}")
     return CompositeResult(raw, template, w / w.sum(), names)

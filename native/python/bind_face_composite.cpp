@@ -53,7 +53,7 @@ void bind_face_composite(py::module_& m) {
   m.def("composite", [](const py::list& faces, const std::vector<std::pair<int, int>>& segments,
                         std::optional<py::dict> supermesh, int reference, std::vector<double> weights,
                         std::array<double, 3> warp, std::optional<std::array<double, 3>> view, bool texture,
-                        std::optional<py::function> progress) {
+                        std::optional<py::function> progress, std::array<int, 2> texture_size) {
     std::vector<FaceScan> scans;
     for (std::size_t i = 0; i < faces.size(); ++i) scans.push_back(to_face(faces[i].cast<py::dict>(), "face " + std::to_string(i)));
     std::optional<FaceScan> super;
@@ -64,6 +64,7 @@ void bind_face_composite(py::module_& m) {
     opt.warp = {warp[0], warp[1], warp[2]};
     if (view) opt.view_direction = Vec3{(*view)[0], (*view)[1], (*view)[2]};
     opt.texture = texture;
+    opt.texture_width = texture_size[0], opt.texture_height = texture_size[1];
     ProgressBridge bridge(std::move(progress));
     opt.progress = bridge.callback();
     CompositeResult r;
@@ -87,7 +88,8 @@ void bind_face_composite(py::module_& m) {
     out["placed"] = r.placed;
     return out;
   }, py::arg("faces"), py::arg("segments"), py::arg("supermesh"), py::arg("reference"), py::arg("weights"),
-     py::arg("warp"), py::arg("view"), py::arg("texture"), py::arg("progress"));
+     py::arg("warp"), py::arg("view"), py::arg("texture"), py::arg("progress"),
+     py::arg("texture_size") = std::array<int, 2>{0, 0});
 
   m.def("warp_image", [](const U8Array& img, const std::vector<std::array<double, 4>>& src,
                          const std::vector<std::array<double, 4>>& dst, int width, int height,

@@ -124,6 +124,16 @@ Vec2 corner_uv(const Hit& h, const std::vector<CornerUVs>& uvs) {
 
 Vec2 uv_to_pixel(Vec2 uv, int w, int h) { return {uv.x * w - 0.5, (1.0 - uv.y) * h - 0.5}; }
 
+// The reference image at the texture size (its landmarks scale with it, so no warp is needed).
+Image resized(Image img, int width, int height) {
+  if (img.width == width && img.height == height) return img;
+  cv::Mat in(img.height, img.width, CV_8UC(img.channels), img.pixels.data()), out;
+  cv::resize(in, out, cv::Size(width, height), 0, 0, width < img.width ? cv::INTER_AREA : cv::INTER_LINEAR);
+  Image result{width, height, img.channels, {}};
+  result.pixels.assign(out.data, out.data + std::size_t(width) * height * img.channels);
+  return result;
+}
+
 Image to_channels(const Image& in, int channels) {
   if (in.channels == channels) return in;
   Image out{in.width, in.height, channels, std::vector<std::uint8_t>(std::size_t(in.width) * in.height * channels)};
@@ -215,6 +225,8 @@ std::vector<double> checked_inputs(const std::vector<FaceScan>& faces, const std
   if (opt.reference < 0 || opt.reference >= n)
     throw InputError("reference must be a face index in [0, " + std::to_string(n - 1) + "]");
   if (segments.empty()) throw InputError("the template has no feature segments");
+  for (int size : {opt.texture_width, opt.texture_height})
+    if (size != 0 && (size < 16 || size > 8192)) throw InputError("texture size must be 0 (the reference's) or in [16, 8192]");
   std::vector<double> w = opt.weights.empty() ? std::vector<double>(n, 1.0) : opt.weights;
   if (int(w.size()) != n) throw InputError("weights: one per face is needed");
   double wsum = 0;
@@ -262,8 +274,10 @@ Image to_supermesh_uv(const Image& avg, const FaceScan& ref, const FaceScan& S, 
     if (ref_uv[t[0]].x < 0 || ref_uv[t[1]].x < 0 || ref_uv[t[2]].x < 0) continue;  // off the reference
     Vec2 p[3];
     for (int k = 0; k < 3; ++k) p[k] = uv_to_pixel(S.corner_uvs[f][k], W, H);
-    int x0 = std::max(0, int(std::floor(std::min({p[0].x, p[1].x, p[2].x})))), x1 = std::min(W - 1, int(std::ceil(std::max({p[0].x, p[1].x, p[2].x}))));
-    int y0 = std::max(0, int(std::floor(std::min({p[0].y, p[1].y, p[2].y})))), y1 = std::min(H - 1, int(std::ceil(std::max({p[0].y, p[1].y, p[2].y}))));
+    // Clamped in double first: far UVs must not overflow int.
+    auto clamped = [](double v, int hi) { return int(std::clamp(v, 0.0, double(hi))); };
+    int x0 = clamped(std::floor(std::min({p[0].x, p[1].x, p[2].x})), W - 1), x1 = clamped(std::ceil(std::max({p[0].x, p[1].x, p[2].x})), W - 1);
+    int y0 = clamped(std::floor(std::min({p[0].y, p[1].y, p[2].y})), H - 1), y1 = clamped(std::ceil(std::max({p[0].y, p[1].y, p[2].y})), H - 1);
     double det = cross(p[1] - p[0], p[2] - p[0]);
     if (det == 0) continue;
     for (int y = y0; y <= y1; ++y)
@@ -372,7 +386,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
 
   // 6–7. Textures: landmarks → UV → pixels; warp every image onto the reference's pixel
   // segments; average; carry into the supermesh's UV space when it is not the reference.
-  auto pixel_segments = [&](const FaceScan& f, int i) {
+  auto pixel_segments = [&](const FaceScan& f, int i, int width, int height) {
     std::vector<Vec2> px;
     double size = 0;
     for (const Vec3& a : f.landmarks)
@@ -383,20 +397,22 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
       if (dist > 0.05 * size)
         throw InputError("face " + std::to_string(i) + ": landmark " + std::to_string(k) + " lies " +
                          std::to_string(dist) + " from the surface (more than 5% of the landmarks' extent)");
-      px.push_back(uv_to_pixel(corner_uv(h, f.corner_uvs), f.image.width, f.image.height));
+      px.push_back(uv_to_pixel(corner_uv(h, f.corner_uvs), width, height));
     }
     std::vector<Segment> segs;
     for (auto [a, b] : segments) segs.push_back({px[a], px[b]});
     return segs;
   };
-  const int W = ref.image.width, H = ref.image.height, C = std::min(ref.image.channels, 3);
-  std::vector<Segment> ref_px = pixel_segments(ref, opt.reference);
+  const int W = opt.texture_width > 0 ? opt.texture_width : ref.image.width;
+  const int H = opt.texture_height > 0 ? opt.texture_height : ref.image.height;
+  const int C = std::min(ref.image.channels, 3);
+  std::vector<Segment> ref_px = pixel_segments(ref, opt.reference, W, H);
   cv::Mat acc = cv::Mat::zeros(H, W, CV_32FC(C));
   out.warped_textures.resize(n);
   for (int i = 0; i < n; ++i) {
     Image img = to_channels(faces[i].image, C);
-    Image warped = i == opt.reference ? std::move(img)
-                                      : warp_image(img, pixel_segments(faces[i], i), ref_px, W, H, opt.warp);
+    Image warped = i == opt.reference ? resized(std::move(img), W, H)
+                                      : warp_image(img, pixel_segments(faces[i], i, img.width, img.height), ref_px, W, H, opt.warp);
     cv::Mat view(H, W, CV_8UC(C), warped.pixels.data()), scaled;
     view.convertTo(scaled, CV_32F, w[i]);  // acc += w_i · image
     acc += scaled;

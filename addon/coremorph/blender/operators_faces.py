@@ -110,6 +110,8 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
                           description="Beier–Neely a, relative to the landmarks' extent: small holds points to their segments")
     warp_b: FloatProperty(name="Warp b", default=facemod.DEFAULT_WARP[1], min=0.0, max=4.0,
                           description="Beier–Neely b: how fast a segment's pull falls off with distance")
+    texture_size: IntProperty(name="Texture Size", default=0, min=0, max=8192,
+                              description="Width and height of the composite texture (0: the reference's image size)")
     warp_p: FloatProperty(name="Warp p", default=facemod.DEFAULT_WARP[2], min=0.0, max=2.0,
                           description="Beier–Neely p: how much longer segments pull harder")
 
@@ -135,7 +137,8 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
             with recovery_copy(lambda m: self.report({"WARNING"}, m)):
                 result = facemod.composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f),
                                            names=[o.name for o in objs], template=template, supermesh=supermesh,
-                                           warp=(self.warp_a, self.warp_b, self.warp_p))
+                                           warp=(self.warp_a, self.warp_b, self.warp_p),
+                                           texture_size=self.texture_size or None)
         except ValueError as exc:
             # name the object rather than "face i"
             msg = str(exc)

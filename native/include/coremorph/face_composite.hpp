@@ -30,6 +30,7 @@ struct CompositeOptions {
   WarpParams warp;
   std::optional<Vec3> view_direction;  ///< toward the viewer; default from the landmarks
   bool texture = true;
+  int texture_width = 0, texture_height = 0;  ///< the composite texture's size; 0: the reference image's
   std::function<void(double)> progress;
 };
 
@@ -54,8 +55,8 @@ struct CompositeResult {
 /// Throws InputError for fewer than 2 faces, a reference or segment index out of range, weights
 /// that are not one finite non-negative number per face with a positive sum, non-finite
 /// points, triangles that refer to missing vertices, UVs not one triple per triangle,
-/// collinear reference landmarks without a view direction, or a landmark that lies off its
-/// scan. Calls options.progress from the calling thread's work (it may throw to stop).
+/// collinear reference landmarks without a view direction, a landmark that lies off its
+/// scan, or a texture size outside [16, 8192]. Calls options.progress from the calling thread's work (it may throw to stop).
 CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
                           const FaceScan* supermesh, const CompositeOptions& options);
 
