@@ -114,3 +114,22 @@ def test_the_cli_composites_photographs_with_pts_files(tmp_path, photos):
     assert _native.read_image(str(out / "composite.png")).shape == (512, 512, 3)
     assert read_pts(str(out / "composite.pts")).shape == (68, 2)
     assert (out / "warped_02.png").is_file()
+
+
+def test_the_adaptive_beier_neely_field_matches_the_exact_one(photos):
+    """The default field is sampled where it bends; against one exact sample per pixel
+    (field_step=1), on a picture whose colours are its own coordinates."""
+    from coremorph import _native
+    from coremorph.face_templates import IBUG68_TEMPLATE
+
+    segs = IBUG68_TEMPLATE.segment_indices()
+    y, x = np.mgrid[:256, :256]
+    coords = np.dstack([x, y, np.zeros_like(x)]).astype(np.uint8)
+    (_, a), (_, b) = photos[0], photos[1]
+    src = [(*a[i] / 2, *a[j] / 2) for i, j in segs]  # the 512² landmarks on a 256² picture
+    dst = [(*b[i] / 2, *b[j] / 2) for i, j in segs]
+    exact = _native.warp_image(coords, src, dst, 256, 256, photo_composite.DEFAULT_WARP, 1).astype(float)
+    adaptive = _native.warp_image(coords, src, dst, 256, 256, photo_composite.DEFAULT_WARP).astype(float)
+    inside = np.all((exact[..., :2] > 1) & (exact[..., :2] < 254), axis=2)  # not clamped at the border
+    error = np.hypot(*(adaptive - exact)[..., :2].transpose(2, 0, 1))[inside]
+    assert error.max() <= 1.5 and error.mean() <= 0.1, (error.max(), error.mean())  # px, through 8-bit rounding

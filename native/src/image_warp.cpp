@@ -83,6 +83,101 @@ struct Warper {
   }
 };
 
+// The field sampled every `step` pixels and interpolated bilinearly (samples at 0, step,
+// 2·step …, so feature points keep their exact place).
+template <class Field>
+void uniform_field(const Field& field, int step, cv::Mat& map_x, cv::Mat& map_y) {
+  const int width = map_x.cols, height = map_x.rows;
+  const int fw = (width + step - 1) / step + 1, fh = (height + step - 1) / step + 1;
+  cv::Mat fx(fh, fw, CV_32F), fy(fh, fw, CV_32F);
+  detail::parallel_for(std::size_t(fh), 4, [&](std::size_t row) {
+    const int r = int(row);
+    for (int c = 0; c < fw; ++c) {
+      Vec2 o = field({double(c * step), double(r * step)});
+      fx.at<float>(r, c) = float(o.x), fy.at<float>(r, c) = float(o.y);
+    }
+  });
+  detail::parallel_for(std::size_t(height), 16, [&](std::size_t row) {
+    const int y = int(row);
+    int r = y / step;
+    float fr = float(y - r * step) / float(step);
+    for (int x = 0; x < width; ++x) {
+      int c = x / step;
+      float fc = float(x - c * step) / float(step);
+      auto bl = [&](const cv::Mat& f) {
+        float top = (1 - fc) * f.at<float>(r, c) + fc * f.at<float>(r, c + 1);
+        float bottom = (1 - fc) * f.at<float>(r + 1, c) + fc * f.at<float>(r + 1, c + 1);
+        return (1 - fr) * top + fr * bottom;
+      };
+      map_x.at<float>(y, x) = step == 1 ? fx.at<float>(r, c) : bl(fx);
+      map_y.at<float>(y, x) = step == 1 ? fy.at<float>(r, c) : bl(fy);
+    }
+  });
+}
+
+// The field where it is needed: cells of kCell pixels are split in four while bilinear
+// interpolation of their corners misses the exact field by more than kFieldTolerance pixels
+// at the cell's centre or an edge midpoint, down to single pixels. The field bends only near
+// its segments, so most of the picture is interpolated from few samples.
+constexpr int kCell = 32;
+constexpr double kFieldTolerance = 0.1;
+
+template <class Field>
+void adaptive_field(const Field& field, cv::Mat& map_x, cv::Mat& map_y) {
+  const int width = map_x.cols, height = map_x.rows;
+  const int cols = (width + kCell - 1) / kCell, rows = (height + kCell - 1) / kCell;
+  std::vector<Vec2> corner(std::size_t(cols + 1) * (rows + 1));
+  detail::parallel_for(std::size_t(rows + 1), 1, [&](std::size_t r) {
+    for (int c = 0; c <= cols; ++c) corner[r * (cols + 1) + c] = field({double(c * kCell), double(r * kCell)});
+  });
+  auto write = [&](int x0, int y0, int size, Vec2 v00, Vec2 v10, Vec2 v01, Vec2 v11) {
+    const double inv = 1.0 / size;
+    for (int y = y0; y < std::min(y0 + size, height); ++y) {
+      const double fy = (y - y0) * inv;  // the row's ends, then a linear walk along it
+      const Vec2 left = v00 + fy * (v01 - v00), step = inv * ((v10 + fy * (v11 - v10)) - left);
+      float* mx = map_x.ptr<float>(y);
+      float* my = map_y.ptr<float>(y);
+      Vec2 o = left;
+      for (int x = x0; x < std::min(x0 + size, width); ++x, o = o + step) mx[x] = float(o.x), my[x] = float(o.y);
+    }
+  };
+  // An explicit stack per cell row: recursion depth is only log2(kCell), but this keeps the
+  // worker's stack use flat.
+  struct Cell { int x0, y0, size; Vec2 v00, v10, v01, v11; };
+  detail::parallel_for(std::size_t(rows), 1, [&](std::size_t r) {
+    std::vector<Cell> todo;
+    for (int c = 0; c < cols; ++c) {
+      const std::size_t i = r * (cols + 1) + c;
+      todo.push_back({c * kCell, int(r) * kCell, kCell, corner[i], corner[i + 1], corner[i + cols + 1], corner[i + cols + 2]});
+      while (!todo.empty()) {
+        const Cell cell = todo.back();
+        todo.pop_back();
+        if (cell.x0 >= width || cell.y0 >= height) continue;
+        const int h = cell.size / 2;
+        if (h == 0) {
+          write(cell.x0, cell.y0, 1, cell.v00, cell.v10, cell.v01, cell.v11);
+          continue;
+        }
+        const double x0 = cell.x0, y0 = cell.y0;
+        const Vec2 top = field({x0 + h, y0}), bottom = field({x0 + h, y0 + cell.size}), left = field({x0, y0 + h}),
+                   right = field({x0 + cell.size, y0 + h}), centre = field({x0 + h, y0 + h});
+        auto miss = [](Vec2 exact, Vec2 guess) { return distance(exact, guess); };
+        const double err = std::max({miss(top, 0.5 * (cell.v00 + cell.v10)), miss(bottom, 0.5 * (cell.v01 + cell.v11)),
+                                     miss(left, 0.5 * (cell.v00 + cell.v01)), miss(right, 0.5 * (cell.v10 + cell.v11)),
+                                     miss(centre, 0.25 * (cell.v00 + cell.v10 + cell.v01 + cell.v11))});
+        if (err <= kFieldTolerance) {
+          write(cell.x0, cell.y0, cell.size, cell.v00, cell.v10, cell.v01, cell.v11);
+          continue;
+        }
+        todo.push_back({cell.x0, cell.y0, h, cell.v00, top, left, centre});
+        todo.push_back({cell.x0 + h, cell.y0, h, top, cell.v10, centre, right});
+        todo.push_back({cell.x0, cell.y0 + h, h, left, centre, cell.v01, bottom});
+        todo.push_back({cell.x0 + h, cell.y0 + h, h, centre, right, bottom, cell.v11});
+      }
+    }
+  });
+}
+
 // src sampled at (map_x, map_y) per output pixel: bilinear, borders replicated.
 Image remapped(const Image& src, const cv::Mat& map_x, const cv::Mat& map_y) {
   cv::Mat in(src.height, src.width, CV_8UC(src.channels), const_cast<std::uint8_t*>(src.pixels.data()));
@@ -104,39 +199,13 @@ Image warp_image(const Image& src, const std::vector<Segment>& src_segments, con
                  int width, int height, const WarpParams& params, int field_step) {
   if (src.width <= 0 || src.height <= 0 || src.channels <= 0) throw InputError("cannot warp an empty image");
   if (width <= 0 || height <= 0) throw InputError("warp output size must be positive");
-  // field_step <= 0: one field sample per 512th of the image (the field is smooth at that
-  // scale; feature points still land within a pixel).
-  if (field_step <= 0) field_step = std::max(1, std::max(width, height) / 512);
   // Reverse mapping: an output pixel X (features on dst) comes from src at BN(X; dst → src).
   Warper origin(dst, src_segments, params);
-  const int fw = (width + field_step - 1) / field_step + 1, fh = (height + field_step - 1) / field_step + 1;
-  cv::Mat fx(fh, fw, CV_32F), fy(fh, fw, CV_32F);
-  detail::parallel_for(std::size_t(fh), 4, [&](std::size_t row) {
-    const int r = int(row);
-    for (int c = 0; c < fw; ++c) {
-      Vec2 o = origin({double(c * field_step), double(r * field_step)});
-      fx.at<float>(r, c) = float(o.x), fy.at<float>(r, c) = float(o.y);
-    }
-  });
-  // Full-resolution maps by bilinear interpolation of the coarse field (samples at pixel
-  // positions 0, step, 2·step …, so feature points keep their exact place).
   cv::Mat map_x(height, width, CV_32F), map_y(height, width, CV_32F);
-  detail::parallel_for(std::size_t(height), 16, [&](std::size_t row) {
-      const int y = int(row);
-      int r = y / field_step;
-      float fr = float(y - r * field_step) / float(field_step);
-      for (int x = 0; x < width; ++x) {
-        int c = x / field_step;
-        float fc = float(x - c * field_step) / float(field_step);
-        auto bl = [&](const cv::Mat& f) {
-          float top = (1 - fc) * f.at<float>(r, c) + fc * f.at<float>(r, c + 1);
-          float bottom = (1 - fc) * f.at<float>(r + 1, c) + fc * f.at<float>(r + 1, c + 1);
-          return (1 - fr) * top + fr * bottom;
-        };
-        map_x.at<float>(y, x) = field_step == 1 ? fx.at<float>(r, c) : bl(fx);
-        map_y.at<float>(y, x) = field_step == 1 ? fy.at<float>(r, c) : bl(fy);
-      }
-  });
+  if (field_step > 0)
+    uniform_field(origin, field_step, map_x, map_y);
+  else
+    adaptive_field(origin, map_x, map_y);
   return remapped(src, map_x, map_y);
 }
 

@@ -34,8 +34,10 @@ Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segm
 
 /// Reverse-mapping warp: the output (width×height) has its features on `dst`; each output
 /// pixel takes its colour from `src` at the point whose features are `src_segments`.
-/// The displacement field is computed natively, in parallel, every `field_step` pixels
-/// (≤ 0: max(1, size/512)), upsampled, and applied with cv::remap (bilinear, border replicated).
+/// The field is computed natively, in parallel, and applied with cv::remap (bilinear, border
+/// replicated). field_step > 0: sampled every field_step pixels and interpolated; ≤ 0 (the
+/// default): adaptively, in cells split until bilinear interpolation matches the exact field
+/// within 0.1 px at each cell's centre and edge midpoints, down to single pixels.
 /// Throws InputError for an empty src, a non-positive output size, or bad segments as above.
 Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,
                  int width, int height, const WarpParams& params, int field_step = 0);
