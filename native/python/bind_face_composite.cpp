@@ -24,10 +24,12 @@ Image to_image(const U8Array& a, const std::string& what) {
   return img;
 }
 
-py::array_t<std::uint8_t> from_image(const Image& img) {
-  py::array_t<std::uint8_t> out({py::ssize_t(img.height), py::ssize_t(img.width), py::ssize_t(img.channels)});
-  std::memcpy(out.mutable_data(), img.pixels.data(), img.pixels.size());
-  return out;
+// Hands the pixels to numpy without a copy: large frames cost page faults to copy.
+py::array_t<std::uint8_t> from_image(Image&& img) {
+  auto* pixels = new std::vector<std::uint8_t>(std::move(img.pixels));
+  py::capsule owner(pixels, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
+  return py::array_t<std::uint8_t>({py::ssize_t(img.height), py::ssize_t(img.width), py::ssize_t(img.channels)},
+                                   pixels->data(), owner);
 }
 
 // A face: dict with vertices (V,3), triangles (F,3), corner_uvs (F,3,2), image, landmarks (L,3).
@@ -76,11 +78,11 @@ void bind_face_composite(py::module_& m) {
     py::array_t<double> uv({py::ssize_t(r.corner_uvs.size()), py::ssize_t(3), py::ssize_t(2)});
     std::memcpy(uv.mutable_data(), r.corner_uvs.data(), r.corner_uvs.size() * sizeof(CornerUVs));
     out["corner_uvs"] = uv;
-    out["texture"] = texture ? py::object(from_image(r.texture)) : py::object(py::none());
+    out["texture"] = texture ? py::object(from_image(std::move(r.texture))) : py::object(py::none());
     py::list remeshed, aligned, warped;
     for (const auto& v : r.remeshed) remeshed.append(from_vec3(v));
     for (const auto& v : r.aligned_landmarks) aligned.append(from_vec3(v));
-    for (const auto& img : r.warped_textures) warped.append(from_image(img));
+    for (auto& img : r.warped_textures) warped.append(from_image(std::move(img)));
     out["remeshed"] = remeshed;
     out["aligned_landmarks"] = aligned;
     out["warped_textures"] = warped;
@@ -105,7 +107,7 @@ void bind_face_composite(py::module_& m) {
       py::gil_scoped_release release;
       out = warp_image(in, segs(src), segs(dst), width, height, {warp[0], warp[1], warp[2]}, field_step);
     }
-    return from_image(out);
+    return from_image(std::move(out));
   }, py::arg("image"), py::arg("src_segments"), py::arg("dst_segments"), py::arg("width"), py::arg("height"),
      py::arg("warp"), py::arg("field_step") = 0, "Beier–Neely reverse-mapping warp; segments (x0,y0,x1,y1) in pixels.");
 
@@ -119,7 +121,7 @@ void bind_face_composite(py::module_& m) {
       py::gil_scoped_release release;
       out = warp_image_triangles(in, s, d, t, width, height);
     }
-    return from_image(out);
+    return from_image(std::move(out));
   }, py::arg("image"), py::arg("src_points"), py::arg("dst_points"), py::arg("triangles"), py::arg("width"),
      py::arg("height"), "Piecewise-affine warp; points (N,2) in pixels, triangles (T,3) on the target points.");
 
@@ -139,7 +141,7 @@ void bind_face_composite(py::module_& m) {
     else if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2RGBA);
     Image out{img.cols, img.rows, img.channels(), {}};
     out.pixels.assign(img.data, img.data + img.total() * img.channels());
-    return from_image(out);
+    return from_image(std::move(out));
   }, py::arg("path"), "An image file as (H, W, 3|4) uint8 RGB(A).");
 
   m.def("write_image", [](const std::string& path, const U8Array& a) {

@@ -16,6 +16,7 @@
 #include "detail/coordinate_range.hpp"
 #include "detail/parallel.hpp"
 #include "detail/principal_axes.hpp"
+#include "detail/stage_timer.hpp"
 #include "detail/supermesh_remesh.hpp"
 #include "detail/union_find.hpp"
 #include "detail/vertex_neighbours.hpp"
@@ -125,9 +126,9 @@ Vec2 corner_uv(const Hit& h, const std::vector<CornerUVs>& uvs) {
 Vec2 uv_to_pixel(Vec2 uv, int w, int h) { return {uv.x * w - 0.5, (1.0 - uv.y) * h - 0.5}; }
 
 // The reference image at the texture size (its landmarks scale with it, so no warp is needed).
-Image resized(Image img, int width, int height) {
+Image resized(const Image& img, int width, int height) {
   if (img.width == width && img.height == height) return img;
-  cv::Mat in(img.height, img.width, CV_8UC(img.channels), img.pixels.data()), out;
+  cv::Mat in(img.height, img.width, CV_8UC(img.channels), const_cast<std::uint8_t*>(img.pixels.data())), out;
   cv::resize(in, out, cv::Size(width, height), 0, 0, width < img.width ? cv::INTER_AREA : cv::INTER_LINEAR);
   Image result{width, height, img.channels, {}};
   result.pixels.assign(out.data, out.data + std::size_t(width) * height * img.channels);
@@ -297,12 +298,14 @@ Image to_supermesh_uv(const Image& avg, const FaceScan& ref, const FaceScan& S, 
 
 CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
                           const FaceScan* supermesh, const CompositeOptions& opt) {
+  detail::StageTimer total;  // COREMORPH_TIMING: the stages, for benchmarks
   const std::vector<double> w = checked_inputs(faces, segments, supermesh, opt);
   const int n = int(faces.size());
   auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
   const FaceScan& ref = faces[opt.reference];
   const FaceScan& S = supermesh ? *supermesh : ref;
   const std::size_t L = ref.landmarks.size();
+  detail::StageTimer timer;
 
   // 1. Align every scan (and the supermesh) to the reference by its landmarks.
   CompositeResult out;
@@ -330,13 +333,14 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   auto warped_2d = [&](const std::vector<Vec3>& pts, const std::vector<Segment>& segs, bool identity) {
     std::vector<Vec2> out2d;
     out2d.reserve(pts.size());
-    for (const Vec3& p : pts) out2d.push_back(identity ? frame.to2d(p) : warp_point(frame.to2d(p), segs, ref_segs, opt.warp));
-    return out2d;
+    for (const Vec3& p : pts) out2d.push_back(frame.to2d(p));
+    return identity ? out2d : warp_points(out2d, segs, ref_segs, opt.warp);
   };
   std::vector<Vec2> super2d = warped_2d(super3d, supermesh ? segs_of(super_landmarks) : ref_segs, supermesh == nullptr);
   auto super_adj = detail::vertex_neighbours(S.vertices.size(), S.faces);
   std::vector<double> super_depth;
   for (const Vec3& p : super3d) super_depth.push_back(frame.depth(p));
+  timer.report("composite: align, project, warp the supermesh %.3f s\n", timer.lap());
   report(0.1);
 
   // 4–5. Remesh every scan onto the supermesh, and average.
@@ -381,6 +385,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
       out.landmarks.push_back(hits[k].tri >= 0 ? lift(hits[k], out.vertices, S.faces) : Vec3{NAN, NAN, NAN});
     }
   }
+  timer.report("composite: remesh and average %.3f s\n", timer.lap());
   report(0.5);
   if (!opt.texture) return out;
 
@@ -407,22 +412,32 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   const int H = opt.texture_height > 0 ? opt.texture_height : ref.image.height;
   const int C = std::min(ref.image.channels, 3);
   std::vector<Segment> ref_px = pixel_segments(ref, opt.reference, W, H);
-  cv::Mat acc = cv::Mat::zeros(H, W, CV_32FC(C));
+  // Σ w_i · image_i in float, row by row in parallel (OpenCV's convertTo and += on whole
+  // frames spent more on memory than on arithmetic).
+  const std::size_t row_len = std::size_t(W) * C;
+  std::vector<float> acc(row_len * H, 0.0f);
   out.warped_textures.resize(n);
   for (int i = 0; i < n; ++i) {
-    Image img = to_channels(faces[i].image, C);
-    Image warped = i == opt.reference ? resized(std::move(img), W, H)
+    // Channels are converted only when they differ: a copy of a 2048² image costs page faults.
+    const bool same = faces[i].image.channels == C;
+    const Image converted = same ? Image{} : to_channels(faces[i].image, C);
+    const Image& img = same ? faces[i].image : converted;
+    Image warped = i == opt.reference ? resized(img, W, H)
                                       : warp_image(img, pixel_segments(faces[i], i, img.width, img.height), ref_px, W, H, opt.warp);
-    cv::Mat view(H, W, CV_8UC(C), warped.pixels.data()), scaled;
-    view.convertTo(scaled, CV_32F, w[i]);  // acc += w_i · image
-    acc += scaled;
+    const float wi = float(w[i]);
+    detail::parallel_for(std::size_t(H), 64, [&](std::size_t y) {
+      const std::uint8_t* px = warped.pixels.data() + y * row_len;
+      float* a = acc.data() + y * row_len;
+      for (std::size_t k = 0; k < row_len; ++k) a[k] += wi * float(px[k]);
+    });
     out.warped_textures[i] = std::move(warped);
     report(0.5 + 0.45 * (i + 1) / n);
   }
   Image avg{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C)};
-  cv::Mat avg_view(H, W, CV_8UC(C), avg.pixels.data());
-  acc.convertTo(avg_view, CV_8U);  // rounds and saturates
+  for (std::size_t k = 0; k < acc.size(); ++k)  // to nearest even, as cv::saturate_cast did
+    avg.pixels[k] = std::uint8_t(std::clamp(std::lrint(acc[k]), 0L, 255L));
   out.texture = supermesh ? to_supermesh_uv(avg, ref, S, super2d, super_depth, frame) : std::move(avg);
+  timer.report("composite: textures %.3f s; in all %.3f s\n", timer.lap(), total.lap());
   report(1.0);
   return out;
 }

@@ -181,10 +181,10 @@ void adaptive_field(const Field& field, cv::Mat& map_x, cv::Mat& map_y) {
 // src sampled at (map_x, map_y) per output pixel: bilinear, borders replicated.
 Image remapped(const Image& src, const cv::Mat& map_x, const cv::Mat& map_y) {
   cv::Mat in(src.height, src.width, CV_8UC(src.channels), const_cast<std::uint8_t*>(src.pixels.data()));
-  cv::Mat out;
+  Image result{map_x.cols, map_x.rows, src.channels,
+               std::vector<std::uint8_t>(std::size_t(map_x.cols) * map_x.rows * src.channels)};
+  cv::Mat out(result.height, result.width, CV_8UC(src.channels), result.pixels.data());  // remap writes here
   cv::remap(in, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  Image result{map_x.cols, map_x.rows, src.channels, {}};
-  result.pixels.assign(out.data, out.data + std::size_t(map_x.cols) * map_x.rows * src.channels);
   return result;
 }
 
@@ -193,6 +193,16 @@ Image remapped(const Image& src, const cv::Mat& map_x, const cv::Mat& map_y) {
 Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segment>& to, const WarpParams& params) {
   if (!std::isfinite(x.x) || !std::isfinite(x.y)) throw InputError("cannot warp a non-finite point");
   return Warper(from, to, params)(x);
+}
+
+std::vector<Vec2> warp_points(const std::vector<Vec2>& xs, const std::vector<Segment>& from,
+                              const std::vector<Segment>& to, const WarpParams& params) {
+  for (std::size_t k = 0; k < xs.size(); ++k)
+    if (!std::isfinite(xs[k].x) || !std::isfinite(xs[k].y)) throw InputError("cannot warp a non-finite point (" + std::to_string(k) + ")");
+  const Warper warper(from, to, params);  // validated and prepared once for all the points
+  std::vector<Vec2> out(xs.size());
+  for (std::size_t k = 0; k < xs.size(); ++k) out[k] = warper(xs[k]);
+  return out;
 }
 
 Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,

@@ -32,6 +32,10 @@ struct Image {
 /// or no segments, a zero-length or non-finite segment, bad params, or a non-finite x.
 Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segment>& to, const WarpParams& params);
 
+/// warp_point for every point of xs (#X×2), with the segments checked and prepared once.
+std::vector<Vec2> warp_points(const std::vector<Vec2>& xs, const std::vector<Segment>& from,
+                              const std::vector<Segment>& to, const WarpParams& params);
+
 /// Reverse-mapping warp: the output (width×height) has its features on `dst`; each output
 /// pixel takes its colour from `src` at the point whose features are `src_segments`.
 /// The field is computed natively, in parallel, and applied with cv::remap (bilinear, border
