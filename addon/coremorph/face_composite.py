@@ -11,13 +11,12 @@ from .face_templates import DEFAULT_TEMPLATE, IBUG68_TEMPLATE, TEMPLATES, FaceTe
 
 
 def _corner_uvs(face: dict, n_vertices: int, triangles: np.ndarray, what: str) -> np.ndarray:
+    """The face's UVs, checked: per vertex (V,2) or per corner (F,3,2), as given."""
     uvs = face.get("uvs")
     if uvs is None:
         raise ValueError(f"{what} has no UVs")
     uvs = np.asarray(uvs, float)
-    if uvs.shape == (n_vertices, 2):
-        return uvs[triangles]
-    if uvs.shape == (len(triangles), 3, 2):
+    if uvs.shape in ((n_vertices, 2), (len(triangles), 3, 2)):  # per-vertex UVs are gathered natively
         return uvs
     raise ValueError(f"{what} UVs must be per vertex (V,2) or per corner (F,3,2), got shape {uvs.shape}")
 

@@ -32,18 +32,26 @@ py::array_t<std::uint8_t> from_image(Image&& img) {
                                    pixels->data(), owner);
 }
 
-// A face: dict with vertices (V,3), triangles (F,3), corner_uvs (F,3,2), image, landmarks (L,3).
+// A face: dict with vertices (V,3), triangles (F,3), UVs per corner (F,3,2) or per vertex
+// (V,2) (gathered here, not in numpy: a frame-sized temporary less), image, landmarks (L,3).
 FaceScan to_face(const py::dict& d, const std::string& what) {
   FaceScan f;
   f.vertices = to_vec3(d["vertices"].cast<DoubleArray>(), what + " vertices");
   IndexArray tri = d["triangles"].cast<IndexArray>();
   f.faces = to_triangles(tri, f.vertices.size(), what);
   DoubleArray uv = d["corner_uvs"].cast<DoubleArray>();
-  if (uv.ndim() != 3 || uv.shape(0) != tri.shape(0) || uv.shape(1) != 3 || uv.shape(2) != 2)
-    throw InputError(what + " UVs must be (F, 3, 2) per corner");
-  auto u = uv.unchecked<3>();
-  for (py::ssize_t i = 0; i < uv.shape(0); ++i)
-    f.corner_uvs.push_back({Vec2{u(i, 0, 0), u(i, 0, 1)}, Vec2{u(i, 1, 0), u(i, 1, 1)}, Vec2{u(i, 2, 0), u(i, 2, 1)}});
+  f.corner_uvs.reserve(f.faces.size());
+  if (uv.ndim() == 2 && uv.shape(0) == py::ssize_t(f.vertices.size()) && uv.shape(1) == 2) {
+    auto u = uv.unchecked<2>();
+    for (const Tri& t : f.faces)
+      f.corner_uvs.push_back({Vec2{u(t[0], 0), u(t[0], 1)}, Vec2{u(t[1], 0), u(t[1], 1)}, Vec2{u(t[2], 0), u(t[2], 1)}});
+  } else if (uv.ndim() == 3 && uv.shape(0) == tri.shape(0) && uv.shape(1) == 3 && uv.shape(2) == 2) {
+    auto u = uv.unchecked<3>();
+    for (py::ssize_t i = 0; i < uv.shape(0); ++i)
+      f.corner_uvs.push_back({Vec2{u(i, 0, 0), u(i, 0, 1)}, Vec2{u(i, 1, 0), u(i, 1, 1)}, Vec2{u(i, 2, 0), u(i, 2, 1)}});
+  } else {
+    throw InputError(what + " UVs must be (F, 3, 2) per corner or (V, 2) per vertex");
+  }
   if (d.contains("image") && !d["image"].is_none()) f.image = to_image(d["image"].cast<U8Array>(), what + " image");
   f.landmarks = to_vec3(d["landmarks"].cast<DoubleArray>(), what + " landmarks");
   return f;
