@@ -95,30 +95,42 @@ def composite_images(images, landmarks, weights=None, reference: int = 0,
     aligned = np.stack([apply_2d(similarity_2d(m, ref), m) for m in marks])
     mean = (w[:, None, None] * aligned).sum(axis=0) / w.sum()
     height, width = images[int(reference)].shape[:2]
-    warped = [_warp(images[i], marks[i], mean, width, height, warp, template, warp_constants) for i in range(n)]
+    triangles = _frame_triangulation(mean, width, height) if warp == "triangles" else None
+    warped = [_warp(images[i], marks[i], mean, width, height, warp, template, warp_constants, triangles)
+              for i in range(n)]
     image_names = list(names) if names is not None else [f"image{i}" for i in range(n)]
     if len(image_names) != n:
         raise ValueError(f"names: one per image ({n}) is needed, got {len(image_names)}")
     return ImageCompositeResult(_average(warped, w), mean, warped, aligned, w / w.sum(), template, image_names)
 
 
-def _warp(image, source, target, width, height, warp, template, constants):
+def _frame(width, height) -> np.ndarray:
+    """The output's corners and edge midpoints: they frame the triangulation, so that the
+    background moves rigidly with the face."""
+    return np.array([(x, y) for x in (0, width / 2, width - 1) for y in (0, height / 2, height - 1)
+                     if (x, y) != (width / 2, height / 2)], float)
+
+
+def _frame_triangulation(target, width, height) -> np.ndarray:
+    """Delaunay triangles (T,3) of the target landmarks and the frame: the same for every image."""
+    from scipy.spatial import Delaunay  # Debian: python3-scipy
+
+    return Delaunay(np.vstack([target, _frame(width, height)])).simplices.astype(np.int64)
+
+
+def _warp(image, source, target, width, height, warp, template, constants, triangles=None):
     if warp == "beier_neely":
         segs = template.segment_indices()
         src = [(*source[a], *source[b]) for a, b in segs]
         dst = [(*target[a], *target[b]) for a, b in segs]
         return _native.warp_image(image, src, dst, width, height, tuple(float(c) for c in constants))
-    from scipy.spatial import Delaunay  # Debian: python3-scipy
-
-    # The frame: corners and edge midpoints of the output, taken back to the image by the
-    # similarity of the landmarks, so that the background moves rigidly with the face.
-    frame = np.array([(x, y) for x in (0, width / 2, width - 1) for y in (0, height / 2, height - 1)
-                      if (x, y) != (width / 2, height / 2)], float)
-    back = apply_2d(similarity_2d(target, source), frame)
+    if triangles is None:
+        triangles = _frame_triangulation(target, width, height)
+    # The frame goes back to the image by the similarity of the landmarks.
+    frame = _frame(width, height)
+    src = np.vstack([source, apply_2d(similarity_2d(target, source), frame)])
     dst = np.vstack([target, frame])
-    src = np.vstack([source, back])
-    tris = Delaunay(dst).simplices.astype(np.int64)
-    return _native.warp_image_triangles(image, src, dst, tris, int(width), int(height))
+    return _native.warp_image_triangles(image, src, dst, triangles, int(width), int(height))
 
 
 def _average(images, weights) -> np.ndarray:
