@@ -67,9 +67,8 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
     Each piece's Basis is its rest shape, its input (A for piece 0, B for piece 1), so that
     generated texture coordinates come from the whole shape, not a collapsed frame."""
     holder = bpy.data.objects.new(name, None)
-    objects = [holder]
+    objects, rests = [holder], []
     try:
-        holder.empty_display_size = 0.25 * _extent(morph)
         growth.add(holder, frame_start, frame_end)
         collection.objects.link(holder)
         for index, piece in enumerate(morph.pieces):
@@ -77,7 +76,9 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
             count = max(1, int(round(key_count * (t1 - t0))))
             times = np.linspace(t0, t1, count + 1)
             frames3d = piece.sample(times)
-            rest = piece.at(0.0 if index == 0 else 1.0)  # clamped into its interval: A, or B
+            rest_first = index == 0  # piece 0 rests as A, at its first frame; piece 1 as B, at its last
+            rest = frames3d[0] if rest_first else frames3d[-1]
+            rests.append(rest)
             mesh = new_mesh(f"{name} {index}", rest, piece.faces)
             mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
             if index < len(looks) and looks[index] is not None:
@@ -85,22 +86,18 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
             obj = bpy.data.objects.new(f"{name} {index}", mesh)
             objects.append(obj)
             obj.parent = holder  # both at the identity: the piece's world space is unchanged
-            same_as_first = np.array_equal(rest, frames3d[0])
-            _animate(obj, frames3d, times, holder, rest=None if same_as_first else rest)
+            _animate(obj, frames3d, times, holder, rest=None if rest_first else rest)
             growth.drive_visibility(obj, t0, t1, holder)
             collection.objects.link(obj)
             if progress:
                 progress((index + 1) / len(morph.pieces))
+        everything = np.vstack(rests)
+        holder.empty_display_size = 0.25 * (float(np.linalg.norm(np.ptp(everything, axis=0))) or 1.0)
     except Exception:
         for obj in reversed(objects):
             remove_object(obj)
         raise
     return objects[1:]
-
-
-def _extent(morph) -> float:
-    ends = np.vstack([p.at(p.visible[1]) for p in morph.pieces])
-    return float(np.linalg.norm(ends.max(axis=0) - ends.min(axis=0))) or 1.0
 
 
 @contextlib.contextmanager
