@@ -191,14 +191,15 @@ Image remapped(const Image& src, const cv::Mat& map_x, const cv::Mat& map_y) {
 }  // namespace
 
 Vec2 warp_point(Vec2 x, const std::vector<Segment>& from, const std::vector<Segment>& to, const WarpParams& params) {
-  if (!std::isfinite(x.x) || !std::isfinite(x.y)) throw InputError("cannot warp a non-finite point");
-  return Warper(from, to, params)(x);
+  return warp_points({x}, from, to, params)[0];
 }
 
 std::vector<Vec2> warp_points(const std::vector<Vec2>& xs, const std::vector<Segment>& from,
                               const std::vector<Segment>& to, const WarpParams& params) {
   for (std::size_t k = 0; k < xs.size(); ++k)
-    if (!std::isfinite(xs[k].x) || !std::isfinite(xs[k].y)) throw InputError("cannot warp a non-finite point (" + std::to_string(k) + ")");
+    if (!std::isfinite(xs[k].x) || !std::isfinite(xs[k].y))
+      throw InputError(xs.size() == 1 ? std::string("cannot warp a non-finite point")
+                                      : "cannot warp a non-finite point (" + std::to_string(k) + ")");
   const Warper warper(from, to, params);  // validated and prepared once for all the points
   std::vector<Vec2> out(xs.size());
   for (std::size_t k = 0; k < xs.size(); ++k) out[k] = warper(xs[k]);
