@@ -161,15 +161,12 @@ def _composite2d(args) -> int:
     import os
 
     from . import _native, photo_composite
-    from .io.landmarks import write_pts
+    from .io.landmarks import sidecar_path, write_pts
 
-    if args.landmarks is None:
-        paths = [os.path.splitext(p)[0] + ".pts" for p in args.images]
-        missing = [p for p in paths if not os.path.isfile(p)]
-        if missing:
-            raise ValueError(f"{missing[0]}: no landmarks (give --landmarks, or put a .pts file beside each image)")
-    else:
-        paths = args.landmarks
+    paths = args.landmarks or [sidecar_path(p) for p in args.images]
+    if None in paths:
+        missing = args.images[paths.index(None)]
+        raise ValueError(f"{missing}: no landmarks (give --landmarks, or put IMAGE.pts beside each image)")
     names = [os.path.splitext(os.path.basename(p))[0] for p in args.images]
     result = photo_composite.composite_images(args.images, paths, weights=_weights(args), reference=args.reference,
                                               template=args.template, warp=args.warp, names=names)

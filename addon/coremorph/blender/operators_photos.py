@@ -10,21 +10,19 @@ import bpy
 from bpy.props import CollectionProperty, EnumProperty, StringProperty
 
 from .. import photo_composite
+from ..io.landmarks import SIDECAR_ENDINGS, sidecar_path
 from . import bake, face_objects
 from .mesh_data import new_mesh
 from .operator_base import ReportingOperator, selected_objects
 from .operators_faces import BUILT_IN_TEMPLATES, textured_material
 
-LANDMARK_ENDINGS = (".pts", ".landmarks.json", ".pp")
-
-
 def landmark_file(image_path: str) -> str:
-    """IMAGE.pts (or IMAGE.landmarks.json, IMAGE.pp) beside an image; ValueError if none."""
-    stem = os.path.splitext(image_path)[0]
-    for ending in LANDMARK_ENDINGS:
-        if os.path.isfile(stem + ending):
-            return stem + ending
-    raise ValueError(f"{os.path.basename(image_path)}: no landmarks beside it ({', '.join('NAME' + e for e in LANDMARK_ENDINGS)})")
+    """The landmark file beside an image (io.landmarks.sidecar_path); ValueError if none."""
+    path = sidecar_path(image_path)
+    if path is None:
+        raise ValueError(f"{os.path.basename(image_path)}: no landmarks beside it "
+                         f"({', '.join('NAME' + e for e in SIDECAR_ENDINGS)})")
+    return path
 
 
 class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):

@@ -139,9 +139,13 @@ def write_landmarks(path: str, landmarks: Dict[str, np.ndarray]) -> None:
         json.dump({"landmarks": {k: [float(x) for x in v] for k, v in landmarks.items()}}, fh, indent=1)
 
 
+SIDECAR_ENDINGS = (".landmarks.json", ".pts", ".pp")
+
+
 def sidecar_path(mesh_path: str) -> Optional[str]:
-    """FACE.landmarks.json (else FACE.pts) beside FACE.obj, if it exists."""
-    for ending in (".landmarks.json", ".pts"):
+    """FACE.landmarks.json (else FACE.pts, else FACE.pp) beside FACE.obj or a photograph, if it
+    exists."""
+    for ending in SIDECAR_ENDINGS:
         path = os.path.splitext(mesh_path)[0] + ending
         if os.path.isfile(path):
             return path
