@@ -17,7 +17,8 @@ from test_grow3d import mesh_object
 
 START, END = 1, 25
 CHECK_FRAMES = (1, 7, 13, 19, 25)
-INPUTS = ("Square", "Bar", "Head", "Horned")
+INPUTS = ("Square", "Bar", "Head", "Horned", "C", "G")
+SERIF = "/usr/share/fonts/truetype/dejavu/DejaVuSerif.ttf"
 
 
 @pytest.fixture(autouse=True)
@@ -99,6 +100,28 @@ def test_a_2d_result_plays_the_same_after_a_gltf_round_trip():
     assert bpy.ops.coremorph.grow(shape_keys=12) == {"FINISHED"}
     with tempfile.TemporaryDirectory() as tmp:
         before, baked, after = round_trip(os.path.join(tmp, "grow2d.glb"))
+    size = diagonal(np.vstack(list(before.values())))
+    assert_same_shapes(before, baked, size)
+    assert_same_shapes(before, after, size)
+
+
+def text_object(body, font):
+    curve = bpy.data.curves.new(body, "FONT")
+    curve.body, curve.font = body, font
+    obj = bpy.data.objects.new(body, curve)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def test_the_demo_glyphs_play_the_same_after_a_gltf_round_trip():
+    """The demo's 2D result: a DejaVu Serif C growing into a G (harmonic, the default)."""
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = START, END
+    font = bpy.data.fonts.load(SERIF)
+    select(text_object("C", font), text_object("G", font))
+    assert bpy.ops.coremorph.grow(shape_keys=12) == {"FINISHED"}
+    with tempfile.TemporaryDirectory() as tmp:
+        before, baked, after = round_trip(os.path.join(tmp, "glyphs.glb"))
     size = diagonal(np.vstack(list(before.values())))
     assert_same_shapes(before, baked, size)
     assert_same_shapes(before, after, size)
