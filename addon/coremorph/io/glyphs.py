@@ -1,4 +1,5 @@
-"""Glyph outlines from TrueType fonts (fonts-dejavu-core) as polygons, via fontTools."""
+"""Glyph outlines from TrueType fonts as polygons, via fontTools. Fonts are named by file stem
+(DejaVuSans, LiberationSerif-Regular, FreeSerif) under the Debian font folders, or by path."""
 
 from __future__ import annotations
 
@@ -9,13 +10,23 @@ from typing import List
 import numpy as np
 
 FONT_DIR = "/usr/share/fonts/truetype/dejavu"
+# Searched in order for a font named by its file stem: DejaVu first (fonts-dejavu-core), then
+# the other Debian TrueType families (fonts-liberation2, fonts-freefont-ttf, ...).
+FONT_ROOTS = (FONT_DIR, "/usr/share/fonts/truetype", "/usr/share/fonts/opentype")
 
 
 def font_path(name: str) -> str:
-    path = name if os.path.isabs(name) else os.path.join(FONT_DIR, name + ".ttf")
-    if not os.path.isfile(path):
-        raise ValueError(f"font not found: {path} (Debian package fonts-dejavu-core)")
-    return path
+    if os.path.isabs(name) or os.sep in name:
+        if not os.path.isfile(name):
+            raise ValueError(f"font not found: {name}")
+        return name
+    for root in FONT_ROOTS:
+        for folder, _, files in sorted(os.walk(root)) if os.path.isdir(root) else ():
+            for ext in (".ttf", ".otf"):
+                if name + ext in files:
+                    return os.path.join(folder, name + ext)
+    raise ValueError(f"font not found: {name}.ttf under {', '.join(FONT_ROOTS[1:])} "
+                     "(Debian packages fonts-dejavu-core, fonts-liberation2, fonts-freefont-ttf)")
 
 
 @lru_cache(maxsize=8)
