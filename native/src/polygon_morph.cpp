@@ -272,13 +272,18 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
   }
   Inputs in{A, B, SegmentGrid(A), SegmentGrid(B), 1e-10 * diag};
 
-  // Classify every core edge by the input boundaries it lies on (its midpoint decides).
+  // Classify every core edge by the input boundaries it lies on (its midpoint decides). An
+  // edge is shared only if its ends lie on both boundaries too: traced outlines touch at a
+  // vertex of one that sits on the middle of an edge of the other, and that edge's far end,
+  // fixed as shared, would stand off the other outline at the end of the morph.
   const std::size_t m = C.size();
   std::vector<EdgeSide> side(m);
+  auto on_both = [&](Vec2 p) { return in.ga.nearest_within(p, in.tol).edge >= 0 && in.gb.nearest_within(p, in.tol).edge >= 0; };
   for (std::size_t i = 0; i < m; ++i) {
     Vec2 mid = lerp(C[i], C[(i + 1) % m], 0.5);
     bool on_a = in.ga.nearest_within(mid, in.tol).edge >= 0;
     bool on_b = in.gb.nearest_within(mid, in.tol).edge >= 0;
+    if (on_a && on_b && !(on_both(C[i]) && on_both(C[(i + 1) % m]))) on_a ? on_b = false : on_a = false;
     side[i] = on_a && on_b ? EdgeSide::Shared : on_a ? EdgeSide::OnAOnly : EdgeSide::OnBOnly;
   }
 
