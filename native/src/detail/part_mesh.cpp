@@ -52,7 +52,8 @@ void mark_domain(CDT& cdt) {
 
 }  // namespace
 
-PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
+namespace {
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, bool sized) {
   // The boundary cycle: x = O[0], O[1..], y = O.back(), then I's interior backwards.
   std::vector<Vec2> cycle(O.begin(), O.end());
   for (std::size_t j = I.size() - 2; j >= 1; --j) cycle.push_back(I[j]);
@@ -142,7 +143,16 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
     Vec2 a = cycle[(k + n - 1) % n] - cycle[k], b = cycle[(k + 1) % n] - cycle[k];
     if (norm(a) > 0 && norm(b) > 0) sharpest = std::min(sharpest, std::abs(std::atan2(cross(a, b), dot(a, b))));
   }
-  Mesher mesher(cdt, Criteria(sharpest < M_PI / 9 ? 0.02 : 0.125, 0.0));
+  // A size bound of an eighth of the part's mean width (2A/P) puts several triangles across
+  // its thin stretches, where the angle bound alone spans a protrusion with one triangle and
+  // its level curves cut across it. It is loosened so that it adds at most `budget` points
+  // inside and as many along the boundary. Near a grazing corner it can still drive the mesh
+  // over the cap (CGAL protects small angles from the angle bound, not from the size bound):
+  // then the part is meshed again without it (see mesh_part below).
+  const double area = 0.5 * std::abs(area2), budget = 1500.0 + double(n);
+  const double size_bound =
+      sized ? std::max({0.25 * area / perimeter, std::sqrt(1.2 * area / budget), perimeter / budget}) : 0.0;
+  Mesher mesher(cdt, Criteria(sharpest < M_PI / 9 ? 0.02 : 0.125, size_bound));
   mesher.init();
   while (mesher.step_by_step_refine_mesh())  // one Steiner point per step (edges first)
     if (cdt.number_of_vertices() > cap)
@@ -216,7 +226,7 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
   PartMesh out = extract();
   // Ears: a triangle with its three vertices on one chain has a constant u, so no streamline
   // can cross it. Its centroid goes in and the mesh is refined again, for a few rounds, until
-  // the field has a gradient everywhere (plateaus that remain are crossed by Tracer).
+  // the field has a gradient everywhere.
   for (int round = 0; round < 6; ++round) {
     std::vector<K::Point_2> extra;
     for (const auto& t : out.triangles) {
@@ -235,6 +245,17 @@ PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
     out = extract();
   }
   return out;
+}
+
+}  // namespace
+
+PartMesh mesh_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I) {
+  try {
+    return mesh_part(O, I, true);
+  } catch (const PartNotMeshed& e) {
+    if (e.reason != HarmonicFallback::RefinementCap) throw;
+    return mesh_part(O, I, false);
+  }
 }
 
 }  // namespace coremorph::detail
