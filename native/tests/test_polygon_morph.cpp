@@ -130,7 +130,9 @@ TEST(PolygonMorph, ShortChainAgainstLongChainReachesEveryVertex) {
 TEST(PolygonMorph, PerimeterPathsFollowThePerimeter) {
   auto square = rect(0, 0, 4, 4);
   std::vector<Vec2> with_bar = {{0, 0}, {4, 0}, {4, 1}, {9, 1}, {9, 3}, {4, 3}, {4, 4}, {0, 4}};
-  PolygonMorph morph = morph_polygons(with_bar, square);
+  PolygonMorphOptions opt;
+  opt.method = GrowthMethod::Perimeter;
+  PolygonMorph morph = morph_polygons(with_bar, square, opt);
   auto part = rect(4, 1, 9, 3);  // the absorbed bar: its perimeter is C_out plus C_in
   for (double t : {0.1, 0.3, 0.5, 0.7, 0.9})
     for (Vec2 p : frame(morph, t))

@@ -4,6 +4,14 @@
 // inner chain I, and every vertex moves along a streamline of ∇u. At time t every moving
 // vertex sits on the level set u = 1 - t, so a frame is one level curve: the front never
 // crosses itself, never enters the core and never leaves the part.
+//
+// The streamlines are not traced along ∇u. Each track keeps its value c of the stream function
+// ψ, u's discrete harmonic conjugate (level_curve.hpp); at each of the clock's knots it stands
+// on the level curve at the unique point where ψ = c, and it moves straight between knots. ψ
+// is monotone along every level curve, so the order along every front is that of the chains,
+// by construction, and a track whose streamline starts where ∇u vanishes (a notch, a concave
+// corner) cannot stall there. Where neighbours drift apart, tracks are added between them.
+#include <array>
 #include <vector>
 
 #include "detail/part_mesh.hpp"
@@ -14,7 +22,7 @@ namespace coremorph::detail {
 struct HarmonicField {
   PartMesh mesh;
   std::vector<double> u;     ///< per mesh vertex, in [0,1]
-  std::vector<Vec2> grad;    ///< per triangle (u is linear on each)
+  std::vector<Vec2> grad;    ///< of u, per triangle (u is linear on each)
 };
 
 /// Meshes the part and solves for u (one sparse Cholesky factorisation). Throws as mesh_part.
@@ -26,21 +34,30 @@ double field_value(const HarmonicField& field, Vec2 p);
 
 /// Tracks that absorb O into I along the streamlines, as absorb_part: in order from x to y,
 /// excluding x and y, with every vertex of O a head and every vertex of I a tail. Each path
-/// is a timed spine (its arc-length table holds the time τ at each point), so that all moving
-/// tracks of the part sit on one level curve of u at every time: u = 1 - τ (Level), or the
-/// level that has swept the share τ of the part's area (Area).
-/// Throws PartNotMeshed when the part cannot be meshed or a streamline gets stuck.
+/// is a timed spine (its arc-length table holds the time τ at each knot), so that all moving
+/// tracks of the part sit on one level curve of u at every knot, and between knots move
+/// straight: u = 1 - τ (Level), or the level that has swept the share τ of the part's area
+/// (Area).
+/// Where neighbouring streamlines drift apart, so that the chord between them strays from the
+/// level curve, tracks are added between them (their heads and tails lie on O and I between
+/// their neighbours' heads and tails, so the ends stay exact).
+/// Throws PartNotMeshed when the part cannot be meshed or a level curve is lost.
 std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
                                  HarmonicTiming timing = HarmonicTiming::Level);
 
-/// Share of the part's area where u ≤ level, tabulated (for Area timing and its tests).
-class AreaBelowLevel {
+/// Share of the part's area where u ≤ level, exactly (u is linear on each triangle), for many
+/// levels: the triangles are gathered once, in order of their highest value of u.
+class AreaShares {
  public:
-  explicit AreaBelowLevel(const HarmonicField& field, int levels = 2048);
-  double operator()(double level) const;
+  explicit AreaShares(const HarmonicField& field);
+  double below(double level) const;
 
  private:
-  std::vector<double> table_;  ///< table_[k]: share where u ≤ k / (size - 1)
+  std::vector<std::array<double, 4>> tri_;  ///< sorted corner values u0 ≤ u1 ≤ u2, and area; by u2
+  std::vector<double> whole_;               ///< whole_[k]: area of tri_[0 .. k)
 };
+
+/// AreaShares(field).below(level), once.
+double area_share_below(const HarmonicField& field, double level);
 
 }  // namespace coremorph::detail
