@@ -25,6 +25,32 @@ def point_to_polygon_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarra
     return out
 
 
+def near_edge_distance(points: np.ndarray, poly: np.ndarray, k: int = 24) -> np.ndarray:
+    """Distance of each point to the boundary of poly, in linear-logarithmic time (frames have
+    10⁵ vertices): every edge is sampled at most a median edge length apart, and each point is
+    measured against the edges of its k nearest samples. A point on an edge has one of that
+    edge's samples within half the spacing, so only many closer samples of other edges could
+    crowd it out, and the answer is never less than the true distance."""
+    from scipy.spatial import cKDTree  # Debian: python3-scipy
+
+    a, b = _segments(poly)
+    length = np.linalg.norm(b - a, axis=1)
+    spacing = max(float(np.median(length)), 1e-300)
+    pieces = np.maximum(1, np.ceil(length / spacing).astype(np.int64))
+    edge = np.repeat(np.arange(len(a)), pieces)
+    frac = (np.arange(pieces.sum()) - np.repeat(np.cumsum(pieces) - pieces, pieces) + 0.5) / np.repeat(pieces, pieces)
+    samples = a[edge] + frac[:, None] * (b - a)[edge]
+    k = min(k, len(samples))
+    _, idx = cKDTree(samples).query(points, k=k)
+    idx = edge[idx.reshape(len(points), k)]
+    pa, pb = a[idx], b[idx]
+    d = pb - pa
+    len2 = np.maximum((d * d).sum(2), 1e-300)
+    u = np.clip(((points[:, None, :] - pa) * d).sum(2) / len2, 0.0, 1.0)
+    q = pa + u[..., None] * d
+    return np.sqrt(((points[:, None, :] - q) ** 2).sum(2)).min(1)
+
+
 def boundary_samples(poly: np.ndarray, per_edge: int = 8) -> np.ndarray:
     a, b = _segments(poly)
     u = np.linspace(0, 1, per_edge, endpoint=False)
@@ -79,26 +105,33 @@ def raster_nonzero(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
 
 
 def raster_winding(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
-    """The winding number of poly at the pixel centres of a res×res grid over [lo, hi]."""
-    ys = lo[1] + (np.arange(res) + 0.5) * (hi[1] - lo[1]) / res
-    xs = lo[0] + (np.arange(res) + 0.5) * (hi[0] - lo[0]) / res
+    """The winding number of poly at the pixel centres of a res×res grid over [lo, hi].
+
+    Each edge adds its sign (+1 upward) to every pixel centre left of where it crosses that
+    centre's row: per crossing one entry in a difference table, summed from the right."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    step = (hi - lo) / res
     a, b = _segments(poly)
-    winding = np.zeros((res, res), np.int32)
-    for y_index, y in enumerate(ys):
-        up = (a[:, 1] <= y) & (b[:, 1] > y)
-        down = (b[:, 1] <= y) & (a[:, 1] > y)
-        cross = up | down
-        if not cross.any():
-            continue
-        aa, bb = a[cross], b[cross]
-        x_at = aa[:, 0] + (y - aa[:, 1]) * (bb[:, 0] - aa[:, 0]) / (bb[:, 1] - aa[:, 1])
-        sign = np.where(up[cross], 1, -1)
-        # winding(x) = sum of signs of crossings to the right of x
-        order = np.argsort(x_at)
-        x_sorted, s_sorted = x_at[order], sign[order]
-        suffix = np.r_[np.cumsum(s_sorted[::-1])[::-1], 0]
-        winding[y_index] = suffix[np.searchsorted(x_sorted, xs)]
-    return winding
+    # Rows in pixel units: centre k sits at k + 0.5.
+    ay, by = (a[:, 1] - lo[1]) / step[1] - 0.5, (b[:, 1] - lo[1]) / step[1] - 0.5
+    ax, bx = (a[:, 0] - lo[0]) / step[0] - 0.5, (b[:, 0] - lo[0]) / step[0] - 0.5
+    up = ay <= by
+    y0, y1 = np.where(up, ay, by), np.where(up, by, ay)
+    # Rows k with y0 <= k < y1 (half-open, as a crossing rule must be).
+    k0 = np.clip(np.ceil(y0), 0, res).astype(np.int64)
+    k1 = np.clip(np.ceil(y1), 0, res).astype(np.int64)
+    count = np.maximum(k1 - k0, 0)
+    edge = np.repeat(np.arange(len(a)), count)
+    row = np.repeat(k0, count) + (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count))
+    t = (row - ay[edge]) / (by[edge] - ay[edge])
+    x = ax[edge] + t * (bx[edge] - ax[edge])
+    sign = np.where(by[edge] > ay[edge], 1, -1)
+    # Pixel centres j < x get the sign: j <= ceil(x) - 1.
+    col = np.clip(np.ceil(x), 0, res).astype(np.int64)
+    table = np.zeros((res, res + 1), np.int32)
+    np.add.at(table, (row, col), sign)
+    # Centre j's winding: the entries of columns after j (col = ceil(x) > j means x > j).
+    return np.cumsum(table[:, ::-1], axis=1)[:, ::-1][:, 1:].astype(np.int32)
 
 
 def frame_areas(frame, A, B, res: int = 400):
