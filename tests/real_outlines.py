@@ -147,9 +147,8 @@ def traced_pair(a, b, noise_px=0.0, simplify=0.0, seed=0, blur=True):
             img = (field > 127).astype(np.uint8) * 255
         elif blur:
             img = (cv2.GaussianBlur(img.astype(np.float32), (0, 0), 0.7) > 127).astype(np.uint8) * 255
-        q = _largest_contour(img, simplify)
-        back = np.c_[q[:, 0], CANVAS - q[:, 1]]
-        return (back - CANVAS / 2) / scale + centre
+        # _largest_contour gives y up again: pixel units of the unflipped picture.
+        return (_largest_contour(img, simplify) - CANVAS / 2) / scale + centre
 
     return trace(a), trace(b)
 
