@@ -2,6 +2,8 @@
 """Benchmarks. They print figures and ratios to their targets; tests never assert timings.
 
     scripts/bench.py grow2d     two ~10,000-vertex polygons: morph_polygons + 60 frames
+    scripts/bench.py fronts     the real-outline test pairs: one morph + 30 frames each (median),
+                                next to flubber (npm) on the same pairs when node has it
     scripts/bench.py grow3d     two ~100,000-triangle meshes: morph_meshes vs CGAL's Booleans,
                                 and the time to write the result into Blender
     scripts/bench.py composite  15 faces of ~36k vertices with 2048² textures
@@ -67,6 +69,42 @@ def bench_grow2d(repeat):
             total = best_of(lambda: coremorph.morph_polygons(a, b, method=method, interpolation=interp).sample(times), repeat)
             print(f"{method:<11} {interp:<7} {m.vertex_count:>6} {morph_t * 1e3:>9.1f} {sample_t * 1e3:>13.1f} "
                   f"{total * 1e3:>9.1f} {total * 1e3 / target_ms:>6.2f}x of {target_ms:.0f}")
+
+
+def bench_fronts(repeat):
+    import json
+    import shutil
+    import subprocess
+    import tempfile
+
+    sys.path.insert(0, os.path.join(ROOT, "tests"))
+    from real_outlines import real_pairs
+
+    pairs = {n: p for n, p in real_pairs().items() if coremorph.morph_polygons(*p).info.core_components == 1}
+    times = np.linspace(0, 1, 30)
+    ours = [best_of(lambda: coremorph.morph_polygons(a, b).sample(times), repeat) * 1e3 for a, b in pairs.values()]
+    print(f"fronts: {len(pairs)} single-core pairs of tests/real_outlines.py (traced, jagged, combs, glyphs), "
+          f"one morph + 30 frames, best of {repeat}")
+    print(f"harmonic (default): median {np.median(ours):.1f} ms, quartiles {np.percentile(ours, 25):.1f} … "
+          f"{np.percentile(ours, 75):.1f} ms, slowest {max(ours):.0f} ms")
+    # flubber: `npm install --prefix out/flubber flubber` puts it where this finds it.
+    modules = os.path.join(ROOT, "out", "flubber", "node_modules")
+    if not (shutil.which("node") and os.path.isdir(os.path.join(modules, "flubber"))):
+        print("flubber: not measured (needs node and `npm install --prefix out/flubber flubber`)")
+        return
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as fh:
+        json.dump([[a.tolist(), b.tolist()] for a, b in pairs.values()], fh)
+    run = subprocess.run(["node", os.path.join(ROOT, "scripts", "bench_js", "flubber_pairs.js"), fh.name, str(repeat)],
+                         capture_output=True, text=True, env={**os.environ, "NODE_PATH": modules})
+    os.unlink(fh.name)
+    if run.returncode != 0:
+        print("flubber failed:", run.stderr[-2000:])
+        return
+    theirs = json.loads(run.stdout)
+    version = subprocess.run(["node", "-e", "console.log(require('flubber/package.json').version)"],
+                             capture_output=True, text=True, env={**os.environ, "NODE_PATH": modules}).stdout.strip()
+    print(f"flubber {version}: median {np.median(theirs):.1f} ms; "
+          f"harmonic growing is {np.median(theirs) / np.median(ours):.1f}x faster at the median")
 
 
 def bench_grow3d(repeat):
@@ -160,7 +198,7 @@ print(f"{{len(a[1]) + len(b[1]):>10}} {{dt:>8.1f}} {{len(calls):>9}} {{peak:>12.
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    benches = {"grow2d": bench_grow2d, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite,
+    benches = {"grow2d": bench_grow2d, "fronts": bench_fronts, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite,
                "facespace": bench_facespace, "photos": bench_photos}
     parser.add_argument("bench", choices=list(benches))
     parser.add_argument("--repeat", type=int, default=5)

@@ -60,7 +60,7 @@ enum class HarmonicFallback {
   RefinementCap,  ///< Delaunay refinement did not finish within its point budget
   BoundaryLost,   ///< a refinement point on the boundary matched no chain edge
   Solver,         ///< the Laplace system could not be solved
-  Streamline,     ///< a streamline did not reach the other chain
+  Streamline,     ///< a level curve (a front) was lost in the part's mesh
 };
 constexpr int kHarmonicFallbackReasons = 8;
 /// "degenerate", "sliver", "tiny_feature", "chains_cross", "refinement_cap", "boundary_lost",
