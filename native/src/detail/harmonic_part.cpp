@@ -6,6 +6,7 @@
 #include "detail/chain_thinning.hpp"
 #include "detail/level_curve.hpp"
 #include "detail/parallel.hpp"
+#include "detail/segment_grid.hpp"
 #include "detail/stage_timer.hpp"
 
 #include <Eigen/SparseCholesky>
@@ -81,12 +82,6 @@ std::vector<double> chain_values(const std::vector<std::pair<double, int>>& alon
     out[k] = sum / count;
   }
   return out;
-}
-
-// Strictly increasing (rounding, or a vanishing flux, could tie two).
-void make_increasing(std::vector<double>& values) {
-  const double range = std::abs(values.back() - values.front()) + 1e-300;
-  for (std::size_t k = 1; k < values.size(); ++k) values[k] = std::max(values[k], values[k - 1] + 1e-13 * range);
 }
 
 // The chain's seeds: its inner vertices, each with its value of ψ: its mesh vertex's, or, when
@@ -183,13 +178,6 @@ Knots clock_knots(const HarmonicField& f, const AreaShares& shares_below, Harmon
   return k;
 }
 
-double distance_to_segment(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 d = b - a;
-  const double len2 = dot(d, d);
-  const double w = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
-  return distance(p, lerp(a, b, w));
-}
-
 // The fronts of one part at the knots: curves[j][s] is level j's curve in segment s (the
 // first and last knots are O and I themselves, and have none).
 struct Fronts {
@@ -221,7 +209,7 @@ void refine_gap(const Fronts& fronts, std::size_t segment, double ca, double cb,
     if (curve.pts.empty()) continue;
     auto first = std::upper_bound(curve.w.begin(), curve.w.end(), ca);
     for (auto it = first; it != curve.w.end() && *it < cb; ++it) {
-      const double d = distance_to_segment(curve.pts[std::size_t(it - curve.w.begin())], pa[j], pb[j]);
+      const double d = point_segment(curve.pts[std::size_t(it - curve.w.begin())], pa[j], pb[j]).dist;
       if (d > worst) worst = d, worst_c = *it;
     }
   }

@@ -17,6 +17,7 @@
 // monotone: a value of ψ names one point of every level curve, the same streamline on all of
 // them, and points in the order of ψ are in order along every front.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -25,10 +26,17 @@
 
 namespace coremorph::detail {
 
-// Triangle adjacency: nbr[3t+k] is the triangle across edge k = (v[k], v[k+1]), or -1; and
-// the boundary edges, to find the triangle on each.
+/// Raises each value to at least a hair above the one before, so that the sequence is strictly
+/// increasing (rounding, or a vanishing flux, could tie two values of ψ or reverse them).
+inline void make_increasing(std::vector<double>& values) {
+  const double range = std::abs(values.back() - values.front()) + 1e-300;
+  for (std::size_t k = 1; k < values.size(); ++k) values[k] = std::max(values[k], values[k - 1] + 1e-13 * range);
+}
+
+// Triangle adjacency: nbr[3t+k] is the triangle across edge k = (v[k], v[k+1]), or -1, and
+// nbr_edge[3t+k] that edge's index in it; and the boundary edges, to find the triangle on each.
 struct MeshAdjacency {
-  std::vector<int> nbr;
+  std::vector<int> nbr, nbr_edge;
 
   explicit MeshAdjacency(const PartMesh& m) {
     const std::size_t F = m.triangles.size();
@@ -37,11 +45,12 @@ struct MeshAdjacency {
     for (std::size_t t = 0; t < F; ++t)
       for (int k = 0; k < 3; ++k) edges.push_back({key(m.triangles[t][k], m.triangles[t][(k + 1) % 3]), int(3 * t + std::size_t(k))});
     std::sort(edges.begin(), edges.end());
-    nbr.assign(3 * F, -1);
+    nbr.assign(3 * F, -1), nbr_edge.assign(3 * F, -1);
     for (std::size_t i = 0; i < edges.size(); ++i) {
       if (i + 1 < edges.size() && edges[i].first == edges[i + 1].first) {
-        nbr[std::size_t(edges[i].second)] = edges[i + 1].second / 3;
-        nbr[std::size_t(edges[i + 1].second)] = edges[i].second / 3;
+        const int h0 = edges[i].second, h1 = edges[i + 1].second;
+        nbr[std::size_t(h0)] = h1 / 3, nbr_edge[std::size_t(h0)] = h1 % 3;
+        nbr[std::size_t(h1)] = h0 / 3, nbr_edge[std::size_t(h1)] = h0 % 3;
         ++i;
       } else {
         boundary_.push_back(edges[i]);
@@ -90,11 +99,7 @@ struct StreamFunction {
   double at(const MeshAdjacency& adjacency, std::size_t t, int k, Vec2 q) const {
     const int n = adjacency.nbr[3 * t + std::size_t(k)];
     if (n < 0) return on_edge(t, k, q);
-    const auto& tri = f->mesh.triangles[t];
-    const auto& ntri = f->mesh.triangles[std::size_t(n)];
-    int kn = 0;
-    while (kn < 2 && !(ntri[kn] == tri[(k + 1) % 3] && ntri[(kn + 1) % 3] == tri[k])) ++kn;
-    return 0.5 * (on_edge(t, k, q) + on_edge(std::size_t(n), kn, q));
+    return 0.5 * (on_edge(t, k, q) + on_edge(std::size_t(n), adjacency.nbr_edge[3 * t + std::size_t(k)], q));
   }
 };
 
@@ -132,10 +137,7 @@ inline StreamFunction stream_function(const HarmonicField& f, const MeshAdjacenc
       for (int k = 0; k < 3; ++k) {
         const int n = adjacency.nbr[3 * t + std::size_t(k)];
         if (n < 0 || seen[std::size_t(n)]) continue;
-        const int a = tri[k], b = tri[(k + 1) % 3];
-        const auto& ntri = m.triangles[std::size_t(n)];
-        int kn = 0;
-        while (kn < 2 && !(ntri[kn] == b && ntri[(kn + 1) % 3] == a)) ++kn;
+        const int a = tri[k], b = tri[(k + 1) % 3], kn = adjacency.nbr_edge[3 * t + std::size_t(k)];
         const double w = out.half[3 * t + std::size_t(k)] + out.half[3 * std::size_t(n) + std::size_t(kn)];
         // t lies left of a → b (counter-clockwise), n right of it.
         psi[std::size_t(n)] = psi[t] + w * (f.u[std::size_t(a)] - f.u[std::size_t(b)]);
@@ -213,16 +215,10 @@ class LevelCurveWalker {
       push(curve, std::size_t(t), exit, level);
       const int next = adjacency_.nbr[3 * std::size_t(t) + std::size_t(exit)];
       if (next < 0) {
-        // Strictly increasing: a hair per point where a flux vanished (or rounding reversed it).
-        const double range = std::abs(curve.w.back() - curve.w.front()) + 1e-300;
-        for (std::size_t k = 1; k < curve.w.size(); ++k) curve.w[k] = std::max(curve.w[k], curve.w[k - 1] + 1e-13 * range);
+        make_increasing(curve.w);
         return curve;
       }
-      const int p = tri[exit], q = tri[(exit + 1) % 3];
-      const auto& ntri = m_.triangles[std::size_t(next)];
-      entry = 0;
-      while (entry < 3 && !((ntri[entry] == q && ntri[(entry + 1) % 3] == p) || (ntri[entry] == p && ntri[(entry + 1) % 3] == q))) ++entry;
-      if (entry == 3) break;
+      entry = adjacency_.nbr_edge[3 * std::size_t(t) + std::size_t(exit)];
       t = next;
     }
     throw PartNotMeshed(HarmonicFallback::Streamline, "a level curve of the harmonic field did not reach the boundary");
