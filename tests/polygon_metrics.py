@@ -140,20 +140,35 @@ def frame_areas(frame, A, B, res: int = 400):
     return m["outside"], m["uncovered"]
 
 
+class Raster:
+    """A pair's bounding box (with `extra` points, padded by `pad` of its size) and A, B and
+    their core rasterised on it once, to measure many frames of the pair."""
+
+    def __init__(self, A, B, res: int = 300, pad: float = 0.05, extra=None):
+        pts = np.vstack([A, B] + ([extra] if extra is not None else []))
+        lo, hi = pts.min(0), pts.max(0)
+        margin = pad * (hi - lo).max()
+        self.lo, self.hi, self.res = lo - margin, hi + margin, res
+        self.a, self.b = raster_nonzero(A, self.lo, self.hi, res), raster_nonzero(B, self.lo, self.hi, res)
+        self.core, self.union = self.a & self.b, self.a | self.b
+
+    def winding(self, frame):
+        return raster_winding(frame, self.lo, self.hi, self.res)
+
+    def measures(self, frame) -> dict:
+        """outside = area of the frame outside A∪B / area(A∪B); uncovered = area of C = A∩B not
+        covered / area(C); fold = area the frame winds around backwards or more than once
+        (nonzero rule) / area of the frame. Frames are counter-clockwise: covered is winding 1."""
+        w = self.winding(frame)
+        covered = w != 0
+        return {
+            "outside": float((covered & ~self.union).sum()) / max(self.union.sum(), 1),
+            "uncovered": float((self.core & ~covered).sum()) / max(self.core.sum(), 1),
+            "fold": float(((w != 0) & (w != 1)).sum()) / max(covered.sum(), 1),
+        }
+
+
 def frame_measures(frame, A, B, res: int = 300) -> dict:
-    """The issue-7 measures of one frame, on a res×res raster of the pair's bounding box:
-    outside = area of the frame outside A∪B / area(A∪B); uncovered = area of C = A∩B not
-    covered / area(C); fold = area the frame winds around backwards or more than once (nonzero
-    rule) / area of the frame. Frames are counter-clockwise, so covered means winding 1."""
-    pts = np.vstack([A, B, frame])
-    lo, hi = pts.min(0), pts.max(0)
-    pad = 1e-3 * (hi - lo).max()
-    lo, hi = lo - pad, hi + pad
-    ra, rb = raster_nonzero(A, lo, hi, res), raster_nonzero(B, lo, hi, res)
-    w = raster_winding(frame, lo, hi, res)
-    covered, union, core = w != 0, ra | rb, ra & rb
-    return {
-        "outside": float((covered & ~union).sum()) / max(union.sum(), 1),
-        "uncovered": float((core & ~covered).sum()) / max(core.sum(), 1),
-        "fold": float(((w != 0) & (w != 1)).sum()) / max(covered.sum(), 1),
-    }
+    """The measures of one frame (Raster.measures), on a res×res raster of the box of the pair
+    and the frame."""
+    return Raster(A, B, res, pad=1e-3, extra=frame).measures(frame)

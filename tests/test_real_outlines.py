@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import coremorph
-from polygon_metrics import diag, near_edge_distance, raster_nonzero, raster_winding
+from polygon_metrics import Raster, diag, near_edge_distance
 from real_outlines import glyph_pairs, real_pairs
 
 OUT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "out")
@@ -27,30 +27,6 @@ def single_core_pairs():
 PAIRS = single_core_pairs()
 
 
-class Raster:
-    """A pair's box (padded), with A, B and their core rasterised once."""
-
-    def __init__(self, a, b, res=RES):
-        pts = np.vstack([a, b])
-        lo, hi = pts.min(0), pts.max(0)
-        pad = 0.05 * (hi - lo).max()
-        self.lo, self.hi, self.res = lo - pad, hi + pad, res
-        self.a, self.b = raster_nonzero(a, self.lo, self.hi, res), raster_nonzero(b, self.lo, self.hi, res)
-        self.core, self.union = self.a & self.b, self.a | self.b
-
-    def winding(self, frame):
-        return raster_winding(frame, self.lo, self.hi, self.res)
-
-    def measures(self, frame):
-        w = self.winding(frame)
-        covered = w != 0
-        return {
-            "fold": float(((w != 0) & (w != 1)).sum()) / max(covered.sum(), 1),
-            "uncovered": float((self.core & ~covered).sum()) / max(self.core.sum(), 1),
-            "outside": float((covered & ~self.union).sum()) / max(self.union.sum(), 1),
-        }
-
-
 def end_error(frame, outline):
     """Two-sided: the frame's vertices on the outline, and the outline's vertices on the frame."""
     return max(near_edge_distance(frame, outline).max(), near_edge_distance(outline, frame).max())
@@ -58,7 +34,7 @@ def end_error(frame, outline):
 
 def measure_pair(a, b):
     morph = coremorph.morph_polygons(a, b)
-    raster = Raster(a, b)
+    raster = Raster(a, b, RES)
     frames = [raster.measures(f) for f in morph.sample(TIMES)]
     d = diag(a, b)
     return {
