@@ -93,16 +93,22 @@ def diagonal(points):
     return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
 
 
+def grow_2d_and_compare_round_trip(filename):
+    """Grows the two selected outlines, and checks that the result plays the same baked and
+    after a glTF round trip."""
+    assert bpy.ops.coremorph.grow(shape_keys=12) == {"FINISHED"}
+    with tempfile.TemporaryDirectory() as tmp:
+        before, baked, after = round_trip(os.path.join(tmp, filename))
+    size = diagonal(np.vstack(list(before.values())))
+    assert_same_shapes(before, baked, size)
+    assert_same_shapes(before, after, size)
+
+
 def test_a_2d_result_plays_the_same_after_a_gltf_round_trip():
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = START, END
     select(mesh_polygon("Square", SQUARE), mesh_polygon("Bar", SQUARE_AND_BAR))
-    assert bpy.ops.coremorph.grow(shape_keys=12) == {"FINISHED"}
-    with tempfile.TemporaryDirectory() as tmp:
-        before, baked, after = round_trip(os.path.join(tmp, "grow2d.glb"))
-    size = diagonal(np.vstack(list(before.values())))
-    assert_same_shapes(before, baked, size)
-    assert_same_shapes(before, after, size)
+    grow_2d_and_compare_round_trip("grow2d.glb")
 
 
 def text_object(body, font):
@@ -119,12 +125,7 @@ def test_the_demo_glyphs_play_the_same_after_a_gltf_round_trip():
     scene.frame_start, scene.frame_end = START, END
     font = bpy.data.fonts.load(SERIF)
     select(text_object("C", font), text_object("G", font))
-    assert bpy.ops.coremorph.grow(shape_keys=12) == {"FINISHED"}
-    with tempfile.TemporaryDirectory() as tmp:
-        before, baked, after = round_trip(os.path.join(tmp, "glyphs.glb"))
-    size = diagonal(np.vstack(list(before.values())))
-    assert_same_shapes(before, baked, size)
-    assert_same_shapes(before, after, size)
+    grow_2d_and_compare_round_trip("glyphs.glb")
 
 
 def test_a_3d_result_shows_one_piece_at_a_time_after_a_gltf_round_trip():
