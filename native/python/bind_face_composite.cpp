@@ -57,6 +57,12 @@ FaceScan to_face(const py::dict& d, const std::string& what) {
   return f;
 }
 
+py::array_t<double> from_corner_uvs(const std::vector<CornerUVs>& uvs) {
+  py::array_t<double> uv({py::ssize_t(uvs.size()), py::ssize_t(3), py::ssize_t(2)});
+  std::memcpy(uv.mutable_data(), uvs.data(), uvs.size() * sizeof(CornerUVs));
+  return uv;
+}
+
 }  // namespace
 
 void bind_face_composite(py::module_& m) {
@@ -83,9 +89,7 @@ void bind_face_composite(py::module_& m) {
     out["vertices"] = from_vec3(r.vertices);
     out["supermesh_vertices"] = from_vec3(r.supermesh_vertices);
     out["triangles"] = from_triangles(r.faces);
-    py::array_t<double> uv({py::ssize_t(r.corner_uvs.size()), py::ssize_t(3), py::ssize_t(2)});
-    std::memcpy(uv.mutable_data(), r.corner_uvs.data(), r.corner_uvs.size() * sizeof(CornerUVs));
-    out["corner_uvs"] = uv;
+    out["corner_uvs"] = from_corner_uvs(r.corner_uvs);
     out["texture"] = texture ? py::object(from_image(std::move(r.texture))) : py::object(py::none());
     py::list remeshed, aligned, warped;
     for (const auto& v : r.remeshed) remeshed.append(from_vec3(v));
@@ -100,6 +104,64 @@ void bind_face_composite(py::module_& m) {
   }, py::arg("faces"), py::arg("segments"), py::arg("supermesh"), py::arg("reference"), py::arg("weights"),
      py::arg("warp"), py::arg("view"), py::arg("texture"), py::arg("progress"),
      py::arg("texture_size") = std::array<int, 2>{0, 0});
+
+  // The composite's frame, for faces that stream through it one at a time (face_stream.py).
+  py::class_<CompositeSpace>(m, "CompositeSpace")
+      .def(py::init([](const py::dict& reference, const std::vector<std::pair<int, int>>& segments,
+                       std::optional<py::dict> supermesh, int reference_index, std::array<double, 3> warp,
+                       std::optional<std::array<double, 3>> view, bool texture, std::array<int, 2> texture_size) {
+             FaceScan ref = to_face(reference, "face " + std::to_string(reference_index));
+             std::optional<FaceScan> super;
+             if (supermesh) super = to_face(*supermesh, "supermesh");
+             CompositeOptions opt;
+             opt.reference = reference_index;
+             opt.warp = {warp[0], warp[1], warp[2]};
+             if (view) opt.view_direction = Vec3{(*view)[0], (*view)[1], (*view)[2]};
+             opt.texture = texture;
+             opt.texture_width = texture_size[0], opt.texture_height = texture_size[1];
+             py::gil_scoped_release release;
+             return std::make_unique<CompositeSpace>(ref, segments, super ? &*super : nullptr, opt);
+           }),
+           py::arg("reference"), py::arg("segments"), py::arg("supermesh"), py::arg("reference_index"), py::arg("warp"),
+           py::arg("view"), py::arg("texture"), py::arg("texture_size") = std::array<int, 2>{0, 0})
+      .def("remesh", [](const CompositeSpace& space, const py::dict& face, bool is_reference) {
+             FaceScan scan = to_face(face, "face");
+             CompositeSpace::Remeshed r;
+             {
+               py::gil_scoped_release release;
+               space.check(scan);
+               r = space.remesh(scan, is_reference);
+             }
+             return py::make_tuple(from_vec3(r.vertices), from_vec3(r.aligned_landmarks), r.placed);
+           }, py::arg("face"), py::arg("is_reference"),
+           "(vertices (V,3) in supermesh topology, aligned landmarks (L,3), placed share).")
+      .def("warp_texture", [](const CompositeSpace& space, const py::dict& face, bool is_reference) {
+             FaceScan scan = to_face(face, "face");
+             Image out;
+             {
+               py::gil_scoped_release release;
+               out = space.warp_texture(scan, is_reference);
+             }
+             return from_image(std::move(out));
+           }, py::arg("face"), py::arg("is_reference"), "The face's image in the reference's UV space, (H, W, C) uint8.")
+      .def("landmarks_on", [](const CompositeSpace& space, const DoubleArray& vertices) {
+             return from_vec3(space.landmarks_on(to_vec3(vertices, "vertices")));
+           }, py::arg("vertices"))
+      .def("finish_texture", [](const CompositeSpace& space, const U8Array& average) {
+             Image avg = to_image(average, "average texture");
+             Image out;
+             {
+               py::gil_scoped_release release;
+               out = space.finish_texture(std::move(avg));
+             }
+             return from_image(std::move(out));
+           }, py::arg("average"), "The averaged texture carried into the supermesh's UV space.")
+      .def_property_readonly("supermesh_vertices", [](const CompositeSpace& s) { return from_vec3(s.supermesh_vertices()); })
+      .def_property_readonly("triangles", [](const CompositeSpace& s) { return from_triangles(s.faces()); })
+      .def_property_readonly("corner_uvs", [](const CompositeSpace& s) { return from_corner_uvs(s.corner_uvs()); })
+      .def_property_readonly("texture_shape", [](const CompositeSpace& s) {
+        return py::make_tuple(s.texture_height(), s.texture_width(), s.texture_channels());
+      });
 
   m.def("warp_image", [](const U8Array& img, const std::vector<std::array<double, 4>>& src,
                          const std::vector<std::array<double, 4>>& dst, int width, int height,

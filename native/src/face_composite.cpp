@@ -217,17 +217,13 @@ void check_scan(const FaceScan& f, const std::string& which) {
                      " boundary loops where one (the face border) is expected");
 }
 
-// The inputs' checks, before any work: counts, reference, weights (returned normalised to sum
-// 1), landmark counts, segments, and every scan.
-std::vector<double> checked_inputs(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
-                                   const FaceScan* supermesh, const CompositeOptions& opt) {
+// The inputs' counts, before any work: faces, reference, weights (returned normalised to sum
+// 1) and landmarks.
+std::vector<double> checked_inputs(const std::vector<FaceScan>& faces, const CompositeOptions& opt) {
   const int n = int(faces.size());
   if (n < 2) throw InputError("a composite needs at least 2 faces, got " + std::to_string(n));
   if (opt.reference < 0 || opt.reference >= n)
     throw InputError("reference must be a face index in [0, " + std::to_string(n - 1) + "]");
-  if (segments.empty()) throw InputError("the template has no feature segments");
-  for (int size : {opt.texture_width, opt.texture_height})
-    if (size != 0 && (size < 16 || size > 8192)) throw InputError("texture size must be 0 (the reference's) or in [16, 8192]");
   std::vector<double> w = opt.weights.empty() ? std::vector<double>(n, 1.0) : opt.weights;
   if (int(w.size()) != n) throw InputError("weights: one per face is needed");
   double wsum = 0;
@@ -240,13 +236,18 @@ std::vector<double> checked_inputs(const std::vector<FaceScan>& faces, const std
   const std::size_t L = faces[opt.reference].landmarks.size();
   for (int i = 0; i < n; ++i)
     if (faces[i].landmarks.size() != L) throw InputError("face " + std::to_string(i) + " has a different number of landmarks");
-  for (auto [a, b] : segments)
-    if (a < 0 || b < 0 || std::size_t(a) >= L || std::size_t(b) >= L)
-      throw InputError("feature segment (" + std::to_string(a) + ", " + std::to_string(b) + ") refers to a missing landmark (there are " +
-                       std::to_string(L) + ")");
-  for (int i = 0; i < n; ++i) check_scan(faces[i], "face " + std::to_string(i));
-  if (supermesh) check_scan(*supermesh, "supermesh");
   return w;
+}
+
+// The template's segments and the texture size.
+void check_layout(const std::vector<std::pair<int, int>>& segments, std::size_t landmarks, const CompositeOptions& opt) {
+  if (segments.empty()) throw InputError("the template has no feature segments");
+  for (int size : {opt.texture_width, opt.texture_height})
+    if (size != 0 && (size < 16 || size > 8192)) throw InputError("texture size must be 0 (the reference's) or in [16, 8192]");
+  for (auto [a, b] : segments)
+    if (a < 0 || b < 0 || std::size_t(a) >= landmarks || std::size_t(b) >= landmarks)
+      throw InputError("feature segment (" + std::to_string(a) + ", " + std::to_string(b) + ") refers to a missing landmark (there are " +
+                       std::to_string(landmarks) + ")");
 }
 
 // The average texture, in the reference's UV space, carried into the supermesh's: each
@@ -296,102 +297,34 @@ Image to_supermesh_uv(const Image& avg, const FaceScan& ref, const FaceScan& S, 
 
 }  // namespace
 
-CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
-                          const FaceScan* supermesh, const CompositeOptions& opt) {
-  detail::StageTimer total;  // COREMORPH_TIMING: the stages, for benchmarks
-  const std::vector<double> w = checked_inputs(faces, segments, supermesh, opt);
-  const int n = int(faces.size());
-  auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
-  const FaceScan& ref = faces[opt.reference];
-  const FaceScan& S = supermesh ? *supermesh : ref;
-  const std::size_t L = ref.landmarks.size();
-  detail::StageTimer timer;
-
-  // 1. Align every scan (and the supermesh) to the reference by its landmarks.
-  CompositeResult out;
-  std::vector<std::vector<Vec3>> aligned(n);
-  out.aligned_landmarks.resize(n);
-  for (int i = 0; i < n; ++i) {
-    Similarity s = i == opt.reference ? Similarity{} : fit_similarity(faces[i].landmarks, ref.landmarks);
-    for (const Vec3& p : faces[i].vertices) aligned[i].push_back(s(p));
-    for (const Vec3& p : faces[i].landmarks) out.aligned_landmarks[i].push_back(s(p));
-  }
-  Similarity s_super = supermesh ? fit_similarity(S.landmarks, ref.landmarks) : Similarity{};
+struct CompositeSpace::Impl {
+  FaceScan ref;  // without its image: the space keeps only what every face is measured against
+  bool has_supermesh = false;
+  FaceScan S;    // the supermesh (the reference's layout when none is given)
+  std::vector<std::pair<int, int>> segments;
+  WarpParams warp;
+  Frame frame;
+  std::vector<Segment> ref_segs;
   std::vector<Vec3> super3d;
-  for (const Vec3& p : S.vertices) super3d.push_back(s_super(p));
-  std::vector<Vec3> super_landmarks;
-  for (const Vec3& p : S.landmarks) super_landmarks.push_back(s_super(p));
+  std::vector<Vec2> super2d;
+  std::vector<double> super_depth;
+  std::vector<std::vector<int>> super_adj;
+  int W = 0, H = 0, C = 0;
+  std::vector<Segment> ref_px;  // the reference's landmarks in texture pixels
 
-  // 2–3. Project on the reference's image plane and warp onto the reference's segments.
-  const Frame frame = view_frame(ref, segments, opt.view_direction);
-  auto segs_of = [&](const std::vector<Vec3>& lm) {
+  std::vector<Segment> segs_of(const std::vector<Vec3>& lm) const {
     std::vector<Segment> segs;
     for (auto [a, b] : segments) segs.push_back({frame.to2d(lm[a]), frame.to2d(lm[b])});
     return segs;
-  };
-  const std::vector<Segment> ref_segs = segs_of(ref.landmarks);
-  auto warped_2d = [&](const std::vector<Vec3>& pts, const std::vector<Segment>& segs, bool identity) {
+  }
+  std::vector<Vec2> warped_2d(const std::vector<Vec3>& pts, const std::vector<Segment>& segs, bool identity) const {
     std::vector<Vec2> out2d;
     out2d.reserve(pts.size());
     for (const Vec3& p : pts) out2d.push_back(frame.to2d(p));
-    return identity ? out2d : warp_points(out2d, segs, ref_segs, opt.warp);
-  };
-  std::vector<Vec2> super2d = warped_2d(super3d, supermesh ? segs_of(super_landmarks) : ref_segs, supermesh == nullptr);
-  auto super_adj = detail::vertex_neighbours(S.vertices.size(), S.faces);
-  std::vector<double> super_depth;
-  for (const Vec3& p : super3d) super_depth.push_back(frame.depth(p));
-  timer.report("composite: align, project, warp the supermesh %.3f s\n", timer.lap());
-  report(0.1);
-
-  // 4–5. Remesh every scan onto the supermesh, and average.
-  out.remeshed.resize(n);
-  out.placed.resize(n);
-  // Faces side by side; the lowest face that fails is reported, by number.
-  detail::parallel_for(std::size_t(n), 1, [&](std::size_t face) {
-    const int i = int(face);
-    try {
-      std::vector<Vec2> scan2d = warped_2d(aligned[i], segs_of(out.aligned_landmarks[i]), i == opt.reference);
-      std::vector<double> depth;
-      for (const Vec3& p : aligned[i]) depth.push_back(frame.depth(p));
-      out.remeshed[i] = detail::remesh(super2d, super_depth, super3d, super_adj, scan2d, depth, faces[i], aligned[i], out.placed[i]);
-    } catch (const InputError& e) {
-      throw InputError("face " + std::to_string(i) + ": " + e.what());
-    }
-  });
-  out.vertices.assign(S.vertices.size(), Vec3{0, 0, 0});
-  for (int i = 0; i < n; ++i)
-    for (std::size_t v = 0; v < out.vertices.size(); ++v)
-      for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[i] * out.remeshed[i][v][c];
-  out.faces = S.faces;
-  out.corner_uvs = S.corner_uvs;
-  out.supermesh_vertices = super3d;
-  // The composite's landmarks: the reference's, located in the supermesh layout.
-  {
-    std::vector<Vec2> lm2d;
-    std::vector<double> lm_depth;
-    for (const Vec3& p : ref.landmarks) lm2d.push_back(frame.to2d(p)), lm_depth.push_back(frame.depth(p));
-    std::vector<Hit> hits = locate_all(lm2d, lm_depth, super2d, super_depth, S.faces);
-    // Landmarks on the face's border (the jaw line) can miss the layout by a hair: they take
-    // its nearest point, within 2 % of the landmarks' extent; beyond that no input covers them.
-    double extent = 0;
-    for (const Vec2& a : lm2d)
-      for (const Vec2& b : lm2d) extent = std::max(extent, std::hypot(a.x - b.x, a.y - b.y));
-    for (std::size_t k = 0; k < L; ++k) {
-      double dist = 0;
-      if (hits[k].tri < 0) {
-        hits[k] = detail::nearest_triangle(lm2d[k], super2d, S.faces, dist);
-        if (dist > 0.02 * extent) hits[k].tri = -1;
-      }
-      out.landmarks.push_back(hits[k].tri >= 0 ? lift(hits[k], out.vertices, S.faces) : Vec3{NAN, NAN, NAN});
-    }
+    return identity ? out2d : warp_points(out2d, segs, ref_segs, warp);
   }
-  timer.report("composite: remesh and average %.3f s\n", timer.lap());
-  report(0.5);
-  if (!opt.texture) return out;
-
-  // 6–7. Textures: landmarks → UV → pixels; warp every image onto the reference's pixel
-  // segments; average; carry into the supermesh's UV space when it is not the reference.
-  auto pixel_segments = [&](const FaceScan& f, int i, int width, int height) {
+  // Landmarks → UV → pixels of a width × height image.
+  std::vector<Segment> pixel_segments(const FaceScan& f, int width, int height) const {
     std::vector<Vec2> px;
     double size = 0;
     for (const Vec3& a : f.landmarks)
@@ -400,30 +333,189 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
       double dist;
       Hit h = closest_on_mesh(f.landmarks[k], f, dist);
       if (dist > 0.05 * size)
-        throw InputError("face " + std::to_string(i) + ": landmark " + std::to_string(k) + " lies " +
-                         std::to_string(dist) + " from the surface (more than 5% of the landmarks' extent)");
+        throw InputError("landmark " + std::to_string(k) + " lies " + std::to_string(dist) +
+                         " from the surface (more than 5% of the landmarks' extent)");
       px.push_back(uv_to_pixel(corner_uv(h, f.corner_uvs), width, height));
     }
     std::vector<Segment> segs;
     for (auto [a, b] : segments) segs.push_back({px[a], px[b]});
     return segs;
-  };
-  const int W = opt.texture_width > 0 ? opt.texture_width : ref.image.width;
-  const int H = opt.texture_height > 0 ? opt.texture_height : ref.image.height;
-  const int C = std::min(ref.image.channels, 3);
-  std::vector<Segment> ref_px = pixel_segments(ref, opt.reference, W, H);
+  }
+};
+
+CompositeSpace::CompositeSpace(const FaceScan& reference, const std::vector<std::pair<int, int>>& segments,
+                               const FaceScan* supermesh, const CompositeOptions& opt)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  check_layout(segments, reference.landmarks.size(), opt);
+  check_scan(reference, "face " + std::to_string(opt.reference));
+  if (supermesh) check_scan(*supermesh, "supermesh");
+  m.ref = FaceScan{reference.vertices, reference.faces, reference.corner_uvs, Image{}, reference.landmarks};
+  m.has_supermesh = supermesh != nullptr;
+  if (supermesh) m.S = FaceScan{supermesh->vertices, supermesh->faces, supermesh->corner_uvs, Image{}, supermesh->landmarks};
+  const FaceScan& S = supermesh ? m.S : m.ref;
+  m.segments = segments;
+  m.warp = opt.warp;
+  // The supermesh aligned to the reference by its landmarks, projected and warped.
+  Similarity s_super = supermesh ? fit_similarity(S.landmarks, m.ref.landmarks) : Similarity{};
+  for (const Vec3& p : S.vertices) m.super3d.push_back(s_super(p));
+  std::vector<Vec3> super_landmarks;
+  for (const Vec3& p : S.landmarks) super_landmarks.push_back(s_super(p));
+  m.frame = view_frame(m.ref, segments, opt.view_direction);
+  m.ref_segs = m.segs_of(m.ref.landmarks);
+  m.super2d = m.warped_2d(m.super3d, supermesh ? m.segs_of(super_landmarks) : m.ref_segs, supermesh == nullptr);
+  m.super_adj = detail::vertex_neighbours(S.vertices.size(), S.faces);
+  for (const Vec3& p : m.super3d) m.super_depth.push_back(m.frame.depth(p));
+  if (opt.texture) {
+    m.W = opt.texture_width > 0 ? opt.texture_width : reference.image.width;
+    m.H = opt.texture_height > 0 ? opt.texture_height : reference.image.height;
+    m.C = std::min(reference.image.channels, 3);
+    if (m.W <= 0 || m.H <= 0 || m.C <= 0) throw InputError("face " + std::to_string(opt.reference) + " has no image");
+    try {
+      m.ref_px = m.pixel_segments(m.ref, m.W, m.H);
+    } catch (const InputError& e) {
+      throw InputError("face " + std::to_string(opt.reference) + ": " + e.what());
+    }
+  }
+}
+
+CompositeSpace::~CompositeSpace() = default;
+CompositeSpace::CompositeSpace(CompositeSpace&&) noexcept = default;
+
+void CompositeSpace::check(const FaceScan& face) const {
+  if (face.landmarks.size() != impl_->ref.landmarks.size())
+    throw InputError("the scan has " + std::to_string(face.landmarks.size()) + " landmarks where the reference has " +
+                     std::to_string(impl_->ref.landmarks.size()));
+  check_scan(face, "the scan");
+}
+
+CompositeSpace::Remeshed CompositeSpace::remesh(const FaceScan& face, bool is_reference) const {
+  const Impl& m = *impl_;
+  Remeshed r;
+  Similarity s = is_reference ? Similarity{} : fit_similarity(face.landmarks, m.ref.landmarks);
+  std::vector<Vec3> aligned;
+  aligned.reserve(face.vertices.size());
+  for (const Vec3& p : face.vertices) aligned.push_back(s(p));
+  for (const Vec3& p : face.landmarks) r.aligned_landmarks.push_back(s(p));
+  std::vector<Vec2> scan2d = m.warped_2d(aligned, m.segs_of(r.aligned_landmarks), is_reference);
+  std::vector<double> depth;
+  depth.reserve(aligned.size());
+  for (const Vec3& p : aligned) depth.push_back(m.frame.depth(p));
+  r.vertices = detail::remesh(m.super2d, m.super_depth, m.super3d, m.super_adj, scan2d, depth, face, aligned, r.placed);
+  return r;
+}
+
+Image CompositeSpace::warp_texture(const FaceScan& face, bool is_reference) const {
+  const Impl& m = *impl_;
+  if (m.W == 0) throw InputError("the composite was set up without textures");
+  if (face.image.width <= 0 || face.image.height <= 0) throw InputError("it has no image");
+  // Channels are converted only when they differ: a copy of a 2048² image costs page faults.
+  const bool same = face.image.channels == m.C;
+  const Image converted = same ? Image{} : to_channels(face.image, m.C);
+  const Image& img = same ? face.image : converted;
+  return is_reference ? resized(img, m.W, m.H)
+                      : warp_image(img, m.pixel_segments(face, img.width, img.height), m.ref_px, m.W, m.H, m.warp);
+}
+
+std::vector<Vec3> CompositeSpace::landmarks_on(const std::vector<Vec3>& vertices) const {
+  const Impl& m = *impl_;
+  const FaceScan& S = m.has_supermesh ? m.S : m.ref;
+  if (vertices.size() != S.vertices.size()) throw InputError("landmarks_on needs one position per supermesh vertex");
+  std::vector<Vec2> lm2d;
+  std::vector<double> lm_depth;
+  for (const Vec3& p : m.ref.landmarks) lm2d.push_back(m.frame.to2d(p)), lm_depth.push_back(m.frame.depth(p));
+  std::vector<Hit> hits = locate_all(lm2d, lm_depth, m.super2d, m.super_depth, S.faces);
+  // Landmarks on the face's border (the jaw line) can miss the layout by a hair: they take
+  // its nearest point, within 2 % of the landmarks' extent; beyond that no input covers them.
+  double extent = 0;
+  for (const Vec2& a : lm2d)
+    for (const Vec2& b : lm2d) extent = std::max(extent, std::hypot(a.x - b.x, a.y - b.y));
+  std::vector<Vec3> out;
+  for (std::size_t k = 0; k < lm2d.size(); ++k) {
+    double dist = 0;
+    if (hits[k].tri < 0) {
+      hits[k] = detail::nearest_triangle(lm2d[k], m.super2d, S.faces, dist);
+      if (dist > 0.02 * extent) hits[k].tri = -1;
+    }
+    out.push_back(hits[k].tri >= 0 ? lift(hits[k], vertices, S.faces) : Vec3{NAN, NAN, NAN});
+  }
+  return out;
+}
+
+Image CompositeSpace::finish_texture(Image average) const {
+  const Impl& m = *impl_;
+  if (average.width != m.W || average.height != m.H || average.channels != m.C)
+    throw InputError("finish_texture needs the average at the composite's texture size");
+  return m.has_supermesh ? to_supermesh_uv(average, m.ref, m.S, m.super2d, m.super_depth, m.frame) : std::move(average);
+}
+
+const std::vector<Vec3>& CompositeSpace::supermesh_vertices() const { return impl_->super3d; }
+const std::vector<Tri>& CompositeSpace::faces() const { return impl_->has_supermesh ? impl_->S.faces : impl_->ref.faces; }
+const std::vector<CornerUVs>& CompositeSpace::corner_uvs() const {
+  return impl_->has_supermesh ? impl_->S.corner_uvs : impl_->ref.corner_uvs;
+}
+int CompositeSpace::texture_width() const { return impl_->W; }
+int CompositeSpace::texture_height() const { return impl_->H; }
+int CompositeSpace::texture_channels() const { return impl_->C; }
+
+CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
+                          const FaceScan* supermesh, const CompositeOptions& opt) {
+  detail::StageTimer total;  // COREMORPH_TIMING: the stages, for benchmarks
+  const std::vector<double> w = checked_inputs(faces, opt);
+  const int n = int(faces.size());
+  check_layout(segments, faces[opt.reference].landmarks.size(), opt);
+  for (int i = 0; i < n; ++i) check_scan(faces[i], "face " + std::to_string(i));
+  auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
+  detail::StageTimer timer;
+  // 1–3. The reference's frame: the supermesh aligned, projected on its image plane, warped.
+  const CompositeSpace space(faces[opt.reference], segments, supermesh, opt);
+  timer.report("composite: align, project, warp the supermesh %.3f s\n", timer.lap());
+  report(0.1);
+
+  // 4–5. Remesh every scan onto the supermesh, and average.
+  CompositeResult out;
+  out.remeshed.resize(n);
+  out.aligned_landmarks.resize(n);
+  out.placed.resize(n);
+  // Faces side by side; the lowest face that fails is reported, by number.
+  detail::parallel_for(std::size_t(n), 1, [&](std::size_t face) {
+    const int i = int(face);
+    try {
+      CompositeSpace::Remeshed r = space.remesh(faces[i], i == opt.reference);
+      out.remeshed[i] = std::move(r.vertices);
+      out.aligned_landmarks[i] = std::move(r.aligned_landmarks);
+      out.placed[i] = r.placed;
+    } catch (const InputError& e) {
+      throw InputError("face " + std::to_string(i) + ": " + e.what());
+    }
+  });
+  out.vertices.assign(space.supermesh_vertices().size(), Vec3{0, 0, 0});
+  for (int i = 0; i < n; ++i)
+    for (std::size_t v = 0; v < out.vertices.size(); ++v)
+      for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[i] * out.remeshed[i][v][c];
+  out.faces = space.faces();
+  out.corner_uvs = space.corner_uvs();
+  out.supermesh_vertices = space.supermesh_vertices();
+  out.landmarks = space.landmarks_on(out.vertices);
+  timer.report("composite: remesh and average %.3f s\n", timer.lap());
+  report(0.5);
+  if (!opt.texture) return out;
+
+  // 6–7. Textures: warp every image onto the reference's pixel segments; average; carry into
+  // the supermesh's UV space when it is not the reference.
+  const int W = space.texture_width(), H = space.texture_height(), C = space.texture_channels();
   // Σ w_i · image_i in float, row by row in parallel (OpenCV's convertTo and += on whole
   // frames spent more on memory than on arithmetic).
   const std::size_t row_len = std::size_t(W) * C;
   std::vector<float> acc(row_len * H, 0.0f);
   out.warped_textures.resize(n);
   for (int i = 0; i < n; ++i) {
-    // Channels are converted only when they differ: a copy of a 2048² image costs page faults.
-    const bool same = faces[i].image.channels == C;
-    const Image converted = same ? Image{} : to_channels(faces[i].image, C);
-    const Image& img = same ? faces[i].image : converted;
-    Image warped = i == opt.reference ? resized(img, W, H)
-                                      : warp_image(img, pixel_segments(faces[i], i, img.width, img.height), ref_px, W, H, opt.warp);
+    Image warped;
+    try {
+      warped = space.warp_texture(faces[i], i == opt.reference);
+    } catch (const InputError& e) {
+      throw InputError("face " + std::to_string(i) + ": " + e.what());
+    }
     const float wi = float(w[i]);
     detail::parallel_for(std::size_t(H), 64, [&](std::size_t y) {
       const std::uint8_t* px = warped.pixels.data() + y * row_len;
@@ -436,7 +528,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   Image avg{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C)};
   for (std::size_t k = 0; k < acc.size(); ++k)  // to nearest even, as cv::saturate_cast did
     avg.pixels[k] = std::uint8_t(std::clamp(std::lrint(acc[k]), 0L, 255L));
-  out.texture = supermesh ? to_supermesh_uv(avg, ref, S, super2d, super_depth, frame) : std::move(avg);
+  out.texture = space.finish_texture(std::move(avg));
   timer.report("composite: textures %.3f s; in all %.3f s\n", timer.lap(), total.lap());
   report(1.0);
   return out;

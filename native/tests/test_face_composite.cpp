@@ -90,3 +90,37 @@ TEST(FaceComposite, NonFiniteLandmarksAndMissingSegmentEndsAreNamed) {
   }
   EXPECT_THROW(composite({f, f}, {{0, 1}, {2, 9}}, nullptr, {}), InputError);
 }
+
+TEST(FaceComposite, FacesStreamedThroughTheSpaceSumToTheComposite) {
+  std::vector<FaceScan> faces = {grid_face(16, 0.3, 0.0), grid_face(20, 0.2, 0.05), grid_face(18, 0.4, -0.04)};
+  faces[1].image.pixels.assign(faces[1].image.pixels.size(), 200);
+  CompositeOptions opt;
+  opt.weights = {1.0, 2.0, 1.0};
+  CompositeResult whole = composite(faces, kSegments, nullptr, opt);
+  const CompositeSpace space(faces[0], kSegments, nullptr, opt);
+  std::vector<Vec3> sum(space.supermesh_vertices().size(), Vec3{0, 0, 0});
+  std::vector<double> texels(std::size_t(space.texture_width()) * space.texture_height() * space.texture_channels(), 0.0);
+  // Backwards, one face at a time: the order of the sums does not matter.
+  for (int i = 2; i >= 0; --i) {
+    space.check(faces[i]);
+    CompositeSpace::Remeshed r = space.remesh(faces[i], i == 0);
+    EXPECT_GT(r.placed, 0.5);
+    for (std::size_t v = 0; v < sum.size(); ++v)
+      for (int c = 0; c < 3; ++c) sum[v][c] += opt.weights[i] / 4 * r.vertices[v][c];
+    Image warped = space.warp_texture(faces[i], i == 0);
+    ASSERT_EQ(warped.pixels.size(), texels.size());
+    for (std::size_t k = 0; k < texels.size(); ++k) texels[k] += opt.weights[i] / 4 * warped.pixels[k];
+  }
+  for (std::size_t v = 0; v < sum.size(); ++v)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[v][c], whole.vertices[v][c], 1e-12);
+  Image avg{space.texture_width(), space.texture_height(), space.texture_channels(), {}};
+  for (double t : texels) avg.pixels.push_back(std::uint8_t(std::lrint(t)));
+  Image tex = space.finish_texture(std::move(avg));
+  for (std::size_t k = 0; k < tex.pixels.size(); ++k) EXPECT_LE(std::abs(int(tex.pixels[k]) - int(whole.texture.pixels[k])), 1);
+  std::vector<Vec3> lm = space.landmarks_on(sum);
+  for (std::size_t k = 0; k < lm.size(); ++k)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(lm[k][c], whole.landmarks[k][c], 1e-9);
+  FaceScan fewer = faces[1];
+  fewer.landmarks.pop_back();
+  EXPECT_THROW(space.check(fewer), InputError);
+}

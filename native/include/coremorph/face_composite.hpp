@@ -3,6 +3,7 @@
 // texture. Landmarks arrive in template order; names and files are the Python layer's job.
 #include <array>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -59,6 +60,49 @@ struct CompositeResult {
 /// scan, or a texture size outside [16, 8192]. Calls options.progress from the calling thread's work (it may throw to stop).
 CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<std::pair<int, int>>& segments,
                           const FaceScan* supermesh, const CompositeOptions& options);
+
+/// The fixed frame of a composite: the reference face, the supermesh, the common image plane
+/// and the texture layout, built once. Faces then go through it one at a time (const and
+/// thread-safe), so that a composite can stream faces or spread them over machines: remesh
+/// and warp each, sum with weights, and finish the sums here.
+/// Uses options.warp, view_direction, texture and the texture size; the rest is the caller's.
+class CompositeSpace {
+ public:
+  struct Remeshed {
+    std::vector<Vec3> vertices;           ///< the face in supermesh topology
+    std::vector<Vec3> aligned_landmarks;  ///< in the reference's frame
+    double placed = 0;                    ///< share of supermesh vertices found on the face
+  };
+
+  /// Throws InputError as composite() does for the reference, the supermesh and the segments.
+  CompositeSpace(const FaceScan& reference, const std::vector<std::pair<int, int>>& segments, const FaceScan* supermesh,
+                 const CompositeOptions& options);
+  ~CompositeSpace();
+  CompositeSpace(CompositeSpace&&) noexcept;
+
+  /// Checks one face against the reference (counts, finiteness, indices, holes): InputError.
+  void check(const FaceScan& face) const;
+  /// One face in supermesh topology; is_reference: the reference itself (no alignment, no warp).
+  Remeshed remesh(const FaceScan& face, bool is_reference) const;
+  /// One face's image warped into the reference's UV space, texture_width × texture_height ×
+  /// texture_channels. Throws InputError for a landmark off its surface.
+  Image warp_texture(const FaceScan& face, bool is_reference) const;
+  /// The composite's landmarks on an average mesh (NaN where no input covers them).
+  std::vector<Vec3> landmarks_on(const std::vector<Vec3>& vertices) const;
+  /// The average of the warped textures, carried into the supermesh's UV space.
+  Image finish_texture(Image average) const;
+
+  const std::vector<Vec3>& supermesh_vertices() const;  ///< aligned to the reference
+  const std::vector<Tri>& faces() const;
+  const std::vector<CornerUVs>& corner_uvs() const;
+  int texture_width() const;
+  int texture_height() const;
+  int texture_channels() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Similarity transform (Umeyama) taking `from` onto `to`: x ↦ s·R·x + t, returned as a 3×4
 /// row-major matrix [sR | t]. from, to: #P×3 corresponding points, #P ≥ 3, not collinear.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -13,8 +14,13 @@
 
 namespace coremorph::detail {
 
-/// Threads a parallel loop uses: the hardware's, at least 1.
+/// Threads a parallel loop uses: COREMORPH_THREADS when set (a cluster worker gives its own
+/// share of the cores), else the hardware's; at least 1.
 inline std::size_t thread_count() {
+  if (const char* env = std::getenv("COREMORPH_THREADS"); env && *env) {
+    const long n = std::strtol(env, nullptr, 10);
+    if (n > 0) return std::size_t(n);
+  }
   return std::max<std::size_t>(1, std::thread::hardware_concurrency());
 }
 
