@@ -81,7 +81,12 @@ def similarity(source, target) -> np.ndarray:
 
 
 class CompositeResult:
-    """The average face: mesh, UVs, texture, and every input remeshed into its topology."""
+    """The average face: mesh, UVs, texture, and every input remeshed into its topology.
+
+    A streamed composite keeps remeshed faces and warped textures only when asked (remeshed
+    is then None and warped_textures empty); it lists the faces it skipped in `failed`, its
+    group composites in `groups` and its PCA in `shape_pca`.
+    """
 
     def __init__(self, raw: dict, template: FaceTemplate, weights: np.ndarray, names=None):
         self.vertices: np.ndarray = raw["vertices"]
@@ -89,17 +94,20 @@ class CompositeResult:
         self.triangles: np.ndarray = raw["triangles"].astype(np.int64)
         self.uvs: np.ndarray = raw["corner_uvs"]  # (F,3,2) per corner
         self.texture: Optional[np.ndarray] = raw["texture"]
-        self.remeshed: np.ndarray = np.stack(raw["remeshed"])  # (n, V, 3)
+        self.remeshed: Optional[np.ndarray] = None if raw["remeshed"] is None else np.stack(raw["remeshed"])  # (n, V, 3)
         self.aligned_landmarks: np.ndarray = np.stack(raw["aligned_landmarks"])  # (n, L, 3)
         self.warped_textures: List[np.ndarray] = list(raw["warped_textures"])
         self.landmarks: Dict[str, np.ndarray] = dict(zip(template.landmarks, raw["landmarks"]))
         self.placed: np.ndarray = np.asarray(raw["placed"])  # share of supermesh vertices found on each face
         self.weights = weights
         self.template = template
-        self.names: List[str] = list(names) if names is not None else [f"face{i}" for i in range(len(self.remeshed))]
+        self.names: List[str] = list(names) if names is not None else [f"face{i}" for i in range(len(self.placed))]
+        self.failed: List[Tuple[str, str]] = []  # (name, message) of each face a stream skipped
+        self.groups: Dict[str, Tuple[np.ndarray, Optional[np.ndarray]]] = {}  # label → (vertices, texture)
+        self.shape_pca = None  # a face_space.FaceSpace, when a stream was asked for one
 
     def __repr__(self) -> str:
-        return f"<CompositeResult V={len(self.vertices)} faces={len(self.remeshed)} texture={None if self.texture is None else self.texture.shape}>"
+        return f"<CompositeResult V={len(self.vertices)} faces={len(self.placed)} texture={None if self.texture is None else self.texture.shape}>"
 
 
 # Beier–Neely (a, b, p); a is relative to the landmarks' extent (native WarpParams' defaults).
@@ -118,6 +126,9 @@ def composite(
     texture: bool = True,
     names: Optional[Sequence[str]] = None,
     texture_size=None,
+    stream: bool = False,
+    client=None,
+    **stream_options,
 ) -> CompositeResult:
     """Average face of `faces` (report ch. 7): align, project, warp, remesh, average.
 
@@ -128,10 +139,30 @@ def composite(
     template: a FaceTemplate, "default" (the report's five segments), "ibug68" (68 points,
     p00–p67, dense segments) or a JSON file path. texture_size: the composite texture's size,
     one number (square) or (width, height), in [16, 8192]; default the reference image's.
+    Faces may also be file paths: FACE.obj with its landmarks beside it, or (FACE.obj, LANDMARKS).
+
+    stream=True, or a Dask `client` (distributed.Client), takes the faces one at a time with
+    bounded memory (face_stream.composite_stream): on a client the workers read the files
+    themselves and the sums are reduced as a tree. Streaming options: keep (any of "remeshed",
+    "warped_textures"), groups ({label: faces}, equal-weight group composites in the same
+    pass), pca (shape components from the same pass), pca_rank, strict (a face that fails
+    stops the run instead of being skipped and listed in result.failed), chunk_size.
     Raises ValueError naming the face and the problem.
     """
+    if stream or client is not None:
+        from .face_stream import composite_stream
+
+        return composite_stream(faces, reference, weights, template, supermesh, progress, warp, view_direction, texture,
+                                names, texture_size, client=client, **stream_options)
+    if stream_options:
+        raise ValueError(f"{', '.join(sorted(stream_options))}: options of a streamed composite (stream=True or client=...)")
     template = face_templates.resolve(template)
+    from .face_stream import face_label, is_face_path, load_face
+
     faces = list(faces)
+    if names is None and any(is_face_path(f) for f in faces):
+        names = [face_label(f, i) for i, f in enumerate(faces)]
+    faces = [load_face(f) if is_face_path(f) else f for f in faces]
     if len(faces) < 2:
         raise ValueError(f"a composite needs at least 2 faces, got {len(faces)}")
     if not 0 <= int(reference) < len(faces):

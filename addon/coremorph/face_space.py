@@ -44,8 +44,66 @@ def pca(samples, components: Optional[int] = None) -> FaceSpace:
     return FaceSpace(mean, comps, stddev, explained)
 
 
+class ShapeSketch:
+    """PCA that streams and merges: count, mean, total scatter, and rows R whose RᵀR is the
+    scatter about the mean, cut to the `rank` largest directions once they pass 2·rank.
+
+    Exact while the samples are at most rank + 1; beyond that the leading components are
+    those of a rank-`rank` sketch (as incremental PCA keeps them). Merging is the parallel
+    update of mean and scatter: the two sketches' rows plus one for the means' difference.
+    """
+
+    def __init__(self, count: int, mean: np.ndarray, rows: np.ndarray, scatter: float, rank: int):
+        self.count, self.mean, self.rows, self.scatter, self.rank = count, mean, rows, scatter, rank
+
+    @classmethod
+    def of(cls, sample, rank: int) -> "ShapeSketch":
+        x = np.asarray(sample, float).reshape(-1)
+        return cls(1, x.copy(), np.empty((0, len(x))), 0.0, int(rank))
+
+    def merge(self, other: "ShapeSketch") -> "ShapeSketch":
+        if len(self.mean) != len(other.mean):
+            raise ValueError(f"shape sketches of different sizes ({len(self.mean)} and {len(other.mean)})")
+        n = self.count + other.count
+        delta = other.mean - self.mean
+        f = self.count * other.count / n
+        rows = np.vstack([self.rows, other.rows, np.sqrt(f) * delta[None, :]])
+        out = ShapeSketch(n, self.mean + delta * (other.count / n), rows,
+                          self.scatter + other.scatter + f * float(delta @ delta), max(self.rank, other.rank))
+        if len(rows) > 2 * out.rank:
+            out.rows = out._leading(out.rank)
+        return out
+
+    def _leading(self, k: int) -> np.ndarray:
+        _, s, vt = np.linalg.svd(self.rows, full_matrices=False)
+        return s[:k, None] * vt[:k]
+
+    def space(self, components: int) -> FaceSpace:
+        """The leading components, as pca() gives them (stddev with n − 1, explained of the total)."""
+        k = int(components)
+        if self.count < 2 or not 1 <= k <= self.count - 1:
+            raise ValueError(f"PCA asked for {k} components, but {self.count} faces allow 1 to {self.count - 1}")
+        _, s, vt = np.linalg.svd(self.rows, full_matrices=False)
+        if len(s) < k:
+            raise ValueError(f"the PCA sketch holds {len(s)} directions, fewer than the {k} asked for")
+        variance = s[:k] ** 2
+        explained = variance / self.scatter if self.scatter > 0 else np.zeros(k)
+        return FaceSpace(self.mean, vt[:k], np.sqrt(variance / (self.count - 1)), explained)
+
+
 def shape_space(result: CompositeResult, components: Optional[int] = None) -> FaceSpace:
-    """PCA over the remeshed faces' vertex positions (samples of length 3·V)."""
+    """PCA over the remeshed faces' vertex positions (samples of length 3·V); a streamed
+    composite that kept no remeshed faces gives the PCA it computed in its pass."""
+    if result.remeshed is None:
+        space = result.shape_pca
+        if space is None:
+            raise ValueError("this composite kept no remeshed faces and made no PCA: stream it with pca=K or keep=['remeshed']")
+        if components is not None and int(components) != len(space.components):
+            if int(components) > len(space.components):
+                raise ValueError(f"the streamed PCA has {len(space.components)} components, fewer than {components}")
+            k = int(components)
+            return FaceSpace(space.mean, space.components[:k], space.stddev[:k], space.explained[:k])
+        return space
     n = len(result.remeshed)
     return pca(result.remeshed.reshape(n, -1), components)
 
@@ -156,8 +214,21 @@ def trait_groups(scores: Dict[str, float], names: Sequence[str], k: Optional[int
     return order[-k:][::-1], order[:k]
 
 
+def trait_group_sets(scores: Dict[str, Dict[str, float]], names: Sequence[str], k: Optional[int] = None,
+                     quantile: Optional[float] = None) -> Dict[str, List[int]]:
+    """{"TRAIT_high": indices, "TRAIT_low": indices} for every trait of read_scores(): the groups
+    a streamed composite sums in its one pass (composite(..., groups=...))."""
+    out = {}
+    for trait, table in scores.items():
+        high, low = trait_groups(table, names, k=k, quantile=quantile)
+        out[f"{trait}_high"], out[f"{trait}_low"] = high, low
+    return out
+
+
 def group_composite(result: CompositeResult, indices: Sequence[int]):
     """(vertices (V,3), texture or None) of the equal-weight composite of some inputs."""
+    if result.remeshed is None:
+        raise ValueError("this composite kept no remeshed faces: stream it with groups={...}, or keep=['remeshed', 'warped_textures']")
     idx = list(indices)
     shape = result.remeshed[idx].mean(axis=0)
     tex = None

@@ -1,0 +1,385 @@
+"""Streaming composites: faces go one at a time through a fixed CompositeSpace and are summed
+with weights, so that memory does not grow with the number of faces.
+
+The same per-face work runs in this process or on a Dask cluster, whose workers read the face
+files themselves. Partial sums merge in any order, so the cluster reduces them as a tree.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import uuid
+from collections import OrderedDict
+from dataclasses import dataclass
+from typing import Callable, Dict, FrozenSet, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _native
+from .face_composite import CompositeResult, _native_face
+from .face_space import FaceSpace, ShapeSketch
+from .face_templates import FaceTemplate
+from .io.face_files import read_face_file, read_supermesh_file
+
+KEEPABLE = ("remeshed", "warped_textures")
+# Shape rows a PCA sketch keeps at the least; it is exact while there are at most this many + 1 faces.
+DEFAULT_PCA_RANK = 64
+
+
+def is_face_path(spec) -> bool:
+    """A face given as a file: FACE.obj (landmarks beside it) or (FACE.obj, LANDMARKS)."""
+    if isinstance(spec, tuple):
+        return len(spec) == 2 and all(isinstance(p, (str, os.PathLike)) for p in spec)
+    return isinstance(spec, (str, os.PathLike))
+
+
+def face_label(spec, index: int) -> str:
+    """A face's name: its file's stem, or face<index> for a face given as a dict."""
+    if is_face_path(spec):
+        path = spec[0] if isinstance(spec, tuple) else spec
+        return os.path.splitext(os.path.basename(os.fspath(path)))[0]
+    return f"face{index}"
+
+
+def load_face(spec) -> dict:
+    if isinstance(spec, dict):
+        return spec
+    if isinstance(spec, tuple):
+        return read_face_file(spec[0], spec[1])
+    return read_face_file(spec)
+
+
+@dataclass(frozen=True)
+class StreamPlan:
+    """What every face's work needs: small, and pickled with each task to the workers."""
+
+    token: str  # names this composite's CompositeSpace in each process's cache
+    reference: object  # a face spec (a path on a cluster)
+    reference_index: int
+    template: FaceTemplate
+    supermesh: object  # a face spec, or None: the reference's layout
+    warp: Tuple[float, float, float]
+    view: Optional[Tuple[float, float, float]]
+    texture: bool
+    texture_size: Tuple[int, int]
+    keep: FrozenSet[str]
+    groups: Tuple[Tuple[str, FrozenSet[int]], ...]
+    pca_rank: int  # 0: no shape PCA
+
+
+_SPACES: "OrderedDict[str, object]" = OrderedDict()  # token → CompositeSpace, in this process
+
+
+def space_of(plan: StreamPlan):
+    """The plan's CompositeSpace, built once per process (a worker reads the reference once)."""
+    space = _SPACES.get(plan.token)
+    if space is None:
+        name = face_label(plan.reference, plan.reference_index)
+        ref = _native_face(load_face(plan.reference), plan.template, f"reference {name}", plan.texture)
+        sup = None
+        if plan.supermesh is not None:
+            spec = plan.supermesh
+            raw = spec if isinstance(spec, dict) else read_supermesh_file(spec)
+            sup = _native_face(raw, plan.template, "supermesh", False)
+        space = _native.CompositeSpace(ref, plan.template.segment_indices(), sup, plan.reference_index, plan.warp,
+                                       plan.view, plan.texture, plan.texture_size)
+        _SPACES[plan.token] = space
+        while len(_SPACES) > 2:
+            _SPACES.popitem(last=False)
+    return space
+
+
+class FaceSums:
+    """Weighted sums of remeshed faces and warped textures, with what each face left behind.
+
+    merge() is associative and commutative up to rounding, so partial sums from any split of
+    the faces combine into the same composite.
+    """
+
+    def __init__(self):
+        self.weight = 0.0
+        self.vertices: Optional[np.ndarray] = None  # Σ w·vertices (V,3) float64
+        self.texture: Optional[np.ndarray] = None  # Σ w·texels (H,W,C) float32
+        self.faces: Dict[int, tuple] = {}  # index → (name, weight, aligned landmarks, placed share)
+        self.failed: Dict[int, Tuple[str, str]] = {}  # index → (name, message)
+        self.remeshed: Dict[int, np.ndarray] = {}
+        self.warped: Dict[int, np.ndarray] = {}
+        self.groups: Dict[str, list] = {}  # label → [count, Σ vertices, Σ texels]: equal weights
+        self.sketch: Optional[ShapeSketch] = None
+
+    def add(self, plan: StreamPlan, index: int, name: str, weight: float, vertices, aligned, placed, warped) -> None:
+        texels = None if warped is None else warped.astype(np.float32)
+        self.weight += weight
+        self.vertices = _plus(self.vertices, weight * vertices)
+        if texels is not None:
+            self.texture = _plus(self.texture, np.float32(weight) * texels)
+        self.faces[index] = (name, weight, aligned, placed)
+        if "remeshed" in plan.keep:
+            self.remeshed[index] = vertices
+        if "warped_textures" in plan.keep and warped is not None:
+            self.warped[index] = warped
+        for label, members in plan.groups:
+            if index in members:
+                g = self.groups.setdefault(label, [0, None, None])
+                g[0] += 1
+                g[1] = _plus(g[1], vertices)
+                g[2] = None if texels is None else _plus(g[2], texels)
+        if plan.pca_rank:
+            one = ShapeSketch.of(vertices.reshape(-1), plan.pca_rank)
+            self.sketch = one if self.sketch is None else self.sketch.merge(one)
+
+    def merge(self, other: "FaceSums") -> "FaceSums":
+        out = FaceSums()
+        out.weight = self.weight + other.weight
+        out.vertices = _plus(self.vertices, other.vertices)
+        out.texture = _plus(self.texture, other.texture)
+        for field in ("faces", "failed", "remeshed", "warped"):
+            setattr(out, field, {**getattr(self, field), **getattr(other, field)})
+        for label in set(self.groups) | set(other.groups):
+            a, b = self.groups.get(label, [0, None, None]), other.groups.get(label, [0, None, None])
+            out.groups[label] = [a[0] + b[0], _plus(a[1], b[1]), _plus(a[2], b[2])]
+        if self.sketch is None or other.sketch is None:
+            out.sketch = self.sketch if other.sketch is None else other.sketch
+        else:
+            out.sketch = self.sketch.merge(other.sketch)
+        return out
+
+
+def _plus(a, b):
+    if a is None:
+        return None if b is None else b.copy()
+    return a if b is None else a + b
+
+
+def merge_sums(a: FaceSums, b: FaceSums) -> FaceSums:
+    return a.merge(b)
+
+
+def _failure(exc: BaseException) -> str:
+    text = str(exc) or type(exc).__name__
+    return text if isinstance(exc, (ValueError, OSError)) else f"{type(exc).__name__}: {text}"
+
+
+def _share_cores_on_worker() -> None:
+    """On a Dask worker, native loops use the worker's threads, not every core of the machine."""
+    if os.environ.get("COREMORPH_THREADS"):
+        return
+    try:
+        from distributed import get_worker
+
+        worker = get_worker()
+    except (ImportError, ValueError):
+        return
+    threads = getattr(worker, "nthreads", None) or getattr(getattr(worker, "state", None), "nthreads", None)
+    if threads:
+        os.environ["COREMORPH_THREADS"] = str(int(threads))
+
+
+def run_faces(plan: StreamPlan, items: Sequence[tuple], progress: Optional[Callable[[int], None]] = None) -> FaceSums:
+    """Reads, aligns, remeshes and warps the faces of items [(index, spec, weight, name)], one
+    at a time, into running sums. A face that fails is recorded by name and skipped."""
+    _share_cores_on_worker()
+    space = space_of(plan)
+    sums = FaceSums()
+    for index, spec, weight, name in items:
+        face = None
+        try:
+            face = _native_face(load_face(spec), plan.template, name, plan.texture)
+            is_reference = index == plan.reference_index
+            vertices, aligned, placed = space.remesh(face, is_reference)
+            warped = space.warp_texture(face, is_reference) if plan.texture else None
+        except Exception as exc:  # noqa: BLE001 -- any face's failure is its own, reported by name
+            sums.failed[index] = (name, _failure(exc))
+        else:
+            sums.add(plan, index, name, weight, vertices, aligned, placed, warped)
+        del face
+        if progress is not None:
+            progress(1)
+    return sums
+
+
+def _run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Optional[int],
+                    progress: Optional[Callable[[float], None]]) -> FaceSums:
+    """Chunks of faces as tasks, a bounded window of them in flight, and their sums merged
+    pairwise on the workers as they finish: a tree whose width does not grow with n."""
+    from distributed import as_completed
+
+    workers = max(1, len(client.scheduler_info().get("workers", {})))
+    size = chunk_size or max(1, min(16, math.ceil(len(items) / (4 * workers))))
+    chunks = iter(enumerate(items[k:k + size] for k in range(0, len(items), size)))
+    in_flight = as_completed()
+    faces_of: Dict[str, list] = {}
+    live = []
+
+    def submit_next():
+        nxt = next(chunks, None)
+        if nxt is not None:
+            k, chunk = nxt
+            fut = client.submit(run_faces, plan, chunk, key=f"coremorph-faces-{plan.token}-{k}")
+            faces_of[fut.key] = [name for _, _, _, name in chunk]
+            in_flight.add(fut)
+            live.append(fut)
+
+    for _ in range(2 * workers):
+        submit_next()
+    partial, done, merges = None, 0, 0
+    try:
+        for fut in in_flight:
+            if fut.status == "error":
+                names = faces_of.get(fut.key)
+                what = f"faces {', '.join(names)}" if names else "merging partial sums"
+                raise RuntimeError(f"the cluster failed on {what}: {_failure(fut.exception())}")
+            if fut.key in faces_of:
+                done += len(faces_of.pop(fut.key))
+                if progress is not None:
+                    progress(done / len(items))
+                submit_next()
+            if partial is None:
+                partial = fut
+            else:
+                merged = client.submit(merge_sums, partial, fut, key=f"coremorph-merge-{plan.token}-{merges}")
+                merges += 1
+                in_flight.add(merged)
+                live.append(merged)
+                partial = None
+        return partial.result()
+    finally:
+        client.cancel([f for f in live if f is not partial])
+
+
+def composite_stream(
+    faces: Sequence,
+    reference: int = 0,
+    weights=None,
+    template=None,
+    supermesh=None,
+    progress: Optional[Callable[[float], None]] = None,
+    warp=None,
+    view_direction=None,
+    texture: bool = True,
+    names: Optional[Sequence[str]] = None,
+    texture_size=None,
+    client=None,
+    keep: Sequence[str] = (),
+    groups: Optional[Dict[str, Sequence]] = None,
+    pca: Optional[int] = None,
+    pca_rank: Optional[int] = None,
+    strict: bool = False,
+    chunk_size: Optional[int] = None,
+) -> CompositeResult:
+    """The composite of `faces`, one face at a time: see face_composite.composite(stream=True).
+
+    faces: file paths FACE.obj (landmarks beside it), (FACE.obj, LANDMARKS) pairs, or face
+    dicts (not on a cluster). keep: any of "remeshed", "warped_textures" to keep per face.
+    groups: {label: face indices or names}: equal-weight group composites from the same pass,
+    in result.groups[label] = (vertices, texture). pca: shape components to compute from the
+    same pass (result.shape_pca), from a sketch of max(pca_rank, 2·pca) rows, exact while the
+    faces are at most that many + 1. A face that cannot be read or remeshed is skipped and
+    listed in result.failed as (name, message), unless strict.
+    """
+    from . import face_templates
+    from .face_composite import DEFAULT_WARP, _texture_size
+
+    template = face_templates.resolve(template)
+    faces = list(faces)
+    n = len(faces)
+    if n < 2:
+        raise ValueError(f"a composite needs at least 2 faces, got {n}")
+    if not 0 <= int(reference) < n:
+        raise ValueError(f"reference must be a face index in [0, {n - 1}], got {reference}")
+    w = np.ones(n) if weights is None else np.asarray(weights, float)
+    if w.shape != (n,) or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
+        raise ValueError(f"weights must be {n} finite non-negative numbers, not all zero")
+    if names is not None and len(names) != n:
+        raise ValueError(f"names: one per face is needed ({n}), got {len(names)}")
+    labels = list(names) if names is not None else [face_label(f, i) for i, f in enumerate(faces)]
+    unknown = set(keep) - set(KEEPABLE)
+    if unknown:
+        raise ValueError(f"keep: unknown {', '.join(sorted(unknown))} (known: {', '.join(KEEPABLE)})")
+    if pca is not None and not 1 <= int(pca) <= n - 1:
+        raise ValueError(f"PCA asked for {pca} components, but {n} faces allow 1 to {n - 1}")
+    rank = 0 if pca is None else max(int(pca_rank or DEFAULT_PCA_RANK), 2 * int(pca))
+    for i, f in enumerate(faces):
+        if not (isinstance(f, dict) or is_face_path(f)):
+            raise ValueError(f"face {i} must be a face dict, a FACE.obj path or a (FACE.obj, LANDMARKS) pair")
+        if client is not None and not is_face_path(f):
+            raise ValueError(f"face {i}: on a cluster, faces are file paths, so that the workers read them themselves")
+    if client is not None and supermesh is not None and not isinstance(supermesh, (str, os.PathLike)):
+        raise ValueError("on a cluster, the supermesh is a file path")
+    plan = StreamPlan(token=uuid.uuid4().hex, reference=faces[int(reference)], reference_index=int(reference),
+                      template=template, supermesh=supermesh, warp=tuple(float(x) for x in (warp or DEFAULT_WARP)),
+                      view=None if view_direction is None else tuple(float(x) for x in view_direction),
+                      texture=bool(texture), texture_size=_texture_size(texture_size), keep=frozenset(keep),
+                      groups=_group_members(groups, labels), pca_rank=rank)
+    items = [(i, f, float(w[i]), labels[i]) for i, f in enumerate(faces)]
+    space = space_of(plan)  # here too: checks the reference before any work, and finishes the sums
+    if client is None:
+        count = [0]
+
+        def step(k):
+            count[0] += k
+            if progress is not None:
+                progress(count[0] / n)
+
+        sums = run_faces(plan, items, step)
+    else:
+        sums = _run_on_cluster(client, plan, items, chunk_size, progress)
+    return _finish(plan, space, sums, labels, pca, strict)
+
+
+def _group_members(groups, labels) -> Tuple[Tuple[str, FrozenSet[int]], ...]:
+    if not groups:
+        return ()
+    index_of = {name: i for i, name in enumerate(labels)}
+    out = []
+    for label, members in groups.items():
+        idx = set()
+        for m in members:
+            if isinstance(m, str):
+                if m not in index_of:
+                    raise ValueError(f"group {label!r}: unknown face {m!r}")
+                idx.add(index_of[m])
+            elif isinstance(m, (int, np.integer)) and 0 <= int(m) < len(labels):
+                idx.add(int(m))
+            else:
+                raise ValueError(f"group {label!r}: {m!r} is neither a face name nor a face index")
+        if len(idx) < 2:
+            raise ValueError(f"group {label!r} needs at least 2 faces, got {len(idx)}")
+        out.append((str(label), frozenset(idx)))
+    return tuple(out)
+
+
+def _finish(plan: StreamPlan, space, sums: FaceSums, labels, pca, strict) -> CompositeResult:
+    failed = [sums.failed[i] for i in sorted(sums.failed)]
+    if failed and strict:
+        name, message = failed[0]
+        raise ValueError(f"{name}: {message}")
+    if len(sums.faces) < 2:
+        what = "; ".join(f"{name}: {message}" for name, message in failed)
+        raise ValueError(f"a composite needs at least 2 faces, and only {len(sums.faces)} could be used ({what})")
+    if sums.weight <= 0:
+        raise ValueError("the weights of the faces that could be used are all zero")
+    order = sorted(sums.faces)
+    vertices = sums.vertices / sums.weight
+    texture = None
+    if plan.texture:
+        texture = space.finish_texture(_to_texels(sums.texture / sums.weight))
+    raw = {"vertices": vertices, "supermesh_vertices": space.supermesh_vertices, "triangles": space.triangles,
+           "corner_uvs": space.corner_uvs, "texture": texture,
+           "remeshed": [sums.remeshed[i] for i in order] if "remeshed" in plan.keep else None,
+           "aligned_landmarks": [sums.faces[i][2] for i in order],
+           "warped_textures": [sums.warped[i] for i in order if i in sums.warped],
+           "landmarks": space.landmarks_on(vertices), "placed": [sums.faces[i][3] for i in order]}
+    weights = np.array([sums.faces[i][1] for i in order]) / sums.weight
+    result = CompositeResult(raw, plan.template, weights, [sums.faces[i][0] for i in order])
+    result.failed = failed
+    for label, (count, vsum, tsum) in sums.groups.items():
+        result.groups[label] = (vsum / count, None if tsum is None else _to_texels(tsum / count))
+    if pca is not None:
+        result.shape_pca = sums.sketch.space(int(pca))
+    return result
+
+
+def _to_texels(values: np.ndarray) -> np.ndarray:
+    return np.clip(np.rint(values), 0, 255).astype(np.uint8)
