@@ -122,12 +122,10 @@ def test_grow3d_bad_mesh_exits_2_with_one_line(tmp_path, shared_data):
 
 
 def _write_face(tmp_path, name, f):
-    from coremorph.io.landmarks import write_landmarks
-    from coremorph.io.textured_obj import write_textured_obj
+    from coremorph.io.face_files import write_face_file
 
     path = tmp_path / f"{name}.obj"
-    write_textured_obj(str(path), f["vertices"], f["triangles"], f["uvs"][f["triangles"]], f["image"])
-    write_landmarks(str(tmp_path / f"{name}.landmarks.json"), f["landmarks"])
+    write_face_file(str(path), f)
     return path
 
 
@@ -187,3 +185,48 @@ def test_facespace_pca_traits_and_symmetrize(tmp_path):
     scores.write_text("face,warmth\nstranger,1\n")
     r = run_cli("facespace", "traits", *map(str, paths), "--scores", str(scores), "--out", str(out))
     assert r.returncode == 2 and "unknown face 'stranger'" in r.stderr
+
+
+def test_composite_streams_on_local_workers_and_skips_a_corrupt_face(tmp_path):
+    pytest.importorskip("distributed")
+    from coremorph import synthetic
+    from coremorph.io.textured_obj import read_textured_obj
+
+    paths = [_write_face(tmp_path, f"face{k}", synthetic.face(k)) for k in range(4)]
+    r = run_cli("composite", *map(str, paths), "--out", str(tmp_path / "whole"))
+    assert r.returncode == 0, r.stderr
+    broken = tmp_path / "broken.obj"
+    broken.write_text("v 0 0 0\nf 1 2 3\n")
+    r = run_cli("composite", *map(str, paths), str(broken), "--workers", "2", "--out", str(tmp_path / "streamed"))
+    assert r.returncode == 0, r.stderr
+    assert "skipped broken:" in r.stderr and "composite of 4 faces" in r.stderr
+    assert not any(p.name.startswith("remeshed") for p in (tmp_path / "streamed").iterdir())
+    whole = read_textured_obj(str(tmp_path / "whole" / "composite.obj"))
+    streamed = read_textured_obj(str(tmp_path / "streamed" / "composite.obj"))
+    assert np.abs(whole["vertices"] - streamed["vertices"]).max() < 1e-6
+    assert np.abs(whole["image"].astype(int) - streamed["image"]).max() <= 1
+    r = run_cli("composite", *map(str, paths), str(broken), "--stream", "--strict", "--out", str(tmp_path / "s"))
+    assert r.returncode == 2 and "broken" in r.stderr
+    r = run_cli("composite", *map(str, paths[:2]), "--stream", "--keep-remeshed", "--out", str(tmp_path / "k"))
+    assert r.returncode == 0 and (tmp_path / "k" / "remeshed_01.obj").exists()
+
+
+def test_facespace_streams_pca_and_trait_groups_in_one_pass(tmp_path):
+    from coremorph import synthetic
+    from coremorph.io.textured_obj import read_textured_obj
+
+    paths = [_write_face(tmp_path, f"f{k}", synthetic.face(k)) for k in range(5)]
+    scores = tmp_path / "s.csv"
+    scores.write_text("face,warmth\n" + "".join(f"f{k},{k}\n" for k in range(5)))
+    for mode, extra in (("whole", []), ("streamed", ["--stream"])):
+        out = tmp_path / mode
+        r = run_cli("facespace", "pca", *map(str, paths), "--components", "3", "--out", str(out), *extra)
+        assert r.returncode == 0, r.stderr
+        r = run_cli("facespace", "traits", *map(str, paths), "--scores", str(scores), "--k", "2", "--out", str(out), *extra)
+        assert r.returncode == 0, r.stderr
+    pca = [json.loads((tmp_path / m / "pca.json").read_text()) for m in ("whole", "streamed")]
+    assert np.allclose(pca[0]["explained_variance_ratio"], pca[1]["explained_variance_ratio"], atol=1e-6)
+    for name in ("warmth_high", "warmth_low"):
+        a, b = (read_textured_obj(str(tmp_path / m / f"{name}.obj")) for m in ("whole", "streamed"))
+        assert np.abs(a["vertices"] - b["vertices"]).max() < 1e-6
+        assert np.abs(a["image"].astype(int) - b["image"]).max() <= 1

@@ -78,72 +78,111 @@ def _grow3d(args) -> int:
     return 0
 
 
+def _streaming(args) -> bool:
+    return bool(args.stream or args.workers or args.scheduler)
+
+
 def _load_faces(args):
-    """The FACE.obj inputs (with landmarks) of `composite` and `facespace`, and the template."""
+    """The FACE.obj inputs (with landmarks) of `composite` and `facespace`, and the template.
+    A streamed run gets the paths, read one at a time (on a cluster, by the workers)."""
     import os
 
     from . import face_composite as facemod
-    from .io.landmarks import read_landmarks, sidecar_path
-    from .io.textured_obj import read_textured_obj
+    from .io.face_files import read_face_file
 
     if args.landmarks and len(args.landmarks) != len(args.faces):
         raise ValueError(f"--landmarks: give one file per face ({len(args.faces)}), got {len(args.landmarks)}")
     template = facemod.face_templates.resolve(args.template)
-
-    def load(path, landmark_path):
-        mesh = read_textured_obj(path)
-        landmark_path = landmark_path or sidecar_path(path)
-        if landmark_path is None:
-            stem = os.path.basename(os.path.splitext(path)[0])
-            raise ValueError(f"{path}: no landmarks (give --landmarks, or put {stem}.landmarks.json or {stem}.pts beside it)")
-        if mesh["corner_uvs"] is None:
-            raise ValueError(f"{path} has no UVs")
-        if mesh["image"] is None:
-            raise ValueError(f"{path} has no texture (no map_Kd in its .mtl)")
-        return {"vertices": mesh["vertices"], "triangles": mesh["triangles"], "uvs": mesh["corner_uvs"],
-                "image": mesh["image"], "landmarks": read_landmarks(landmark_path)}
-
-    inputs = [load(p, args.landmarks[k] if args.landmarks else None) for k, p in enumerate(args.faces)]
+    landmarks = args.landmarks or [None] * len(args.faces)
+    if _streaming(args):
+        inputs = [(p, lm) if lm else p for p, lm in zip(args.faces, landmarks)]
+    else:
+        inputs = [read_face_file(p, lm) for p, lm in zip(args.faces, landmarks)]
     names = [os.path.splitext(os.path.basename(p))[0] for p in args.faces]
     return inputs, names, template
 
 
-def _run_composite(args, inputs, names, template, supermesh=None, weights=None):
+class _Cluster:
+    """The Dask client of --scheduler ADDRESS, or of a LocalCluster of --workers N; else None."""
+
+    def __init__(self, args):
+        self.args, self.cluster, self.client = args, None, None
+
+    def __enter__(self):
+        if not (self.args.scheduler or self.args.workers):
+            return None
+        try:
+            import distributed
+        except ImportError:
+            raise ValueError("--scheduler and --workers need Dask (Debian: python3-distributed)") from None
+        if self.args.scheduler:
+            self.client = distributed.Client(self.args.scheduler)
+        else:
+            if self.args.workers < 1:
+                raise ValueError(f"--workers must be at least 1, got {self.args.workers}")
+            self.cluster = distributed.LocalCluster(n_workers=self.args.workers, threads_per_worker=1,
+                                                    processes=True, dashboard_address=":0")
+            self.client = distributed.Client(self.cluster)
+        return self.client
+
+    def __exit__(self, *exc):
+        if self.client is not None:
+            self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def _run_composite(args, inputs, names, template, supermesh=None, weights=None, **stream_options):
     from . import face_composite as facemod
 
     bar = _ProgressLine(args.command)
     try:
-        return facemod.composite(inputs, reference=args.reference, weights=weights, template=template,
-                                 supermesh=supermesh, progress=bar, names=names)
+        if not _streaming(args):
+            return facemod.composite(inputs, reference=args.reference, weights=weights, template=template,
+                                     supermesh=supermesh, progress=bar, names=names)
+        with _Cluster(args) as client:
+            result = facemod.composite(inputs, reference=args.reference, weights=weights, template=template,
+                                       supermesh=supermesh, progress=bar, names=names, stream=True, client=client,
+                                       strict=args.strict, **stream_options)
     finally:
         bar.done()
+    for name, message in result.failed:
+        print(f"coremorph {args.command}: skipped {name}: {message}", file=sys.stderr)
+    return result
+
+
+def _add_stream_options(parser) -> None:
+    group = parser.add_argument_group("streaming", "faces one at a time, in bounded memory; on a Dask cluster the "
+                                      "workers read the files themselves. A face that fails is skipped and named.")
+    group.add_argument("--stream", action="store_true", help="stream the faces in this process")
+    where = group.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None, metavar="N", help="stream on a local Dask cluster of N workers")
+    where.add_argument("--scheduler", default=None, metavar="ADDRESS", help="stream on the Dask cluster at ADDRESS")
+    group.add_argument("--strict", action="store_true", help="stop at the first face that fails instead of skipping it")
 
 
 def _composite(args) -> int:
     import json
     import os
 
-    from .io.landmarks import read_landmarks, sidecar_path
-    from .io.textured_obj import read_textured_obj, write_textured_obj
+    from .io.face_files import read_supermesh_file
+    from .io.textured_obj import write_textured_obj
 
     inputs, names, template = _load_faces(args)
     supermesh = None
     if args.supermesh:
-        s = read_textured_obj(args.supermesh)
-        lm = sidecar_path(args.supermesh)
-        if lm is None:
-            raise ValueError(f"{args.supermesh}: a supermesh needs landmarks beside it (.landmarks.json)")
-        supermesh = {"vertices": s["vertices"], "triangles": s["triangles"], "uvs": s["corner_uvs"],
-                     "landmarks": read_landmarks(lm)}
-    result = _run_composite(args, inputs, names, template, supermesh, _weights(args))
+        supermesh = args.supermesh if _streaming(args) else read_supermesh_file(args.supermesh)
+    keep = ["remeshed"] if args.keep_remeshed else []
+    result = _run_composite(args, inputs, names, template, supermesh, _weights(args),
+                            **({"keep": keep} if _streaming(args) else {}))
     os.makedirs(args.out, exist_ok=True)
     write_textured_obj(os.path.join(args.out, "composite.obj"), result.vertices, result.triangles, result.uvs,
                        result.texture, name="composite")
-    for i, r in enumerate(result.remeshed):
+    for i, r in enumerate(result.remeshed if result.remeshed is not None else []):
         write_textured_obj(os.path.join(args.out, f"remeshed_{i:02d}.obj"), r, result.triangles, result.uvs)
     with open(os.path.join(args.out, "composite.landmarks.json"), "w", encoding="utf-8") as fh:
         json.dump({"landmarks": {k: [float(x) for x in v] for k, v in result.landmarks.items()}}, fh, indent=1)
-    print(f"{args.out}: composite of {len(inputs)} faces, {len(result.vertices)} vertices, "
+    print(f"{args.out}: composite of {len(result.names)} faces, {len(result.vertices)} vertices, "
           f"texture {result.texture.shape[1]}x{result.texture.shape[0]}", file=sys.stderr)
     return 0
 
@@ -190,7 +229,16 @@ def _facespace(args) -> int:
     inputs, names, template = _load_faces(args)
     if args.action == "traits" and not args.scores:
         raise ValueError("facespace traits needs --scores S.csv")
-    result = _run_composite(args, inputs, names, template)
+    stream_options = {}
+    if _streaming(args):  # what the action needs comes from the one pass over the faces
+        if args.action == "pca":
+            stream_options["pca"] = args.components or len(inputs) - 1
+        elif args.action == "traits":
+            scores = face_space.read_scores(args.scores, names)
+            stream_options["groups"] = face_space.trait_group_sets(scores, names, k=args.k)
+        elif args.face is not None:
+            stream_options["keep"] = ["remeshed"]
+    result = _run_composite(args, inputs, names, template, **stream_options)
     os.makedirs(args.out, exist_ok=True)
     write = lambda name, v, tex=None: write_textured_obj(os.path.join(args.out, name + ".obj"), v, result.triangles,
                                                          result.uvs, tex, name=name)
@@ -211,15 +259,18 @@ def _facespace(args) -> int:
         for trait, table in scores.items():
             high, low = face_space.trait_groups(table, names, k=args.k)
             for label, group in (("high", high), ("low", low)):
-                shape, tex = face_space.group_composite(result, group)
+                streamed = result.groups.get(f"{trait}_{label}")
+                shape, tex = streamed if streamed is not None else face_space.group_composite(result, group)
                 write(f"{trait}_{label}", shape, tex)
             doc[trait] = {"high": [names[i] for i in high], "low": [names[i] for i in low]}
             print(f"{trait}: high {', '.join(doc[trait]['high'])}; low {', '.join(doc[trait]['low'])}", file=sys.stderr)
         with open(os.path.join(args.out, "traits.json"), "w", encoding="utf-8") as fh:
             json.dump(doc, fh, indent=1)
     else:  # symmetrize
-        shape = result.vertices if args.face is None else result.remeshed[args.face]
         label = "composite" if args.face is None else names[args.face]
+        if args.face is not None and label not in result.names:
+            raise ValueError(f"--face {args.face}: {label} could not be used")
+        shape = result.vertices if args.face is None else result.remeshed[result.names.index(label)]
         write(f"{label}_symmetric", face_space.symmetrize(result, shape), result.texture if args.face is None else None)
     return 0
 
@@ -262,7 +313,7 @@ def build_parser() -> argparse.ArgumentParser:
     cp = sub.add_parser("composite", help="average face of textured face scans",
                         description="Average face mesh and texture of FACE.obj files with UVs and a .mtl "
                         "texture (report ch. 7). Landmarks come from --landmarks or FACE.landmarks.json. "
-                        "Writes DIR/composite.obj/.mtl/.png and DIR/remeshed_XX.obj.")
+                        "Writes DIR/composite.obj/.mtl/.png and DIR/remeshed_XX.obj (streamed: with --keep-remeshed).")
     cp.add_argument("faces", nargs="+", metavar="FACE.obj")
     cp.add_argument("--out", required=True, help="output directory")
     cp.add_argument("--landmarks", nargs="+", default=None, help="one landmark file (JSON, .pp or .pts) per face")
@@ -272,6 +323,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help='"default", "ibug68" (68 points p00–p67, as .pts files number them) or a JSON file '
                          '{"landmarks": [...], "segments": [[a, b], ...]}')
     cp.add_argument("--supermesh", default=None, help="OBJ with UVs (and a .landmarks.json beside it)")
+    cp.add_argument("--keep-remeshed", action="store_true", help="streaming: also write remeshed_XX.obj")
+    _add_stream_options(cp)
     cp.set_defaults(run=_composite)
 
     c2 = sub.add_parser("composite2d", help="average face of photographs",
@@ -306,6 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
     fs.add_argument("--scores", default=None, help="traits: CSV with a face column (file stems) and trait columns")
     fs.add_argument("--k", type=int, default=None, help="traits: faces per group (default a third)")
     fs.add_argument("--face", type=int, default=None, help="symmetrize: one input instead of the composite")
+    _add_stream_options(fs)
     fs.set_defaults(run=_facespace)
     return parser
 
