@@ -180,7 +180,7 @@ def test_a_corrupt_face_fails_alone_by_name(face_files, client, tmp_path):
     some = paths[:5] + [str(bad)] + paths[5:8]
     streamed = face_composite.composite(some, client=client)
     assert [name for name, _ in streamed.failed] == ["broken"]
-    assert "malformed line" in streamed.failed[0][1]
+    assert "a vertex needs three coordinates (line 2)" in streamed.failed[0][1]
     rest = face_composite.composite(faces[:8], names=[f"subject{k:02d}" for k in range(8)])
     _same_composite(rest, streamed)
     with pytest.raises(ValueError, match="broken"):

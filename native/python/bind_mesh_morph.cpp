@@ -125,6 +125,21 @@ void bind_mesh_morph(py::module_& m) {
     }
     return py::make_tuple(from_vec3(mesh.vertices), from_triangles(mesh.faces));
   }, py::arg("path"), "Reads OFF, OBJ, PLY or STL: (vertices (V,3), triangles (F,3)).");
+
+  m.def("read_textured_obj", [](const std::string& path) {
+    TexturedMesh mesh;
+    {
+      py::gil_scoped_release release;
+      mesh = read_textured_obj(path);
+    }
+    py::object uvs = py::none();
+    if (!mesh.corner_uvs.empty()) {
+      py::array_t<double> a({py::ssize_t(mesh.corner_uvs.size()), py::ssize_t(3), py::ssize_t(2)});
+      std::memcpy(a.mutable_data(), mesh.corner_uvs.data(), mesh.corner_uvs.size() * sizeof(mesh.corner_uvs[0]));
+      uvs = a;
+    }
+    return py::make_tuple(from_vec3(mesh.vertices), from_triangles(mesh.faces), uvs, mesh.material_libraries);
+  }, py::arg("path"), "Reads an OBJ: (vertices (V,3), triangles (F,3), corner UVs (F,3,2) or None, mtllib names).");
 }
 
 }  // namespace coremorph

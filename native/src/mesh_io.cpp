@@ -43,14 +43,18 @@ class Lines {
     while (pos_ < text_.size()) {
       std::size_t end = text_.find('\n', pos_);
       if (end == std::string::npos) end = text_.size();
-      std::string line = text_.substr(pos_, end - pos_);
+      const auto line_end = text_.begin() + std::ptrdiff_t(end);
+      const std::size_t stop = std::size_t(std::find(text_.begin() + std::ptrdiff_t(pos_), line_end, '#') - text_.begin());
+      // Split in place: a string stream per line took most of the time on large scans.
+      tokens.clear();
+      for (std::size_t i = pos_; i < stop;) {
+        while (i < stop && std::isspace((unsigned char)text_[i])) ++i;
+        const std::size_t start = i;
+        while (i < stop && !std::isspace((unsigned char)text_[i])) ++i;
+        if (i > start) tokens.emplace_back(text_, start, i - start);
+      }
       pos_ = end + 1;
       ++number_;
-      std::size_t hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      tokens.clear();
-      std::istringstream in(line);
-      for (std::string t; in >> t;) tokens.push_back(t);
       if (!tokens.empty()) return true;
     }
     return false;
@@ -76,14 +80,18 @@ bool parse_index(const std::string& s, long long& out) {
   return end != s.c_str() && *end == '\0' && errno == 0;
 }
 
-void add_polygon(TriangleMesh& m, const std::vector<long long>& poly, const Failure& fail, std::size_t line) {
+void add_polygon(std::vector<Tri>& faces, std::size_t vertex_count, const std::vector<long long>& poly, const Failure& fail,
+                 std::size_t line) {
   if (poly.size() < 3) fail("a face has fewer than 3 vertices", line);
   for (long long i : poly)
-    if (i < 0 || i >= (long long)m.vertices.size())
-      fail("a face refers to vertex " + std::to_string(i) + ", but there are " + std::to_string(m.vertices.size()) +
-               " vertices",
+    if (i < 0 || i >= (long long)vertex_count)
+      fail("a face refers to vertex " + std::to_string(i) + ", but there are " + std::to_string(vertex_count) + " vertices",
            line);
-  for (std::size_t k = 1; k + 1 < poly.size(); ++k) m.faces.push_back({int(poly[0]), int(poly[k]), int(poly[k + 1])});
+  for (std::size_t k = 1; k + 1 < poly.size(); ++k) faces.push_back({int(poly[0]), int(poly[k]), int(poly[k + 1])});
+}
+
+void add_polygon(TriangleMesh& m, const std::vector<long long>& poly, const Failure& fail, std::size_t line) {
+  add_polygon(m.faces, m.vertices.size(), poly, fail, line);
 }
 
 Vec3 point(const std::vector<std::string>& t, std::size_t first, const Failure& fail, std::size_t line) {
@@ -151,6 +159,23 @@ TriangleMesh read_obj(const std::string& text, const Failure& fail) {
     }
   }
   return m;
+}
+
+// One OBJ face corner "v", "v/t", "v/t/n" or "v//n": 0-based vertex and UV indices (uv -1:
+// none); negative indices count back from the last element read.
+void obj_corner(const std::string& corner, std::size_t vertices, std::size_t uvs, long long& v, long long& t,
+                const Failure& fail, std::size_t line) {
+  const std::size_t slash = corner.find('/');
+  long long i = 0;
+  if (!parse_index(corner.substr(0, slash), i) || i == 0) fail("malformed face corner '" + corner + "'", line);
+  v = i > 0 ? i - 1 : (long long)vertices + i;
+  t = -1;
+  if (slash == std::string::npos) return;
+  const std::size_t second = corner.find('/', slash + 1);
+  const std::string uv = corner.substr(slash + 1, second == std::string::npos ? std::string::npos : second - slash - 1);
+  if (uv.empty()) return;
+  if (!parse_index(uv, i) || i == 0) fail("malformed face corner '" + corner + "'", line);
+  t = i > 0 ? i - 1 : (long long)uvs + i;
 }
 
 // Welds the STL's per-facet corners by exact position.
@@ -374,16 +399,65 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+std::string file_text(const std::string& path, const Failure& fail) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot open the file");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 }  // namespace
+
+TexturedMesh read_textured_obj(const std::string& path) {
+  Failure fail(path);
+  const std::string text = file_text(path, fail);
+  Lines lines(text);
+  std::vector<std::string> t;
+  TexturedMesh m;
+  std::vector<Vec2> uvs;
+  std::vector<long long> poly, poly_uv;
+  std::vector<std::array<long long, 3>> tri_uv;
+  bool every_corner_has_uv = true;
+  while (lines.next(t)) {
+    if (t[0] == "v") {
+      m.vertices.push_back(point(t, 1, fail, lines.number()));
+    } else if (t[0] == "vt") {
+      Vec2 uv{};
+      if (t.size() < 3 || !parse_double(t[1], uv.x) || !parse_double(t[2], uv.y))
+        fail("a texture coordinate needs two numbers", lines.number());
+      uvs.push_back(uv);
+    } else if (t[0] == "f") {
+      poly.clear(), poly_uv.clear();
+      for (std::size_t k = 1; k < t.size(); ++k) {
+        long long v = 0, uv = 0;
+        obj_corner(t[k], m.vertices.size(), uvs.size(), v, uv, fail, lines.number());
+        poly.push_back(v), poly_uv.push_back(uv);
+        if (uv < 0) every_corner_has_uv = false;
+        else if (uv >= (long long)uvs.size()) fail("a face refers to a missing texture coordinate", lines.number());
+      }
+      add_polygon(m.faces, m.vertices.size(), poly, fail, lines.number());
+      for (std::size_t k = 1; k + 1 < poly_uv.size(); ++k) tri_uv.push_back({poly_uv[0], poly_uv[k], poly_uv[k + 1]});
+    } else if (t[0] == "mtllib" && t.size() > 1) {
+      std::string name = t[1];
+      for (std::size_t k = 2; k < t.size(); ++k) name += " " + t[k];
+      m.material_libraries.push_back(name);
+    }
+  }
+  if (m.vertices.empty() || m.faces.empty()) fail("no vertices or faces");
+  if (m.vertices.size() > std::size_t(std::numeric_limits<int>::max()))
+    fail("more vertices than a mesh can index (" + std::to_string(m.vertices.size()) + ")");
+  if (every_corner_has_uv && !uvs.empty()) {
+    m.corner_uvs.reserve(tri_uv.size());
+    for (const auto& c : tri_uv) m.corner_uvs.push_back({uvs[std::size_t(c[0])], uvs[std::size_t(c[1])], uvs[std::size_t(c[2])]});
+  }
+  return m;
+}
 
 TriangleMesh read_mesh(const std::string& path) {
   Failure fail(path);
   const std::string ext = lower_extension(path);
   if (ext != "off" && ext != "obj" && ext != "ply" && ext != "stl")
     fail("unknown mesh format '." + ext + "' (use .off, .obj, .ply or .stl)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("cannot open the file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = file_text(path, fail);
   TriangleMesh m = ext == "off" ? read_off(text, fail) : ext == "obj" ? read_obj(text, fail)
                  : ext == "ply" ? read_ply(text, fail) : read_stl(text, fail);
   if (m.vertices.size() > std::size_t(std::numeric_limits<int>::max()))

@@ -12,59 +12,12 @@ from .. import _native
 def read_textured_obj(path: str) -> dict:
     """{"vertices" (V,3), "triangles" (F,3), "corner_uvs" (F,3,2) or None, "image" or None}.
 
-    Polygons are fan-triangulated. The image is the first `map_Kd` of the .mtl files named by
-    `mtllib`, relative to the OBJ.
+    Polygons are fan-triangulated; corner UVs are None unless every corner has one. The image
+    is the first `map_Kd` of the .mtl files named by `mtllib`, relative to the OBJ.
     """
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
-    verts, uvs, tris, tri_uv, mtllibs = [], [], [], [], []
-    has_uv = True
-    with open(path, encoding="utf-8", errors="replace") as fh:
-        for lineno, line in enumerate(fh, 1):
-            parts = line.split()
-            if not parts:
-                continue
-            try:
-                if parts[0] == "v":
-                    if len(parts) < 4:
-                        raise ValueError
-                    verts.append([float(x) for x in parts[1:4]])
-                elif parts[0] == "vt":
-                    if len(parts) < 3:
-                        raise ValueError
-                    uvs.append([float(x) for x in parts[1:3]])
-                elif parts[0] == "f":
-                    corners = [c.split("/") for c in parts[1:]]
-                    vi = [int(c[0]) for c in corners]
-                    ti = [int(c[1]) if len(c) > 1 and c[1] else None for c in corners]
-                    if any(t is not None and abs(t) > 2**31 for t in ti):
-                        raise ValueError
-                    if any(abs(i) > 2**31 for i in vi):  # would overflow the index array
-                        raise ValueError
-                    vi = [i - 1 if i > 0 else len(verts) + i for i in vi]
-                    if any(t is None for t in ti):
-                        has_uv = False
-                        ti = [0] * len(vi)
-                    ti = [t - 1 if t > 0 else len(uvs) + t for t in ti]
-                    for k in range(1, len(vi) - 1):
-                        tris.append([vi[0], vi[k], vi[k + 1]])
-                        tri_uv.append([ti[0], ti[k], ti[k + 1]])
-                elif parts[0] == "mtllib":
-                    mtllibs.append(line.split(None, 1)[1].strip())
-            except (ValueError, IndexError):
-                raise ValueError(f"{path}:{lineno}: malformed line {line.strip()!r}") from None
-    if not verts or not tris:
-        raise ValueError(f"{path}: no vertices or faces")
-    v = np.array(verts, float)
-    f = np.array(tris, np.int64)
-    if f.min() < 0 or f.max() >= len(v):
-        raise ValueError(f"{path}: a face refers to a missing vertex")
-    corner_uvs = None
-    if has_uv and uvs:
-        t = np.array(tri_uv, np.int64)
-        if t.min() < 0 or t.max() >= len(uvs):
-            raise ValueError(f"{path}: a face refers to a missing texture coordinate")
-        corner_uvs = np.array(uvs, float)[t]
+    v, f, corner_uvs, mtllibs = _native.read_textured_obj(path)  # names the file and the line
     image = None
     base = os.path.dirname(path)
     for lib in mtllibs:
