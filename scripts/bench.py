@@ -9,6 +9,9 @@
     scripts/bench.py composite  15 faces of ~36k vertices with 2048² textures
     scripts/bench.py facespace  one frame of a 45k-vertex Composite with face, PC and region keys
     scripts/bench.py photos     15 photographs at 1024² with the 68-point template
+    scripts/bench.py stream     streamed composites of 100, 300 and 1,000 faces (~45k vertices,
+                                1024² textures) on a Dask LocalCluster: peak RSS per worker, and
+                                faces per second with 1 and 2 workers
 """
 
 import argparse
@@ -196,10 +199,80 @@ print(f"{{len(a[1]) + len(b[1]):>10}} {{dt:>8.1f}} {{len(calls):>9}} {{peak:>12.
                                                           segments=segments)], check=True)
 
 
+def _peak_rss_mb():
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def bench_stream(repeat):
+    """Each run has its own LocalCluster, as ru_maxrss is a process's high-water mark. The faces
+    are 12 distinct files on disk, cycled: the workers read every one from the file system."""
+    import subprocess
+    import tempfile
+
+    import distributed
+
+    from coremorph import face_composite, synthetic
+    from coremorph.io.face_files import write_face_file
+
+    pool_dir = tempfile.mkdtemp(prefix="coremorph-bench-stream-")
+    pool = []
+    for seed in range(12):
+        path = os.path.join(pool_dir, f"subject{seed:02d}.obj")
+        face = synthetic.face(seed, subdivisions=10, texture_size=1024)
+        write_face_file(path, face)
+        pool.append(path)
+    size_mb = sum(os.path.getsize(os.path.join(pool_dir, f)) for f in os.listdir(pool_dir)) / len(pool) / 1e6
+    print(f"stream: {len(face['vertices'])} vertices, {len(face['triangles'])} triangles, 1024x1024 texture per face; "
+          f"{size_mb:.1f} MB of files per face")
+
+    def run(n, workers):
+        paths = [pool[k % len(pool)] for k in range(n)]
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
+        with distributed.Client(cluster) as client:
+            t0 = time.perf_counter()
+            result = face_composite.composite(paths, client=client, names=[f"f{k}" for k in range(n)])
+            dt = time.perf_counter() - t0
+            rss = sorted(client.run(_peak_rss_mb).values())
+        cluster.close()
+        assert len(result.names) == n and not result.failed
+        return dt, rss
+
+    # Baseline in this run: the in-process composite, every face in memory, in a fresh process.
+    code = f"""
+import sys, time, resource
+sys.path.insert(0, {os.path.join(ROOT, 'addon')!r})
+from coremorph import face_composite
+from coremorph.io.face_files import read_face_file
+pool = {pool!r}
+faces = [read_face_file(pool[k % len(pool)]) for k in range(100)]
+t = time.perf_counter()
+face_composite.composite(faces)
+print(time.perf_counter() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+"""
+    base_t, base_rss = (float(x) for x in subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                                                         text=True).stdout.split())
+    print(f"baseline: in-process composite of 100 faces held in memory: {base_t:.1f} s (without reading), "
+          f"peak RSS {base_rss:.0f} MB")
+    print(f"{'faces':>6} {'workers':>8} {'time s':>8} {'faces/s':>8} {'peak RSS per worker MB':>24}")
+    rows = {}
+    for n, workers in ((100, 1), (100, 2), (300, 2), (1000, 2)):
+        dt, rss = run(n, workers)
+        rows[(n, workers)] = (dt, rss)
+        print(f"{n:>6} {workers:>8} {dt:>8.1f} {n / dt:>8.2f} {' / '.join(f'{r:.0f}' for r in rss):>24}")
+    peak = {n: max(rows[(n, 2)][1]) for n in (100, 300, 1000)}
+    growth = peak[1000] / peak[100] - 1
+    print(f"peak RSS per worker from 100 to 1,000 faces: {peak[100]:.0f} → {peak[1000]:.0f} MB ({100 * growth:+.0f} %, "
+          f"target within ±20 %); {peak[1000] / base_rss:.2f}x the in-process baseline's RSS at 100 faces")
+    one, two = 100 / rows[(100, 1)][0], 100 / rows[(100, 2)][0]
+    print(f"scaling at 100 faces: {one:.2f} faces/s on 1 worker, {two:.2f} on 2: efficiency {100 * two / (2 * one):.0f} %")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     benches = {"grow2d": bench_grow2d, "fronts": bench_fronts, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite,
-               "facespace": bench_facespace, "photos": bench_photos}
+               "facespace": bench_facespace, "photos": bench_photos, "stream": bench_stream}
     parser.add_argument("bench", choices=list(benches))
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
