@@ -243,10 +243,11 @@ HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>
       case BoundaryRole::Interior: unknown[v] = n++; break;
     }
   }
-  // Cotangent weights: w_ij = (cot α + cot β) / 2 over the triangles at edge ij.
+  // Cotangent weights: w_ij = (cot α + cot β) / 2 over the triangles at edge ij. Two right-hand
+  // sides: u, and its complement 1 - u (1 on I, 0 on O).
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(9 * m.triangles.size());
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 2);
   for (const auto& t : m.triangles)
     for (int k = 0; k < 3; ++k) {
       int o = t[k], i = t[(k + 1) % 3], j = t[(k + 2) % 3];
@@ -257,13 +258,13 @@ HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>
         if (unknown[p] < 0) continue;
         triplets.push_back({unknown[p], unknown[p], w});
         if (unknown[q] >= 0) triplets.push_back({unknown[p], unknown[q], -w});
-        else rhs[unknown[p]] += w * f.u[q];
+        else rhs(unknown[p], 0) += w * f.u[q], rhs(unknown[p], 1) += w * (1.0 - f.u[q]);
       }
     }
   if (n > 0) {
     Eigen::SparseMatrix<double> L(n, n);
     L.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::VectorXd x;
+    Eigen::MatrixXd x;
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(L);
     if (ldlt.info() == Eigen::Success) x = ldlt.solve(rhs);
     if (ldlt.info() != Eigen::Success || !x.allFinite()) {
@@ -271,8 +272,15 @@ HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>
       if (lu.info() != Eigen::Success) throw PartNotMeshed(HarmonicFallback::Solver, "the harmonic field's system is singular");
       x = lu.solve(rhs);
     }
+    // Each solve is accurate where its own values are small (the Laplacian is an M-matrix, so
+    // the substitutions add terms of one sign). Near O, where a long protrusion's far end lies
+    // exponentially close to 1, u itself is rounding noise that fronts would follow; 1 - (1 - u)
+    // is exact to an ulp there and 1 beyond, a flat end that the first fronts sweep.
     for (std::size_t v = 0; v < V; ++v)
-      if (unknown[v] >= 0) f.u[v] = std::clamp(x[unknown[v]], 0.0, 1.0);
+      if (unknown[v] >= 0) {
+        const double u = x(unknown[v], 0), complement = x(unknown[v], 1);
+        f.u[v] = std::clamp(complement < u ? 1.0 - complement : u, 0.0, 1.0);
+      }
   }
   f.grad.resize(m.triangles.size());
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
