@@ -48,8 +48,8 @@ class ShapeSketch:
     """PCA that streams and merges: count, mean, total scatter, and rows R whose RᵀR is the
     scatter about the mean, cut to the `rank` largest directions once they pass 2·rank.
 
-    Exact while the samples are at most rank + 1; beyond that the leading components are
-    those of a rank-`rank` sketch (as incremental PCA keeps them). Merging is the parallel
+    Exact up to 2·rank + 1 samples, or while they span at most `rank` directions; beyond that
+    the leading components are those of a rank-`rank` sketch (as incremental PCA keeps them). Merging is the parallel
     update of mean and scatter: the two sketches' rows plus one for the means' difference.
     """
 

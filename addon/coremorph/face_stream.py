@@ -23,7 +23,7 @@ from .face_templates import FaceTemplate
 from .io.face_files import read_face_file, read_supermesh_file
 
 KEEPABLE = ("remeshed", "warped_textures")
-# Shape rows a PCA sketch keeps at the least; it is exact while there are at most this many + 1 faces.
+# Directions a PCA sketch keeps at the least; it is exact up to twice this many + 1 faces.
 DEFAULT_PCA_RANK = 64
 
 
@@ -171,7 +171,8 @@ def _share_cores_on_worker() -> None:
         worker = get_worker()
     except (ImportError, ValueError):
         return
-    threads = getattr(worker, "nthreads", None) or getattr(getattr(worker, "state", None), "nthreads", None)
+    state = getattr(worker, "state", None)  # Worker.state.nthreads since distributed 2022.11
+    threads = getattr(state, "nthreads", None) if state is not None else getattr(worker, "nthreads", None)
     if threads:
         os.environ["COREMORPH_THREADS"] = str(int(threads))
 
@@ -210,7 +211,6 @@ def _run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Op
     chunks = iter(enumerate(items[k:k + size] for k in range(0, len(items), size)))
     in_flight = as_completed()
     faces_of: Dict[str, list] = {}
-    live = []
 
     def submit_next():
         nxt = next(chunks, None)
@@ -219,7 +219,6 @@ def _run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Op
             fut = client.submit(run_faces, plan, chunk, key=f"coremorph-faces-{plan.token}-{k}")
             faces_of[fut.key] = [name for _, _, _, name in chunk]
             in_flight.add(fut)
-            live.append(fut)
 
     for _ in range(2 * workers):
         submit_next()
@@ -238,14 +237,13 @@ def _run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Op
             if partial is None:
                 partial = fut
             else:
-                merged = client.submit(merge_sums, partial, fut, key=f"coremorph-merge-{plan.token}-{merges}")
+                in_flight.add(client.submit(merge_sums, partial, fut, key=f"coremorph-merge-{plan.token}-{merges}"))
                 merges += 1
-                in_flight.add(merged)
-                live.append(merged)
-                partial = None
+                partial = None  # no reference is kept to a merged sum: the workers release it
+            fut = None
         return partial.result()
     finally:
-        client.cancel([f for f in live if f is not partial])
+        client.cancel(list(in_flight.futures))
 
 
 def composite_stream(
@@ -274,8 +272,8 @@ def composite_stream(
     dicts (not on a cluster). keep: any of "remeshed", "warped_textures" to keep per face.
     groups: {label: face indices or names}: equal-weight group composites from the same pass,
     in result.groups[label] = (vertices, texture). pca: shape components to compute from the
-    same pass (result.shape_pca), from a sketch of max(pca_rank, 2·pca) rows, exact while the
-    faces are at most that many + 1. A face that cannot be read or remeshed is skipped and
+    same pass (result.shape_pca), from a sketch of R = max(pca_rank, 2·pca) directions, exact up
+    to 2R + 1 faces. A face that cannot be read or remeshed is skipped and
     listed in result.failed as (name, message), unless strict.
     """
     from . import face_templates
