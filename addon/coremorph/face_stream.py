@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import os
 import uuid
-from collections import OrderedDict
+from collections import OrderedDict, deque
 from dataclasses import dataclass
 from typing import Callable, Dict, FrozenSet, List, Optional, Sequence, Tuple
 
@@ -109,11 +109,11 @@ class FaceSums:
         self.sketch: Optional[ShapeSketch] = None
 
     def add(self, plan: StreamPlan, index: int, name: str, weight: float, vertices, aligned, placed, warped) -> None:
-        texels = None if warped is None else warped.astype(np.float32)
+        # Sums in place: a face's frame-sized temporaries are what a worker's memory peaks on.
         self.weight += weight
-        self.vertices = _plus(self.vertices, weight * vertices)
-        if texels is not None:
-            self.texture = _plus(self.texture, np.float32(weight) * texels)
+        self.vertices = _accumulate(self.vertices, vertices, weight, np.float64)
+        if warped is not None:
+            self.texture = _accumulate(self.texture, warped, weight, np.float32)
         self.faces[index] = (name, weight, aligned, placed)
         if "remeshed" in plan.keep:
             self.remeshed[index] = vertices
@@ -123,8 +123,8 @@ class FaceSums:
             if index in members:
                 g = self.groups.setdefault(label, [0, None, None])
                 g[0] += 1
-                g[1] = _plus(g[1], vertices)
-                g[2] = None if texels is None else _plus(g[2], texels)
+                g[1] = _accumulate(g[1], vertices, 1.0, np.float64)
+                g[2] = None if warped is None else _accumulate(g[2], warped, 1.0, np.float32)
         if plan.pca_rank:
             one = ShapeSketch.of(vertices.reshape(-1), plan.pca_rank)
             self.sketch = one if self.sketch is None else self.sketch.merge(one)
@@ -144,6 +144,15 @@ class FaceSums:
         else:
             out.sketch = self.sketch.merge(other.sketch)
         return out
+
+
+def _accumulate(total, values, weight, dtype):
+    """total += weight · values, in place (a new array of `dtype` for the first)."""
+    scaled = np.multiply(values, dtype(weight), dtype=dtype)
+    if total is None:
+        return scaled
+    total += scaled
+    return total
 
 
 def _plus(a, b):
@@ -177,12 +186,14 @@ def _share_cores_on_worker() -> None:
         os.environ["COREMORPH_THREADS"] = str(int(threads))
 
 
-def run_faces(plan: StreamPlan, items: Sequence[tuple], progress: Optional[Callable[[int], None]] = None) -> FaceSums:
+def run_faces(plan: StreamPlan, items: Sequence[tuple], previous: Optional[FaceSums] = None,
+              progress: Optional[Callable[[int], None]] = None) -> FaceSums:
     """Reads, aligns, remeshes and warps the faces of items [(index, spec, weight, name)], one
-    at a time, into running sums. A face that fails is recorded by name and skipped."""
+    at a time, into running sums (starting from a copy of `previous`). A face that fails is
+    recorded by name and skipped."""
     _share_cores_on_worker()
     space = space_of(plan)
-    sums = FaceSums()
+    sums = FaceSums() if previous is None else FaceSums().merge(previous)
     for index, spec, weight, name in items:
         face = None
         try:
@@ -200,40 +211,58 @@ def run_faces(plan: StreamPlan, items: Sequence[tuple], progress: Optional[Calla
     return sums
 
 
+# Chunks a lane runs before its sums join the merge tree: what a lost worker costs to redo.
+LANE_CHUNKS = 8
+
+
 def _run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Optional[int],
                     progress: Optional[Callable[[float], None]]) -> FaceSums:
-    """Chunks of faces as tasks, a bounded window of them in flight, and their sums merged
-    pairwise on the workers as they finish: a tree whose width does not grow with n."""
+    """Lanes of chunk tasks, one lane per worker: each chunk starts from the sums of the one
+    before it, so a worker holds one face and its lane's running sums. Every LANE_CHUNKS chunks
+    a lane's sums join a tree of pairwise merges and the lane starts afresh, which bounds what
+    Dask reruns (from the tasks' lineage) when a worker is lost."""
     from distributed import as_completed
 
     workers = max(1, len(client.scheduler_info().get("workers", {})))
     size = chunk_size or max(1, min(16, math.ceil(len(items) / (4 * workers))))
-    chunks = iter(enumerate(items[k:k + size] for k in range(0, len(items), size)))
+    chunks = deque(enumerate(items[k:k + size] for k in range(0, len(items), size)))
     in_flight = as_completed()
-    faces_of: Dict[str, list] = {}
+    chunk_of: Dict[str, tuple] = {}  # key → (lane, face names)
+    lanes = [{"tail": None, "length": 0} for _ in range(workers)]
 
-    def submit_next():
-        nxt = next(chunks, None)
-        if nxt is not None:
-            k, chunk = nxt
-            fut = client.submit(run_faces, plan, chunk, key=f"coremorph-faces-{plan.token}-{k}")
-            faces_of[fut.key] = [name for _, _, _, name in chunk]
+    def extend(lane: int) -> None:
+        if chunks:
+            k, chunk = chunks.popleft()
+            state = lanes[lane]
+            fut = client.submit(run_faces, plan, chunk, state["tail"], key=f"coremorph-faces-{plan.token}-{k}")
+            state["tail"], state["length"] = fut, state["length"] + 1
+            chunk_of[fut.key] = (lane, [name for _, _, _, name in chunk])
             in_flight.add(fut)
 
-    for _ in range(2 * workers):
-        submit_next()
+    for lane in range(workers):  # two in flight per lane: the worker never waits for the client
+        extend(lane), extend(lane)
     partial, done, merges = None, 0, 0
     try:
         for fut in in_flight:
             if fut.status == "error":
-                names = faces_of.get(fut.key)
+                names = chunk_of.get(fut.key, (None, None))[1]
                 what = f"faces {', '.join(names)}" if names else "merging partial sums"
                 raise RuntimeError(f"the cluster failed on {what}: {_failure(fut.exception())}")
-            if fut.key in faces_of:
-                done += len(faces_of.pop(fut.key))
+            joins_tree = fut.key not in chunk_of
+            if not joins_tree:
+                lane, names = chunk_of.pop(fut.key)
+                done += len(names)
                 if progress is not None:
                     progress(done / len(items))
-                submit_next()
+                state = lanes[lane]
+                if state["tail"] is not fut:
+                    if state["length"] < LANE_CHUNKS:
+                        extend(lane)
+                    fut = None
+                    continue
+                joins_tree = True  # the lane's last chunk: its sums go to the tree
+                state["tail"], state["length"] = None, 0
+                extend(lane), extend(lane)
             if partial is None:
                 partial = fut
             else:
@@ -320,7 +349,7 @@ def composite_stream(
             if progress is not None:
                 progress(count[0] / n)
 
-        sums = run_faces(plan, items, step)
+        sums = run_faces(plan, items, progress=step)
     else:
         sums = _run_on_cluster(client, plan, items, chunk_size, progress)
     return _finish(plan, space, sums, labels, pca, strict)
