@@ -75,6 +75,17 @@ def _texture_size(value):
     return (w, h)
 
 
+def checked_weights(n: int, reference, weights, what: str = "face") -> np.ndarray:
+    """The reference checked, and the weights: n finite non-negative numbers, not all zero."""
+    if not 0 <= int(reference) < n:
+        article = "an" if what[0] in "aeiou" else "a"
+        raise ValueError(f"reference must be {article} {what} index in [0, {n - 1}], got {reference}")
+    w = np.ones(n) if weights is None else np.asarray(weights, float)
+    if w.shape != (n,) or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
+        raise ValueError(f"weights must be {n} finite non-negative numbers, not all zero")
+    return w
+
+
 def similarity(source, target) -> np.ndarray:
     """Umeyama similarity (3, 4) = [sR | t] taking points source (N,3) onto target (N,3)."""
     return _native.similarity(np.asarray(source, float), np.asarray(target, float))
@@ -165,11 +176,7 @@ def composite(
     faces = [load_face(f) if is_face_path(f) else f for f in faces]
     if len(faces) < 2:
         raise ValueError(f"a composite needs at least 2 faces, got {len(faces)}")
-    if not 0 <= int(reference) < len(faces):
-        raise ValueError(f"reference must be a face index in [0, {len(faces) - 1}], got {reference}")
-    w = np.ones(len(faces)) if weights is None else np.asarray(weights, float)
-    if w.shape != (len(faces),) or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
-        raise ValueError(f"weights must be {len(faces)} finite non-negative numbers, not all zero")
+    w = checked_weights(len(faces), reference, weights)
     native_faces = [_native_face(f, template, f"face {i}", texture) for i, f in enumerate(faces)]
     native_super = None if supermesh is None else _native_face(supermesh, template, "supermesh", False)
     view = None if view_direction is None else tuple(float(x) for x in view_direction)

@@ -17,7 +17,7 @@ from typing import Callable, Dict, FrozenSet, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _native
-from .face_composite import CompositeResult, _native_face
+from .face_composite import CompositeResult, _native_face, checked_weights
 from .face_space import FaceSpace, ShapeSketch
 from .face_templates import FaceTemplate
 from .io.face_files import read_face_file, read_supermesh_file
@@ -313,11 +313,7 @@ def composite_stream(
     n = len(faces)
     if n < 2:
         raise ValueError(f"a composite needs at least 2 faces, got {n}")
-    if not 0 <= int(reference) < n:
-        raise ValueError(f"reference must be a face index in [0, {n - 1}], got {reference}")
-    w = np.ones(n) if weights is None else np.asarray(weights, float)
-    if w.shape != (n,) or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
-        raise ValueError(f"weights must be {n} finite non-negative numbers, not all zero")
+    w = checked_weights(n, reference, weights)
     if names is not None and len(names) != n:
         raise ValueError(f"names: one per face is needed ({n}), got {len(names)}")
     labels = list(names) if names is not None else [face_label(f, i) for i, f in enumerate(faces)]

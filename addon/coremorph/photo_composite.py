@@ -14,7 +14,7 @@ from typing import List, Optional, Sequence, Union
 import numpy as np
 
 from . import _native, face_templates
-from .face_composite import DEFAULT_WARP
+from .face_composite import DEFAULT_WARP, checked_weights
 from .face_templates import FaceTemplate
 
 WARPS = ("triangles", "beier_neely")
@@ -84,11 +84,7 @@ def composite_images(images, landmarks, weights=None, reference: int = 0,
         raise ValueError("a photograph composite needs at least 1 image")
     if len(landmarks) != n:
         raise ValueError(f"landmarks: one set per image ({n}) is needed, got {len(landmarks)}")
-    if not 0 <= int(reference) < n:
-        raise ValueError(f"reference must be an image index in [0, {n - 1}], got {reference}")
-    w = np.ones(n) if weights is None else np.asarray(weights, float)
-    if w.shape != (n,) or not np.all(np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
-        raise ValueError(f"weights must be {n} finite non-negative numbers, not all zero")
+    w = checked_weights(n, reference, weights, what="image")
     template = _template_for(template, landmarks)
     marks = [_landmarks(lm, template, f"image {i}", images[i].shape) for i, lm in enumerate(landmarks)]
     ref = marks[int(reference)]
