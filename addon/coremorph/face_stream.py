@@ -156,9 +156,10 @@ def _accumulate(total, values, weight, dtype):
 
 
 def _plus(a, b):
-    if a is None:
-        return None if b is None else b.copy()
-    return a if b is None else a + b
+    """a + b as a new array (sums are added into in place, so none may be shared)."""
+    if a is None or b is None:
+        return None if a is None and b is None else (a if b is None else b).copy()
+    return a + b
 
 
 def merge_sums(a: FaceSums, b: FaceSums) -> FaceSums:
@@ -248,20 +249,18 @@ def _run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Op
                 names = chunk_of.get(fut.key, (None, None))[1]
                 what = f"faces {', '.join(names)}" if names else "merging partial sums"
                 raise RuntimeError(f"the cluster failed on {what}: {_failure(fut.exception())}")
-            joins_tree = fut.key not in chunk_of
-            if not joins_tree:
+            if fut.key in chunk_of:  # a chunk; else a merge, whose sums go on up the tree
                 lane, names = chunk_of.pop(fut.key)
                 done += len(names)
                 if progress is not None:
                     progress(done / len(items))
                 state = lanes[lane]
-                if state["tail"] is not fut:
+                if state["tail"].key != fut.key:  # the lane goes on from its newer chunk
                     if state["length"] < LANE_CHUNKS:
                         extend(lane)
                     fut = None
                     continue
-                joins_tree = True  # the lane's last chunk: its sums go to the tree
-                state["tail"], state["length"] = None, 0
+                state["tail"], state["length"] = None, 0  # the lane's last chunk: to the tree
                 extend(lane), extend(lane)
             if partial is None:
                 partial = fut
