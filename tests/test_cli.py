@@ -230,3 +230,9 @@ def test_facespace_streams_pca_and_trait_groups_in_one_pass(tmp_path):
         a, b = (read_textured_obj(str(tmp_path / m / f"{name}.obj")) for m in ("whole", "streamed"))
         assert np.abs(a["vertices"] - b["vertices"]).max() < 1e-6
         assert np.abs(a["image"].astype(int) - b["image"]).max() <= 1
+    # A face that fails is skipped, and the groups say so.
+    (tmp_path / "f4.obj").write_text("v 0 0 0\n")
+    r = run_cli("facespace", "traits", *map(str, paths), "--scores", str(scores), "--k", "2", "--out",
+                str(tmp_path / "skipped"), "--stream")
+    assert r.returncode == 0 and "skipped f4:" in r.stderr, r.stderr
+    assert json.loads((tmp_path / "skipped" / "traits.json").read_text())["warmth"] == {"high": ["f3"], "low": ["f0", "f1"]}

@@ -262,7 +262,9 @@ def _facespace(args) -> int:
                 streamed = result.groups.get(f"{trait}_{label}")
                 shape, tex = streamed if streamed is not None else face_space.group_composite(result, group)
                 write(f"{trait}_{label}", shape, tex)
-            doc[trait] = {"high": [names[i] for i in high], "low": [names[i] for i in low]}
+            used = set(result.names)  # a face a stream skipped is in no group composite
+            doc[trait] = {"high": [names[i] for i in high if names[i] in used],
+                          "low": [names[i] for i in low if names[i] in used]}
             print(f"{trait}: high {', '.join(doc[trait]['high'])}; low {', '.join(doc[trait]['low'])}", file=sys.stderr)
         with open(os.path.join(args.out, "traits.json"), "w", encoding="utf-8") as fh:
             json.dump(doc, fh, indent=1)
