@@ -69,6 +69,11 @@ def test_two_keys_by_three_views_fan_out_over_two_workers(composite_blend, tmp_p
         assert r["yaw_deg"] == stimuli.VIEWS[r["name"]] and r["camera"]["type"] == "ORTHO"
     assert rows[3]["shape_keys"]["PC1"] == 1.5 and rows[0]["shape_keys"]["PC1"] == 0.0
     assert saved["lights"] and saved["samples"] == 2 and saved["resolution"] == [32, 32]
+    with distributed.Client(distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                                     dashboard_address=":0")) as client:
+        with pytest.raises(RuntimeError, match="(?s)stimulus 'broken', view 'front'.*has no shape key 'nose'"):
+            stimuli.render_stimuli_on_cluster(composite_blend, str(tmp_path / "b"), {"broken": {"nose": 1.0}},
+                                              ["front"], client=client, size=16, samples=1)
 
 
 def test_stimulus_requests_are_checked(composite_blend, tmp_path):

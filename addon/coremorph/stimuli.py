@@ -13,6 +13,7 @@ import os
 import re
 import subprocess
 import tempfile
+import uuid
 from typing import Dict, List, Optional, Sequence
 
 # View name → yaw of the camera about the face's up axis, in degrees.
@@ -73,13 +74,17 @@ def render_stimuli_on_cluster(blend: str, out: str, keys: Dict[str, Dict[str, fl
     else:
         from distributed import as_completed
 
+        token = uuid.uuid4().hex
         futures = {client.submit(render_one, blend, object_name, label, values, view, out, size, samples, blender,
-                                 key=f"coremorph-stimulus-{_safe(label)}-{view}-{os.getpid()}-{id(jobs)}"): k
+                                 key=f"coremorph-stimulus-{token}-{k}"): k
                    for k, (label, values, view) in enumerate(jobs)}
-        for done, fut in enumerate(as_completed(futures), 1):
-            entries[futures[fut]] = fut.result()
-            if progress is not None:
-                progress(done / len(jobs))
+        try:
+            for done, fut in enumerate(as_completed(futures), 1):
+                entries[futures[fut]] = fut.result()  # a failed render raises here, naming its key and view
+                if progress is not None:
+                    progress(done / len(jobs))
+        finally:
+            client.cancel([f for f in futures if not f.done()])
     # What every render shares (engine, samples, seed, background, lights) once; per stimulus its
     # key, shape keys, view, file and camera.
     manifest = {"blend": blend, **entries[0]["scene"], "stimuli": [{k: v for k, v in e.items() if k != "scene"} for e in entries]}
