@@ -28,6 +28,12 @@ struct Warper {
   double scale;
 
   std::vector<double> strength;  // length^p per segment
+  // Per segment, once: the `from` segment's direction scaled for u and its unit normal for v,
+  // and the `to` segment's unit normal (a point costs a third less without the square roots).
+  struct Frame {
+    Vec2 P, Q, d_over_len2, n, P2, d2, n2;
+  };
+  std::vector<Frame> frames;
 
   Warper(const std::vector<Segment>& f, const std::vector<Segment>& t, const WarpParams& p)
       : from(f), to(t), params(p), scale(extent(f)) {
@@ -47,13 +53,9 @@ struct Warper {
         throw InputError("feature segment " + std::to_string(k) + " has zero length (or is shorter than 1e-100)");
       strength.push_back(std::pow(distance(f[k].p, f[k].q), params.p));
       if (!std::isfinite(strength.back())) throw InputError("feature segment " + std::to_string(k) + ": length^p overflows");
+      const Vec2 d = f[k].q - f[k].p, d2 = t[k].q - t[k].p;
+      frames.push_back({f[k].p, f[k].q, (1.0 / dot(d, d)) * d, (1.0 / norm(d)) * perp(d), t[k].p, d2, (1.0 / norm(d2)) * perp(d2)});
     }
-  }
-
-  double segment_distance(Vec2 x, std::size_t k) const {
-    Vec2 P = from[k].p, Q = from[k].q, d = Q - P;
-    double u = dot(x - P, d) / dot(d, d);
-    return u < 0 ? distance(x, P) : u > 1 ? distance(x, Q) : std::abs(dot(x - P, perp(d))) / norm(d);
   }
 
   // Report §7.2.2: (u, v) of x relative to each `from` segment, re-expressed on the `to`
@@ -61,21 +63,29 @@ struct Warper {
   Vec2 operator()(Vec2 x) const {
     // Weights are taken relative to the largest one, so that (len^p / (a + dist))^b can
     // neither overflow nor underflow to an all-zero sum (fuzzing found NaN from both).
-    Vec2 sum{0, 0};
-    double wsum = 0;
+    constexpr std::size_t kOnStack = 128;
+    const std::size_t n = frames.size();
+    double stack_u[kOnStack], stack_v[kOnStack], stack_base[kOnStack];
+    std::vector<double> heap(n > kOnStack ? 3 * n : 0);
+    double *us = n > kOnStack ? heap.data() : stack_u, *vs = n > kOnStack ? us + n : stack_v,
+           *bases = n > kOnStack ? vs + n : stack_base;
     const double a = params.a * scale;
     double base_max = 0;
-    for (std::size_t k = 0; k < from.size(); ++k) base_max = std::max(base_max, strength[k] / (a + segment_distance(x, k)));
-    for (std::size_t k = 0; k < from.size(); ++k) {
-      Vec2 P = from[k].p, Q = from[k].q, P2 = to[k].p, Q2 = to[k].q;
-      Vec2 d = Q - P, d2 = Q2 - P2;
-      double len2 = dot(d, d), len = std::sqrt(len2);
-      double u = dot(x - P, d) / len2;
-      double v = dot(x - P, perp(d)) / len;
-      Vec2 x2 = P2 + u * d2 + (v / norm(d2)) * perp(d2);
-      double dist = u < 0 ? distance(x, P) : u > 1 ? distance(x, Q) : std::abs(v);
-      double base = strength[k] / (a + dist) / base_max;
-      double w = params.b == 2.0 ? base * base : std::pow(base, params.b);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Frame& s = frames[k];
+      const Vec2 r = x - s.P;
+      const double u = dot(r, s.d_over_len2), v = dot(r, s.n);
+      const double dist = u < 0 ? norm(r) : u > 1 ? distance(x, s.Q) : std::abs(v);
+      us[k] = u, vs[k] = v, bases[k] = strength[k] / (a + dist);
+      base_max = std::max(base_max, bases[k]);
+    }
+    Vec2 sum{0, 0};
+    double wsum = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Frame& s = frames[k];
+      const Vec2 x2 = s.P2 + us[k] * s.d2 + vs[k] * s.n2;
+      const double base = bases[k] / base_max;
+      const double w = params.b == 2.0 ? base * base : std::pow(base, params.b);
       sum = sum + w * (x2 - x);
       wsum += w;
     }
