@@ -85,37 +85,55 @@ Similarity fit_similarity(const std::vector<Vec3>& from, const std::vector<Vec3>
   return s;
 }
 
-// Closest point of p on the mesh: triangle and barycentric coordinates (brute force; used for
-// a handful of landmarks per face).
-Hit closest_on_mesh(const Vec3& p, const FaceScan& m, double& dist) {
-  Hit best;
-  dist = std::numeric_limits<double>::infinity();
-  Vector3d x = ev(p);
-  for (std::size_t k = 0; k < m.faces.size(); ++k) {
-    Vector3d a = ev(m.vertices[m.faces[k][0]]), b = ev(m.vertices[m.faces[k][1]]), c = ev(m.vertices[m.faces[k][2]]);
-    // Ericson, Real-Time Collision Detection, 5.1.5.
-    Vector3d ab = b - a, ac = c - a, ap = x - a;
-    double d1 = ab.dot(ap), d2 = ac.dot(ap);
-    std::array<double, 3> l;
-    if (d1 <= 0 && d2 <= 0) l = {1, 0, 0};
-    else {
-      Vector3d bp = x - b;
-      double d3 = ab.dot(bp), d4 = ac.dot(bp);
-      Vector3d cp = x - c;
-      double d5 = ab.dot(cp), d6 = ac.dot(cp);
-      double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
-      if (d3 >= 0 && d4 <= d3) l = {0, 1, 0};
-      else if (d6 >= 0 && d5 <= d6) l = {0, 0, 1};
-      else if (vc <= 0 && d1 >= 0 && d3 <= 0) { double t = d1 / (d1 - d3); l = {1 - t, t, 0}; }
-      else if (vb <= 0 && d2 >= 0 && d6 <= 0) { double t = d2 / (d2 - d6); l = {1 - t, 0, t}; }
-      else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) { double t = (d4 - d3) / ((d4 - d3) + (d5 - d6)); l = {0, 1 - t, t}; }
-      else { double den = 1 / (va + vb + vc); l = {1 - (vb + vc) * den, vb * den, vc * den}; }
-    }
-    Vector3d q = l[0] * a + l[1] * b + l[2] * c;
-    double d = (q - x).norm();
-    if (d < dist) dist = d, best = {int(k), l};
+// The closest point of triangle k of m to x (Ericson, Real-Time Collision Detection, 5.1.5).
+Hit closest_on_triangle(const Vector3d& x, const FaceScan& m, std::size_t k, double& dist) {
+  Vector3d a = ev(m.vertices[m.faces[k][0]]), b = ev(m.vertices[m.faces[k][1]]), c = ev(m.vertices[m.faces[k][2]]);
+  Vector3d ab = b - a, ac = c - a, ap = x - a;
+  double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  std::array<double, 3> l;
+  if (d1 <= 0 && d2 <= 0) l = {1, 0, 0};
+  else {
+    Vector3d bp = x - b;
+    double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    Vector3d cp = x - c;
+    double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+    if (d3 >= 0 && d4 <= d3) l = {0, 1, 0};
+    else if (d6 >= 0 && d5 <= d6) l = {0, 0, 1};
+    else if (vc <= 0 && d1 >= 0 && d3 <= 0) { double t = d1 / (d1 - d3); l = {1 - t, t, 0}; }
+    else if (vb <= 0 && d2 >= 0 && d6 <= 0) { double t = d2 / (d2 - d6); l = {1 - t, 0, t}; }
+    else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) { double t = (d4 - d3) / ((d4 - d3) + (d5 - d6)); l = {0, 1 - t, t}; }
+    else { double den = 1 / (va + vb + vc); l = {1 - (vb + vc) * den, vb * den, vc * den}; }
   }
-  return best;
+  Vector3d q = l[0] * a + l[1] * b + l[2] * c;
+  dist = (q - x).norm();
+  return {int(k), l};
+}
+
+// Closest points of the landmarks on the mesh: triangle and barycentric coordinates, and the
+// distance. A scan of every triangle per landmark, but one whose bounding box lies farther
+// than the best so far (first: the nearest vertex) is skipped without the exact test; the
+// landmarks run side by side. (A tree would be built for a few dozen queries per mesh.)
+std::vector<Hit> closest_on_mesh(const std::vector<Vec3>& points, const FaceScan& m, std::vector<double>& dists) {
+  std::vector<Eigen::AlignedBox3d> boxes(m.faces.size());
+  for (std::size_t k = 0; k < m.faces.size(); ++k)
+    for (int c = 0; c < 3; ++c) boxes[k].extend(ev(m.vertices[m.faces[k][c]]));
+  std::vector<Hit> hits(points.size());
+  dists.assign(points.size(), 0.0);
+  detail::parallel_for(points.size(), 1, [&](std::size_t i) {
+    const Vector3d x = ev(points[i]);
+    double bound = std::numeric_limits<double>::infinity();
+    for (const Vec3& v : m.vertices) bound = std::min(bound, (ev(v) - x).squaredNorm());
+    double dist = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < m.faces.size(); ++k) {
+      if (boxes[k].squaredExteriorDistance(x) > bound) continue;
+      double d = 0;
+      const Hit h = closest_on_triangle(x, m, k, d);
+      if (d < dist) dist = d, hits[i] = h, bound = std::min(bound, d * d);
+    }
+    dists[i] = dist;
+  });
+  return hits;
 }
 
 Vec2 corner_uv(const Hit& h, const std::vector<CornerUVs>& uvs) {
@@ -329,13 +347,13 @@ struct CompositeSpace::Impl {
     double size = 0;
     for (const Vec3& a : f.landmarks)
       for (const Vec3& b : f.landmarks) size = std::max(size, (ev(a) - ev(b)).norm());
+    std::vector<double> dists;
+    const std::vector<Hit> hits = closest_on_mesh(f.landmarks, f, dists);
     for (std::size_t k = 0; k < f.landmarks.size(); ++k) {
-      double dist;
-      Hit h = closest_on_mesh(f.landmarks[k], f, dist);
-      if (dist > 0.05 * size)
-        throw InputError("landmark " + std::to_string(k) + " lies " + std::to_string(dist) +
+      if (!(dists[k] <= 0.05 * size))
+        throw InputError("landmark " + std::to_string(k) + " lies " + std::to_string(dists[k]) +
                          " from the surface (more than 5% of the landmarks' extent)");
-      px.push_back(uv_to_pixel(corner_uv(h, f.corner_uvs), width, height));
+      px.push_back(uv_to_pixel(corner_uv(hits[k], f.corner_uvs), width, height));
     }
     std::vector<Segment> segs;
     for (auto [a, b] : segments) segs.push_back({px[a], px[b]});
