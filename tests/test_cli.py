@@ -188,7 +188,6 @@ def test_facespace_pca_traits_and_symmetrize(tmp_path):
 
 
 def test_composite_streams_on_local_workers_and_skips_a_corrupt_face(tmp_path):
-    pytest.importorskip("distributed")
     from coremorph import synthetic
     from coremorph.io.textured_obj import read_textured_obj
 

@@ -53,7 +53,7 @@ def in_process(face_files):
 
 @pytest.fixture(scope="module")
 def client():
-    distributed = pytest.importorskip("distributed")
+    import distributed
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     c = distributed.Client(cluster)
     yield c
@@ -149,7 +149,7 @@ def test_the_cluster_gives_the_in_process_answer(face_files, in_process, client)
 
 
 def test_a_killed_worker_is_survived(face_files, in_process):
-    distributed = pytest.importorskip("distributed")
+    import distributed
     paths, _ = face_files
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     with distributed.Client(cluster) as c:

@@ -35,8 +35,7 @@ bpy.ops.wm.save_as_mainfile(filepath={blend!r})
 
 @pytest.fixture(scope="module")
 def composite_blend(tmp_path_factory):
-    if shutil.which("blender") is None:
-        pytest.skip("blender is not installed")
+    assert shutil.which("blender"), "blender is not installed (scripts/setup.sh installs it)"
     blend = str(tmp_path_factory.mktemp("blend") / "composite.blend")
     r = subprocess.run(["blender", "-b", "--factory-startup", "--python-exit-code", "1", "--python-expr",
                         MAKE_BLEND.format(addon=ADDON, blend=blend)], capture_output=True, text=True)
@@ -45,7 +44,7 @@ def composite_blend(tmp_path_factory):
 
 
 def test_two_keys_by_three_views_fan_out_over_two_workers(composite_blend, tmp_path):
-    distributed = pytest.importorskip("distributed")
+    import distributed
     from coremorph import _native
 
     keys = {"mean": {}, "PC1 plus": {"PC1": 1.5}}
