@@ -200,8 +200,7 @@ def run_faces(plan: StreamPlan, items: Sequence[tuple], previous: Optional[FaceS
         try:
             face = _native_face(load_face(spec), plan.template, name, plan.texture)
             is_reference = index == plan.reference_index
-            vertices, aligned, placed = space.remesh(face, is_reference)
-            warped = space.warp_texture(face, is_reference) if plan.texture else None
+            vertices, aligned, placed, warped = space.face(face, is_reference, plan.texture)
         except Exception as exc:  # noqa: BLE001 -- any face's failure is its own, reported by name
             sums.failed[index] = (name, _failure(exc))
         else:

@@ -124,26 +124,21 @@ void bind_face_composite(py::module_& m) {
            }),
            py::arg("reference"), py::arg("segments"), py::arg("supermesh"), py::arg("reference_index"), py::arg("warp"),
            py::arg("view"), py::arg("texture"), py::arg("texture_size") = std::array<int, 2>{0, 0})
-      .def("remesh", [](const CompositeSpace& space, const py::dict& face, bool is_reference) {
-             FaceScan scan = to_face(face, "face");
+      .def("face", [](const CompositeSpace& space, const py::dict& face, bool is_reference, bool texture) {
+             FaceScan scan = to_face(face, "face");  // converted once for both steps (its image is frame-sized)
              CompositeSpace::Remeshed r;
+             Image warped;
              {
                py::gil_scoped_release release;
                space.check(scan);
                r = space.remesh(scan, is_reference);
+               if (texture) warped = space.warp_texture(scan, is_reference);
              }
-             return py::make_tuple(from_vec3(r.vertices), from_vec3(r.aligned_landmarks), r.placed);
-           }, py::arg("face"), py::arg("is_reference"),
-           "(vertices (V,3) in supermesh topology, aligned landmarks (L,3), placed share).")
-      .def("warp_texture", [](const CompositeSpace& space, const py::dict& face, bool is_reference) {
-             FaceScan scan = to_face(face, "face");
-             Image out;
-             {
-               py::gil_scoped_release release;
-               out = space.warp_texture(scan, is_reference);
-             }
-             return from_image(std::move(out));
-           }, py::arg("face"), py::arg("is_reference"), "The face's image in the reference's UV space, (H, W, C) uint8.")
+             return py::make_tuple(from_vec3(r.vertices), from_vec3(r.aligned_landmarks), r.placed,
+                                   texture ? py::object(from_image(std::move(warped))) : py::object(py::none()));
+           }, py::arg("face"), py::arg("is_reference"), py::arg("texture"),
+           "(vertices (V,3) in supermesh topology, aligned landmarks (L,3), placed share, the image warped "
+           "into the reference's UV space (H,W,C) uint8 or None).")
       .def("landmarks_on", [](const CompositeSpace& space, const DoubleArray& vertices) {
              return from_vec3(space.landmarks_on(to_vec3(vertices, "vertices")));
            }, py::arg("vertices"))
