@@ -93,6 +93,9 @@ def warp_image(image: np.ndarray, src_segments: Sequence[Tuple[float, float, flo
                warp: Tuple[float, float, float], field_step: int = 0) -> np.ndarray: ...
 def similarity(source: np.ndarray, target: np.ndarray) -> np.ndarray:
     """(3, 4) [sR | t]."""
+def vertex_field_in_uv(triangles: np.ndarray, corner_uvs: np.ndarray, values: np.ndarray, width: int,
+                       height: int) -> np.ndarray:
+    """(height, width[, k]) float32, top row first; NaN outside every triangle."""
 def read_image(path: str) -> np.ndarray: ...
 def write_image(path: str, image: np.ndarray) -> None: ...
 def pca(samples: np.ndarray, components: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -385,18 +385,19 @@ def _finish(plan: StreamPlan, space, sums: FaceSums, labels, pca, strict) -> Com
     vertices = sums.vertices / sums.weight
     texture = None
     if plan.texture:
-        texture = space.finish_texture(_to_texels(sums.texture / sums.weight))
+        texture = space.to_composite_uv(_to_texels(sums.texture / sums.weight))
     raw = {"vertices": vertices, "supermesh_vertices": space.supermesh_vertices, "triangles": space.triangles,
            "corner_uvs": space.corner_uvs, "texture": texture,
            "remeshed": [sums.remeshed[i] for i in order] if "remeshed" in plan.keep else None,
            "aligned_landmarks": [sums.faces[i][2] for i in order],
-           "warped_textures": [sums.warped[i] for i in order if i in sums.warped],
+           # kept and summed in the reference's UV space, handed out in the composite's
+           "warped_textures": [space.to_composite_uv(sums.warped[i]) for i in order if i in sums.warped],
            "landmarks": space.landmarks_on(vertices), "placed": [sums.faces[i][3] for i in order]}
     weights = np.array([sums.faces[i][1] for i in order]) / sums.weight
     result = CompositeResult(raw, plan.template, weights, [sums.faces[i][0] for i in order])
     result.failed = failed
     for label, (count, vsum, tsum) in sums.groups.items():
-        result.groups[label] = (vsum / count, None if tsum is None else _to_texels(tsum / count))
+        result.groups[label] = (vsum / count, None if tsum is None else space.to_composite_uv(_to_texels(tsum / count)))
     if pca is not None:
         result.shape_pca = sums.sketch.space(int(pca))
     return result

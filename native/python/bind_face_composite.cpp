@@ -142,15 +142,16 @@ void bind_face_composite(py::module_& m) {
       .def("landmarks_on", [](const CompositeSpace& space, const DoubleArray& vertices) {
              return from_vec3(space.landmarks_on(to_vec3(vertices, "vertices")));
            }, py::arg("vertices"))
-      .def("finish_texture", [](const CompositeSpace& space, const U8Array& average) {
-             Image avg = to_image(average, "average texture");
+      .def("to_composite_uv", [](const CompositeSpace& space, const U8Array& image) {
+             Image img = to_image(image, "texture");
              Image out;
              {
                py::gil_scoped_release release;
-               out = space.finish_texture(std::move(avg));
+               out = space.to_composite_uv(std::move(img));
              }
              return from_image(std::move(out));
-           }, py::arg("average"), "The averaged texture carried into the supermesh's UV space.")
+           }, py::arg("image"), "An image in the reference's UV space (a warped texture or the average) carried "
+              "into the composite's, the supermesh's.")
       .def_property_readonly("supermesh_vertices", [](const CompositeSpace& s) { return from_vec3(s.supermesh_vertices()); })
       .def_property_readonly("triangles", [](const CompositeSpace& s) { return from_triangles(s.faces()); })
       .def_property_readonly("corner_uvs", [](const CompositeSpace& s) { return from_corner_uvs(s.corner_uvs()); })
@@ -189,6 +190,30 @@ void bind_face_composite(py::module_& m) {
     return from_image(std::move(out));
   }, py::arg("image"), py::arg("src_points"), py::arg("dst_points"), py::arg("triangles"), py::arg("width"),
      py::arg("height"), "Piecewise-affine warp; points (N,2) in pixels, triangles (T,3) on the target points.");
+
+  m.def("vertex_field_in_uv", [](const IndexArray& triangles, const DoubleArray& corner_uvs, const DoubleArray& values,
+                                 int width, int height) {
+    if (values.ndim() != 1 && values.ndim() != 2) throw InputError("UV field values must be (V,) or (V, k)");
+    const std::size_t nv = std::size_t(values.shape(0)), k = values.ndim() == 2 ? std::size_t(values.shape(1)) : 1;
+    std::vector<Tri> t = to_triangles(triangles, nv, "UV field");
+    if (corner_uvs.ndim() != 3 || corner_uvs.shape(0) != py::ssize_t(t.size()) || corner_uvs.shape(1) != 3 || corner_uvs.shape(2) != 2)
+      throw InputError("UV field corner UVs must be (F, 3, 2) for " + std::to_string(t.size()) + " triangles");
+    std::vector<CornerUVs> uv(t.size());
+    std::memcpy(uv.data(), corner_uvs.data(), uv.size() * sizeof(CornerUVs));
+    std::vector<double> v(values.data(), values.data() + values.size());
+    std::vector<float> out;
+    {
+      py::gil_scoped_release release;
+      out = vertex_field_in_uv(t, uv, v, k, width, height);
+    }
+    std::vector<py::ssize_t> shape{py::ssize_t(height), py::ssize_t(width)};
+    if (values.ndim() == 2) shape.push_back(py::ssize_t(k));
+    py::array_t<float> a(shape);
+    std::memcpy(a.mutable_data(), out.data(), out.size() * sizeof(float));
+    return a;
+  }, py::arg("triangles"), py::arg("corner_uvs"), py::arg("values"), py::arg("width"), py::arg("height"),
+     "Per-vertex values (V,) or (V, k) carried into a (height, width[, k]) float32 texture by corner UVs "
+     "(F, 3, 2), top row first; NaN outside every triangle.");
 
   m.def("similarity", [](const DoubleArray& from, const DoubleArray& to) {
     auto m = similarity(to_vec3(from, "from"), to_vec3(to, "to"));

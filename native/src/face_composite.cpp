@@ -268,12 +268,33 @@ void check_layout(const std::vector<std::pair<int, int>>& segments, std::size_t 
                        std::to_string(landmarks) + ")");
 }
 
-// The average texture, in the reference's UV space, carried into the supermesh's: each
-// supermesh vertex sits on the reference at a known triangle, so it has a reference UV, and
-// every texel of a supermesh triangle samples the average there.
-Image to_supermesh_uv(const Image& avg, const FaceScan& ref, const FaceScan& S, const std::vector<Vec2>& super2d,
-                      const std::vector<double>& super_depth, const Frame& frame) {
-  const int W = avg.width, H = avg.height, C = avg.channels;
+// Calls fn(x, y, l0, l1, l2) for every texel centre of a W × H image inside the triangle
+// with these corner UVs, with the centre's barycentric coordinates.
+template <class Fn>
+void for_each_texel(const CornerUVs& uv, int W, int H, Fn&& fn) {
+  Vec2 p[3];
+  for (int k = 0; k < 3; ++k) p[k] = uv_to_pixel(uv[k], W, H);
+  // Clamped in double first: far UVs must not overflow int.
+  auto clamped = [](double v, int hi) { return int(std::clamp(v, 0.0, double(hi))); };
+  int x0 = clamped(std::floor(std::min({p[0].x, p[1].x, p[2].x})), W - 1), x1 = clamped(std::ceil(std::max({p[0].x, p[1].x, p[2].x})), W - 1);
+  int y0 = clamped(std::floor(std::min({p[0].y, p[1].y, p[2].y})), H - 1), y1 = clamped(std::ceil(std::max({p[0].y, p[1].y, p[2].y})), H - 1);
+  double det = cross(p[1] - p[0], p[2] - p[0]);
+  if (det == 0) return;
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      Vec2 q{double(x), double(y)};
+      double l1 = cross(q - p[0], p[2] - p[0]) / det, l2 = cross(p[1] - p[0], q - p[0]) / det, l0 = 1 - l1 - l2;
+      if (l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9) continue;
+      fn(x, y, l0, l1, l2);
+    }
+}
+
+// Where each texel of the supermesh's texture samples the reference's (pixel coordinates; x <
+// 0 off the reference): each supermesh vertex sits on the reference at a known triangle, so it
+// has a reference UV, and every texel of a supermesh triangle mixes its corners' UVs. Built
+// once per composite: every image in the reference's UV space is carried through it.
+std::vector<std::array<float, 2>> supermesh_texel_sources(const FaceScan& ref, const FaceScan& S, const std::vector<Vec2>& super2d,
+                                                         const std::vector<double>& super_depth, const Frame& frame, int W, int H) {
   std::vector<Vec2> ref2d;
   std::vector<double> ref_depth;
   for (const Vec3& p : ref.vertices) ref2d.push_back(frame.to2d(p)), ref_depth.push_back(frame.depth(p));
@@ -281,36 +302,37 @@ Image to_supermesh_uv(const Image& avg, const FaceScan& ref, const FaceScan& S, 
   std::vector<Vec2> ref_uv(S.vertices.size(), Vec2{-1, -1});
   for (std::size_t v = 0; v < on_ref.size(); ++v)
     if (on_ref[v].tri >= 0) ref_uv[v] = corner_uv(on_ref[v], ref.corner_uvs);
-  Image tex{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
-  auto sample = [&](Vec2 px, int c) {  // bilinear, clamped
-    double x = std::clamp(px.x, 0.0, double(W - 1)), y = std::clamp(px.y, 0.0, double(H - 1));
-    int x0 = int(x), y0 = int(y), x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
-    double fx = x - x0, fy = y - y0;
-    auto at = [&](int xx, int yy) { return double(avg.pixels[(std::size_t(yy) * W + xx) * C + c]); };
-    return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
-  };
+  std::vector<std::array<float, 2>> src(std::size_t(W) * H, {-1.0f, -1.0f});
   for (std::size_t f = 0; f < S.faces.size(); ++f) {
     const Tri& t = S.faces[f];
     if (ref_uv[t[0]].x < 0 || ref_uv[t[1]].x < 0 || ref_uv[t[2]].x < 0) continue;  // off the reference
-    Vec2 p[3];
-    for (int k = 0; k < 3; ++k) p[k] = uv_to_pixel(S.corner_uvs[f][k], W, H);
-    // Clamped in double first: far UVs must not overflow int.
-    auto clamped = [](double v, int hi) { return int(std::clamp(v, 0.0, double(hi))); };
-    int x0 = clamped(std::floor(std::min({p[0].x, p[1].x, p[2].x})), W - 1), x1 = clamped(std::ceil(std::max({p[0].x, p[1].x, p[2].x})), W - 1);
-    int y0 = clamped(std::floor(std::min({p[0].y, p[1].y, p[2].y})), H - 1), y1 = clamped(std::ceil(std::max({p[0].y, p[1].y, p[2].y})), H - 1);
-    double det = cross(p[1] - p[0], p[2] - p[0]);
-    if (det == 0) continue;
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        Vec2 q{double(x), double(y)};
-        double l1 = cross(q - p[0], p[2] - p[0]) / det, l2 = cross(p[1] - p[0], q - p[0]) / det, l0 = 1 - l1 - l2;
-        if (l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9) continue;
-        Vec2 uv = l0 * ref_uv[t[0]] + l1 * ref_uv[t[1]] + l2 * ref_uv[t[2]];
-        Vec2 src = uv_to_pixel(uv, W, H);
-        for (int c = 0; c < C; ++c) tex.pixels[(std::size_t(y) * W + x) * C + c] = std::uint8_t(std::lround(sample(src, c)));
-      }
+    for_each_texel(S.corner_uvs[f], W, H, [&](int x, int y, double l0, double l1, double l2) {
+      Vec2 px = uv_to_pixel(l0 * ref_uv[t[0]] + l1 * ref_uv[t[1]] + l2 * ref_uv[t[2]], W, H);
+      // Clamped here, so that a source is never negative and x < 0 keeps meaning "none".
+      src[std::size_t(y) * W + x] = {float(std::clamp(px.x, 0.0, double(W - 1))), float(std::clamp(px.y, 0.0, double(H - 1)))};
+    });
   }
-  return tex;
+  return src;
+}
+
+// An image sampled (bilinear) at each texel's source; texels without one are black.
+Image carried(const Image& img, const std::vector<std::array<float, 2>>& src) {
+  const int W = img.width, H = img.height, C = img.channels;
+  Image out{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
+  detail::parallel_for(std::size_t(H), 64, [&](std::size_t y) {
+    for (int x = 0; x < W; ++x) {
+      const auto [sx, sy] = src[y * W + x];
+      if (sx < 0) continue;
+      int x0 = int(sx), y0 = int(sy), x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
+      double fx = sx - x0, fy = sy - y0;
+      auto at = [&](int xx, int yy, int c) { return double(img.pixels[(std::size_t(yy) * W + xx) * C + c]); };
+      for (int c = 0; c < C; ++c) {
+        double v = (1 - fy) * ((1 - fx) * at(x0, y0, c) + fx * at(x1, y0, c)) + fy * ((1 - fx) * at(x0, y1, c) + fx * at(x1, y1, c));
+        out.pixels[(y * W + x) * C + c] = std::uint8_t(std::lround(v));
+      }
+    }
+  });
+  return out;
 }
 
 }  // namespace
@@ -329,6 +351,7 @@ struct CompositeSpace::Impl {
   std::vector<std::vector<int>> super_adj;
   int W = 0, H = 0, C = 0;
   std::vector<Segment> ref_px;  // the reference's landmarks in texture pixels
+  std::vector<std::array<float, 2>> texel_sources;  // with a supermesh: see supermesh_texel_sources
 
   std::vector<Segment> segs_of(const std::vector<Vec3>& lm) const {
     std::vector<Segment> segs;
@@ -394,6 +417,7 @@ CompositeSpace::CompositeSpace(const FaceScan& reference, const std::vector<std:
     } catch (const InputError& e) {
       throw InputError("face " + std::to_string(opt.reference) + ": " + e.what());
     }
+    if (supermesh) m.texel_sources = supermesh_texel_sources(m.ref, m.S, m.super2d, m.super_depth, m.frame, m.W, m.H);
   }
 }
 
@@ -460,11 +484,13 @@ std::vector<Vec3> CompositeSpace::landmarks_on(const std::vector<Vec3>& vertices
   return out;
 }
 
-Image CompositeSpace::finish_texture(Image average) const {
+Image CompositeSpace::to_composite_uv(Image image) const {
   const Impl& m = *impl_;
-  if (average.width != m.W || average.height != m.H || average.channels != m.C)
-    throw InputError("finish_texture needs the average at the composite's texture size");
-  return m.has_supermesh ? to_supermesh_uv(average, m.ref, m.S, m.super2d, m.super_depth, m.frame) : std::move(average);
+  if (m.W == 0) throw InputError("the composite was set up without textures");
+  if (image.width != m.W || image.height != m.H || image.channels != m.C)
+    throw InputError("an image for the composite's UV space must be " + std::to_string(m.W) + " × " + std::to_string(m.H) + " × " +
+                     std::to_string(m.C) + ", as warp_texture makes them");
+  return m.has_supermesh ? carried(image, m.texel_sources) : std::move(image);
 }
 
 const std::vector<Vec3>& CompositeSpace::supermesh_vertices() const { return impl_->super3d; }
@@ -519,8 +545,8 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   report(0.5);
   if (!opt.texture) return out;
 
-  // 6–7. Textures: warp every image onto the reference's pixel segments; average; carry into
-  // the supermesh's UV space when it is not the reference.
+  // 6–7. Textures: warp every image onto the reference's pixel segments; average; carry the
+  // average and each warped image into the supermesh's UV space when it is not the reference.
   const int W = space.texture_width(), H = space.texture_height(), C = space.texture_channels();
   // Σ w_i · image_i in float, row by row in parallel (OpenCV's convertTo and += on whole
   // frames spent more on memory than on arithmetic).
@@ -540,15 +566,44 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
       float* a = acc.data() + y * row_len;
       for (std::size_t k = 0; k < row_len; ++k) a[k] += wi * float(px[k]);
     });
-    out.warped_textures[i] = std::move(warped);
+    out.warped_textures[i] = space.to_composite_uv(std::move(warped));
     report(0.5 + 0.45 * (i + 1) / n);
   }
   Image avg{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C)};
   for (std::size_t k = 0; k < acc.size(); ++k)  // to nearest even, as cv::saturate_cast did
     avg.pixels[k] = std::uint8_t(std::clamp(std::lrint(acc[k]), 0L, 255L));
-  out.texture = space.finish_texture(std::move(avg));
+  out.texture = space.to_composite_uv(std::move(avg));
   timer.report("composite: textures %.3f s; in all %.3f s\n", timer.lap(), total.lap());
   report(1.0);
+  return out;
+}
+
+std::vector<float> vertex_field_in_uv(const std::vector<Tri>& faces, const std::vector<CornerUVs>& corner_uvs,
+                                      const std::vector<double>& values, std::size_t channels, int width, int height) {
+  if (channels < 1) throw InputError("a UV field needs at least one value per vertex");
+  if (values.size() % channels) throw InputError("UV field values must be one row of " + std::to_string(channels) + " per vertex");
+  if (width < 1 || height < 1 || width > 8192 || height > 8192)
+    throw InputError("a UV field's size must be within [1, 8192], got " + std::to_string(width) + " × " + std::to_string(height));
+  if (corner_uvs.size() != faces.size())
+    throw InputError(std::to_string(corner_uvs.size()) + " UV triples for " + std::to_string(faces.size()) + " triangles");
+  const std::size_t nv = values.size() / channels;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      if (faces[f][k] < 0 || std::size_t(faces[f][k]) >= nv)
+        throw InputError("triangle " + std::to_string(f) + " refers to vertex " + std::to_string(faces[f][k]) + " of " + std::to_string(nv));
+      if (!std::isfinite(corner_uvs[f][k].x) || !std::isfinite(corner_uvs[f][k].y))
+        throw InputError("triangle " + std::to_string(f) + " has a UV coordinate that is not finite");
+    }
+  }
+  std::vector<float> out(std::size_t(width) * height * channels, std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const Tri& t = faces[f];
+    for_each_texel(corner_uvs[f], width, height, [&](int x, int y, double l0, double l1, double l2) {
+      float* o = &out[(std::size_t(y) * width + x) * channels];
+      for (std::size_t c = 0; c < channels; ++c)
+        o[c] = float(l0 * values[t[0] * channels + c] + l1 * values[t[1] * channels + c] + l2 * values[t[2] * channels + c]);
+    });
+  }
   return out;
 }
 

@@ -115,7 +115,7 @@ TEST(FaceComposite, FacesStreamedThroughTheSpaceSumToTheComposite) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[v][c], whole.vertices[v][c], 1e-12);
   Image avg{space.texture_width(), space.texture_height(), space.texture_channels(), {}};
   for (double t : texels) avg.pixels.push_back(std::uint8_t(std::lrint(t)));
-  Image tex = space.finish_texture(std::move(avg));
+  Image tex = space.to_composite_uv(std::move(avg));
   for (std::size_t k = 0; k < tex.pixels.size(); ++k) EXPECT_LE(std::abs(int(tex.pixels[k]) - int(whole.texture.pixels[k])), 1);
   std::vector<Vec3> lm = space.landmarks_on(sum);
   for (std::size_t k = 0; k < lm.size(); ++k)

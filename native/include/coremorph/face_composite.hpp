@@ -45,8 +45,7 @@ struct CompositeResult {
   std::vector<std::vector<Vec3>> aligned_landmarks;  ///< n × #L, in the reference's frame
   std::vector<Vec3> landmarks;                ///< the composite's landmarks
   std::vector<double> placed;                 ///< per input: share of vertices found on it
-  std::vector<Image> warped_textures;  ///< per input, warped into the reference image (the
-                                       ///< composite's UV space when the supermesh is the reference)
+  std::vector<Image> warped_textures;  ///< per input, warped, in the composite's UV space
 };
 
 /// The weighted average of n ≥ 2 faces in one topology, with its texture.
@@ -89,8 +88,10 @@ class CompositeSpace {
   Image warp_texture(const FaceScan& face, bool is_reference) const;
   /// The composite's landmarks on an average mesh (NaN where no input covers them).
   std::vector<Vec3> landmarks_on(const std::vector<Vec3>& vertices) const;
-  /// The average of the warped textures, carried into the supermesh's UV space.
-  Image finish_texture(Image average) const;
+  /// An image in the reference's UV space (a warped texture, or their average) carried into
+  /// the composite's, the supermesh's; unchanged when the supermesh is the reference.
+  /// Throws InputError unless it has the texture's size and channels.
+  Image to_composite_uv(Image image) const;
 
   const std::vector<Vec3>& supermesh_vertices() const;  ///< aligned to the reference
   const std::vector<Tri>& faces() const;
@@ -108,5 +109,14 @@ class CompositeSpace {
 /// row-major matrix [sR | t]. from, to: #P×3 corresponding points, #P ≥ 3, not collinear.
 /// Throws InputError for unequal counts, fewer than 3 points or non-finite points.
 std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vector<Vec3>& to);
+
+/// Per-vertex values carried into a texture through the triangles' corner UVs: values is
+/// #V × channels, row-major; the result is height × width × channels, top row first (v = 1),
+/// as the composite texture. A texel whose centre lies in a triangle gets the barycentric mix
+/// of its corners' values; texels outside every triangle are NaN. Throws InputError for a
+/// size outside [1, 8192], indices out of range, non-finite UVs or UVs not one triple per
+/// triangle.
+std::vector<float> vertex_field_in_uv(const std::vector<Tri>& faces, const std::vector<CornerUVs>& corner_uvs,
+                                      const std::vector<double>& values, std::size_t channels, int width, int height);
 
 }  // namespace coremorph
