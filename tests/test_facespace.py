@@ -116,3 +116,82 @@ def test_mirror_plane_needs_left_right_pairs():
     with pytest.raises(ValueError, match="cannot be estimated"):
         facespace.mirror_plane({"eye_l_outer": np.zeros(3), "eye_r_outer": np.zeros(3), "nose_tip": np.ones(3)},
                                faces.DEFAULT_TEMPLATE.mirror_pairs)
+
+
+def test_warped_textures_and_groups_live_in_the_composite_uv_space_with_a_supermesh():
+    # With its own supermesh, each face's warped texture must be in the supermesh's layout,
+    # as the composite texture is: their mean is the texture, and a group of one is that face.
+    inputs = [synthetic.face(s, strength=1.5) for s in range(3)]
+    template = synthetic.face(99, strength=0.0, vary_uvs=False)
+    r = faces.composite(inputs, supermesh=template)
+    mean = np.mean([t[..., :3].astype(float) for t in r.warped_textures], axis=0)
+    assert np.abs(mean - r.texture[..., :3]).mean() < 0.5  # tens of levels in the reference layout
+    _, tex = facespace.group_composite(r, [1])
+    np.testing.assert_array_equal(tex, r.warped_textures[1][..., :3])
+
+
+def test_uv_fields_interpolate_vertex_values_and_leave_the_outside_empty():
+    from coremorph import _native
+
+    tri = np.array([[0, 1, 2]])
+    uvs = np.array([[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]])
+    values = np.array([[0.0, 1.0], [1.0, 1.0], [0.0, 3.0]])  # u, and 1 + 2v: linear on the triangle
+    f = _native.vertex_field_in_uv(tri, uvs, values, 16, 8)
+    assert f.shape == (8, 16, 2) and f.dtype == np.float32
+    ys, xs = np.nonzero(~np.isnan(f[..., 0]))
+    u, v = (xs + 0.5) / 16, 1 - (ys + 0.5) / 8  # texel centres, top row first
+    assert np.all(u + v <= 1 + 1e-9) and len(xs) > 30
+    np.testing.assert_allclose(f[ys, xs, 0], u, atol=1e-6)
+    np.testing.assert_allclose(f[ys, xs, 1], 1 + 2 * v, atol=1e-6)
+    assert np.isnan(f[0, 15, 0])  # the top-right corner lies outside
+    with pytest.raises(ValueError, match="refers to vertex 3"):
+        _native.vertex_field_in_uv(np.array([[0, 1, 3]]), uvs, values, 16, 8)
+    with pytest.raises(ValueError, match="size"):
+        _native.vertex_field_in_uv(tri, uvs, values, 0, 8)
+    with pytest.raises(ValueError, match="not finite"):
+        _native.vertex_field_in_uv(tri, np.full((1, 3, 2), np.nan), values, 16, 8)
+
+
+@pytest.fixture(scope="module")
+def textured():
+    inputs = [synthetic.face(s, strength=1.5, subdivisions=3) for s in range(4)]
+    return faces.composite(inputs, names=[f"F{s}" for s in range(4)])
+
+
+def test_region_masks_follow_the_vertex_weights_and_sum_to_one_at_every_texel(textured):
+    r = textured
+    masks = facespace.region_masks(r)
+    weights = facespace.region_weights(r)
+    assert set(masks) == set(weights)
+    h, w = r.texture.shape[:2]
+    np.testing.assert_allclose(np.sum(list(masks.values()), axis=0), 1.0, atol=1e-5)
+    # at each vertex's UV the mask is that vertex's weight (up to a texel of interpolation)
+    corner = r.uvs.reshape(-1, 2)
+    vid = r.triangles.reshape(-1)
+    x = np.clip(np.rint(corner[:, 0] * w - 0.5), 0, w - 1).astype(int)
+    y = np.clip(np.rint((1 - corner[:, 1]) * h - 0.5), 0, h - 1).astype(int)
+    for name in masks:
+        err = np.abs(masks[name][y, x] - weights[name][vid])
+        assert np.median(err) < 0.02, name
+    assert (masks["eyes"] > 0.99).any() and (masks["eyes"] == 0).any()
+
+
+def test_region_blends_move_shape_and_texture_by_region_and_rebuild_a_face(textured):
+    r = textured
+    regions = list(facespace.region_weights(r))
+    v, tex = facespace.region_blend(r, {"F2": {n: 1.0 for n in regions}})
+    size = size_of(r.vertices)
+    assert np.abs(v - r.remeshed[2]).max() <= 1e-9 * size  # every region at 1: the face itself
+    assert np.abs(tex.astype(int) - r.warped_textures[2][..., :3].astype(int)).max() <= 1
+    v, tex = facespace.region_blend(r, {2: {"nose": 1.0}})
+    weights = facespace.region_weights(r)["nose"]
+    masks = facespace.region_masks(r)["nose"]
+    assert np.abs(v - r.vertices)[weights == 0].max() == 0
+    assert np.abs(v - r.vertices)[weights > 0.5 * weights.max()].max() > 1e-3 * size  # shared where regions overlap
+    diff = np.abs(tex.astype(int) - r.texture[..., :3].astype(int)).max(axis=2)
+    assert diff[masks == 0].max() == 0  # no colour leaks out of the nose
+    assert diff[masks > 0.5 * masks.max()].mean() > 1  # and the nose takes the face's colour
+    with pytest.raises(ValueError, match="unknown region 'ears'"):
+        facespace.region_blend(r, {2: {"ears": 1.0}})
+    with pytest.raises(ValueError, match="no face named 'G1'"):
+        facespace.region_blend(r, {"G1": {"nose": 1.0}})

@@ -163,6 +163,72 @@ def region_weights(result: CompositeResult, falloff: float = 0.5) -> Dict[str, n
     out["rest"] = 1.0 - np.minimum(total, 1.0)
     return out
 
+
+def region_masks(result: CompositeResult, falloff: float = 0.5, shape: Optional[Tuple[int, int]] = None) -> Dict[str, np.ndarray]:
+    """The region weights in texture space: {region: (H, W) float32}, at the composite
+    texture's size unless `shape` is given. Each texel inside a triangle mixes its corners'
+    weights as the renderer interpolates them, so the texture mask follows the shape mask;
+    texels outside every UV island copy the nearest covered one, so filtering across seams
+    stays in the region. They sum to 1 at every texel."""
+    from scipy import ndimage  # Debian: python3-scipy
+
+    if shape is None:
+        if result.texture is None:
+            raise ValueError("region masks need a composite with a texture, or a shape (H, W)")
+        shape = result.texture.shape[:2]
+    weights = region_weights(result, falloff)
+    names = list(weights)
+    field = _native.vertex_field_in_uv(result.triangles, result.uvs, np.stack([weights[n] for n in names], axis=1),
+                                       int(shape[1]), int(shape[0]))
+    outside = np.isnan(field[..., 0])
+    if outside.all():
+        raise ValueError("the composite's UVs cover no texel of the texture")
+    if outside.any():
+        _, (iy, ix) = ndimage.distance_transform_edt(outside, return_distances=True, return_indices=True)
+        field = field[iy, ix]
+    return {n: field[..., k] for k, n in enumerate(names)}
+
+
+def region_blend(result: CompositeResult, values, falloff: float = 0.5):
+    """The composite with faces blended in by region, as the region keys do in Blender:
+    values is {face (index or name): {region: value}}. Each face moves the shape by
+    value × weight × (face − composite) and the texture by value × mask × (face texture −
+    composite texture). All of one face's regions at 1 give that face, in shape and texture.
+    Returns (vertices (V,3), texture (H,W,3) uint8 or None)."""
+    if result.remeshed is None:
+        raise ValueError("region blends need the remeshed faces: keep=['remeshed', 'warped_textures'] when streaming")
+    weights = region_weights(result, falloff)
+    textured = result.texture is not None and len(result.warped_textures) == len(result.remeshed)
+    masks = region_masks(result, falloff) if textured else None
+    vertices = result.vertices.astype(np.float64).copy()
+    base = result.texture[..., :3].astype(np.float64) if textured else None
+    texture = base.copy() if textured else None
+    for face, by_region in values.items():
+        i = _face_index(result, face)
+        for region, value in by_region.items():
+            if region not in weights:
+                raise ValueError(f"unknown region {region!r}; this template has {', '.join(weights)}")
+            value = float(value)
+            if not np.isfinite(value):
+                raise ValueError(f"the value of {result.names[i]} [{region}] is not finite")
+            vertices += (value * weights[region])[:, None] * (result.remeshed[i] - result.vertices)
+            if textured:
+                texture += (value * masks[region])[..., None] * (result.warped_textures[i][..., :3] - base)
+    if textured:
+        texture = np.clip(np.rint(texture), 0, 255).astype(np.uint8)
+    return vertices, texture
+
+
+def _face_index(result: CompositeResult, face) -> int:
+    if isinstance(face, str):
+        if face not in result.names:
+            raise ValueError(f"no face named {face!r} in this composite")
+        return result.names.index(face)
+    i = int(face)
+    if not 0 <= i < len(result.names):
+        raise ValueError(f"face index {i} is out of range for {len(result.names)} faces")
+    return i
+
 # ----------------------------------------------------------------------------- traits
 
 
