@@ -160,6 +160,63 @@ def test_face_space_keys_groups_traits_and_live_texture(tmp_path):
     assert np.abs(again - at_zero)[..., :3].mean() < 0.5 * np.abs(at_one - at_zero)[..., :3].mean()
 
 
+def test_region_keys_carry_texture_masked_like_the_shape_and_rebuild_the_face(tmp_path):
+    objs, _ = face_objects_in_scene(3)
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite() == {"FINISHED"}
+    comp = bpy.data.objects["Composite"]
+    keys = comp.data.shape_keys.key_blocks
+    regions = ["eyes", "nose", "mouth", "rest"]
+    for o in objs:
+        o.hide_render = True
+    scene = scene_with_camera(96)
+    zero = render_pixels(scene, str(tmp_path / "zero.png"))
+    rest_shape = evaluated_world_vertices(comp, 1)
+    # every region key of a face at 1 is that face, in shape and in colour
+    keys["face: Face2"].value = 1.0
+    face_shape = evaluated_world_vertices(comp, 1)
+    face = render_pixels(scene, str(tmp_path / "face.png"))
+    keys["face: Face2"].value = 0.0
+    for r in regions:
+        keys[f"face: Face2 [{r}]"].value = 1.0
+    size = float(np.ptp(face_shape, axis=0).max())
+    assert np.abs(evaluated_world_vertices(comp, 1) - face_shape).max() <= 1e-4 * size
+    by_regions = render_pixels(scene, str(tmp_path / "regions.png"))
+    change = np.abs(face - zero)[..., :3].mean()
+    assert change > 0.002 and np.abs(by_regions - face)[..., :3].mean() < 0.05 * change
+    for r in regions:
+        keys[f"face: Face2 [{r}]"].value = 0.0
+    # one region's key, its geometry pinned: the colour changes, and only inside that region
+    comp.vertex_groups.new(name="pinned")
+    for name in ("face: Face2", "face: Face2 [eyes]"):
+        keys[name].vertex_group = "pinned"
+    keys["face: Face2"].value = 1.0
+    face_colour = np.abs(render_pixels(scene, str(tmp_path / "face_colour.png")) - zero)[..., :3].max(axis=2)
+    keys["face: Face2"].value = 0.0
+    keys["face: Face2 [eyes]"].value = 1.0
+    np.testing.assert_allclose(evaluated_world_vertices(comp, 1), rest_shape, atol=1e-5)  # pinned: colour alone
+    eyes_colour = np.abs(render_pixels(scene, str(tmp_path / "eyes_colour.png")) - zero)[..., :3].max(axis=2)
+    assert (eyes_colour > 0.02).sum() > 20  # the eyes take the face's colour
+    assert (eyes_colour > 0.02).sum() < 0.5 * (face_colour > 0.02).sum()  # the rest does not
+    # no colour where the face has none to give (but for a pixel or two of sampling noise)
+    assert (face_colour[eyes_colour > 0.02] > 0.005).mean() > 0.98
+
+
+def test_differences_past_the_live_texture_budget_are_reported(monkeypatch):
+    from coremorph.blender import face_space_keys
+    from coremorph.blender.operators_faces import build_composite_object
+
+    objs, _ = face_objects_in_scene(3)
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    result = faces.composite([face_objects.face_data(o, depsgraph) for o in objs], names=[o.name for o in objs])
+    comp = build_composite_object("Composite", result, result.names, bpy.context.scene.collection)
+    monkeypatch.setattr(face_space_keys, "MAX_LIVE_TEXTURES", 2)
+    report = face_space_keys.build_face_space(comp, result)
+    assert report["textures_left_out"] == ["face: Face2"]
+    images = [n for n in comp.active_material.node_tree.nodes if n.type == "TEX_IMAGE"]
+    assert len(images) == 3  # the composite's and two differences
+
+
 def test_stimulus_rendering_writes_views_and_a_manifest(tmp_path):
     import json
     import os

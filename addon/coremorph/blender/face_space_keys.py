@@ -11,8 +11,12 @@
 - the mirror map of the supermesh is stored on the mesh (attributes coremorph_mirror_0..2 and
   coremorph_mirror_w0..2), so that any key can be symmetrized later (symmetrize_key);
 - the material adds, to the composite texture, each key's texture difference scaled by the
-  key's value (float images, drivers), so shape and colour move together. At most
-  MAX_LIVE_TEXTURES differences are mixed, at up to TEXTURE_SIZE pixels.
+  key's value (float images, drivers), so shape and colour move together. A region key adds
+  its face's difference scaled by its value times the region's weight, which the mesh also
+  holds as a point attribute (coremorph_region_NAME) that the renderer interpolates like the
+  shape, so the colour is masked as smoothly as the shape and a face's region keys all at 1
+  give that face's colour. At most MAX_LIVE_TEXTURES differences are mixed (region keys
+  share their face's), at up to TEXTURE_SIZE pixels.
 """
 
 from __future__ import annotations
@@ -53,7 +57,9 @@ def _drive_with_key(socket_owner, path, key, block_name, expression=None):
 
 
 class LiveTexture:
-    """The Composite material's colour: composite texture + Σ value · difference."""
+    """The Composite material's colour: composite texture + Σ factor · difference, where a
+    difference's factor is its key's value plus, for each masked term, a region key's value
+    times that region's weight attribute."""
 
     def __init__(self, obj):
         self.obj = obj
@@ -67,11 +73,25 @@ class LiveTexture:
         self.size = tuple(base.image.size)
         self.tail = base.outputs["Color"]
         self.count = 0
+        self.left_out = []  # labels of the differences past MAX_LIVE_TEXTURES
         self.nodes, self.links = nodes, links
+        self.attributes = {}  # attribute name → its Attribute node
         self.links.new(self.tail, self.bsdf.inputs["Base Color"])
 
-    def add(self, label, delta_linear, key, block_name, expression=None):
+    def _attribute(self, name):
+        node = self.attributes.get(name)
+        if node is None:
+            node = self.attributes[name] = self.nodes.new("ShaderNodeAttribute")
+            node.attribute_type = "GEOMETRY"
+            node.attribute_name = name
+        return node.outputs["Fac"]
+
+    def add(self, label, delta_linear, key, block_name, expression=None, masked=()):
+        """Mixes in a difference driven by block_name's value (or expression of it, v);
+        masked: (attribute, block name) terms that add that block's value (through the same
+        expression) times the attribute."""
         if self.count >= MAX_LIVE_TEXTURES:
+            self.left_out.append(label)
             return False
         img = _delta_image(f"{self.obj.name} Δ {label}", delta_linear)
         tex = self.nodes.new("ShaderNodeTexImage")
@@ -80,7 +100,20 @@ class LiveTexture:
         scale = self.nodes.new("ShaderNodeVectorMath")
         scale.operation = "SCALE"
         self.links.new(tex.outputs["Color"], scale.inputs[0])
-        _drive_with_key(scale.inputs["Scale"], "default_value", key, block_name, expression)
+        if masked:
+            value = self.nodes.new("ShaderNodeValue")
+            _drive_with_key(value.outputs[0], "default_value", key, block_name, expression)
+            factor = value.outputs[0]
+            for attribute, region_block in masked:
+                term = self.nodes.new("ShaderNodeMath")
+                term.operation = "MULTIPLY_ADD"  # attribute × region value + factor so far
+                self.links.new(self._attribute(attribute), term.inputs[0])
+                _drive_with_key(term.inputs[1], "default_value", key, region_block, expression)
+                self.links.new(factor, term.inputs[2])
+                factor = term.outputs[0]
+            self.links.new(factor, scale.inputs["Scale"])
+        else:
+            _drive_with_key(scale.inputs["Scale"], "default_value", key, block_name, expression)
         add = self.nodes.new("ShaderNodeVectorMath")
         add.operation = "ADD"
         self.links.new(self.tail, add.inputs[0])
@@ -96,6 +129,11 @@ def _texture_delta(image_u8, base_linear):
     return srgb_to_linear(small) - base_linear
 
 
+def region_attribute(region):
+    """The point attribute that holds a region's weight for the material."""
+    return f"coremorph_region_{region}"
+
+
 def _add_key(obj, name, co, vertex_group="", slider=(0.0, 1.0)):
     kb = obj.shape_key_add(name=name, from_mix=False)
     kb.data.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
@@ -107,7 +145,8 @@ def _add_key(obj, name, co, vertex_group="", slider=(0.0, 1.0)):
 def build_face_space(obj, result, pca_components=None, texture_pca=False, scores=None, trait_k=None,
                      regions=True, falloff=0.5, live_texture=True):
     """Adds the face space to a Composite object made from `result` (see the module doc).
-    Returns {"explained": [...], "traits": {name: (high names, low names)}}."""
+    Returns {"explained": [...], "traits": {name: (high names, low names)},
+    "textures_left_out": [labels of key differences past MAX_LIVE_TEXTURES]}."""
     key = obj.data.shape_keys
     basis = result.vertices
     report = {"explained": [], "traits": {}}
@@ -115,10 +154,29 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
     base_lin = None if live is None else srgb_to_linear(face_space.downsample(result.texture[..., :3], TEXTURE_SIZE))
 
     face_blocks = [kb for kb in key.key_blocks if kb.name.startswith("face: ")]
+    region_names = [r for r, _ in result.template.regions] + ["rest"] if regions else []
+    if regions:  # groups and keys first: the texture's drivers read the region keys
+        weights = {r: np.round(w, 4) for r, w in face_space.region_weights(result, falloff).items()}
+        # rest from the rounded others, so that a face's region keys still sum to the face
+        weights["rest"] = np.clip(1.0 - np.sum([w for r, w in weights.items() if r != "rest"], axis=0), 0.0, 1.0)
+        for region, w in weights.items():
+            group = obj.vertex_groups.get(region) or obj.vertex_groups.new(name=region)
+            for value in np.unique(w):  # one add() per distinct weight, not per vertex
+                if value > 0:
+                    group.add(np.nonzero(w == value)[0].tolist(), float(value), "REPLACE")
+            obj.data.attributes.new(region_attribute(region), "FLOAT", "POINT")
+            obj.data.attributes[region_attribute(region)].data.foreach_set("value", w.astype(np.float32))
+        for i, kb in enumerate(face_blocks):
+            for region in weights:
+                _add_key(obj, f"{kb.name} [{region}]", result.remeshed[i], vertex_group=region, slider=(-1.0, 2.0))
+
+    def masked(block_name):
+        return [(region_attribute(r), f"{block_name} [{r}]") for r in region_names]
+
     for i, kb in enumerate(face_blocks):
         kb.slider_min, kb.slider_max = -1.0, 2.0  # caricature above 1, anti-caricature below
         if live is not None:
-            live.add(kb.name, _texture_delta(result.warped_textures[i], base_lin), key, kb.name)
+            live.add(kb.name, _texture_delta(result.warped_textures[i], base_lin), key, kb.name, masked=masked(kb.name))
 
     space = face_space.shape_space(result, pca_components)
     report["explained"] = [float(e) for e in space.explained]
@@ -131,20 +189,6 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
             delta = (tex_space.stddev[k] * tex_space.components[k]).reshape(h, w, 3) / 255.0
             live.add(name, delta.astype(np.float32), key, name)
     obj["coremorph_explained_variance"] = report["explained"]
-
-    region_names = [r for r, _ in result.template.regions] + ["rest"] if regions else []
-    if regions:
-        weights = {r: np.round(w, 4) for r, w in face_space.region_weights(result, falloff).items()}
-        # rest from the rounded others, so that a face's region keys still sum to the face
-        weights["rest"] = np.clip(1.0 - np.sum([w for r, w in weights.items() if r != "rest"], axis=0), 0.0, 1.0)
-        for region, w in weights.items():
-            group = obj.vertex_groups.get(region) or obj.vertex_groups.new(name=region)
-            for value in np.unique(w):  # one add() per distinct weight, not per vertex
-                if value > 0:
-                    group.add(np.nonzero(w == value)[0].tolist(), float(value), "REPLACE")
-        for i, kb in enumerate(face_blocks):
-            for region in weights:
-                _add_key(obj, f"{kb.name} [{region}]", result.remeshed[i], vertex_group=region, slider=(-1.0, 2.0))
 
     for trait, table in (scores or {}).items():
         high, low = face_space.trait_groups(table, result.names, k=trait_k)
@@ -160,9 +204,10 @@ def build_face_space(obj, result, pca_components=None, texture_pca=False, scores
         if live is not None and ht is not None:
             lh = srgb_to_linear(face_space.downsample(ht, TEXTURE_SIZE))
             ll = srgb_to_linear(face_space.downsample(lt, TEXTURE_SIZE))
-            live.add(main, (lh - ll) / 2, key, main)
-            live.add(f"{main} offset", (lh + ll) / 2 - base_lin, key, main, expression="abs(v)")
+            live.add(main, (lh - ll) / 2, key, main, masked=masked(main))
+            live.add(f"{main} offset", (lh + ll) / 2 - base_lin, key, main, expression="abs(v)", masked=masked(main))
     obj["coremorph_traits"] = {t: {"high": h, "low": l} for t, (h, l) in report["traits"].items()}
+    report["textures_left_out"] = [] if live is None else live.left_out
     store_mirror_map(obj, result)
     return report
 

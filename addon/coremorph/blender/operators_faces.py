@@ -163,6 +163,10 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
                 raise
             explained = ", ".join(f"{100 * e:.0f}%" for e in info["explained"][:5])
             self.report({"INFO"}, f"PCA explained variance: {explained}")
+            if info["textures_left_out"]:
+                self.report({"WARNING"}, f"{len(info['textures_left_out'])} keys move the shape only: the material mixes at "
+                                         f"most {face_space_keys.MAX_LIVE_TEXTURES} textures "
+                                         f"(first left out: {info['textures_left_out'][0]})")
         for o in selected_objects(context):
             o.select_set(False)
         obj.select_set(True)
