@@ -15,7 +15,7 @@ option(COREMORPH_FUZZ "Build the libFuzzer targets (needs clang; scripts/fuzz.sh
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs photo)
 
 # The library: every source is listed by hand (no GLOB), CGAL stays inside native/src.
 add_library(coremorph_core STATIC
@@ -35,6 +35,7 @@ add_library(coremorph_core STATIC
   native/src/detail/piece_tracks.cpp
   native/src/face_composite.cpp
   native/src/detail/supermesh_remesh.cpp
+  native/src/detail/scan_holes.cpp
   native/src/image_warp.cpp
   native/src/silhouette.cpp
   native/src/face_space.cpp

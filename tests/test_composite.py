@@ -141,22 +141,12 @@ def test_weights_and_a_template_supermesh():
     assert r2.texture.mean() > 50  # the texture was carried into the template's UV layout
 
 
-def with_hole(f):
-    g = dict(f)
-    tri = f["triangles"]
-    centre = f["vertices"][synthetic.LANDMARK_VERTICES["nose_tip"]] + np.array([2.0, 3.0, 0])
-    d = np.linalg.norm(f["vertices"][tri].mean(1) - centre, axis=1)
-    g["triangles"] = tri[d > np.sort(d)[6]]
-    return g
-
-
 @pytest.mark.parametrize("mutate, message", [
     (lambda f: {**f, "landmarks": {k: v for k, v in f["landmarks"].items() if k != "nose_tip"}}, "landmark 'nose_tip' is missing"),
     (lambda f: {**f, "landmarks": {**f["landmarks"], "nose_tip": f["landmarks"]["nose_tip"] + [0, 0, 9]}}, "from the surface"),
     (lambda f: {k: v for k, v in f.items() if k != "uvs"}, "has no UVs"),
     (lambda f: {k: v for k, v in f.items() if k != "image"}, "has no image"),
     (lambda f: {**f, "landmarks": {**f["landmarks"], "mouth_l": f["landmarks"]["mouth_r"]}}, "zero length"),
-    (with_hole, "holes in its surface"),
     (lambda f: {**f, "landmarks": {**f["landmarks"], "nose_tip": [1, 2]}}, "three finite numbers"),
 ])
 def test_bad_faces_are_named(mutate, message):

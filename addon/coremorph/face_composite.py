@@ -110,6 +110,9 @@ class CompositeResult:
         self.warped_textures: List[np.ndarray] = list(raw["warped_textures"])
         self.landmarks: Dict[str, np.ndarray] = dict(zip(template.landmarks, raw["landmarks"]))
         self.placed: np.ndarray = np.asarray(raw["placed"])  # share of supermesh vertices found on each face
+        self.in_holes: np.ndarray = np.asarray(raw["in_holes"])  # share of supermesh vertices in each face's holes
+        # per supermesh vertex, the weight of the faces found there: 0 where no face covers it
+        self.coverage: np.ndarray = np.asarray(raw["coverage"])
         self.weights = weights
         self.template = template
         self.names: List[str] = list(names) if names is not None else [f"face{i}" for i in range(len(self.placed))]

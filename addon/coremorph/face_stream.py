@@ -100,31 +100,38 @@ class FaceSums:
     def __init__(self):
         self.weight = 0.0
         self.vertices: Optional[np.ndarray] = None  # Σ w·vertices (V,3) float64
-        self.texture: Optional[np.ndarray] = None  # Σ w·texels (H,W,C) float32
-        self.faces: Dict[int, tuple] = {}  # index → (name, weight, aligned landmarks, placed share)
+        self.coverage: Optional[np.ndarray] = None  # Σ w over the faces found at each vertex (V,) float64
+        self.texture: Optional[TexelSum] = None
+        self.faces: Dict[int, tuple] = {}  # index → (name, weight, aligned landmarks, placed share, share in holes)
         self.failed: Dict[int, Tuple[str, str]] = {}  # index → (name, message)
         self.remeshed: Dict[int, np.ndarray] = {}
-        self.warped: Dict[int, np.ndarray] = {}
-        self.groups: Dict[str, list] = {}  # label → [count, Σ vertices, Σ texels]: equal weights
+        self.warped: Dict[int, tuple] = {}  # index → (warped image, its coverage or None)
+        self.groups: Dict[str, list] = {}  # label → [count, Σ vertices, TexelSum or None]: equal weights
         self.sketch: Optional[ShapeSketch] = None
 
-    def add(self, plan: StreamPlan, index: int, name: str, weight: float, vertices, aligned, placed, warped) -> None:
+    def add(self, plan: StreamPlan, index: int, name: str, weight: float, face: dict) -> None:
+        """Adds what CompositeSpace.face returned for one face."""
         # Sums in place: a face's frame-sized temporaries are what a worker's memory peaks on.
+        vertices, warped, coverage = face["vertices"], face["warped"], face["coverage"]
         self.weight += weight
         self.vertices = _accumulate(self.vertices, vertices, weight, np.float64)
+        self.coverage = _accumulate(self.coverage, face["on_scan"], weight, np.float64)
         if warped is not None:
-            self.texture = _accumulate(self.texture, warped, weight, np.float32)
-        self.faces[index] = (name, weight, aligned, placed)
+            self.texture = self.texture or TexelSum()
+            self.texture.add(warped, weight, coverage)
+        self.faces[index] = (name, weight, face["aligned"], face["placed"], face["in_holes"])
         if "remeshed" in plan.keep:
             self.remeshed[index] = vertices
         if "warped_textures" in plan.keep and warped is not None:
-            self.warped[index] = warped
+            self.warped[index] = (warped, coverage)
         for label, members in plan.groups:
             if index in members:
                 g = self.groups.setdefault(label, [0, None, None])
                 g[0] += 1
                 g[1] = _accumulate(g[1], vertices, 1.0, np.float64)
-                g[2] = None if warped is None else _accumulate(g[2], warped, 1.0, np.float32)
+                if warped is not None:
+                    g[2] = g[2] or TexelSum()
+                    g[2].add(warped, 1.0, coverage)
         if plan.pca_rank:
             one = ShapeSketch.of(vertices.reshape(-1), plan.pca_rank)
             self.sketch = one if self.sketch is None else self.sketch.merge(one)
@@ -133,17 +140,76 @@ class FaceSums:
         out = FaceSums()
         out.weight = self.weight + other.weight
         out.vertices = _plus(self.vertices, other.vertices)
-        out.texture = _plus(self.texture, other.texture)
+        out.coverage = _plus(self.coverage, other.coverage)
+        out.texture = TexelSum.merged(self.texture, other.texture)
         for field in ("faces", "failed", "remeshed", "warped"):
             setattr(out, field, {**getattr(self, field), **getattr(other, field)})
         for label in set(self.groups) | set(other.groups):
             a, b = self.groups.get(label, [0, None, None]), other.groups.get(label, [0, None, None])
-            out.groups[label] = [a[0] + b[0], _plus(a[1], b[1]), _plus(a[2], b[2])]
+            out.groups[label] = [a[0] + b[0], _plus(a[1], b[1]), TexelSum.merged(a[2], b[2])]
         if self.sketch is None or other.sketch is None:
             out.sketch = self.sketch if other.sketch is None else other.sketch
         else:
             out.sketch = self.sketch.merge(other.sketch)
         return out
+
+
+class TexelSum:
+    """Σ w·c·image (H,W,C) float32 and Σ w·c (H,W) float32, c being how much a face covers each
+    texel (0 in its holes). A face without holes covers all: the map is made only once a face
+    with holes arrives, and until then every texel weighs `weight`."""
+
+    def __init__(self):
+        self.sum: Optional[np.ndarray] = None
+        self.texel_weight: Optional[np.ndarray] = None
+        self.weight = 0.0
+
+    def add(self, image, weight: float, coverage=None) -> None:
+        if coverage is None:
+            self.sum = _accumulate(self.sum, image, weight, np.float32)
+            if self.texel_weight is not None:
+                self.texel_weight += np.float32(weight)
+        else:
+            if self.texel_weight is None:
+                self.texel_weight = np.full(image.shape[:2], self.weight, np.float32)
+            c = np.multiply(coverage, np.float32(weight / 255.0), dtype=np.float32)
+            scaled = np.multiply(image, c[..., None], dtype=np.float32)
+            if self.sum is None:
+                self.sum = scaled
+            else:
+                self.sum += scaled
+            self.texel_weight += c
+        self.weight += weight
+
+    def weights(self) -> np.ndarray:
+        return self.texel_weight if self.texel_weight is not None else np.full(self.sum.shape[:2], self.weight, np.float32)
+
+    @staticmethod
+    def merged(a: Optional["TexelSum"], b: Optional["TexelSum"]) -> Optional["TexelSum"]:
+        if a is None or b is None:
+            one = a if b is None else b
+            if one is None:
+                return None
+            a, b = one, TexelSum()
+        out = TexelSum()
+        out.sum = _plus(a.sum, b.sum)
+        out.weight = a.weight + b.weight
+        if a.texel_weight is not None or b.texel_weight is not None:
+            out.texel_weight = a.weights() + (b.weights() if b.sum is not None else 0)
+        return out
+
+    def average(self, space) -> np.ndarray:
+        """The average in the reference's UV space (texels no face covers inpainted)."""
+        return space.average_texture(self.sum, self.texel_weight, self.weight)
+
+
+def with_holes_filled(warped: np.ndarray, coverage: Optional[np.ndarray], average: np.ndarray) -> np.ndarray:
+    """A face's warped texture showing the average's colour in its holes, as the native
+    composite hands it out."""
+    if coverage is None:
+        return warped
+    c = coverage.astype(np.uint32)[..., None]
+    return ((c * warped + (255 - c) * average + 127) // 255).astype(np.uint8)
 
 
 def _accumulate(total, values, weight, dtype):
@@ -200,11 +266,11 @@ def run_faces(plan: StreamPlan, items: Sequence[tuple], previous: Optional[FaceS
         try:
             face = _native_face(load_face(spec), plan.template, name, plan.texture)
             is_reference = index == plan.reference_index
-            vertices, aligned, placed, warped = space.face(face, is_reference, plan.texture)
+            done = space.face(face, is_reference, plan.texture)
         except Exception as exc:  # noqa: BLE001 -- any face's failure is its own, reported by name
             sums.failed[index] = (name, _failure(exc))
         else:
-            sums.add(plan, index, name, weight, vertices, aligned, placed, warped)
+            sums.add(plan, index, name, weight, done)
         del face
         if progress is not None:
             progress(1)
@@ -383,25 +449,25 @@ def _finish(plan: StreamPlan, space, sums: FaceSums, labels, pca, strict) -> Com
         raise ValueError("the weights of the faces that could be used are all zero")
     order = sorted(sums.faces)
     vertices = sums.vertices / sums.weight
-    texture = None
+    texture = average = None
     if plan.texture:
-        texture = space.to_composite_uv(_to_texels(sums.texture / sums.weight))
+        average = sums.texture.average(space)
+        texture = space.to_composite_uv(average)
     raw = {"vertices": vertices, "supermesh_vertices": space.supermesh_vertices, "triangles": space.triangles,
            "corner_uvs": space.corner_uvs, "texture": texture,
            "remeshed": [sums.remeshed[i] for i in order] if "remeshed" in plan.keep else None,
            "aligned_landmarks": [sums.faces[i][2] for i in order],
            # kept and summed in the reference's UV space, handed out in the composite's
-           "warped_textures": [space.to_composite_uv(sums.warped[i]) for i in order if i in sums.warped],
-           "landmarks": space.landmarks_on(vertices), "placed": [sums.faces[i][3] for i in order]}
+           "warped_textures": [space.to_composite_uv(with_holes_filled(*sums.warped[i], average))
+                               for i in order if i in sums.warped],
+           "landmarks": space.landmarks_on(vertices), "placed": [sums.faces[i][3] for i in order],
+           "in_holes": [sums.faces[i][4] for i in order], "coverage": sums.coverage / sums.weight}
     weights = np.array([sums.faces[i][1] for i in order]) / sums.weight
     result = CompositeResult(raw, plan.template, weights, [sums.faces[i][0] for i in order])
     result.failed = failed
     for label, (count, vsum, tsum) in sums.groups.items():
-        result.groups[label] = (vsum / count, None if tsum is None else space.to_composite_uv(_to_texels(tsum / count)))
+        result.groups[label] = (vsum / count, None if tsum is None else space.to_composite_uv(tsum.average(space)))
     if pca is not None:
         result.shape_pca = sums.sketch.space(int(pca))
     return result
 
-
-def _to_texels(values: np.ndarray) -> np.ndarray:
-    return np.clip(np.rint(values), 0, 255).astype(np.uint8)

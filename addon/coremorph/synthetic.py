@@ -167,3 +167,45 @@ def photo(seed: int, size: int = 512, template: str = "ibug68", strength: float 
     marks = np.array([f["uvs"][i] for i in _vertices_of(template).values()])
     pixels = np.c_[marks[:, 0] * size - 0.5, (1.0 - marks[:, 1]) * size - 0.5]
     return f["image"], pixels
+
+
+# Where structured-light and photogrammetry scans lose their surface, as (x, y) offsets (cm)
+# from the nose tip seen from the front, and radii (cm): the eyes, the nostrils, the hairline
+# and a notch at the jaw's edge.
+SCAN_HOLES = (
+    ((-2.8, 2.8), 0.9), ((2.8, 2.8), 0.8), ((-0.8, -1.1), 0.35), ((0.8, -1.1), 0.35), ((1.5, 7.2), 1.3),
+    ((-6.4, -3.0), 1.1),
+)
+
+
+def punch_holes(face_data: dict, holes) -> dict:
+    """A copy of a face with holes, as a scanner leaves them: every triangle whose centre lies,
+    seen from the front, within a hole's radius of its centre (cm, from the nose tip) is gone,
+    with its vertices, and the texture there is black. holes: ((x, y), radius) pairs."""
+    from . import _native
+
+    v, tri, uv = face_data["vertices"], face_data["triangles"], face_data["uvs"]
+    centre = v[tri].mean(axis=1)[:, :2] - np.asarray(face_data["landmarks"]["nose_tip"])[:2]
+    gone = np.zeros(len(tri), bool)
+    for (x, y), r in holes:
+        gone |= np.hypot(centre[:, 0] - x, centre[:, 1] - y) < r
+    image = face_data["image"].copy()
+    if gone.any():
+        h, w = image.shape[:2]
+        texels = _native.vertex_field_in_uv(tri[gone], uv[tri[gone]], np.ones(len(v)), w, h)
+        image[~np.isnan(texels)] = 0
+    kept = tri[~gone]
+    used = np.unique(kept)
+    index = np.full(len(v), -1)
+    index[used] = np.arange(len(used))
+    return {**face_data, "vertices": v[used].copy(), "triangles": index[kept], "uvs": uv[used].copy(), "image": image}
+
+
+def scan(seed: int, holes: int = len(SCAN_HOLES), noise: float = 0.0, **face_options) -> dict:
+    """A built-in face as a scanner gives it: its first `holes` SCAN_HOLES punched, and
+    Gaussian noise of `noise` cm on the vertices (landmarks stay where they were marked)."""
+    f = face(seed, **face_options)
+    if noise > 0:
+        rng = np.random.default_rng(seed + 1000)
+        f["vertices"] = f["vertices"] + rng.normal(0, noise, f["vertices"].shape)
+    return punch_holes(f, SCAN_HOLES[:holes])

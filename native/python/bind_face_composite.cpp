@@ -100,6 +100,8 @@ void bind_face_composite(py::module_& m) {
     out["warped_textures"] = warped;
     out["landmarks"] = from_vec3(r.landmarks);
     out["placed"] = r.placed;
+    out["in_holes"] = r.in_holes;
+    out["coverage"] = py::array_t<double>(py::ssize_t(r.coverage.size()), r.coverage.data());
     return out;
   }, py::arg("faces"), py::arg("segments"), py::arg("supermesh"), py::arg("reference"), py::arg("weights"),
      py::arg("warp"), py::arg("view"), py::arg("texture"), py::arg("progress"),
@@ -128,17 +130,47 @@ void bind_face_composite(py::module_& m) {
              FaceScan scan = to_face(face, "face");  // converted once for both steps (its image is frame-sized)
              CompositeSpace::Remeshed r;
              Image warped;
+             std::vector<std::uint8_t> coverage;
              {
                py::gil_scoped_release release;
                space.check(scan);
                r = space.remesh(scan, is_reference);
-               if (texture) warped = space.warp_texture(scan, is_reference);
+               if (texture) warped = space.warp_texture(scan, is_reference, &coverage);
              }
-             return py::make_tuple(from_vec3(r.vertices), from_vec3(r.aligned_landmarks), r.placed,
-                                   texture ? py::object(from_image(std::move(warped))) : py::object(py::none()));
+             py::dict out;
+             out["vertices"] = from_vec3(r.vertices);
+             out["aligned"] = from_vec3(r.aligned_landmarks);
+             out["placed"] = r.placed;
+             out["in_holes"] = r.in_holes;
+             py::array_t<bool> on_scan(py::ssize_t(r.on_scan.size()));
+             std::copy(r.on_scan.begin(), r.on_scan.end(), on_scan.mutable_data());
+             out["on_scan"] = on_scan;
+             out["warped"] = texture ? py::object(from_image(std::move(warped))) : py::object(py::none());
+             if (coverage.empty()) {
+               out["coverage"] = py::none();
+             } else {
+               const int h = space.texture_height(), w = space.texture_width();
+               out["coverage"] = from_image(Image{w, h, 1, std::move(coverage)}).attr("reshape")(h, w);  // no copy
+             }
+             return out;
            }, py::arg("face"), py::arg("is_reference"), py::arg("texture"),
-           "(vertices (V,3) in supermesh topology, aligned landmarks (L,3), placed share, the image warped "
-           "into the reference's UV space (H,W,C) uint8 or None).")
+           "{vertices (V,3) in supermesh topology, aligned landmarks (L,3), placed and in_holes shares, "
+           "on_scan (V,) bool, warped: the image in the reference's UV space (H,W,C) uint8 or None, coverage: "
+           "(H,W) uint8 of a face with holes (0 in them) or None}.")
+      .def("average_texture", [](const CompositeSpace& space, const py::array_t<float, py::array::c_style | py::array::forcecast>& sum,
+                                 std::optional<py::array_t<float, py::array::c_style | py::array::forcecast>> texel_weight,
+                                 double weight) {
+             std::vector<float> s(sum.data(), sum.data() + sum.size()), tw;
+             if (texel_weight) tw.assign(texel_weight->data(), texel_weight->data() + texel_weight->size());
+             Image out;
+             {
+               py::gil_scoped_release release;
+               out = space.average_texture(s, tw, weight);
+             }
+             return from_image(std::move(out));
+           }, py::arg("sum"), py::arg("texel_weight"), py::arg("weight"),
+           "The average texture (H,W,C) uint8 in the reference's UV space from Σ w·c·image (H,W,C) float32 and "
+           "Σ w·c (H,W) or None (every texel weighs `weight`); texels no face covers are inpainted.")
       .def("landmarks_on", [](const CompositeSpace& space, const DoubleArray& vertices) {
              return from_vec3(space.landmarks_on(to_vec3(vertices, "vertices")));
            }, py::arg("vertices"))

@@ -16,12 +16,14 @@
 #include "detail/coordinate_range.hpp"
 #include "detail/parallel.hpp"
 #include "detail/principal_axes.hpp"
+#include "detail/scan_holes.hpp"
 #include "detail/stage_timer.hpp"
 #include "detail/supermesh_remesh.hpp"
 #include "detail/union_find.hpp"
 #include "detail/vertex_neighbours.hpp"
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
 
 namespace coremorph {
 namespace {
@@ -184,32 +186,6 @@ std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vect
 }
 
 namespace {
-// The number of boundary loops: components of the edges that only one triangle uses.
-std::size_t boundary_loops(const std::vector<Tri>& faces, std::size_t vertex_count) {
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * faces.size());
-  for (const Tri& t : faces)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint64_t a = std::uint64_t(t[k]), b = std::uint64_t(t[(k + 1) % 3]);
-      edges.push_back(std::min(a, b) << 32 | std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  detail::UnionFind loops(vertex_count);
-  std::vector<char> on_boundary(vertex_count, 0);
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i == 1) {
-      const int a = int(edges[i] >> 32), b = int(edges[i] & 0xffffffffu);
-      loops.join(a, b), on_boundary[std::size_t(a)] = on_boundary[std::size_t(b)] = 1;
-    }
-    i = j;
-  }
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < vertex_count; ++v) count += on_boundary[v] && loops.find(int(v)) == int(v);
-  return count;
-}
-
 // Finite coordinates in range, valid indices, one UV triple per face (fuzzing found NaN
 // landmarks reaching an int conversion in the triangle grid).
 void check_scan(const FaceScan& f, const std::string& which) {
@@ -230,9 +206,6 @@ void check_scan(const FaceScan& f, const std::string& which) {
   for (const CornerUVs& uv : f.corner_uvs)
     for (Vec2 t : uv)
       if (!std::isfinite(t.x) || !std::isfinite(t.y)) throw InputError(which + ": a UV coordinate is not finite");
-  if (const std::size_t loops = boundary_loops(f.faces, f.vertices.size()); loops > 1)
-    throw InputError(which + " has holes in its surface: " + std::to_string(loops) +
-                     " boundary loops where one (the face border) is expected");
 }
 
 // The inputs' counts, before any work: faces, reference, weights (returned normalised to sum
@@ -443,20 +416,52 @@ CompositeSpace::Remeshed CompositeSpace::remesh(const FaceScan& face, bool is_re
   std::vector<double> depth;
   depth.reserve(aligned.size());
   for (const Vec3& p : aligned) depth.push_back(m.frame.depth(p));
-  r.vertices = detail::remesh(m.super2d, m.super_depth, m.super3d, m.super_adj, scan2d, depth, face, aligned, r.placed);
+  std::vector<std::vector<Vec2>> holes;
+  for (const detail::BoundaryLoop& loop : detail::hole_loops(face)) {
+    holes.emplace_back();
+    for (int v : loop.vertices) holes.back().push_back(scan2d[std::size_t(v)]);
+  }
+  r.vertices = detail::remesh(m.super2d, m.super_depth, m.super3d, m.super_adj, scan2d, depth, face, aligned, holes, r.placed,
+                              r.in_holes, r.on_scan);
   return r;
 }
 
-Image CompositeSpace::warp_texture(const FaceScan& face, bool is_reference) const {
+Image CompositeSpace::warp_texture(const FaceScan& face, bool is_reference, std::vector<std::uint8_t>* coverage) const {
   const Impl& m = *impl_;
   if (m.W == 0) throw InputError("the composite was set up without textures");
   if (face.image.width <= 0 || face.image.height <= 0) throw InputError("it has no image");
+  const std::vector<detail::BoundaryLoop> holes = coverage ? detail::hole_loops(face) : std::vector<detail::BoundaryLoop>{};
+  if (coverage) coverage->clear();
   // Channels are converted only when they differ: a copy of a 2048² image costs page faults.
   const bool same = face.image.channels == m.C;
   const Image converted = same ? Image{} : to_channels(face.image, m.C);
   const Image& img = same ? face.image : converted;
-  return is_reference ? resized(img, m.W, m.H)
-                      : warp_image(img, m.pixel_segments(face, img.width, img.height), m.ref_px, m.W, m.H, m.warp);
+  if (holes.empty())
+    return is_reference ? resized(img, m.W, m.H)
+                        : warp_image(img, m.pixel_segments(face, img.width, img.height), m.ref_px, m.W, m.H, m.warp);
+  // The texels that show the face: all but its holes' UV polygons, widened by a texel (the
+  // rim's texels mix in whatever the scanner left in the hole), warped by the same field.
+  Image mask{img.width, img.height, 1, std::vector<std::uint8_t>(std::size_t(img.width) * img.height, 255)};
+  cv::Mat mask_mat(img.height, img.width, CV_8UC1, mask.pixels.data());
+  std::vector<std::vector<cv::Point>> polys;
+  const int shift = 4;  // sub-texel vertices: 1/16 texel
+  for (const detail::BoundaryLoop& loop : holes) {
+    if (loop.uvs.size() < 3) continue;
+    polys.emplace_back();
+    for (Vec2 uv : loop.uvs) {
+      Vec2 px = uv_to_pixel(uv, img.width, img.height);
+      polys.back().emplace_back(int(std::lround(std::clamp(px.x, -1e6, 1e6) * (1 << shift))),
+                                int(std::lround(std::clamp(px.y, -1e6, 1e6) * (1 << shift))));
+    }
+  }
+  cv::fillPoly(mask_mat, polys, cv::Scalar(0), cv::LINE_8, shift);
+  cv::polylines(mask_mat, polys, true, cv::Scalar(0), 3, cv::LINE_8, shift);
+  std::vector<Image> warped = is_reference
+                                  ? std::vector<Image>{resized(img, m.W, m.H), resized(mask, m.W, m.H)}
+                                  : warp_images({&img, &mask}, m.pixel_segments(face, img.width, img.height), m.ref_px, m.W,
+                                                m.H, m.warp);
+  *coverage = std::move(warped[1].pixels);
+  return std::move(warped[0]);
 }
 
 std::vector<Vec3> CompositeSpace::landmarks_on(const std::vector<Vec3>& vertices) const {
@@ -482,6 +487,35 @@ std::vector<Vec3> CompositeSpace::landmarks_on(const std::vector<Vec3>& vertices
     out.push_back(hits[k].tri >= 0 ? lift(hits[k], vertices, S.faces) : Vec3{NAN, NAN, NAN});
   }
   return out;
+}
+
+Image CompositeSpace::average_texture(const std::vector<float>& sum, const std::vector<float>& texel_weight, double weight) const {
+  const Impl& m = *impl_;
+  const std::size_t np = std::size_t(m.W) * m.H;
+  if (m.W == 0) throw InputError("the composite was set up without textures");
+  if (sum.size() != np * std::size_t(m.C) || (!texel_weight.empty() && texel_weight.size() != np))
+    throw InputError("a texture sum must be " + std::to_string(m.H) + " × " + std::to_string(m.W) + " × " + std::to_string(m.C) +
+                     ", and its weights " + std::to_string(m.H) + " × " + std::to_string(m.W));
+  if (!(weight > 0)) throw InputError("a texture sum needs a positive weight");
+  const int C = m.C;
+  Image avg{m.W, m.H, C, std::vector<std::uint8_t>(np * C)};
+  cv::Mat uncovered = cv::Mat::zeros(m.H, m.W, CV_8UC1);
+  int missing = 0;
+  for (std::size_t p = 0; p < np; ++p) {
+    double scale = 1.0 / weight;
+    if (!texel_weight.empty()) {
+      if (texel_weight[p] > 1e-4 * weight) scale = 1.0 / texel_weight[p];
+      else uncovered.data[p] = 255, ++missing;
+    }
+    for (int c = 0; c < C; ++c)  // to nearest even, as cv::saturate_cast did
+      avg.pixels[p * C + c] = std::uint8_t(std::clamp(std::lrint(scale * sum[p * C + c]), 0L, 255L));
+  }
+  // Texels that every face has a hole at get the colour around them.
+  if (missing && (C == 1 || C == 3)) {
+    cv::Mat a(m.H, m.W, CV_8UC(C), avg.pixels.data());
+    cv::inpaint(a.clone(), uncovered, a, 3.0, cv::INPAINT_TELEA);
+  }
+  return avg;
 }
 
 Image CompositeSpace::to_composite_uv(Image image) const {
@@ -521,6 +555,8 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   out.remeshed.resize(n);
   out.aligned_landmarks.resize(n);
   out.placed.resize(n);
+  out.in_holes.resize(n);
+  std::vector<std::vector<char>> on_scan(n);
   // Faces side by side; the lowest face that fails is reported, by number.
   detail::parallel_for(std::size_t(n), 1, [&](std::size_t face) {
     const int i = int(face);
@@ -529,14 +565,19 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
       out.remeshed[i] = std::move(r.vertices);
       out.aligned_landmarks[i] = std::move(r.aligned_landmarks);
       out.placed[i] = r.placed;
+      out.in_holes[i] = r.in_holes;
+      on_scan[i] = std::move(r.on_scan);
     } catch (const InputError& e) {
       throw InputError("face " + std::to_string(i) + ": " + e.what());
     }
   });
   out.vertices.assign(space.supermesh_vertices().size(), Vec3{0, 0, 0});
+  out.coverage.assign(out.vertices.size(), 0.0);
   for (int i = 0; i < n; ++i)
-    for (std::size_t v = 0; v < out.vertices.size(); ++v)
+    for (std::size_t v = 0; v < out.vertices.size(); ++v) {
       for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[i] * out.remeshed[i][v][c];
+      if (on_scan[i][v]) out.coverage[v] += w[i];
+    }
   out.faces = space.faces();
   out.corner_uvs = space.corner_uvs();
   out.supermesh_vertices = space.supermesh_vertices();
@@ -545,33 +586,71 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   report(0.5);
   if (!opt.texture) return out;
 
-  // 6–7. Textures: warp every image onto the reference's pixel segments; average; carry the
-  // average and each warped image into the supermesh's UV space when it is not the reference.
+  // 6–7. Textures: warp every image onto the reference's pixel segments; average, each face
+  // weighted by how much it covers each texel (a hole in one scan takes the others' colour);
+  // carry the average and each warped image into the supermesh's UV space when it is not the
+  // reference.
   const int W = space.texture_width(), H = space.texture_height(), C = space.texture_channels();
-  // Σ w_i · image_i in float, row by row in parallel (OpenCV's convertTo and += on whole
-  // frames spent more on memory than on arithmetic).
+  // Σ w_i · c_i · image_i in float, row by row in parallel (OpenCV's convertTo and += on
+  // whole frames spent more on memory than on arithmetic); Σ w_i · c_i once a face has holes.
   const std::size_t row_len = std::size_t(W) * C;
-  std::vector<float> acc(row_len * H, 0.0f);
+  std::vector<float> acc(row_len * H, 0.0f), texel_weight;
+  double weight_so_far = 0;
+  std::vector<Image> holed(n);  // warped faces with holes, kept until the average fills them
+  std::vector<std::vector<std::uint8_t>> coverages(n);
   out.warped_textures.resize(n);
   for (int i = 0; i < n; ++i) {
     Image warped;
+    std::vector<std::uint8_t> cov;
     try {
-      warped = space.warp_texture(faces[i], i == opt.reference);
+      warped = space.warp_texture(faces[i], i == opt.reference, &cov);
     } catch (const InputError& e) {
       throw InputError("face " + std::to_string(i) + ": " + e.what());
     }
+    if (!cov.empty() && texel_weight.empty()) texel_weight.assign(std::size_t(W) * H, float(weight_so_far));
     const float wi = float(w[i]);
     detail::parallel_for(std::size_t(H), 64, [&](std::size_t y) {
       const std::uint8_t* px = warped.pixels.data() + y * row_len;
       float* a = acc.data() + y * row_len;
       for (std::size_t k = 0; k < row_len; ++k) a[k] += wi * float(px[k]);
+      if (texel_weight.empty()) return;
+      float* tw = texel_weight.data() + y * W;
+      for (int x = 0; x < W; ++x) tw[x] += wi;
+      if (cov.empty()) return;
+      // What the face does not cover comes off again: holes are a small share of the texels.
+      const std::uint8_t* cv = cov.data() + y * W;
+      for (int x = 0; x < W; ++x)
+        if (cv[x] != 255) {
+          const float gone = wi * float(255 - cv[x]) / 255.0f;
+          for (int k = 0; k < C; ++k) a[std::size_t(x) * C + k] -= gone * float(px[std::size_t(x) * C + k]);
+          tw[x] -= gone;
+        }
     });
-    out.warped_textures[i] = space.to_composite_uv(std::move(warped));
+    weight_so_far += w[i];
+    if (cov.empty()) {
+      out.warped_textures[i] = space.to_composite_uv(std::move(warped));
+    } else {
+      holed[i] = std::move(warped);
+      coverages[i] = std::move(cov);
+    }
     report(0.5 + 0.45 * (i + 1) / n);
   }
-  Image avg{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C)};
-  for (std::size_t k = 0; k < acc.size(); ++k)  // to nearest even, as cv::saturate_cast did
-    avg.pixels[k] = std::uint8_t(std::clamp(std::lrint(acc[k]), 0L, 255L));
+  Image avg = space.average_texture(acc, texel_weight, weight_so_far);
+  // A face's own warped texture shows the composite's colour in its holes.
+  for (int i = 0; i < n; ++i) {
+    if (coverages[i].empty()) continue;
+    Image& img = holed[i];
+    const std::uint8_t* cov = coverages[i].data();
+    detail::parallel_for(std::size_t(H), 64, [&](std::size_t y) {
+      for (std::size_t p = y * W; p < (y + 1) * W; ++p) {
+        const int c8 = cov[p];
+        if (c8 == 255) continue;
+        for (int c = 0; c < C; ++c)
+          img.pixels[p * C + c] = std::uint8_t((c8 * img.pixels[p * C + c] + (255 - c8) * avg.pixels[p * C + c] + 127) / 255);
+      }
+    });
+    out.warped_textures[i] = space.to_composite_uv(std::move(img));
+  }
   out.texture = space.to_composite_uv(std::move(avg));
   timer.report("composite: textures %.3f s; in all %.3f s\n", timer.lap(), total.lap());
   report(1.0);

@@ -218,7 +218,18 @@ std::vector<Vec2> warp_points(const std::vector<Vec2>& xs, const std::vector<Seg
 
 Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,
                  int width, int height, const WarpParams& params, int field_step) {
-  if (src.width <= 0 || src.height <= 0 || src.channels <= 0) throw InputError("cannot warp an empty image");
+  return std::move(warp_images({&src}, src_segments, dst, width, height, params, field_step)[0]);
+}
+
+std::vector<Image> warp_images(const std::vector<const Image*>& srcs, const std::vector<Segment>& src_segments,
+                               const std::vector<Segment>& dst, int width, int height, const WarpParams& params,
+                               int field_step) {
+  if (srcs.empty()) throw InputError("no image to warp");
+  for (const Image* src : srcs) {
+    if (src->width <= 0 || src->height <= 0 || src->channels <= 0) throw InputError("cannot warp an empty image");
+    if (src->width != srcs[0]->width || src->height != srcs[0]->height)
+      throw InputError("images warped by one field must have one size");
+  }
   if (width <= 0 || height <= 0) throw InputError("warp output size must be positive");
   // Reverse mapping: an output pixel X (features on dst) comes from src at BN(X; dst → src).
   Warper origin(dst, src_segments, params);
@@ -227,7 +238,9 @@ Image warp_image(const Image& src, const std::vector<Segment>& src_segments, con
     uniform_field(origin, field_step, map_x, map_y);
   else
     adaptive_field(origin, map_x, map_y);
-  return remapped(src, map_x, map_y);
+  std::vector<Image> out;
+  for (const Image* src : srcs) out.push_back(remapped(*src, map_x, map_y));
+  return out;
 }
 
 Image warp_image_triangles(const Image& src, const std::vector<Vec2>& src_points, const std::vector<Vec2>& dst_points,

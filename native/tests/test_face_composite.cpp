@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "coremorph/errors.hpp"
+#include "detail/scan_holes.hpp"
 #include "grid_face.hpp"
 
 using namespace coremorph;
@@ -123,4 +124,36 @@ TEST(FaceComposite, FacesStreamedThroughTheSpaceSumToTheComposite) {
   FaceScan fewer = faces[1];
   fewer.landmarks.pop_back();
   EXPECT_THROW(space.check(fewer), InputError);
+}
+
+TEST(FaceComposite, HolesAreTheLoopsBesideTheBorderAndFillFromTheirRims) {
+  FaceScan whole = grid_face(24, 0.4, 0.1), holed = whole;
+  holed.faces.clear(), holed.corner_uvs.clear();
+  for (std::size_t f = 0; f < whole.faces.size(); ++f) {
+    double x = 0, y = 0;
+    for (int v : whole.faces[f]) x += whole.vertices[v][0] / 3, y += whole.vertices[v][1] / 3;
+    if (std::hypot(x - 0.3, y + 0.1) < 0.25) continue;  // between the landmarks: a hole
+    holed.faces.push_back(whole.faces[f]), holed.corner_uvs.push_back(whole.corner_uvs[f]);
+  }
+  std::vector<detail::BoundaryLoop> loops = detail::boundary_loops(holed), holes = detail::hole_loops(holed);
+  ASSERT_EQ(loops.size(), 2u);
+  ASSERT_EQ(holes.size(), 1u);
+  EXPECT_LT(holes[0].length, 0.5 * std::max(loops[0].length, loops[1].length));
+  EXPECT_EQ(holes[0].uvs.size(), holes[0].vertices.size());
+  std::vector<Vec2> ring;
+  for (int v : holes[0].vertices) ring.push_back({holed.vertices[v][0], holed.vertices[v][1]});
+  std::vector<char> in = detail::inside_any({{0.3, -0.1}, {-0.8, -0.8}}, {ring});
+  EXPECT_TRUE(in[0]);
+  EXPECT_FALSE(in[1]);
+  // The holed face against the whole one: the supermesh is found everywhere but in the hole,
+  // and the hole's fill lies near the surface that was cut away.
+  CompositeOptions opt;
+  opt.texture = false;
+  CompositeResult r = composite({whole, holed}, kSegments, nullptr, opt);
+  EXPECT_EQ(r.in_holes[0], 0.0);
+  EXPECT_GT(r.in_holes[1], 0.02);
+  double worst = 0;
+  for (std::size_t v = 0; v < whole.vertices.size(); ++v)
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(r.remeshed[1][v][c] - whole.vertices[v][c]));
+  EXPECT_LT(worst, 0.02);  // of a face 2 wide
 }

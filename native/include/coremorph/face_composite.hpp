@@ -2,6 +2,7 @@
 // Face composites (report ch. 7, Fig. 7.2): align, project, warp, remesh, average mesh and
 // texture. Landmarks arrive in template order; names and files are the Python layer's job.
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -45,6 +46,9 @@ struct CompositeResult {
   std::vector<std::vector<Vec3>> aligned_landmarks;  ///< n × #L, in the reference's frame
   std::vector<Vec3> landmarks;                ///< the composite's landmarks
   std::vector<double> placed;                 ///< per input: share of vertices found on it
+  std::vector<double> in_holes;               ///< per input: share of vertices in its holes, filled
+  std::vector<double> coverage;               ///< per vertex: the weight of the inputs found there
+                                              ///< (0: no input covers it; its position is filled)
   std::vector<Image> warped_textures;  ///< per input, warped, in the composite's UV space
 };
 
@@ -71,6 +75,8 @@ class CompositeSpace {
     std::vector<Vec3> vertices;           ///< the face in supermesh topology
     std::vector<Vec3> aligned_landmarks;  ///< in the reference's frame
     double placed = 0;                    ///< share of supermesh vertices found on the face
+    double in_holes = 0;                  ///< share of supermesh vertices in the face's holes
+    std::vector<char> on_scan;            ///< per supermesh vertex: found on the face (not filled)
   };
 
   /// Throws InputError as composite() does for the reference, the supermesh and the segments.
@@ -84,10 +90,17 @@ class CompositeSpace {
   /// One face in supermesh topology; is_reference: the reference itself (no alignment, no warp).
   Remeshed remesh(const FaceScan& face, bool is_reference) const;
   /// One face's image warped into the reference's UV space, texture_width × texture_height ×
-  /// texture_channels. Throws InputError for a landmark off its surface.
-  Image warp_texture(const FaceScan& face, bool is_reference) const;
+  /// texture_channels. With `coverage`, a face with holes also gives how much each texel
+  /// shows the face (0 … 255, 0 in its holes), warped alike; it is left empty for a face
+  /// without holes (it covers every texel). Throws InputError for a landmark off its surface.
+  Image warp_texture(const FaceScan& face, bool is_reference, std::vector<std::uint8_t>* coverage = nullptr) const;
   /// The composite's landmarks on an average mesh (NaN where no input covers them).
   std::vector<Vec3> landmarks_on(const std::vector<Vec3>& vertices) const;
+  /// The weighted average of warped textures from their sums in the reference's UV space:
+  /// sum is Σ wᵢ·cᵢ·imageᵢ (H × W × C), texel_weight Σ wᵢ·cᵢ (H × W; empty when no face has
+  /// holes, and then every texel's weight is `weight`). Texels that no face covers take the
+  /// colour around them (OpenCV's Telea inpainting). Throws InputError for wrong sizes.
+  Image average_texture(const std::vector<float>& sum, const std::vector<float>& texel_weight, double weight) const;
   /// An image in the reference's UV space (a warped texture, or their average) carried into
   /// the composite's, the supermesh's; unchanged when the supermesh is the reference.
   /// Throws InputError unless it has the texture's size and channels.

@@ -46,6 +46,13 @@ std::vector<Vec2> warp_points(const std::vector<Vec2>& xs, const std::vector<Seg
 Image warp_image(const Image& src, const std::vector<Segment>& src_segments, const std::vector<Segment>& dst,
                  int width, int height, const WarpParams& params, int field_step = 0);
 
+/// warp_image for several images of one size through one field (a texture and its mask):
+/// the field, the costly part, is computed once. Throws InputError as warp_image does, and
+/// for no images or images of different sizes.
+std::vector<Image> warp_images(const std::vector<const Image*>& srcs, const std::vector<Segment>& src_segments,
+                               const std::vector<Segment>& dst, int width, int height, const WarpParams& params,
+                               int field_step = 0);
+
 /// Piecewise-affine warp: each output pixel inside a target triangle (dst_points, triangles)
 /// takes its colour from src at the same barycentric place in the source triangle
 /// (src_points); pixels no triangle covers keep their own place. Bilinear, borders replicated.

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Sparse>
+
 #include "coremorph/errors.hpp"
+#include "detail/scan_holes.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -109,21 +112,109 @@ Vec3 lift(const Hit& h, const std::vector<Vec3>& v, const std::vector<Tri>& tris
   return p;
 }
 
+namespace {
+
+// Offsets of the `unknown` vertices (one connected set) as the biharmonic extension of the
+// placed ones: least squares on the uniform Laplacian rows that reach only placed or unknown
+// vertices, so the fill meets the rim with its slope. False when no row ties it to the rim.
+bool fill_biharmonic(const std::vector<int>& unknown, const std::vector<std::vector<int>>& adj, const std::vector<char>& placed,
+                     std::vector<Vec3>& offset) {
+  std::vector<int> local(adj.size(), -1);
+  for (std::size_t k = 0; k < unknown.size(); ++k) local[std::size_t(unknown[k])] = int(k);
+  std::vector<int> rows = unknown;  // the unknowns' rows and their placed neighbours'
+  for (int v : unknown)
+    for (int w : adj[std::size_t(v)])
+      if (placed[std::size_t(w)]) rows.push_back(w);
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<Eigen::Vector3d> rhs;
+  bool tied = false;
+  for (int r : rows) {
+    const auto& nb = adj[std::size_t(r)];
+    if (nb.empty() || std::any_of(nb.begin(), nb.end(), [&](int w) { return !placed[std::size_t(w)] && local[std::size_t(w)] < 0; }))
+      continue;
+    // (L x)_r = mean of the neighbours − x_r; known terms move to the right-hand side.
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    const double share = 1.0 / double(nb.size());
+    bool touches_unknown = false, touches_known = false;
+    auto term = [&](int v, double c) {
+      if (local[std::size_t(v)] >= 0) {
+        entries.emplace_back(int(rhs.size()), local[std::size_t(v)], c), touches_unknown = true;
+      } else {
+        b -= c * Eigen::Vector3d(offset[std::size_t(v)][0], offset[std::size_t(v)][1], offset[std::size_t(v)][2]), touches_known = true;
+      }
+    };
+    term(r, -1.0);
+    for (int w : nb) term(w, share);
+    if (!touches_unknown) continue;  // a row of known values alone: nothing to fit
+    tied = tied || touches_known;
+    rhs.push_back(b);
+  }
+  if (!tied) return false;
+  Eigen::SparseMatrix<double> L(Eigen::Index(rhs.size()), Eigen::Index(unknown.size()));
+  L.setFromTriplets(entries.begin(), entries.end());
+  Eigen::MatrixXd B(Eigen::Index(rhs.size()), 3);
+  for (std::size_t r = 0; r < rhs.size(); ++r) B.row(Eigen::Index(r)) = rhs[r].transpose();
+  Eigen::SparseMatrix<double> A = L.transpose() * L;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  if (solver.info() != Eigen::Success) return false;
+  Eigen::MatrixXd X = solver.solve(L.transpose() * B);
+  if (solver.info() != Eigen::Success || !X.allFinite()) return false;
+  for (std::size_t k = 0; k < unknown.size(); ++k)
+    offset[std::size_t(unknown[k])] = {X(Eigen::Index(k), 0), X(Eigen::Index(k), 1), X(Eigen::Index(k), 2)};
+  return true;
+}
+
+}  // namespace
+
 // Supermesh vertex → triangle of the warped scan → barycentric lift onto the scan's own
-// (aligned) triangle; then the waves of neighbours' mean translation.
+// (aligned) triangle; holes filled from their rims; then the waves of neighbours' offsets.
 std::vector<Vec3> remesh(const std::vector<Vec2>& super2d, const std::vector<double>& super_depth,
                          const std::vector<Vec3>& super3d, const std::vector<std::vector<int>>& super_adj,
                          const std::vector<Vec2>& scan2d, const std::vector<double>& scan_depth, const FaceScan& scan,
-                         const std::vector<Vec3>& scan3d, double& placed_share) {
+                         const std::vector<Vec3>& scan3d, const std::vector<std::vector<Vec2>>& holes, double& placed_share,
+                         double& in_holes_share, std::vector<char>& on_scan) {
   std::vector<Hit> hits = locate_all(super2d, super_depth, scan2d, scan_depth, scan.faces);
   const std::size_t n = super2d.size();
+  const std::vector<char> in_hole = inside_any(super2d, holes);
   std::vector<Vec3> out(n);
   std::vector<char> placed(n, 0);
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < n; ++v)
-    if (hits[v].tri >= 0) out[v] = lift(hits[v], scan3d, scan.faces), placed[v] = 1, ++count;
+  std::size_t count = 0, holed = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (in_hole[v]) ++holed;
+    else if (hits[v].tri >= 0) out[v] = lift(hits[v], scan3d, scan.faces), placed[v] = 1, ++count;
+  }
   placed_share = n ? double(count) / double(n) : 0.0;
+  in_holes_share = n ? double(holed) / double(n) : 0.0;
   if (count == 0) throw InputError("a face does not overlap the reference at all after warping");
+  on_scan = placed;
+  std::vector<Vec3> offset(n, Vec3{0, 0, 0});
+  for (std::size_t v = 0; v < n; ++v)
+    if (placed[v])
+      for (int c = 0; c < 3; ++c) offset[v][c] = out[v][c] - super3d[v][c];
+  if (holed) {  // each connected set of hole vertices on its own: small systems
+    std::vector<char> seen(n, 0);
+    std::vector<int> group, stack;
+    for (std::size_t s = 0; s < n; ++s) {
+      if (!in_hole[s] || seen[s]) continue;
+      group.clear();
+      stack.assign(1, int(s));
+      seen[s] = 1;
+      while (!stack.empty()) {
+        int v = stack.back();
+        stack.pop_back();
+        group.push_back(v);
+        for (int w : super_adj[std::size_t(v)])
+          if (in_hole[std::size_t(w)] && !seen[std::size_t(w)]) seen[std::size_t(w)] = 1, stack.push_back(w);
+      }
+      if (!fill_biharmonic(group, super_adj, placed, offset)) continue;  // not tied to the rim: the waves take it
+      for (int v : group) {
+        for (int c = 0; c < 3; ++c) out[std::size_t(v)][c] = super3d[std::size_t(v)][c] + offset[std::size_t(v)][c];
+        placed[std::size_t(v)] = 1, ++count;
+      }
+    }
+  }
   std::vector<std::size_t> wave;
   while (count < n) {
     wave.clear();

@@ -29,12 +29,16 @@ Vec3 lift(const Hit& h, const std::vector<Vec3>& v, const std::vector<Tri>& tris
 
 /// The supermesh (super2d, super_depth: warped into the image plane; super3d: aligned; its
 /// vertex adjacency) remeshed onto one scan (scan2d, scan_depth: warped; scan3d: aligned):
-/// #S×3 positions. Vertices off the scan take the mean translation of their placed neighbours,
-/// wave by wave. placed_share: the share located on the scan itself. Throws InputError when
-/// no vertex lands on the scan.
+/// #S×3 positions. holes: the scan's hole loops in the image plane. A vertex inside one never
+/// takes a position from the scan (what shows through a hole lies behind it): its offset from
+/// the supermesh is the biharmonic extension of its placed neighbours' offsets. Vertices off
+/// the scan take the mean offset of their placed neighbours, wave by wave. placed_share: the
+/// share located on the scan itself; in_holes_share: the share inside its holes; on_scan gets
+/// 1 for each vertex located on the scan. Throws InputError when no vertex lands on the scan.
 std::vector<Vec3> remesh(const std::vector<Vec2>& super2d, const std::vector<double>& super_depth,
                          const std::vector<Vec3>& super3d, const std::vector<std::vector<int>>& super_adj,
                          const std::vector<Vec2>& scan2d, const std::vector<double>& scan_depth, const FaceScan& scan,
-                         const std::vector<Vec3>& scan3d, double& placed_share);
+                         const std::vector<Vec3>& scan3d, const std::vector<std::vector<Vec2>>& holes, double& placed_share,
+                         double& in_holes_share, std::vector<char>& on_scan);
 
 }  // namespace coremorph::detail
