@@ -47,6 +47,20 @@ def test_composite_object_has_the_average_at_zero_keys_and_each_face_at_one():
     assert np.abs(got - expected.texture.astype(int)).max() <= 1
 
 
+def test_scans_with_holes_composite_in_blender_and_report_their_shares(capsys):
+    coll = bpy.context.scene.collection
+    data = [synthetic.scan(seed, holes=seed) for seed in range(4)]  # the reference whole, then 1-3 holes
+    objs = [face_objects.create_face_object(f"Scan{k}", d, coll) for k, d in enumerate(data)]
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite() == {"FINISHED"}
+    comp = bpy.data.objects["Composite"]
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    expected = faces.composite([face_objects.face_data(o, depsgraph) for o in objs])
+    assert np.all(expected.in_holes[1:] > 0)
+    np.testing.assert_allclose(evaluated_world_vertices(comp, 1), expected.vertices, atol=1e-5)
+    assert "supermesh share filled in holes: Scan1" in capsys.readouterr().out
+
+
 def test_inputs_from_blender_match_the_plain_python_data():
     objs, data = face_objects_in_scene(1)
     d = face_objects.face_data(objs[0], bpy.context.evaluated_depsgraph_get())

@@ -182,8 +182,15 @@ def _composite(args) -> int:
         write_textured_obj(os.path.join(args.out, f"remeshed_{i:02d}.obj"), r, result.triangles, result.uvs)
     with open(os.path.join(args.out, "composite.landmarks.json"), "w", encoding="utf-8") as fh:
         json.dump({"landmarks": {k: [float(x) for x in v] for k, v in result.landmarks.items()}}, fh, indent=1)
+    with open(os.path.join(args.out, "composite.report.json"), "w", encoding="utf-8") as fh:
+        json.dump({"faces": [{"name": n, "placed": float(p), "in_holes": float(h)}
+                             for n, p, h in zip(result.names, result.placed, result.in_holes)],
+                   "uncovered_vertices": int(np.count_nonzero(result.coverage == 0))}, fh, indent=1)
     print(f"{args.out}: composite of {len(result.names)} faces, {len(result.vertices)} vertices, "
           f"texture {result.texture.shape[1]}x{result.texture.shape[0]}", file=sys.stderr)
+    holed = [f"{n} {100 * h:.1f}%" for n, h in zip(result.names, result.in_holes) if h > 0]
+    if holed:
+        print(f"supermesh share filled in holes: {', '.join(holed)}", file=sys.stderr)
     return 0
 
 

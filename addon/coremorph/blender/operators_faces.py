@@ -171,6 +171,9 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
             o.select_set(False)
         obj.select_set(True)
         context.view_layer.objects.active = obj
+        holed = [f"{n} {100 * h:.1f}%" for n, h in zip([o.name for o in objs], result.in_holes) if h > 0]
+        if holed:
+            self.report({"INFO"}, f"supermesh share filled in holes: {', '.join(holed)}")
         self.report({"INFO"}, f"{obj.name}: average of {len(objs)} faces, {len(result.vertices)} vertices")
         return {"FINISHED"}
 
