@@ -145,6 +145,12 @@ def bench_composite(repeat):
         goal = 1.5 if template == "default" else 2.5
         print(f"composite, {template} template ({segments} segments): {t_comp * 1e3:.0f} ms (target < {goal} s); "
               f"input checks in Python {t_check * 1e3:.0f} ms ({100 * t_check / t_comp:.0f} %)")
+        if template == "default":
+            # the same faces as scans: 1 to 6 holes each (eyes, nostrils, hairline, a notch)
+            holed = [synthetic.punch_holes(f, synthetic.SCAN_HOLES[:1 + k % 6]) for k, f in enumerate(inputs)]
+            t_holes = best_of(lambda: face_composite.composite(holed, template=template), repeat)
+            print(f"composite of the same faces with 1-6 holes each: {t_holes * 1e3:.0f} ms, "
+                  f"{100 * (t_holes / t_comp - 1):+.0f} % (target <= +20 %)")
     t_avg = best_of(lambda: np.mean(np.stack(images), axis=0).astype(np.uint8), repeat)
     print(f"plain per-pixel average of the 15 images (numpy): {t_avg * 1e3:.0f} ms")
 

@@ -5,7 +5,6 @@ averaged into a Composite object. Saves OUT/demo_composite.blend and renders the
 of four inputs and the composite (last) to OUT/demo_composite.png.
 """
 
-import math
 import os
 import sys
 
@@ -32,17 +31,7 @@ def main():
     if bpy.ops.coremorph.composite() != {"FINISHED"}:
         raise SystemExit("face composite failed")
     composite = bpy.data.objects["Composite"]
-    for o in bpy.data.objects:  # all faces share one place: render one object at a time
-        if o.type in {"EMPTY", "MESH"}:
-            o.hide_render = True
-
-    render_sheet.white_world(scene, strength=0.35)
-    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
-    sun.data.energy = 3.0
-    sun.rotation_euler = (math.radians(-20), math.radians(15), 0)
-    scene.collection.objects.link(sun)
-    render_sheet.top_camera(scene, center=(0, -0.5), ortho_scale=19.0, height=60)
-    render_sheet.setup_cycles(scene, width=240, height=280, samples=16)
+    render_sheet.face_portrait_setup(scene)
     bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "demo_composite.blend"))
     render_sheet.render_objects(scene, faces[:4] + [composite], os.path.join(out, "demo_composite.png"),
                                 os.path.join(out, "frames_composite"))

@@ -1,6 +1,7 @@
 """Contact sheets in background Blender: render chosen frames with Cycles, tile them into a PNG."""
 
 import argparse
+import math
 import os
 import sys
 
@@ -87,6 +88,21 @@ def top_camera(scene, center, ortho_scale, height=10.0):
     scene.collection.objects.link(cam)
     scene.camera = cam
     return cam
+
+
+def face_portrait_setup(scene):
+    """Hides every mesh and empty from renders (faces share one place, so render_objects shows
+    one at a time), and lights and frames a face from the front, as the face sheets show it."""
+    for o in bpy.data.objects:
+        if o.type in {"EMPTY", "MESH"}:
+            o.hide_render = True
+    white_world(scene, strength=0.35)
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.data.energy = 3.0
+    sun.rotation_euler = (math.radians(-20), math.radians(15), 0)
+    scene.collection.objects.link(sun)
+    top_camera(scene, center=(0, -0.5), ortho_scale=19.0, height=60)
+    setup_cycles(scene, width=240, height=280, samples=16)
 
 
 def _render(scene, path):
