@@ -36,9 +36,12 @@ add_library(coremorph_core STATIC
   native/src/face_composite.cpp
   native/src/detail/supermesh_remesh.cpp
   native/src/detail/scan_holes.cpp
+  native/src/detail/face_inputs.cpp
+  native/src/closed_composite.cpp
   native/src/image_warp.cpp
   native/src/silhouette.cpp
   native/src/face_space.cpp
+  native/src/sphere_domain.cpp
 )
 target_include_directories(coremorph_core
   PUBLIC native/include
@@ -73,6 +76,7 @@ if(COREMORPH_TESTS)
     native/tests/test_mesh_morph.cpp
     native/tests/test_face_composite.cpp
     native/tests/test_face_space.cpp
+    native/tests/test_sphere_domain.cpp
     native/tests/test_harmonic.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   target_include_directories(coremorph_tests PRIVATE native/src native/testing)  # detail headers; test inputs

@@ -31,7 +31,6 @@ def _native_face(face: dict, template: FaceTemplate, what: str, need_image: bool
         raise ValueError(f"{what} vertices must be a finite (V, 3) array")
     if f.ndim != 2 or f.shape[1] != 3 or f.min() < 0 or f.max() >= len(v):
         raise ValueError(f"{what} triangles must be (F, 3) indices of its vertices")
-    # Holes (more than one boundary loop) are refused natively, in linear time.
     image = face.get("image")
     if need_image:
         if image is None:
@@ -58,8 +57,9 @@ def _native_face(face: dict, template: FaceTemplate, what: str, need_image: bool
     for a, b in template.segments:
         if np.linalg.norm(lm[template.landmarks.index(a)] - lm[template.landmarks.index(b)]) == 0:
             raise ValueError(f"{what}: feature segment {a!r}–{b!r} has zero length")
-    return {"vertices": v, "triangles": f, "corner_uvs": _corner_uvs(face, len(v), f, what),
-            "image": image, "landmarks": lm}
+    # Without a texture, UVs are optional: the result then has zero UVs.
+    uvs = _corner_uvs(face, len(v), f, what) if need_image or face.get("uvs") is not None else np.zeros((len(f), 3, 2))
+    return {"vertices": v, "triangles": f, "corner_uvs": uvs, "image": image, "landmarks": lm}
 
 
 def _texture_size(value):
@@ -113,6 +113,10 @@ class CompositeResult:
         self.in_holes: np.ndarray = np.asarray(raw["in_holes"])  # share of supermesh vertices in each face's holes
         # per supermesh vertex, the weight of the faces found there: 0 where no face covers it
         self.coverage: np.ndarray = np.asarray(raw["coverage"])
+        # closed inputs (through the sphere domain): each sphere map's flipped triangles and
+        # worst |ln area ratio|; empty for open scans
+        self.sphere_flipped: List[int] = list(raw.get("sphere_flipped", []))
+        self.sphere_distortion: List[float] = list(raw.get("sphere_distortion", []))
         self.weights = weights
         self.template = template
         self.names: List[str] = list(names) if names is not None else [f"face{i}" for i in range(len(self.placed))]

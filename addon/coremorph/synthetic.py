@@ -209,3 +209,74 @@ def scan(seed: int, holes: int = len(SCAN_HOLES), noise: float = 0.0, **face_opt
         rng = np.random.default_rng(seed + 1000)
         f["vertices"] = f["vertices"] + rng.normal(0, noise, f["vertices"].shape)
     return punch_holes(f, SCAN_HOLES[:holes])
+
+
+def icosphere(subdivisions: int):
+    """A unit icosphere: (vertices (V,3), triangles (F,3)), counter-clockwise from outside."""
+    t = (1 + 5 ** 0.5) / 2
+    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
+         (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2), (10, 7, 6),
+         (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7),
+         (9, 8, 1)]
+    verts = [np.array(p, float) / np.linalg.norm(p) for p in v]
+    for _ in range(subdivisions):
+        mid, out = {}, []
+
+        def middle(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in mid:
+                p = verts[a] + verts[b]
+                verts.append(p / np.linalg.norm(p))
+                mid[key] = len(verts) - 1
+            return mid[key]
+
+        for a, b, c in f:
+            ab, bc, ca = middle(a, b), middle(b, c), middle(c, a)
+            out += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        f = out
+    return np.array(verts), np.array(f, np.int64)
+
+
+# Directions (unit sphere, +z the front, +y up) of the default template's landmarks on a head.
+_HEAD_LANDMARKS = {
+    "eye_r_outer": (-0.42, 0.22), "eye_l_outer": (0.42, 0.22), "brow_l_outer": (0.44, 0.38), "brow_l_inner": (0.12, 0.36),
+    "brow_r_inner": (-0.12, 0.36), "brow_r_outer": (-0.44, 0.38), "nose_bridge": (0.0, 0.24), "nose_tip": (0.0, -0.02),
+    "mouth_r": (-0.2, -0.32), "mouth_l": (0.2, -0.32),
+}
+
+
+def head(seed: int, subdivisions: int = 4, strength: float = 1.0, texture_size: int = 256, moved=None) -> dict:
+    """A closed genus-0 head (cm): an egg-shaped skull with a nose, brows, eye sockets and a
+    chin, smooth random feature changes per seed, equirectangular UVs (a seam at the back,
+    UVs per corner) and a texture showing its features. Its landmarks (default template) are
+    vertices. moved: an optional function (V,3) → (V,3) applied to the surface last (a known
+    smooth displacement), which the landmarks follow."""
+    rng = np.random.default_rng(seed)
+    d, f = icosphere(subdivisions)
+    x, y, z = d.T
+
+    def bump(cx, cy, width, height):
+        centre = np.array([cx, cy, np.sqrt(max(1 - cx * cx - cy * cy, 0))])
+        return height * np.exp(-((d - centre) ** 2).sum(1) / (2 * width ** 2))
+
+    r = 1 + bump(0, -0.05, 0.12, 0.22) + bump(0, 0.35, 0.25, 0.05) - bump(-0.35, 0.22, 0.1, 0.05) - bump(0.35, 0.22, 0.1, 0.05)
+    r = r + bump(0, -0.55, 0.2, 0.06)
+    v = d * r[:, None] * np.array([7.5, 10.0, 9.0])
+    v = v + strength * _bumps(v, rng, 6, 0.25, 2.5)
+    if moved is not None:
+        v = moved(v)
+    lm_index = {}
+    for name, (lx, ly) in _HEAD_LANDMARKS.items():
+        target = np.array([lx, ly, np.sqrt(1 - lx * lx - ly * ly)])
+        lm_index[name] = int(np.argmax(d @ target))
+    u = np.arctan2(x, z) / (2 * np.pi) + 0.5  # the seam at the back (u = 0 | 1)
+    vv = np.arccos(np.clip(-y, -1, 1)) / np.pi
+    corner = np.stack([u[f], vv[f]], axis=-1)  # (F,3,2)
+    span = corner[..., 0].max(1) - corner[..., 0].min(1)
+    wrap = span > 0.5  # triangles across the seam: their small u's go past 1
+    corner[wrap, :, 0] = np.where(corner[wrap, :, 0] < 0.5, corner[wrap, :, 0] + 1, corner[wrap, :, 0])
+    lm_uv = {n: (u[i], vv[i]) for n, i in lm_index.items()}
+    tone = np.array([205, 160, 130]) + rng.normal(0, 12, 3)
+    return {"vertices": v, "triangles": f, "uvs": corner, "landmarks": {n: v[i] for n, i in lm_index.items()},
+            "image": texture_for(lm_uv, texture_size, rng, tone)}

@@ -102,6 +102,8 @@ void bind_face_composite(py::module_& m) {
     out["placed"] = r.placed;
     out["in_holes"] = r.in_holes;
     out["coverage"] = py::array_t<double>(py::ssize_t(r.coverage.size()), r.coverage.data());
+    out["sphere_flipped"] = r.sphere_flipped;
+    out["sphere_distortion"] = r.sphere_distortion;
     return out;
   }, py::arg("faces"), py::arg("segments"), py::arg("supermesh"), py::arg("reference"), py::arg("weights"),
      py::arg("warp"), py::arg("view"), py::arg("texture"), py::arg("progress"),

@@ -9,6 +9,7 @@
 #include "coremorph/mesh_io.hpp"
 #include "coremorph/mesh_morph.hpp"
 #include "coremorph/mesh_queries.hpp"
+#include "coremorph/sphere_domain.hpp"
 #include "coremorph/testing.hpp"
 
 namespace coremorph {
@@ -109,6 +110,26 @@ void bind_mesh_morph(py::module_& m) {
     py::gil_scoped_release release;
     return self_intersecting_pairs(tm);
   }, py::arg("mesh"), "Intersecting face pairs, without adjacent or collapsed faces.");
+
+  m.def("closed_genus", [](const py::tuple& mesh, const std::string& what) {
+    return closed_genus(to_mesh(mesh, what), what);
+  }, py::arg("mesh"), py::arg("what") = "mesh", "The genus of a closed, connected surface; ValueError otherwise.");
+
+  m.def("sphere_map", [](const py::tuple& mesh, const std::string& what) {
+    TriangleMesh tm = to_mesh(mesh, what);
+    SphereMap map;
+    {
+      py::gil_scoped_release release;
+      map = sphere_map(tm, what);
+    }
+    py::dict out;
+    out["points"] = from_vec3(map.points);
+    out["flipped"] = map.flipped;
+    out["worst_area_distortion"] = map.worst_area_distortion;
+    out["iterations"] = map.iterations;
+    return out;
+  }, py::arg("mesh"), py::arg("what") = "mesh",
+     "Conformal map of a closed genus-0 mesh onto the unit sphere: {points (V,3), flipped, worst_area_distortion, iterations}.");
 
   py::module_ hooks = m.attr("testing");
   hooks.def("boolean_operations_seconds", [](const py::tuple& a, const py::tuple& b) {

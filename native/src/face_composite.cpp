@@ -13,7 +13,9 @@
 #include <string>
 
 #include "coremorph/errors.hpp"
+#include "detail/closed_composite.hpp"
 #include "detail/coordinate_range.hpp"
+#include "detail/face_inputs.hpp"
 #include "detail/parallel.hpp"
 #include "detail/principal_axes.hpp"
 #include "detail/scan_holes.hpp"
@@ -26,6 +28,14 @@
 #include <opencv2/photo.hpp>
 
 namespace coremorph {
+using detail::check_layout;
+using detail::check_scan;
+using detail::checked_inputs;
+using detail::for_each_texel;
+using detail::resized;
+using detail::to_channels;
+using detail::uv_to_pixel;
+
 namespace {
 
 using detail::Hit;
@@ -143,27 +153,7 @@ Vec2 corner_uv(const Hit& h, const std::vector<CornerUVs>& uvs) {
   return h.bary[0] * c[0] + h.bary[1] * c[1] + h.bary[2] * c[2];
 }
 
-Vec2 uv_to_pixel(Vec2 uv, int w, int h) { return {uv.x * w - 0.5, (1.0 - uv.y) * h - 0.5}; }
 
-// The reference image at the texture size (its landmarks scale with it, so no warp is needed).
-Image resized(const Image& img, int width, int height) {
-  if (img.width == width && img.height == height) return img;
-  cv::Mat in(img.height, img.width, CV_8UC(img.channels), const_cast<std::uint8_t*>(img.pixels.data())), out;
-  cv::resize(in, out, cv::Size(width, height), 0, 0, width < img.width ? cv::INTER_AREA : cv::INTER_LINEAR);
-  Image result{width, height, img.channels, {}};
-  result.pixels.assign(out.data, out.data + std::size_t(width) * height * img.channels);
-  return result;
-}
-
-Image to_channels(const Image& in, int channels) {
-  if (in.channels == channels) return in;
-  Image out{in.width, in.height, channels, std::vector<std::uint8_t>(std::size_t(in.width) * in.height * channels)};
-  for (std::size_t p = 0; p < std::size_t(in.width) * in.height; ++p)
-    for (int c = 0; c < channels; ++c)
-      out.pixels[p * channels + c] = c < in.channels ? in.pixels[p * in.channels + c]
-                                                     : (c == 3 ? 255 : in.pixels[p * in.channels + std::min(c, in.channels - 1)]);
-  return out;
-}
 
 }  // namespace
 
@@ -186,82 +176,6 @@ std::array<double, 12> similarity(const std::vector<Vec3>& from, const std::vect
 }
 
 namespace {
-// Finite coordinates in range, valid indices, one UV triple per face (fuzzing found NaN
-// landmarks reaching an int conversion in the triangle grid).
-void check_scan(const FaceScan& f, const std::string& which) {
-  auto finite = [](const Vec3& p) {
-    return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::abs(p[0]) <= detail::kMaxCoordinate &&
-           std::abs(p[1]) <= detail::kMaxCoordinate && std::abs(p[2]) <= detail::kMaxCoordinate;
-  };
-  for (std::size_t k = 0; k < f.landmarks.size(); ++k)
-    if (!finite(f.landmarks[k])) throw InputError(which + ": landmark " + std::to_string(k) + " is not a finite point");
-  for (std::size_t k = 0; k < f.vertices.size(); ++k)
-    if (!finite(f.vertices[k])) throw InputError(which + ": vertex " + std::to_string(k) + " is not a finite point");
-  const int nv = int(f.vertices.size());
-  for (std::size_t k = 0; k < f.faces.size(); ++k)
-    for (int v : f.faces[k])
-      if (v < 0 || v >= nv) throw InputError(which + ": triangle " + std::to_string(k) + " refers to a missing vertex");
-  if (!f.corner_uvs.empty() && f.corner_uvs.size() != f.faces.size())
-    throw InputError(which + ": " + std::to_string(f.corner_uvs.size()) + " UV triples for " + std::to_string(f.faces.size()) + " triangles");
-  for (const CornerUVs& uv : f.corner_uvs)
-    for (Vec2 t : uv)
-      if (!std::isfinite(t.x) || !std::isfinite(t.y)) throw InputError(which + ": a UV coordinate is not finite");
-}
-
-// The inputs' counts, before any work: faces, reference, weights (returned normalised to sum
-// 1) and landmarks.
-std::vector<double> checked_inputs(const std::vector<FaceScan>& faces, const CompositeOptions& opt) {
-  const int n = int(faces.size());
-  if (n < 2) throw InputError("a composite needs at least 2 faces, got " + std::to_string(n));
-  if (opt.reference < 0 || opt.reference >= n)
-    throw InputError("reference must be a face index in [0, " + std::to_string(n - 1) + "]");
-  std::vector<double> w = opt.weights.empty() ? std::vector<double>(n, 1.0) : opt.weights;
-  if (int(w.size()) != n) throw InputError("weights: one per face is needed");
-  double wsum = 0;
-  for (double x : w) {
-    if (!std::isfinite(x) || x < 0) throw InputError("weights must be finite and non-negative");
-    wsum += x;
-  }
-  if (wsum <= 0) throw InputError("weights must not all be zero");
-  for (double& x : w) x /= wsum;
-  const std::size_t L = faces[opt.reference].landmarks.size();
-  for (int i = 0; i < n; ++i)
-    if (faces[i].landmarks.size() != L) throw InputError("face " + std::to_string(i) + " has a different number of landmarks");
-  return w;
-}
-
-// The template's segments and the texture size.
-void check_layout(const std::vector<std::pair<int, int>>& segments, std::size_t landmarks, const CompositeOptions& opt) {
-  if (segments.empty()) throw InputError("the template has no feature segments");
-  for (int size : {opt.texture_width, opt.texture_height})
-    if (size != 0 && (size < 16 || size > 8192)) throw InputError("texture size must be 0 (the reference's) or in [16, 8192]");
-  for (auto [a, b] : segments)
-    if (a < 0 || b < 0 || std::size_t(a) >= landmarks || std::size_t(b) >= landmarks)
-      throw InputError("feature segment (" + std::to_string(a) + ", " + std::to_string(b) + ") refers to a missing landmark (there are " +
-                       std::to_string(landmarks) + ")");
-}
-
-// Calls fn(x, y, l0, l1, l2) for every texel centre of a W × H image inside the triangle
-// with these corner UVs, with the centre's barycentric coordinates.
-template <class Fn>
-void for_each_texel(const CornerUVs& uv, int W, int H, Fn&& fn) {
-  Vec2 p[3];
-  for (int k = 0; k < 3; ++k) p[k] = uv_to_pixel(uv[k], W, H);
-  // Clamped in double first: far UVs must not overflow int.
-  auto clamped = [](double v, int hi) { return int(std::clamp(v, 0.0, double(hi))); };
-  int x0 = clamped(std::floor(std::min({p[0].x, p[1].x, p[2].x})), W - 1), x1 = clamped(std::ceil(std::max({p[0].x, p[1].x, p[2].x})), W - 1);
-  int y0 = clamped(std::floor(std::min({p[0].y, p[1].y, p[2].y})), H - 1), y1 = clamped(std::ceil(std::max({p[0].y, p[1].y, p[2].y})), H - 1);
-  double det = cross(p[1] - p[0], p[2] - p[0]);
-  if (det == 0) return;
-  for (int y = y0; y <= y1; ++y)
-    for (int x = x0; x <= x1; ++x) {
-      Vec2 q{double(x), double(y)};
-      double l1 = cross(q - p[0], p[2] - p[0]) / det, l2 = cross(p[1] - p[0], q - p[0]) / det, l0 = 1 - l1 - l2;
-      if (l0 < -1e-9 || l1 < -1e-9 || l2 < -1e-9) continue;
-      fn(x, y, l0, l1, l2);
-    }
-}
-
 // Where each texel of the supermesh's texture samples the reference's (pixel coordinates; x <
 // 0 off the reference): each supermesh vertex sits on the reference at a known triangle, so it
 // has a reference UV, and every texel of a supermesh triangle mixes its corners' UVs. Built
@@ -363,6 +277,9 @@ CompositeSpace::CompositeSpace(const FaceScan& reference, const std::vector<std:
   Impl& m = *impl_;
   check_layout(segments, reference.landmarks.size(), opt);
   check_scan(reference, "face " + std::to_string(opt.reference));
+  if (detail::is_closed(reference))
+    throw InputError("face " + std::to_string(opt.reference) + " is closed: closed meshes average through the sphere domain, "
+                     "which does not stream (call composite() without streaming)");
   if (supermesh) check_scan(*supermesh, "supermesh");
   m.ref = FaceScan{reference.vertices, reference.faces, reference.corner_uvs, Image{}, reference.landmarks};
   m.has_supermesh = supermesh != nullptr;
@@ -542,6 +459,7 @@ CompositeResult composite(const std::vector<FaceScan>& faces, const std::vector<
   const std::vector<double> w = checked_inputs(faces, opt);
   const int n = int(faces.size());
   check_layout(segments, faces[opt.reference].landmarks.size(), opt);
+  if (detail::is_closed(faces[opt.reference])) return detail::composite_closed(faces, supermesh, opt);
   for (int i = 0; i < n; ++i) check_scan(faces[i], "face " + std::to_string(i));
   auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
   detail::StageTimer timer;

@@ -49,10 +49,15 @@ struct CompositeResult {
   std::vector<double> in_holes;               ///< per input: share of vertices in its holes, filled
   std::vector<double> coverage;               ///< per vertex: the weight of the inputs found there
                                               ///< (0: no input covers it; its position is filled)
+  std::vector<int> sphere_flipped;            ///< closed inputs: triangles each one's sphere map flips
+  std::vector<double> sphere_distortion;      ///< closed inputs: each map's worst |ln area ratio|
   std::vector<Image> warped_textures;  ///< per input, warped, in the composite's UV space
 };
 
-/// The weighted average of n ≥ 2 faces in one topology, with its texture.
+/// The weighted average of n ≥ 2 faces in one topology, with its texture. Open faces (scans)
+/// are projected onto the reference's image plane and warped there; closed faces of genus 0
+/// (whole heads) go through the sphere domain instead (sphere_domain.hpp), when the
+/// reference is closed.
 /// faces: n scans with the same #L landmarks; segments: the template's feature segments as
 /// pairs of landmark indices (≥ 1); supermesh: the topology of the result (its landmarks in the
 /// same template), or the reference face when null.

@@ -1,6 +1,6 @@
 #pragma once
 // The types every public header shares (as manifold's common.h): 2D points (vec2.hpp), 3D
-// points, triangles and triangle meshes.
+// points, triangles, triangle meshes and points on them.
 #include <array>
 #include <vector>
 
@@ -15,6 +15,12 @@ using Tri = std::array<int, 3>;
 struct TriangleMesh {
   std::vector<Vec3> vertices;
   std::vector<Tri> faces;
+};
+
+/// A point on a triangle mesh: its triangle and barycentric coordinates.
+struct MeshPoint {
+  int tri = -1;
+  std::array<double, 3> bary{};
 };
 
 }  // namespace coremorph

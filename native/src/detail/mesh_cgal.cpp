@@ -343,6 +343,48 @@ std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>&
   return out;
 }
 
+struct SurfaceLocator::Impl {
+  using Iterator = std::vector<K::Triangle_3>::const_iterator;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Iterator>>>;
+  std::vector<K::Triangle_3> tris;
+  std::vector<int> index;
+  Tree tree;
+};
+
+SurfaceLocator::SurfaceLocator(const TriangleMesh& m) : impl_(std::make_unique<Impl>()) {
+  for (std::size_t k = 0; k < m.faces.size(); ++k) {
+    const Tri& f = m.faces[k];
+    K::Triangle_3 t(Point(m.vertices[f[0]][0], m.vertices[f[0]][1], m.vertices[f[0]][2]),
+                    Point(m.vertices[f[1]][0], m.vertices[f[1]][1], m.vertices[f[1]][2]),
+                    Point(m.vertices[f[2]][0], m.vertices[f[2]][1], m.vertices[f[2]][2]));
+    if (!t.is_degenerate()) impl_->tris.push_back(t), impl_->index.push_back(int(k));
+  }
+  if (impl_->tris.empty()) throw InputError("mesh has no non-degenerate faces");
+  impl_->tree.insert(impl_->tris.cbegin(), impl_->tris.cend());
+  impl_->tree.build();
+  impl_->tree.accelerate_distance_queries();
+}
+
+SurfaceLocator::~SurfaceLocator() = default;
+
+MeshPoint SurfaceLocator::closest(const Vec3& q) const {
+  auto [p, it] = impl_->tree.closest_point_and_primitive(Point(q[0], q[1], q[2]));
+  const std::size_t k = std::size_t(it - impl_->tris.cbegin());
+  const K::Triangle_3& t = impl_->tris[k];
+  // Barycentric coordinates of p in t, from the normal equations of p − a = s·(b − a) + u·(c − a).
+  const K::Vector_3 e1 = t[1] - t[0], e2 = t[2] - t[0], d = p - t[0];
+  const double a11 = e1 * e1, a12 = e1 * e2, a22 = e2 * e2, b1 = d * e1, b2 = d * e2, det = a11 * a22 - a12 * a12;
+  const double s = std::clamp((a22 * b1 - a12 * b2) / det, 0.0, 1.0), u = std::clamp((a11 * b2 - a12 * b1) / det, 0.0, 1.0 - s);
+  return {impl_->index[k], {1.0 - s - u, s, u}};
+}
+
+std::vector<MeshPoint> closest_on_triangles(const TriangleMesh& m, const std::vector<Vec3>& queries) {
+  const SurfaceLocator locator(m);
+  std::vector<MeshPoint> out(queries.size());
+  for (std::size_t q = 0; q < queries.size(); ++q) out[q] = locator.closest(queries[q]);
+  return out;
+}
+
 std::vector<char> points_inside(const TriangleMesh& m, const std::vector<Vec3>& queries) {
   Mesh mesh = to_mesh(m);
   CGAL::Side_of_triangle_mesh<Mesh, K> side(mesh);

@@ -1,6 +1,7 @@
 #pragma once
 // The CGAL-backed steps of the 3D morph. Only plain arrays cross this header.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,23 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
 
 /// Closest points on a triangle soup for each query (AABB tree; degenerate faces skipped).
 std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
+
+/// Closest points on a triangle soup, as triangle and barycentric coordinates: an AABB tree
+/// built once (degenerate faces skipped), then const queries from any thread. Throws
+/// InputError for a soup without a usable face.
+class SurfaceLocator {
+ public:
+  explicit SurfaceLocator(const TriangleMesh& mesh);
+  ~SurfaceLocator();
+  MeshPoint closest(const Vec3& query) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// SurfaceLocator::closest for each query.
+std::vector<MeshPoint> closest_on_triangles(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
 
 /// See coremorph::points_inside (the mesh must be closed and prepared).
 std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries);

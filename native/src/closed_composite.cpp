@@ -1,0 +1,241 @@
+// Composites of closed genus-0 meshes (whole heads) through the sphere domain (report app. D):
+// every mesh is mapped conformally onto the sphere, the spheres are aligned by the landmarks,
+// and the supermesh's vertices and texels find their points on each mesh there.
+#include "detail/closed_composite.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "coremorph/errors.hpp"
+#include "coremorph/sphere_domain.hpp"
+#include "detail/face_inputs.hpp"
+#include "detail/mesh_cgal.hpp"
+#include "detail/parallel.hpp"
+#include "detail/scan_holes.hpp"
+#include "detail/union_find.hpp"
+
+namespace coremorph::detail {
+namespace {
+
+Vec3 mix(const MeshPoint& h, const std::vector<Vec3>& v, const std::vector<Tri>& faces) {
+  const Tri& t = faces[std::size_t(h.tri)];
+  Vec3 p{0, 0, 0};
+  for (int k = 0; k < 3; ++k)
+    for (int c = 0; c < 3; ++c) p[c] += h.bary[std::size_t(k)] * v[std::size_t(t[k])][c];
+  return p;
+}
+
+Vec3 unit(Vec3 p) {
+  const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+  return {p[0] / n, p[1] / n, p[2] / n};
+}
+
+double distance(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
+
+// One closed mesh on the sphere: its map, its landmarks there, and a locator on the mapped mesh.
+struct OnSphere {
+  SphereMap map;
+  std::vector<MeshPoint> landmark_points;  // on the mesh
+  std::vector<Vec3> landmarks;             // on the sphere
+  std::unique_ptr<SurfaceLocator> locator;  // of the mapped mesh
+};
+
+OnSphere map_to_sphere(const FaceScan& f, const std::string& which) {
+  OnSphere s;
+  const TriangleMesh mesh{f.vertices, f.faces};
+  s.map = sphere_map(mesh, which);
+  double extent = 0;
+  for (const Vec3& a : f.landmarks)
+    for (const Vec3& b : f.landmarks) extent = std::max(extent, distance(a, b));
+  const SurfaceLocator on_mesh(mesh);
+  for (std::size_t k = 0; k < f.landmarks.size(); ++k) {
+    const MeshPoint h = on_mesh.closest(f.landmarks[k]);
+    if (const double d = distance(mix(h, f.vertices, f.faces), f.landmarks[k]); d > 0.05 * extent)
+      throw InputError(which + ": landmark " + std::to_string(k) + " lies " + std::to_string(d) +
+                       " from the surface (more than 5% of the landmarks' extent)");
+    s.landmark_points.push_back(h);
+    s.landmarks.push_back(unit(mix(h, s.map.points, f.faces)));
+  }
+  s.locator = std::make_unique<SurfaceLocator>(TriangleMesh{s.map.points, f.faces});
+  return s;
+}
+
+Vec3 transformed(const std::array<double, 12>& m, const Vec3& p) {
+  return {m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3], m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7],
+          m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + m[11]};
+}
+
+double bilinear(const Image& img, Vec2 px, int c) {
+  const double x = std::clamp(px.x, 0.0, double(img.width - 1)), y = std::clamp(px.y, 0.0, double(img.height - 1));
+  const int x0 = int(x), y0 = int(y), x1 = std::min(x0 + 1, img.width - 1), y1 = std::min(y0 + 1, img.height - 1);
+  const double fx = x - x0, fy = y - y0;
+  auto at = [&](int xx, int yy) { return double(img.pixels[(std::size_t(yy) * img.width + xx) * img.channels + c]); };
+  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+}
+
+Vec2 uv_at(const MeshPoint& h, const std::vector<CornerUVs>& uvs) {
+  const CornerUVs& c = uvs[std::size_t(h.tri)];
+  return h.bary[0] * c[0] + h.bary[1] * c[1] + h.bary[2] * c[2];
+}
+
+// The UV chart of each triangle: triangles joined across every edge whose two corners have
+// the same UVs in both.
+std::vector<int> uv_charts(const FaceScan& f) {
+  struct Side { int a, b; std::size_t tri; int k; };
+  std::vector<Side> sides;
+  sides.reserve(3 * f.faces.size());
+  for (std::size_t t = 0; t < f.faces.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = f.faces[t][k], b = f.faces[t][(k + 1) % 3];
+      sides.push_back({std::min(a, b), std::max(a, b), t, k});
+    }
+  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  UnionFind charts(f.faces.size());
+  auto uv_of = [&](std::size_t t, int v) {
+    for (int k = 0; k < 3; ++k)
+      if (f.faces[t][k] == v) return f.corner_uvs[t][std::size_t(k)];
+    return Vec2{};
+  };
+  for (std::size_t i = 0; i + 1 < sides.size(); ++i) {
+    const Side &x = sides[i], &y = sides[i + 1];
+    if (x.a != y.a || x.b != y.b) continue;
+    const Vec2 xa = uv_of(x.tri, x.a), xb = uv_of(x.tri, x.b), ya = uv_of(y.tri, y.a), yb = uv_of(y.tri, y.b);
+    if (distance(xa, ya) < 1e-9 && distance(xb, yb) < 1e-9) charts.join(int(x.tri), int(y.tri));
+  }
+  std::vector<int> out(f.faces.size());
+  for (std::size_t t = 0; t < f.faces.size(); ++t) out[t] = charts.find(int(t));
+  return out;
+}
+
+}  // namespace
+
+bool is_closed(const FaceScan& face) { return boundary_loops(face).empty(); }
+
+CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceScan* supermesh, const CompositeOptions& opt) {
+  const std::vector<double> w = checked_inputs(faces, opt);
+  const int n = int(faces.size());
+  for (int i = 0; i < n; ++i) {
+    check_scan(faces[i], "face " + std::to_string(i));
+    if (!is_closed(faces[i]))
+      throw InputError("face " + std::to_string(i) + " is open while the reference is closed: give all faces open, or all closed");
+    if (faces[i].landmarks.size() < 3) throw InputError("closed faces need at least 3 landmarks to align their spheres");
+  }
+  if (supermesh) {
+    check_scan(*supermesh, "supermesh");
+    if (!is_closed(*supermesh)) throw InputError("the supermesh is open while the faces are closed");
+  }
+  auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
+  // Every mesh on its sphere, side by side (the supermesh last when it is its own).
+  std::vector<OnSphere> spheres(std::size_t(n) + (supermesh ? 1 : 0));
+  parallel_for(spheres.size(), 1, [&](std::size_t i) {
+    spheres[i] = i < std::size_t(n) ? map_to_sphere(faces[i], "face " + std::to_string(i)) : map_to_sphere(*supermesh, "supermesh");
+  });
+  report(0.3);
+  const FaceScan& ref = faces[std::size_t(opt.reference)];
+  const FaceScan& S = supermesh ? *supermesh : ref;
+  const OnSphere& s_sphere = supermesh ? spheres.back() : spheres[std::size_t(opt.reference)];
+  if (S.landmarks.size() != ref.landmarks.size()) throw InputError("the supermesh has a different number of landmarks");
+
+  CompositeResult out;
+  out.faces = S.faces;
+  out.corner_uvs = S.corner_uvs;
+  const std::array<double, 12> to_ref = supermesh ? similarity(S.landmarks, ref.landmarks) : std::array<double, 12>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  for (const Vec3& p : S.vertices) out.supermesh_vertices.push_back(transformed(to_ref, p));
+  const std::size_t nv = S.vertices.size();
+  out.remeshed.assign(std::size_t(n), {});
+  out.aligned_landmarks.assign(std::size_t(n), {});
+  std::vector<std::vector<MeshPoint>> hits(static_cast<std::size_t>(n));
+  std::vector<SphereWarp> warps;
+  for (int i = 0; i < n; ++i) {
+    try {
+      warps.emplace_back(s_sphere.landmarks, spheres[std::size_t(i)].landmarks);
+    } catch (const InputError& e) {
+      throw InputError("face " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  parallel_for(std::size_t(n), 1, [&](std::size_t i) {
+    const FaceScan& f = faces[i];
+    const std::array<double, 12> sim = i == std::size_t(opt.reference) ? std::array<double, 12>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}
+                                                                       : similarity(f.landmarks, ref.landmarks);
+    hits[i].resize(nv);
+    out.remeshed[i].resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      hits[i][v] = spheres[i].locator->closest(warps[i](s_sphere.map.points[v]));
+      out.remeshed[i][v] = transformed(sim, mix(hits[i][v], f.vertices, f.faces));
+    }
+    for (const Vec3& p : f.landmarks) out.aligned_landmarks[i].push_back(transformed(sim, p));
+  });
+  out.vertices.assign(nv, Vec3{0, 0, 0});
+  for (int i = 0; i < n; ++i)
+    for (std::size_t v = 0; v < nv; ++v)
+      for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[std::size_t(i)] * out.remeshed[std::size_t(i)][v][c];
+  for (const MeshPoint& h : s_sphere.landmark_points) out.landmarks.push_back(mix(h, out.vertices, S.faces));
+  out.placed.assign(std::size_t(n), 1.0);
+  out.in_holes.assign(std::size_t(n), 0.0);
+  out.coverage.assign(nv, 1.0);
+  for (int i = 0; i < n; ++i) {
+    out.sphere_flipped.push_back(spheres[std::size_t(i)].map.flipped);
+    out.sphere_distortion.push_back(spheres[std::size_t(i)].map.worst_area_distortion);
+  }
+  report(0.6);
+  if (!opt.texture) return out;
+
+  // Textures in the supermesh's UV layout: each texel's point on each face. Inside one of
+  // the face's UV charts the face's UVs at the supermesh's corners interpolate linearly; a
+  // supermesh triangle whose corners land in different charts (across a seam) finds each of
+  // its texels on the face's sphere.
+  if (S.corner_uvs.size() != S.faces.size()) throw InputError((supermesh ? "the supermesh" : "the reference") + std::string(" has no UVs"));
+  const int W = opt.texture_width > 0 ? opt.texture_width : ref.image.width;
+  const int H = opt.texture_height > 0 ? opt.texture_height : ref.image.height;
+  const int C = std::min(ref.image.channels, 3);
+  if (W <= 0 || H <= 0 || C <= 0) throw InputError("face " + std::to_string(opt.reference) + " has no image");
+  out.warped_textures.assign(std::size_t(n), Image{});
+  parallel_for(std::size_t(n), 1, [&](std::size_t i) {
+    const FaceScan& f = faces[i];
+    if (f.image.width <= 0 || f.image.height <= 0) throw InputError("face " + std::to_string(i) + " has no image");
+    if (f.corner_uvs.size() != f.faces.size()) throw InputError("face " + std::to_string(i) + " has no UVs");
+    const Image img = to_channels(f.image, C);
+    const std::vector<int> chart = uv_charts(f);
+    std::vector<Vec2> corner_uv(nv);
+    for (std::size_t v = 0; v < nv; ++v) corner_uv[v] = uv_at(hits[i][v], f.corner_uvs);
+    Image tex{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
+    auto put = [&](int x, int y, Vec2 uv) {
+      const Vec2 px = uv_to_pixel(uv, img.width, img.height);
+      for (int c = 0; c < C; ++c) tex.pixels[(std::size_t(y) * W + x) * C + c] = std::uint8_t(std::lround(bilinear(img, px, c)));
+    };
+    for (std::size_t t = 0; t < S.faces.size(); ++t) {
+      const Tri& tri = S.faces[t];
+      const Vec2 a = corner_uv[std::size_t(tri[0])], b = corner_uv[std::size_t(tri[1])], c = corner_uv[std::size_t(tri[2])];
+      const int c0 = chart[std::size_t(hits[i][std::size_t(tri[0])].tri)];
+      const bool seam = chart[std::size_t(hits[i][std::size_t(tri[1])].tri)] != c0 || chart[std::size_t(hits[i][std::size_t(tri[2])].tri)] != c0;
+      auto texel = [&](int x, int y, double l0, double l1, double l2) {
+        if (!seam) return put(x, y, l0 * a + l1 * b + l2 * c);
+        const Vec3 &p0 = s_sphere.map.points[std::size_t(tri[0])], &p1 = s_sphere.map.points[std::size_t(tri[1])],
+                   &p2 = s_sphere.map.points[std::size_t(tri[2])];
+        const Vec3 q = unit({l0 * p0[0] + l1 * p1[0] + l2 * p2[0], l0 * p0[1] + l1 * p1[1] + l2 * p2[1], l0 * p0[2] + l1 * p1[2] + l2 * p2[2]});
+        put(x, y, uv_at(spheres[i].locator->closest(warps[i](q)), f.corner_uvs));
+      };
+      // UVs past [0, 1] repeat, as renderers sample them (a head's seam triangles often do).
+      const CornerUVs& suv = S.corner_uvs[t];
+      const int u0 = int(std::floor(std::min({suv[0].x, suv[1].x, suv[2].x}))), u1 = int(std::floor(std::max({suv[0].x, suv[1].x, suv[2].x})));
+      const int v0 = int(std::floor(std::min({suv[0].y, suv[1].y, suv[2].y}))), v1 = int(std::floor(std::max({suv[0].y, suv[1].y, suv[2].y})));
+      for (int ou = std::max(u0, -2); ou <= std::min(u1, 2); ++ou)
+        for (int ov = std::max(v0, -2); ov <= std::min(v1, 2); ++ov) {
+          const Vec2 shift{double(ou), double(ov)};
+          for_each_texel(CornerUVs{suv[0] - shift, suv[1] - shift, suv[2] - shift}, W, H, texel);
+        }
+    }
+    out.warped_textures[i] = std::move(tex);
+  });
+  std::vector<float> acc(std::size_t(W) * H * C, 0.0f);
+  for (int i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < acc.size(); ++k) acc[k] += float(w[std::size_t(i)]) * float(out.warped_textures[std::size_t(i)].pixels[k]);
+  out.texture = Image{W, H, C, std::vector<std::uint8_t>(acc.size())};
+  for (std::size_t k = 0; k < acc.size(); ++k) out.texture.pixels[k] = std::uint8_t(std::clamp(std::lrint(acc[k]), 0L, 255L));
+  report(1.0);
+  return out;
+}
+
+}  // namespace coremorph::detail

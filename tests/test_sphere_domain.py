@@ -1,0 +1,130 @@
+"""Closed meshes through the sphere domain: the sphere map, genus checks, and composites of
+whole heads (built-in closed heads, and CGAL's blobby from the shared data)."""
+
+import os
+
+import numpy as np
+import pytest
+
+from coremorph import _native, faces, primitives, synthetic
+
+MESHES = os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data", "meshes")
+
+
+def shared_mesh(name):
+    path = os.path.join(MESHES, name)
+    if not os.path.exists(path):
+        pytest.skip(f"shared test data not found: {path}")
+    return _native.read_mesh(path)
+
+
+def size_of(v):
+    return float(np.linalg.norm(np.ptp(v, axis=0)))
+
+
+@pytest.mark.parametrize("mesh", ["head", "blobby", "horned head"])
+def test_the_sphere_map_folds_nothing(mesh):
+    if mesh == "blobby":
+        v, f = shared_mesh("blobby.off")
+    elif mesh == "head":
+        h = synthetic.head(3)
+        v, f = h["vertices"], h["triangles"]
+    else:  # a thin horn, 6 cm long and about 1 cm wide: where conformal maps squeeze hardest
+        h = synthetic.head(3, moved=lambda p: p + np.exp(-((p - [0, 9.5, 2]) ** 2).sum(1) / 0.8)[:, None] * [0, 6.0, 0])
+        v, f = h["vertices"], h["triangles"]
+    m = _native.sphere_map((v, f))
+    assert np.allclose(np.linalg.norm(m["points"], axis=1), 1.0)
+    assert m["flipped"] == 0
+    assert np.isfinite(m["worst_area_distortion"]) and m["worst_area_distortion"] < 6
+    print(f"{mesh}: {len(v)} vertices, worst |ln area ratio| {m['worst_area_distortion']:.2f}, {m['iterations']} steps")
+
+
+def test_only_closed_genus_zero_meshes_have_a_sphere_map():
+    v, f = shared_mesh("eight.off")
+    with pytest.raises(ValueError, match="genus 2"):
+        _native.sphere_map((v, f))
+    torus = primitives.torus(1.0, 0.4)
+    with pytest.raises(ValueError, match="genus 1"):
+        _native.sphere_map(torus)
+    v, f = shared_mesh("head.off")  # open at the neck
+    with pytest.raises(ValueError, match="not closed"):
+        _native.sphere_map((v, f))
+    h = synthetic.head(0)
+    two = (np.vstack([h["vertices"], h["vertices"] + 30]), np.vstack([h["triangles"], h["triangles"] + len(h["vertices"])]))
+    with pytest.raises(ValueError, match="2 separate pieces"):
+        _native.sphere_map(two)
+
+
+def similar(h, scale, angle, shift):
+    c, s = np.cos(angle), np.sin(angle)
+    rot = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    move = lambda p: scale * np.asarray(p) @ rot.T + shift  # noqa: E731
+    return {**h, "vertices": move(h["vertices"]), "landmarks": {k: move(p) for k, p in h["landmarks"].items()}}
+
+
+def test_similar_closed_meshes_average_to_the_first():
+    h = synthetic.head(2, texture_size=128)
+    r = faces.composite([h, similar(h, 1.7, 0.6, [3, -2, 5]), similar(h, 0.5, -1.1, [0, 9, 0])])
+    assert r.sphere_flipped == [0, 0, 0]
+    assert np.abs(r.vertices - h["vertices"]).max() <= 1e-6 * size_of(h["vertices"])
+    # the texture, in the head's own layout, is the head's texture where its UVs reach
+    assert np.abs(r.texture.astype(int) - h["image"].astype(int))[8:-8].mean() < 1.0
+
+
+def mover(shift, centre, width=3.0):
+    return lambda v: v + np.exp(-((v - np.asarray(centre)) ** 2).sum(1) / (2 * width ** 2))[:, None] * np.asarray(shift)
+
+
+def test_heads_with_moved_features_put_the_landmarks_at_their_mean():
+    moves = [None, mover([0.8, 0, 0], [3.5, 2.5, 8]), mover([0, 0.9, 0.2], [0, -3.5, 8.5]), mover([-0.6, -0.5, 0.3], [0, 0, 10])]
+    heads = [synthetic.head(0, strength=0.0, moved=m, subdivisions=5) for m in moves]
+    r = faces.composite(heads, texture=False)
+    names = list(r.landmarks)
+    mean = r.aligned_landmarks.mean(axis=0)
+    iod = np.linalg.norm(mean[names.index("eye_r_outer")] - mean[names.index("eye_l_outer")])
+    err = np.linalg.norm(np.array([r.landmarks[n] for n in names]) - mean, axis=1) / iod
+    assert err.max() <= 0.01
+    # and each remeshed head lies on its input's surface (aligned to the reference's frame)
+    for i, head in enumerate(heads):
+        sim = _native.similarity(np.array(list(head["landmarks"].values())), r.aligned_landmarks[i])
+        moved = head["vertices"] @ sim[:, :3].T + sim[:, 3]
+        gap = np.linalg.norm(_native.closest_points((moved, head["triangles"]), r.remeshed[i]) - r.remeshed[i], axis=1)
+        assert gap.max() <= 1e-6 * size_of(moved)
+    assert np.all(r.coverage == 1) and np.all(r.placed == 1)
+
+
+def test_blobby_and_its_deformations_average_smoothly():
+    v, f = shared_mesh("blobby.off")
+    picks = [0, 300, 700, 1100, 1500, 1900]
+    names = [f"m{k}" for k in range(len(picks))]
+
+    def deformed(seed):
+        d = synthetic._bumps(v, np.random.default_rng(seed), 4, 0.03, 0.3)
+        w = v + d
+        return {"vertices": w, "triangles": f, "landmarks": {k: w[i] for k, i in zip(names, picks)}}
+
+    from coremorph.face_templates import FaceTemplate
+
+    template = FaceTemplate(tuple(names), (("m0", "m1"), ("m2", "m3"), ("m4", "m5")))
+    inputs = [deformed(s) for s in range(3)]
+    r = faces.composite(inputs, template=template, texture=False)
+    size = size_of(v)
+    aligned = []
+    for i, x in enumerate(inputs):
+        sim = _native.similarity(np.array([x["landmarks"][n] for n in names]), r.aligned_landmarks[i])
+        aligned.append(x["vertices"] @ sim[:, :3].T + sim[:, 3])
+        gap = np.linalg.norm(_native.closest_points((aligned[i], f), r.remeshed[i]) - r.remeshed[i], axis=1)
+        assert gap.max() <= 1e-9 * size  # every remeshed vertex lies on its input
+    # One connectivity, so the true average is known. The sphere correspondence slides where
+    # the map squeezes blobby's lobes; the composite's surface stays on the average's.
+    truth = np.mean(aligned, axis=0)
+    gap = np.linalg.norm(_native.closest_points((truth, f), r.vertices) - r.vertices, axis=1) / size
+    assert np.median(gap) <= 0.005 and gap.max() <= 0.05
+
+
+def test_closed_and_open_faces_do_not_mix_and_closed_ones_do_not_stream():
+    head, face = synthetic.head(0), synthetic.face(1)
+    with pytest.raises(ValueError, match="open while the reference is closed"):
+        faces.composite([head, face])
+    with pytest.raises(ValueError, match="does not stream"):
+        faces.composite([head, synthetic.head(1)], stream=True)
