@@ -61,6 +61,21 @@ def test_scans_with_holes_composite_in_blender_and_report_their_shares(capsys):
     assert "supermesh share filled in holes: Scan1" in capsys.readouterr().out
 
 
+def test_whole_heads_composite_through_the_sphere_domain_in_blender():
+    coll = bpy.context.scene.collection
+    objs = [face_objects.create_face_object(f"Head{k}", synthetic.head(k, subdivisions=3), coll) for k in range(3)]
+    select_faces(objs, objs[0])
+    assert bpy.ops.coremorph.composite() == {"FINISHED"}
+    comp = bpy.data.objects["Composite"]
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    expected = faces.composite([face_objects.face_data(o, depsgraph) for o in objs])
+    assert expected.sphere_flipped == [0, 0, 0]
+    np.testing.assert_allclose(evaluated_world_vertices(comp, 1), expected.vertices, atol=1e-5)
+    keys = comp.data.shape_keys.key_blocks
+    keys["face: Head2"].value = 1.0
+    np.testing.assert_allclose(evaluated_world_vertices(comp, 1), expected.remeshed[2], atol=1e-5)
+
+
 def test_inputs_from_blender_match_the_plain_python_data():
     objs, data = face_objects_in_scene(1)
     d = face_objects.face_data(objs[0], bpy.context.evaluated_depsgraph_get())
