@@ -6,7 +6,8 @@
                                 next to flubber (npm) on the same pairs when node has it
     scripts/bench.py grow3d     two ~100,000-triangle meshes: morph_meshes vs CGAL's Booleans,
                                 and the time to write the result into Blender
-    scripts/bench.py composite  15 faces of ~36k vertices with 2048² textures
+    scripts/bench.py composite  15 faces of ~36k vertices with 2048² textures, whole and with holes
+    scripts/bench.py heads      a pair of closed 50k-vertex heads through the sphere domain
     scripts/bench.py facespace  one frame of a 45k-vertex Composite with face, PC and region keys
     scripts/bench.py photos     15 photographs at 1024² with the 68-point template
     scripts/bench.py stream     streamed composites of 100, 300 and 1,000 faces (~45k vertices,
@@ -155,6 +156,23 @@ def bench_composite(repeat):
     print(f"plain per-pixel average of the 15 images (numpy): {t_avg * 1e3:.0f} ms")
 
 
+def bench_heads(repeat):
+    from coremorph import face_composite, primitives, synthetic
+
+    sphere = primitives.uv_sphere(1.0, rings=160, segments=320)
+    pair = [synthetic.head(seed, sphere=sphere, texture_size=1024) for seed in range(2)]
+    print(f"heads: a pair of closed heads of {len(pair[0]['vertices'])} vertices, {len(pair[0]['triangles'])} triangles, "
+          f"1024x1024 textures, best of {repeat}")
+    t_map = best_of(lambda: coremorph._native.sphere_map((pair[0]["vertices"], pair[0]["triangles"])), repeat)
+    t_mesh = best_of(lambda: face_composite.composite(pair, texture=False), repeat)
+    t_all = best_of(lambda: face_composite.composite(pair), repeat)
+    r = face_composite.composite(pair)
+    print(f"sphere map of one head: {t_map * 1e3:.0f} ms; flipped {r.sphere_flipped}, "
+          f"worst |ln area ratio| {max(r.sphere_distortion):.2f}")
+    print(f"composite through the sphere domain: mesh {t_mesh * 1e3:.0f} ms, mesh and texture {t_all * 1e3:.0f} ms "
+          f"(target < 3 s)")
+
+
 def bench_photos(repeat):
     from coremorph import photo_composite, synthetic
 
@@ -277,7 +295,7 @@ print(time.perf_counter() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrs
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    benches = {"grow2d": bench_grow2d, "fronts": bench_fronts, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite,
+    benches = {"grow2d": bench_grow2d, "fronts": bench_fronts, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite, "heads": bench_heads,
                "facespace": bench_facespace, "photos": bench_photos, "stream": bench_stream}
     parser.add_argument("bench", choices=list(benches))
     parser.add_argument("--repeat", type=int, default=5)

@@ -246,14 +246,16 @@ _HEAD_LANDMARKS = {
 }
 
 
-def head(seed: int, subdivisions: int = 4, strength: float = 1.0, texture_size: int = 256, moved=None) -> dict:
+def head(seed: int, subdivisions: int = 4, strength: float = 1.0, texture_size: int = 256, moved=None,
+         sphere=None) -> dict:
     """A closed genus-0 head (cm): an egg-shaped skull with a nose, brows, eye sockets and a
     chin, smooth random feature changes per seed, equirectangular UVs (a seam at the back,
     UVs per corner) and a texture showing its features. Its landmarks (default template) are
     vertices. moved: an optional function (V,3) → (V,3) applied to the surface last (a known
-    smooth displacement), which the landmarks follow."""
+    smooth displacement), which the landmarks follow. sphere: (unit vectors (V,3), triangles)
+    to shape instead of an icosphere of `subdivisions`."""
     rng = np.random.default_rng(seed)
-    d, f = icosphere(subdivisions)
+    d, f = icosphere(subdivisions) if sphere is None else (np.asarray(sphere[0], float), np.asarray(sphere[1], np.int64))
     x, y, z = d.T
 
     def bump(cx, cy, width, height):
