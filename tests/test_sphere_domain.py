@@ -128,3 +128,50 @@ def test_closed_and_open_faces_do_not_mix_and_closed_ones_do_not_stream():
         faces.composite([head, face])
     with pytest.raises(ValueError, match="does not stream"):
         faces.composite([head, synthetic.head(1)], stream=True)
+
+
+def hausdorff(vertices, triangles, other_vertices, other_triangles):
+    """Symmetric, over the vertices of each side, as a share of the other's diagonal."""
+    d1 = np.linalg.norm(_native.closest_points((other_vertices, other_triangles), vertices) - vertices, axis=1).max()
+    d2 = np.linalg.norm(_native.closest_points((vertices, triangles), other_vertices) - other_vertices, axis=1).max()
+    return max(d1, d2) / size_of(other_vertices)
+
+
+@pytest.mark.parametrize("landmarks", [None, False])
+def test_a_correspondence_morph_of_two_heads_ends_on_each(landmarks):
+    import coremorph
+
+    a = synthetic.head(0, subdivisions=4)
+    b = synthetic.head(5, subdivisions=5, strength=2.0)  # other features, four times the vertices
+    if landmarks is False:  # and turned and moved: the principal axes must find it
+        c, s = np.cos(1.2), np.sin(1.2)
+        b = {**b, "vertices": b["vertices"] @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]).T + [5, 0, 0]}
+    m = coremorph.morph_similar(a, b, landmarks=landmarks)
+    assert m.by_landmarks == (landmarks is None) and m.flipped == 0
+    assert np.array_equal(m.at(0.0), a["vertices"])  # key 0 is A exactly
+    assert hausdorff(m.vertices, m.triangles, b["vertices"], b["triangles"]) <= (0.005 if landmarks is None else 0.008)
+    assert _native.self_intersecting_pairs((m.at(0.5), m.triangles)) == 0
+
+
+def test_blobby_morphs_onto_a_deformed_and_remeshed_copy():
+    import coremorph
+
+    v, f = shared_mesh("blobby.off")
+    w = v + synthetic._bumps(v, np.random.default_rng(4), 4, 0.03, 0.3)
+    m = coremorph.morph_similar((v, f), (w, f), landmarks=False)
+    assert m.flipped == 0
+    # 0.57 %: the correspondence slides where the map squeezes blobby's lobes (see README)
+    assert hausdorff(m.vertices, m.triangles, w, f) <= 0.01
+    assert _native.self_intersecting_pairs((m.at(0.5), f)) == 0
+
+
+def test_correspondence_morph_inputs_are_checked():
+    import coremorph
+
+    h = synthetic.head(0, subdivisions=2)
+    with pytest.raises(ValueError, match="genus 1"):
+        coremorph.morph_similar(h, primitives.torus(8.0, 3.0), landmarks=False)
+    with pytest.raises(ValueError, match="3 on A but 2 on B"):
+        coremorph.morph_similar(h, h, landmarks=(np.zeros((3, 3)), np.zeros((2, 3))))
+    with pytest.raises(ValueError, match="share 0 landmark names"):
+        coremorph.morph_similar(h, {**h, "landmarks": {"x": (0, 0, 0)}})

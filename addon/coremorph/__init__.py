@@ -20,6 +20,7 @@ import sys as _sys  # noqa: E402
 
 from .morph import MeshMorph, MeshPiece, PolygonMorph, VertexPaths, morph_meshes, morph_polygons, read_mesh  # noqa: E402
 from .face_composite import CompositeResult, composite  # noqa: E402
+from .correspondence import SimilarMorph, morph_similar  # noqa: E402
 from .face_templates import DEFAULT_TEMPLATE, IBUG68_TEMPLATE, FaceTemplate  # noqa: E402
 from .jobs import Cancelled, NativeJob  # noqa: E402
 from . import face_composite, face_space, morph  # noqa: E402
@@ -30,7 +31,8 @@ for _old, _module in (("api", morph), ("faces", face_composite), ("facespace", f
     _sys.modules[f"{__name__}.{_old}"] = _module
 
 __all__ = ["Cancelled", "CompositeResult", "DEFAULT_TEMPLATE", "FaceTemplate", "IBUG68_TEMPLATE", "MeshMorph", "MeshPiece", "NativeJob", "PolygonMorph",
-           "VertexPaths", "composite", "morph_meshes", "morph_polygons", "read_mesh", "register", "unregister"]
+           "SimilarMorph", "VertexPaths", "composite", "morph_meshes", "morph_polygons", "morph_similar", "read_mesh", "register",
+           "unregister"]
 
 
 def register():

@@ -131,6 +131,28 @@ void bind_mesh_morph(py::module_& m) {
   }, py::arg("mesh"), py::arg("what") = "mesh",
      "Conformal map of a closed genus-0 mesh onto the unit sphere: {points (V,3), flipped, worst_area_distortion, iterations}.");
 
+  m.def("remesh_similar", [](const py::tuple& a, const py::tuple& b, const DoubleArray& landmarks_a,
+                             const DoubleArray& landmarks_b, const std::string& name_a, const std::string& name_b) {
+    TriangleMesh ma = to_mesh(a, name_a), mb = to_mesh(b, name_b);
+    auto marks = [](const DoubleArray& l, const std::string& what) {
+      return l.size() == 0 ? std::vector<Vec3>{} : to_vec3(l, what);
+    };
+    std::vector<Vec3> la = marks(landmarks_a, name_a + " landmarks"), lb = marks(landmarks_b, name_b + " landmarks");
+    SimilarRemesh r;
+    {
+      py::gil_scoped_release release;
+      r = remesh_similar(ma, mb, la, lb, name_a, name_b);
+    }
+    py::dict out;
+    out["vertices"] = from_vec3(r.vertices);
+    out["by_landmarks"] = r.by_landmarks;
+    out["flipped"] = r.flipped;
+    out["distortion"] = r.distortion;
+    return out;
+  }, py::arg("a"), py::arg("b"), py::arg("landmarks_a"), py::arg("landmarks_b"), py::arg("name_a") = "A",
+     py::arg("name_b") = "B",
+     "B remeshed onto A's connectivity through the sphere domain: {vertices (V_A,3), by_landmarks, flipped, distortion}.");
+
   py::module_ hooks = m.attr("testing");
   hooks.def("boolean_operations_seconds", [](const py::tuple& a, const py::tuple& b) {
     TriangleMesh ma = to_mesh(a, "source"), mb = to_mesh(b, "target");

@@ -13,6 +13,7 @@
 #include "detail/face_inputs.hpp"
 #include "detail/mesh_cgal.hpp"
 #include "detail/parallel.hpp"
+#include "detail/principal_axes.hpp"
 #include "detail/scan_holes.hpp"
 #include "detail/union_find.hpp"
 
@@ -239,3 +240,78 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
 }
 
 }  // namespace coremorph::detail
+
+namespace coremorph {
+
+SimilarRemesh remesh_similar(const TriangleMesh& A, const TriangleMesh& B, const std::vector<Vec3>& landmarks_a,
+                             const std::vector<Vec3>& landmarks_b, const std::string& name_a, const std::string& name_b) {
+  using namespace detail;
+  if (landmarks_a.size() != landmarks_b.size())
+    throw InputError("landmarks: " + std::to_string(landmarks_a.size()) + " on " + name_a + " but " +
+                     std::to_string(landmarks_b.size()) + " on " + name_b);
+  const bool by_landmarks = !landmarks_a.empty();
+  if (by_landmarks && landmarks_a.size() < 3) throw InputError("at least 3 landmarks are needed to align the meshes");
+  const FaceScan a{A.vertices, A.faces, {}, Image{}, landmarks_a}, b{B.vertices, B.faces, {}, Image{}, landmarks_b};
+  check_scan(a, name_a);
+  check_scan(b, name_b);
+  std::vector<OnSphere> spheres(2);
+  parallel_for(2, 1, [&](std::size_t i) { spheres[i] = map_to_sphere(i == 0 ? a : b, i == 0 ? name_a : name_b); });
+  SimilarRemesh out;
+  out.by_landmarks = by_landmarks;
+  out.flipped = spheres[0].map.flipped + spheres[1].map.flipped;
+  out.distortion = std::max(spheres[0].map.worst_area_distortion, spheres[1].map.worst_area_distortion);
+  std::unique_ptr<SphereWarp> warp;
+  if (by_landmarks) {
+    warp = std::make_unique<SphereWarp>(spheres[0].landmarks, spheres[1].landmarks);
+  } else {
+    // A placed onto B by their principal axes, scaled by their spread; of the four proper sign
+    // choices, the one whose vertices lie nearest B's surface.
+    const PrincipalAxes pa = principal_axes(A.vertices), pb = principal_axes(B.vertices);
+    // The axes' variances are scatter sums: per vertex, as the meshes' vertex counts differ.
+    const double spread_a = pa.variances.sum() / double(A.vertices.size()), spread_b = pb.variances.sum() / double(B.vertices.size());
+    const double scale = std::sqrt(spread_b / std::max(spread_a, 1e-300));
+    const SurfaceLocator on_b(B);
+    // Points of A spread over it (farthest-point sampling on its sphere) stand in for
+    // landmarks: each pairs with its nearest point of B, and the warp takes them exactly.
+    std::vector<std::size_t> samples{0};
+    std::vector<double> gap(A.vertices.size(), 1e300);
+    while (samples.size() < std::min<std::size_t>(24, A.vertices.size())) {
+      const Vec3& last = spheres[0].map.points[samples.back()];
+      std::size_t far = 0;
+      for (std::size_t v = 0; v < A.vertices.size(); ++v) {
+        gap[v] = std::min(gap[v], distance(spheres[0].map.points[v], last));
+        if (gap[v] > gap[far]) far = v;
+      }
+      samples.push_back(far);
+    }
+    double best = 1e300;
+    std::vector<Vec3> best_from, best_to;
+    for (int signs = 0; signs < 4; ++signs) {
+      Eigen::Vector3d flip(signs & 1 ? -1 : 1, signs & 2 ? -1 : 1, 1);
+      Eigen::Matrix3d R = pb.axes * flip.asDiagonal() * pa.axes.transpose();
+      if (R.determinant() < 0) {
+        flip(2) = -1;
+        R = pb.axes * flip.asDiagonal() * pa.axes.transpose();
+      }
+      double total = 0;
+      std::vector<Vec3> from, to;
+      for (std::size_t v : samples) {
+        const Eigen::Vector3d p = pb.centroid + scale * R * (Eigen::Vector3d(A.vertices[v][0], A.vertices[v][1], A.vertices[v][2]) - pa.centroid);
+        const MeshPoint h = on_b.closest({p.x(), p.y(), p.z()});
+        const Vec3 q = mix(h, B.vertices, B.faces);
+        total += std::hypot(q[0] - p.x(), q[1] - p.y(), q[2] - p.z());
+        from.push_back(spheres[0].map.points[v]);
+        to.push_back(unit(mix(h, spheres[1].map.points, B.faces)));
+      }
+      if (total < best) best = total, best_from = std::move(from), best_to = std::move(to);
+    }
+    warp = std::make_unique<SphereWarp>(best_from, best_to);
+  }
+  out.vertices.resize(A.vertices.size());
+  parallel_for(A.vertices.size(), 1024, [&](std::size_t v) {
+    out.vertices[v] = mix(spheres[1].locator->closest((*warp)(spheres[0].map.points[v])), B.vertices, B.faces);
+  });
+  return out;
+}
+
+}  // namespace coremorph

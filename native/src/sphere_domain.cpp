@@ -253,7 +253,7 @@ std::vector<MeshPoint> locate_on_sphere(const std::vector<Vec3>& mapped, const s
   return detail::closest_on_triangles(TriangleMesh{mapped, faces}, queries);
 }
 
-SphereWarp::SphereWarp(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
+SphereWarp::SphereWarp(const std::vector<Vec3>& from, const std::vector<Vec3>& to, bool exact) {
   if (from.size() != to.size() || from.size() < 3)
     throw InputError("a sphere warp needs the same number (at least 3) of points on both sides");
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
@@ -266,6 +266,7 @@ SphereWarp::SphereWarp(const std::vector<Vec3>& from, const std::vector<Vec3>& t
   const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) R_[std::size_t(r * 3 + c)] = R(r, c);
+  if (!exact) return;  // no displacement: the rotation alone
   const std::size_t k = from.size();
   std::vector<V3> c(k);
   for (std::size_t i = 0; i < k; ++i) c[i] = R * ev(from[i]).normalized();

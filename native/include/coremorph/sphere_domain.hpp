@@ -38,7 +38,8 @@ std::vector<MeshPoint> locate_on_sphere(const std::vector<Vec3>& mapped, const s
 /// same number (≥ 3) of points, not all on one great circle.
 class SphereWarp {
  public:
-  SphereWarp(const std::vector<Vec3>& from, const std::vector<Vec3>& to);
+  /// exact = false: the best rotation alone (for many approximate pairs).
+  SphereWarp(const std::vector<Vec3>& from, const std::vector<Vec3>& to, bool exact = true);
   Vec3 operator()(const Vec3& x) const;
 
  private:
@@ -46,5 +47,23 @@ class SphereWarp {
   std::vector<Vec3> centres_, weights_;
   double width_ = 1;
 };
+
+/// B in A's connectivity, for a correspondence morph of two similar closed genus-0 meshes.
+struct SimilarRemesh {
+  std::vector<Vec3> vertices;  ///< one per vertex of A, on B's surface, in B's coordinates
+  bool by_landmarks = false;   ///< false: the spheres were aligned by principal axes
+  int flipped = 0;             ///< triangles folded by the two sphere maps together
+  double distortion = 0;       ///< the worse of the two maps' worst |ln area ratio|
+};
+
+/// Maps A and B onto the sphere (sphere_map), aligns the spheres, and locates every vertex
+/// of A on B there. With landmarks (the same number, ≥ 3, on each), they are matched exactly
+/// (SphereWarp); without (both empty), B is first aligned to A in space by the principal axes
+/// (the sign choice that puts A's vertices nearest B's surface), and the spheres by the best
+/// rotation of points of A to their nearest points of B. Throws InputError as sphere_map
+/// does (naming the mesh by name_a or name_b), and for unequal or too few landmarks.
+SimilarRemesh remesh_similar(const TriangleMesh& A, const TriangleMesh& B, const std::vector<Vec3>& landmarks_a,
+                             const std::vector<Vec3>& landmarks_b, const std::string& name_a = "A",
+                             const std::string& name_b = "B");
 
 }  // namespace coremorph
