@@ -76,6 +76,51 @@ def test_whole_heads_composite_through_the_sphere_domain_in_blender():
     np.testing.assert_allclose(evaluated_world_vertices(comp, 1), expected.remeshed[2], atol=1e-5)
 
 
+def test_a_correspondence_morph_keeps_the_base_and_ends_on_each_target():
+    from coremorph import _native
+
+    coll = bpy.context.scene.collection
+    base = face_objects.create_face_object("HeadA", synthetic.head(0, subdivisions=4), coll)
+    targets = [face_objects.create_face_object(f"Head{k}", synthetic.head(k, subdivisions=5, strength=2.0), coll) for k in (5, 6)]
+    select_faces([base] + targets, base)
+    assert bpy.ops.coremorph.morph_similar() == {"FINISHED"}
+    obj = bpy.data.objects["HeadA morph"]
+    keys = obj.data.shape_keys.key_blocks
+    assert [k.name for k in keys] == ["Basis", "morph: Head5", "morph: Head6"]
+    np.testing.assert_array_equal(evaluated_world_vertices(obj, 1), evaluated_world_vertices(base, 1))  # key 0: A
+    # A's UVs and material are kept
+    uv_a, uv_m = np.empty(len(base.data.loops) * 2), np.empty(len(obj.data.loops) * 2)
+    base.data.uv_layers.active.data.foreach_get("uv", uv_a)
+    obj.data.uv_layers.active.data.foreach_get("uv", uv_m)
+    np.testing.assert_array_equal(uv_a, uv_m)
+    assert obj.active_material == base.active_material
+    base.data.calc_loop_triangles()
+    tri = np.array([list(t.vertices) for t in base.data.loop_triangles])
+    for target, name in zip(targets, ("morph: Head5", "morph: Head6")):
+        keys[name].value = 1.0
+        got = evaluated_world_vertices(obj, 1)
+        b = np.array([v.co for v in target.data.vertices])
+        bt = np.array([list(t.vertices) for t in target.data.polygons])
+        size = float(np.linalg.norm(np.ptp(b, axis=0)))
+        d1 = np.linalg.norm(_native.closest_points((b, bt), got) - got, axis=1).max()
+        d2 = np.linalg.norm(_native.closest_points((got, tri), b) - b, axis=1).max()
+        assert max(d1, d2) <= 0.005 * size  # key 1 is B (Hausdorff)
+        keys[name].value = 0.5
+        assert _native.self_intersecting_pairs((evaluated_world_vertices(obj, 1), tri)) == 0
+        keys[name].value = 0.0
+
+
+def test_a_correspondence_morph_of_an_open_mesh_is_refused_and_changes_nothing():
+    coll = bpy.context.scene.collection
+    base = face_objects.create_face_object("HeadA", synthetic.head(0, subdivisions=3), coll)
+    face = face_objects.create_face_object("Face", synthetic.face(1), coll)
+    select_faces([base, face], base)
+    before = file_digest()
+    with pytest.raises(RuntimeError, match="Face is not closed"):
+        bpy.ops.coremorph.morph_similar()
+    assert file_digest() == before
+
+
 def test_inputs_from_blender_match_the_plain_python_data():
     objs, data = face_objects_in_scene(1)
     d = face_objects.face_data(objs[0], bpy.context.evaluated_depsgraph_get())

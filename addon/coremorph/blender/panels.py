@@ -72,6 +72,7 @@ class COREMORPH_PT_faces(SidebarPanel, bpy.types.Panel):
         col.label(text="Active face = reference")
         col.operator("coremorph.composite", icon="USER")
         col.operator("coremorph.composite_photos", icon="IMAGE_DATA")
+        col.operator("coremorph.morph_similar", icon="SHAPEKEY_DATA")
         obj = getattr(context, "active_object", None)
         key = obj.data.shape_keys if obj is not None and obj.type == "MESH" else None
         if key is None or "coremorph_faces" not in obj:

@@ -2,9 +2,9 @@
 
 import bpy
 
-from . import compat, operators_faces, operators_grow, operators_photos, panels, properties
+from . import compat, operators_faces, operators_grow, operators_photos, operators_similar, panels, properties
 
-MODULES = (properties, operators_grow, operators_faces, operators_photos, panels)
+MODULES = (properties, operators_grow, operators_faces, operators_photos, operators_similar, panels)
 
 
 def register():
