@@ -20,12 +20,7 @@ from coremorph.blender import face_objects  # noqa: E402
 
 def composite_of(scene, data, prefix):
     objs = [face_objects.create_face_object(f"{prefix}{k}", d, scene.collection) for k, d in enumerate(data)]
-    for o in bpy.context.view_layer.objects:
-        o.select_set(o in objs)
-    bpy.context.view_layer.objects.active = objs[0]
-    if bpy.ops.coremorph.composite(face_space=False) != {"FINISHED"}:
-        raise SystemExit("face composite failed")
-    return objs, bpy.context.view_layer.objects.active
+    return objs, render_sheet.run_operator(objs, objs[0], bpy.ops.coremorph.composite, face_space=False)
 
 
 def main():

@@ -57,12 +57,20 @@ def emission_material(name, rgb):
     return mat
 
 
+_registered = False
+
+
 def fresh_scene(frame_start=1, frame_end=48):
-    """An empty file with the add-on registered and the given frame range."""
+    """An empty file with the add-on registered and the given frame range (again and again
+    within one script)."""
     import coremorph
 
+    global _registered
+    if _registered:
+        coremorph.unregister()
     bpy.ops.wm.read_homefile(use_empty=True)
     coremorph.register()
+    _registered = True
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = frame_start, frame_end
     return scene
@@ -88,6 +96,17 @@ def top_camera(scene, center, ortho_scale, height=10.0):
     scene.collection.objects.link(cam)
     scene.camera = cam
     return cam
+
+
+def run_operator(objects, active, operator, **options):
+    """Selects `objects` with `active` active, runs the operator, and returns the object it
+    leaves active (what it made); exits when it fails."""
+    for o in bpy.context.view_layer.objects:
+        o.select_set(o in objects)
+    bpy.context.view_layer.objects.active = active
+    if operator(**options) != {"FINISHED"}:
+        raise SystemExit(f"{operator.idname()} failed")
+    return bpy.context.view_layer.objects.active
 
 
 def face_portrait_setup(scene):
