@@ -175,3 +175,24 @@ def test_correspondence_morph_inputs_are_checked():
         coremorph.morph_similar(h, h, landmarks=(np.zeros((3, 3)), np.zeros((2, 3))))
     with pytest.raises(ValueError, match="share 0 landmark names"):
         coremorph.morph_similar(h, {**h, "landmarks": {"x": (0, 0, 0)}})
+
+
+def test_the_cli_averages_closed_heads(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    from coremorph.io.face_files import write_face_file
+
+    paths = []
+    for k in range(3):
+        paths.append(str(tmp_path / f"head{k}.obj"))
+        write_face_file(paths[-1], synthetic.head(k, subdivisions=3))
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ, PYTHONPATH=os.path.join(root, "addon"))
+    r = subprocess.run([sys.executable, "-m", "coremorph", "composite", *paths, "--out", str(tmp_path / "out")],
+                       capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    report = json.loads((tmp_path / "out" / "composite.report.json").read_text())
+    assert [f["sphere_flipped"] for f in report["faces"]] == [0, 0, 0]
+    assert (tmp_path / "out" / "composite.png").is_file()

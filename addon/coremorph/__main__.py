@@ -183,9 +183,10 @@ def _composite(args) -> int:
     with open(os.path.join(args.out, "composite.landmarks.json"), "w", encoding="utf-8") as fh:
         json.dump({"landmarks": {k: [float(x) for x in v] for k, v in result.landmarks.items()}}, fh, indent=1)
     with open(os.path.join(args.out, "composite.report.json"), "w", encoding="utf-8") as fh:
-        json.dump({"faces": [{"name": n, "placed": float(p), "in_holes": float(h)}
-                             for n, p, h in zip(result.names, result.placed, result.in_holes)],
-                   "uncovered_vertices": int(np.count_nonzero(result.coverage == 0))}, fh, indent=1)
+        faces = [{"name": n, "placed": float(p), "in_holes": float(h)} for n, p, h in zip(result.names, result.placed, result.in_holes)]
+        for face, flipped, distortion in zip(faces, result.sphere_flipped, result.sphere_distortion):  # closed inputs
+            face.update(sphere_flipped=int(flipped), sphere_distortion=float(distortion))
+        json.dump({"faces": faces, "uncovered_vertices": int(np.count_nonzero(result.coverage == 0))}, fh, indent=1)
     print(f"{args.out}: composite of {len(result.names)} faces, {len(result.vertices)} vertices, "
           f"texture {result.texture.shape[1]}x{result.texture.shape[0]}", file=sys.stderr)
     holed = [f"{n} {100 * h:.1f}%" for n, h in zip(result.names, result.in_holes) if h > 0]
