@@ -63,6 +63,8 @@ OnSphere map_to_sphere(const FaceScan& f, const std::string& which) {
   return s;
 }
 
+constexpr std::array<double, 12> kIdentity{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};  // [I | 0]
+
 Vec3 transformed(const std::array<double, 12>& m, const Vec3& p) {
   return {m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3], m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7],
           m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + m[11]};
@@ -142,7 +144,7 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
   CompositeResult out;
   out.faces = S.faces;
   out.corner_uvs = S.corner_uvs;
-  const std::array<double, 12> to_ref = supermesh ? similarity(S.landmarks, ref.landmarks) : std::array<double, 12>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+  const std::array<double, 12> to_ref = supermesh ? similarity(S.landmarks, ref.landmarks) : kIdentity;
   for (const Vec3& p : S.vertices) out.supermesh_vertices.push_back(transformed(to_ref, p));
   const std::size_t nv = S.vertices.size();
   out.remeshed.assign(std::size_t(n), {});
@@ -158,8 +160,7 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
   }
   parallel_for(std::size_t(n), 1, [&](std::size_t i) {
     const FaceScan& f = faces[i];
-    const std::array<double, 12> sim = i == std::size_t(opt.reference) ? std::array<double, 12>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}
-                                                                       : similarity(f.landmarks, ref.landmarks);
+    const std::array<double, 12> sim = i == std::size_t(opt.reference) ? kIdentity : similarity(f.landmarks, ref.landmarks);
     hits[i].resize(nv);
     out.remeshed[i].resize(nv);
     for (std::size_t v = 0; v < nv; ++v) {

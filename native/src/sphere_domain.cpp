@@ -194,7 +194,7 @@ SphereMap sphere_map(const TriangleMesh& mesh, const std::string& which) {
     m = vertex_areas(x, mesh.faces);
     Eigen::SparseMatrix<double> A = delta * L;
     for (std::size_t v = 0; v < n; ++v) A.coeffRef(Eigen::Index(v), Eigen::Index(v)) += m(Eigen::Index(v));
-    for (std::size_t v = 0; v < n; ++v) B.row(Eigen::Index(v)) = m(Eigen::Index(v)) * x[v].transpose();
+    for (std::size_t v = 0; v < n; ++v) B.row(Eigen::Index(v)) = m(Eigen::Index(v)) * x[v].transpose(), X.row(Eigen::Index(v)) = x[v].transpose();
     // Only the masses change between steps: the first step's factor preconditions conjugate
     // gradients for the others (a few iterations each), and is refactored if they stall.
     if (it == 0 || !preconditioned_solve(A, solver, B, X)) {
