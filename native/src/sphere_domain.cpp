@@ -76,7 +76,7 @@ bool preconditioned_solve(const Eigen::SparseMatrix<double>& A, const Eigen::Sim
                           const Eigen::MatrixXd& B, Eigen::MatrixXd& X) {
   for (Eigen::Index c = 0; c < B.cols(); ++c) {
     Eigen::VectorXd x = X.col(c), r = B.col(c) - A * x;
-    const double target = 1e-10 * B.col(c).norm();
+    const double target = 1e-7 * B.col(c).norm();  // a flow step need not be exact: the next one corrects
     Eigen::VectorXd z = P.solve(r), p = z;
     double rz = r.dot(z);
     bool done = r.norm() <= target;
