@@ -8,14 +8,8 @@ import pytest
 
 from coremorph import _native, faces, primitives, synthetic
 
-MESHES = os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data", "meshes")
-
-
-def shared_mesh(name):
-    path = os.path.join(MESHES, name)
-    if not os.path.exists(path):
-        pytest.skip(f"shared test data not found: {path}")
-    return _native.read_mesh(path)
+def shared_mesh(data_dir, name):
+    return _native.read_mesh(os.path.join(data_dir, "meshes", name))
 
 
 def size_of(v):
@@ -23,9 +17,9 @@ def size_of(v):
 
 
 @pytest.mark.parametrize("mesh", ["head", "blobby", "horned head"])
-def test_the_sphere_map_folds_nothing(mesh):
+def test_the_sphere_map_folds_nothing(mesh, shared_data):
     if mesh == "blobby":
-        v, f = shared_mesh("blobby.off")
+        v, f = shared_mesh(shared_data, "blobby.off")
     elif mesh == "head":
         h = synthetic.head(3)
         v, f = h["vertices"], h["triangles"]
@@ -39,14 +33,14 @@ def test_the_sphere_map_folds_nothing(mesh):
     print(f"{mesh}: {len(v)} vertices, worst |ln area ratio| {m['worst_area_distortion']:.2f}, {m['iterations']} steps")
 
 
-def test_only_closed_genus_zero_meshes_have_a_sphere_map():
-    v, f = shared_mesh("eight.off")
+def test_only_closed_genus_zero_meshes_have_a_sphere_map(shared_data):
+    v, f = shared_mesh(shared_data, "eight.off")
     with pytest.raises(ValueError, match="genus 2"):
         _native.sphere_map((v, f))
     torus = primitives.torus(1.0, 0.4)
     with pytest.raises(ValueError, match="genus 1"):
         _native.sphere_map(torus)
-    v, f = shared_mesh("head.off")  # open at the neck
+    v, f = shared_mesh(shared_data, "head.off")  # open at the neck
     with pytest.raises(ValueError, match="not closed"):
         _native.sphere_map((v, f))
     h = synthetic.head(0)
@@ -93,8 +87,8 @@ def test_heads_with_moved_features_put_the_landmarks_at_their_mean():
     assert np.all(r.coverage == 1) and np.all(r.placed == 1)
 
 
-def test_blobby_and_its_deformations_average_smoothly():
-    v, f = shared_mesh("blobby.off")
+def test_blobby_and_its_deformations_average_smoothly(shared_data):
+    v, f = shared_mesh(shared_data, "blobby.off")
     picks = [0, 300, 700, 1100, 1500, 1900]
     names = [f"m{k}" for k in range(len(picks))]
 
@@ -153,10 +147,10 @@ def test_a_correspondence_morph_of_two_heads_ends_on_each(landmarks):
     assert _native.self_intersecting_pairs((m.at(0.5), m.triangles)) == 0
 
 
-def test_blobby_morphs_onto_a_deformed_and_remeshed_copy():
+def test_blobby_morphs_onto_a_deformed_copy(shared_data):
     import coremorph
 
-    v, f = shared_mesh("blobby.off")
+    v, f = shared_mesh(shared_data, "blobby.off")
     w = v + synthetic._bumps(v, np.random.default_rng(4), 4, 0.03, 0.3)
     m = coremorph.morph_similar((v, f), (w, f), landmarks=False)
     assert m.flipped == 0

@@ -15,18 +15,11 @@
 #include "detail/parallel.hpp"
 #include "detail/principal_axes.hpp"
 #include "detail/scan_holes.hpp"
+#include "detail/supermesh_remesh.hpp"
 #include "detail/union_find.hpp"
 
 namespace coremorph::detail {
 namespace {
-
-Vec3 mix(const MeshPoint& h, const std::vector<Vec3>& v, const std::vector<Tri>& faces) {
-  const Tri& t = faces[std::size_t(h.tri)];
-  Vec3 p{0, 0, 0};
-  for (int k = 0; k < 3; ++k)
-    for (int c = 0; c < 3; ++c) p[c] += h.bary[std::size_t(k)] * v[std::size_t(t[k])][c];
-  return p;
-}
 
 Vec3 unit(Vec3 p) {
   const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
@@ -53,11 +46,11 @@ OnSphere map_to_sphere(const FaceScan& f, const std::string& which) {
   const SurfaceLocator on_mesh(mesh);
   for (std::size_t k = 0; k < f.landmarks.size(); ++k) {
     const MeshPoint h = on_mesh.closest(f.landmarks[k]);
-    if (const double d = distance(mix(h, f.vertices, f.faces), f.landmarks[k]); d > 0.05 * extent)
+    if (const double d = distance(lift(h, f.vertices, f.faces), f.landmarks[k]); d > 0.05 * extent)
       throw InputError(which + ": landmark " + std::to_string(k) + " lies " + std::to_string(d) +
                        " from the surface (more than 5% of the landmarks' extent)");
     s.landmark_points.push_back(h);
-    s.landmarks.push_back(unit(mix(h, s.map.points, f.faces)));
+    s.landmarks.push_back(unit(lift(h, s.map.points, f.faces)));
   }
   s.locator = std::make_unique<SurfaceLocator>(TriangleMesh{s.map.points, f.faces});
   return s;
@@ -68,19 +61,6 @@ constexpr std::array<double, 12> kIdentity{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0}; 
 Vec3 transformed(const std::array<double, 12>& m, const Vec3& p) {
   return {m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3], m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7],
           m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + m[11]};
-}
-
-double bilinear(const Image& img, Vec2 px, int c) {
-  const double x = std::clamp(px.x, 0.0, double(img.width - 1)), y = std::clamp(px.y, 0.0, double(img.height - 1));
-  const int x0 = int(x), y0 = int(y), x1 = std::min(x0 + 1, img.width - 1), y1 = std::min(y0 + 1, img.height - 1);
-  const double fx = x - x0, fy = y - y0;
-  auto at = [&](int xx, int yy) { return double(img.pixels[(std::size_t(yy) * img.width + xx) * img.channels + c]); };
-  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
-}
-
-Vec2 uv_at(const MeshPoint& h, const std::vector<CornerUVs>& uvs) {
-  const CornerUVs& c = uvs[std::size_t(h.tri)];
-  return h.bary[0] * c[0] + h.bary[1] * c[1] + h.bary[2] * c[2];
 }
 
 // The UV chart of each triangle: triangles joined across every edge whose two corners have
@@ -165,7 +145,7 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
     out.remeshed[i].resize(nv);
     for (std::size_t v = 0; v < nv; ++v) {
       hits[i][v] = spheres[i].locator->closest(warps[i](s_sphere.map.points[v]));
-      out.remeshed[i][v] = transformed(sim, mix(hits[i][v], f.vertices, f.faces));
+      out.remeshed[i][v] = transformed(sim, lift(hits[i][v], f.vertices, f.faces));
     }
     for (const Vec3& p : f.landmarks) out.aligned_landmarks[i].push_back(transformed(sim, p));
   });
@@ -173,7 +153,7 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
   for (int i = 0; i < n; ++i)
     for (std::size_t v = 0; v < nv; ++v)
       for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[std::size_t(i)] * out.remeshed[std::size_t(i)][v][c];
-  for (const MeshPoint& h : s_sphere.landmark_points) out.landmarks.push_back(mix(h, out.vertices, S.faces));
+  for (const MeshPoint& h : s_sphere.landmark_points) out.landmarks.push_back(lift(h, out.vertices, S.faces));
   out.placed.assign(std::size_t(n), 1.0);
   out.in_holes.assign(std::size_t(n), 0.0);
   out.coverage.assign(nv, 1.0);
@@ -200,8 +180,8 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
     if (f.corner_uvs.size() != f.faces.size()) throw InputError("face " + std::to_string(i) + " has no UVs");
     const Image img = to_channels(f.image, C);
     const std::vector<int> chart = uv_charts(f);
-    std::vector<Vec2> corner_uv(nv);
-    for (std::size_t v = 0; v < nv; ++v) corner_uv[v] = uv_at(hits[i][v], f.corner_uvs);
+    std::vector<Vec2> face_uv(nv);  // the face's UV at each supermesh vertex
+    for (std::size_t v = 0; v < nv; ++v) face_uv[v] = corner_uv(hits[i][v], f.corner_uvs);
     Image tex{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
     auto put = [&](int x, int y, Vec2 uv) {
       const Vec2 px = uv_to_pixel(uv, img.width, img.height);
@@ -209,7 +189,7 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
     };
     for (std::size_t t = 0; t < S.faces.size(); ++t) {
       const Tri& tri = S.faces[t];
-      const Vec2 a = corner_uv[std::size_t(tri[0])], b = corner_uv[std::size_t(tri[1])], c = corner_uv[std::size_t(tri[2])];
+      const Vec2 a = face_uv[std::size_t(tri[0])], b = face_uv[std::size_t(tri[1])], c = face_uv[std::size_t(tri[2])];
       const int c0 = chart[std::size_t(hits[i][std::size_t(tri[0])].tri)];
       const bool seam = chart[std::size_t(hits[i][std::size_t(tri[1])].tri)] != c0 || chart[std::size_t(hits[i][std::size_t(tri[2])].tri)] != c0;
       auto texel = [&](int x, int y, double l0, double l1, double l2) {
@@ -217,7 +197,7 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
         const Vec3 &p0 = s_sphere.map.points[std::size_t(tri[0])], &p1 = s_sphere.map.points[std::size_t(tri[1])],
                    &p2 = s_sphere.map.points[std::size_t(tri[2])];
         const Vec3 q = unit({l0 * p0[0] + l1 * p1[0] + l2 * p2[0], l0 * p0[1] + l1 * p1[1] + l2 * p2[1], l0 * p0[2] + l1 * p1[2] + l2 * p2[2]});
-        put(x, y, uv_at(spheres[i].locator->closest(warps[i](q)), f.corner_uvs));
+        put(x, y, corner_uv(spheres[i].locator->closest(warps[i](q)), f.corner_uvs));
       };
       // UVs past [0, 1] repeat, as renderers sample them (a head's seam triangles often do).
       const CornerUVs& suv = S.corner_uvs[t];
@@ -299,10 +279,10 @@ SimilarRemesh remesh_similar(const TriangleMesh& A, const TriangleMesh& B, const
       for (std::size_t v : samples) {
         const Eigen::Vector3d p = pb.centroid + scale * R * (Eigen::Vector3d(A.vertices[v][0], A.vertices[v][1], A.vertices[v][2]) - pa.centroid);
         const MeshPoint h = on_b.closest({p.x(), p.y(), p.z()});
-        const Vec3 q = mix(h, B.vertices, B.faces);
+        const Vec3 q = lift(h, B.vertices, B.faces);
         total += std::hypot(q[0] - p.x(), q[1] - p.y(), q[2] - p.z());
         from.push_back(spheres[0].map.points[v]);
-        to.push_back(unit(mix(h, spheres[1].map.points, B.faces)));
+        to.push_back(unit(lift(h, spheres[1].map.points, B.faces)));
       }
       if (total < best) best = total, best_from = std::move(from), best_to = std::move(to);
     }
@@ -310,7 +290,7 @@ SimilarRemesh remesh_similar(const TriangleMesh& A, const TriangleMesh& B, const
   }
   out.vertices.resize(A.vertices.size());
   parallel_for(A.vertices.size(), 1024, [&](std::size_t v) {
-    out.vertices[v] = mix(spheres[1].locator->closest((*warp)(spheres[0].map.points[v])), B.vertices, B.faces);
+    out.vertices[v] = lift(spheres[1].locator->closest((*warp)(spheres[0].map.points[v])), B.vertices, B.faces);
   });
   return out;
 }

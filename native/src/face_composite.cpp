@@ -30,6 +30,7 @@
 namespace coremorph {
 using detail::check_layout;
 using detail::check_scan;
+using detail::corner_uv;
 using detail::checked_inputs;
 using detail::for_each_texel;
 using detail::resized;
@@ -148,10 +149,6 @@ std::vector<Hit> closest_on_mesh(const std::vector<Vec3>& points, const FaceScan
   return hits;
 }
 
-Vec2 corner_uv(const Hit& h, const std::vector<CornerUVs>& uvs) {
-  const CornerUVs& c = uvs[h.tri];
-  return h.bary[0] * c[0] + h.bary[1] * c[1] + h.bary[2] * c[2];
-}
 
 
 
@@ -210,13 +207,7 @@ Image carried(const Image& img, const std::vector<std::array<float, 2>>& src) {
     for (int x = 0; x < W; ++x) {
       const auto [sx, sy] = src[y * W + x];
       if (sx < 0) continue;
-      int x0 = int(sx), y0 = int(sy), x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
-      double fx = sx - x0, fy = sy - y0;
-      auto at = [&](int xx, int yy, int c) { return double(img.pixels[(std::size_t(yy) * W + xx) * C + c]); };
-      for (int c = 0; c < C; ++c) {
-        double v = (1 - fy) * ((1 - fx) * at(x0, y0, c) + fx * at(x1, y0, c)) + fy * ((1 - fx) * at(x0, y1, c) + fx * at(x1, y1, c));
-        out.pixels[(y * W + x) * C + c] = std::uint8_t(std::lround(v));
-      }
+      for (int c = 0; c < C; ++c) out.pixels[(y * W + x) * C + c] = std::uint8_t(std::lround(detail::bilinear(img, {sx, sy}, c)));
     }
   });
   return out;

@@ -22,6 +22,21 @@ Image resized(const Image& img, int width, int height);
 /// The image with `channels` channels (grey spread, alpha opaque).
 Image to_channels(const Image& in, int channels);
 
+/// The UV at a point of a mesh, from its triangle's corner UVs.
+inline Vec2 corner_uv(const MeshPoint& h, const std::vector<CornerUVs>& uvs) {
+  const CornerUVs& c = uvs[std::size_t(h.tri)];
+  return h.bary[0] * c[0] + h.bary[1] * c[1] + h.bary[2] * c[2];
+}
+
+/// Channel c of an image at pixel position px (bilinear, clamped to the image).
+inline double bilinear(const Image& img, Vec2 px, int c) {
+  const double x = std::clamp(px.x, 0.0, double(img.width - 1)), y = std::clamp(px.y, 0.0, double(img.height - 1));
+  const int x0 = int(x), y0 = int(y), x1 = std::min(x0 + 1, img.width - 1), y1 = std::min(y0 + 1, img.height - 1);
+  const double fx = x - x0, fy = y - y0;
+  auto at = [&](int xx, int yy) { return double(img.pixels[(std::size_t(yy) * img.width + xx) * img.channels + c]); };
+  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+}
+
 /// A UV coordinate (v up) as a pixel position of a w × h image (x right, y down, texel centres
 /// at integers).
 inline Vec2 uv_to_pixel(Vec2 uv, int w, int h) { return {uv.x * w - 0.5, (1.0 - uv.y) * h - 0.5}; }

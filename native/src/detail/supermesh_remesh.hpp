@@ -9,10 +9,7 @@
 namespace coremorph::detail {
 
 /// A point on a triangle mesh: triangle index (-1: none) and barycentric coordinates.
-struct Hit {
-  int tri = -1;
-  std::array<double, 3> bary{};
-};
+using Hit = MeshPoint;
 
 /// For each query point (queries: #Q×2 with depths #Q), the triangle of (pts2d, tris) holding
 /// it whose depth is nearest the query's own: where the projected surface folds (the sides of
