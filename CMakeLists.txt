@@ -20,6 +20,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs photo)
 # The library: every source is listed by hand (no GLOB), CGAL stays inside native/src.
 add_library(coremorph_core STATIC
   native/src/polygon_morph.cpp
+  native/src/region_morph.cpp
+  native/src/detail/region_mesh.cpp
   native/src/detail/polygon_core.cpp
   native/src/detail/segment_grid.cpp
   native/src/detail/part_tracks.cpp
@@ -58,6 +60,7 @@ if(COREMORPH_PYTHON)
     native/python/module.cpp
     native/python/array_convert.cpp
     native/python/bind_polygon_morph.cpp
+    native/python/bind_region_morph.cpp
     native/python/bind_mesh_morph.cpp
     native/python/bind_face_composite.cpp
     native/python/bind_face_space.cpp)

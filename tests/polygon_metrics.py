@@ -105,13 +105,18 @@ def raster_nonzero(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
 
 
 def raster_winding(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
-    """The winding number of poly at the pixel centres of a res×res grid over [lo, hi].
+    """The winding number of poly at the pixel centres of a res×res grid over [lo, hi]."""
+    return raster_winding_segments(*_segments(poly), lo, hi, res)
+
+
+def raster_winding_segments(a: np.ndarray, b: np.ndarray, lo, hi, res: int) -> np.ndarray:
+    """The winding number of the closed curves made of segments a→b (each (S,2)) at the pixel
+    centres of a res×res grid over [lo, hi].
 
     Each edge adds its sign (+1 upward) to every pixel centre left of where it crosses that
     centre's row: per crossing one entry in a difference table, summed from the right."""
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     step = (hi - lo) / res
-    a, b = _segments(poly)
     # Rows in pixel units: centre k sits at k + 0.5.
     ay, by = (a[:, 1] - lo[1]) / step[1] - 0.5, (b[:, 1] - lo[1]) / step[1] - 0.5
     ax, bx = (a[:, 0] - lo[0]) / step[0] - 0.5, (b[:, 0] - lo[0]) / step[0] - 0.5
@@ -123,8 +128,12 @@ def raster_winding(poly: np.ndarray, lo, hi, res: int) -> np.ndarray:
     count = np.maximum(k1 - k0, 0)
     edge = np.repeat(np.arange(len(a)), count)
     row = np.repeat(k0, count) + (np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count))
-    t = (row - ay[edge]) / (by[edge] - ay[edge])
-    x = ax[edge] + t * (bx[edge] - ax[edge])
+    # The crossing is computed from the lower end, so that an edge and its reverse (two
+    # triangles' shared edge) cross every row at the same x and cancel exactly.
+    lx, ly = np.where(up, ax, bx)[edge], np.where(up, ay, by)[edge]
+    hx, hy = np.where(up, bx, ax)[edge], np.where(up, by, ay)[edge]
+    t = (row - ly) / (hy - ly)
+    x = lx + t * (hx - lx)
     sign = np.where(by[edge] > ay[edge], 1, -1)
     # Pixel centres j < x get the sign: j <= ceil(x) - 1.
     col = np.clip(np.ceil(x), 0, res).astype(np.int64)

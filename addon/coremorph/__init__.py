@@ -19,6 +19,7 @@ __version__ = ".".join(map(str, bl_info["version"]))
 import sys as _sys  # noqa: E402
 
 from .morph import MeshMorph, MeshPiece, PolygonMorph, VertexPaths, morph_meshes, morph_polygons, read_mesh  # noqa: E402
+from .regions import Region, RegionFrames, morph_regions  # noqa: E402
 from .face_composite import CompositeResult, composite  # noqa: E402
 from .correspondence import SimilarMorph, morph_similar  # noqa: E402
 from .face_templates import DEFAULT_TEMPLATE, IBUG68_TEMPLATE, FaceTemplate  # noqa: E402
@@ -30,9 +31,9 @@ api, faces, facespace = morph, face_composite, face_space
 for _old, _module in (("api", morph), ("faces", face_composite), ("facespace", face_space)):
     _sys.modules[f"{__name__}.{_old}"] = _module
 
-__all__ = ["Cancelled", "CompositeResult", "DEFAULT_TEMPLATE", "FaceTemplate", "IBUG68_TEMPLATE", "MeshMorph", "MeshPiece", "NativeJob", "PolygonMorph",
-           "SimilarMorph", "VertexPaths", "composite", "morph_meshes", "morph_polygons", "morph_similar", "read_mesh", "register",
-           "unregister"]
+__all__ = ["Cancelled", "CompositeResult", "DEFAULT_TEMPLATE", "FaceTemplate", "IBUG68_TEMPLATE", "MeshMorph", "MeshPiece",
+           "NativeJob", "PolygonMorph", "Region", "RegionFrames", "SimilarMorph", "VertexPaths", "composite", "morph_meshes",
+           "morph_polygons", "morph_regions", "morph_similar", "read_mesh", "register", "unregister"]
 
 
 def register():

@@ -109,6 +109,7 @@ class RecordBinder {
 };
 
 void bind_polygon_morph(py::module_& m);
+void bind_region_morph(py::module_& m);
 void bind_mesh_morph(py::module_& m);
 void bind_face_composite(py::module_& m);
 void bind_face_space(py::module_& m);

@@ -37,6 +37,7 @@ PYBIND11_MODULE(_native, m) {
   testing.def("crash", [] { std::raise(SIGSEGV); },
               "Raises SIGSEGV in the native code, as a native defect would (tests of crash protection).");
   coremorph::bind_polygon_morph(m);
+  coremorph::bind_region_morph(m);
   coremorph::bind_mesh_morph(m);
   coremorph::bind_face_composite(m);
   coremorph::bind_face_space(m);

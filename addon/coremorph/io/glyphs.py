@@ -39,8 +39,9 @@ def _font(path: str):
 class _FlattenPen:
     """A fontTools pen that flattens quadratic and cubic segments into polylines."""
 
-    def __init__(self, steps: int):
+    def __init__(self, steps: int, glyph_set=None):
         self.steps = steps
+        self.glyph_set = glyph_set
         self.contours: List[list] = []
         self._cur: list = []
 
@@ -81,7 +82,12 @@ class _FlattenPen:
     endPath = closePath
 
     def addComponent(self, glyph_name, transform):
-        raise ValueError("composite glyphs are not supported")
+        # Composite glyphs (accented letters): each component drawn through its transform.
+        if self.glyph_set is None:
+            raise ValueError("composite glyphs need the font's glyph set")
+        from fontTools.pens.transformPen import TransformPen
+
+        self.glyph_set[glyph_name].draw(TransformPen(self, transform))
 
 
 def glyph_contours(char: str, font: str = "DejaVuSans", steps: int = 6) -> List[np.ndarray]:
@@ -91,10 +97,31 @@ def glyph_contours(char: str, font: str = "DejaVuSans", steps: int = 6) -> List[
     if ord(char) not in cmap:
         raise ValueError(f"{font} has no glyph for {char!r}")
     glyphs = tt.getGlyphSet()
-    pen = _FlattenPen(steps)
+    pen = _FlattenPen(steps, glyphs)
     glyphs[cmap[ord(char)]].draw(pen)
     scale = 1.0 / tt["head"].unitsPerEm
     return [np.array(c, float) * scale for c in pen.contours if len(c) >= 3]
+
+
+def text_contours(text: str, font: str = "DejaVuSans", steps: int = 6) -> List[np.ndarray]:
+    """All contours of a line of text, glyphs placed by their advance widths (no kerning), the
+    em square 1 and the first glyph's origin at 0."""
+    tt = _font(font_path(font))
+    cmap = tt.getBestCmap()
+    glyphs = tt.getGlyphSet()
+    scale = 1.0 / tt["head"].unitsPerEm
+    out, x = [], 0.0
+    for char in text:
+        if ord(char) not in cmap:
+            raise ValueError(f"{font} has no glyph for {char!r}")
+        name = cmap[ord(char)]
+        pen = _FlattenPen(steps, glyphs)
+        glyphs[name].draw(pen)
+        out.extend(np.array(c, float) * scale + [x, 0.0] for c in pen.contours if len(c) >= 3)
+        x += tt["hmtx"][name][0] * scale
+    if not out:
+        raise ValueError(f"{text!r} has no outlines in {font}")
+    return out
 
 
 def glyph_polygon(char: str, font: str = "DejaVuSans", steps: int = 6) -> np.ndarray:

@@ -1,0 +1,249 @@
+// CGAL's constrained Delaunay triangulation for region growth, and the
+// contours' crossing check. The only translation unit of region growth that includes CGAL.
+#include "detail/region_mesh.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_triangulation_plus_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/intersections.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "detail/contour_winding.hpp"
+
+namespace coremorph::detail {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+// Exact_predicates_tag: contours of A cross those of B by design; the crossings become vertices.
+// The "plus" hierarchy keeps, for every constrained edge, the contours it lies on: the winding
+// numbers of all faces then follow exactly from crossing edges, whatever rounding did.
+struct FaceInfo {
+  std::array<int, 2> winding{0, 0};
+  int index = -1;   // output triangle, or -1
+  bool seen = false;
+};
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using CDT = CGAL::Constrained_triangulation_plus_2<
+    CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>>;
+
+K::Point_2 point(Vec2 p) { return K::Point_2(p.x, p.y); }
+
+bool inside_by(int winding, FillRule rule) { return rule == FillRule::EvenOdd ? (winding & 1) != 0 : winding != 0; }
+
+}  // namespace
+
+std::optional<ContourCrossing> find_crossing(const Region& region) {
+  struct Seg {
+    int contour, index, size;
+    K::Segment_2 s;
+  };
+  std::vector<Seg> segs;
+  double lo_x = INFINITY, lo_y = INFINITY, hi_x = -INFINITY, hi_y = -INFINITY;
+  for (std::size_t c = 0; c < region.size(); ++c) {
+    const auto& p = region[c];
+    for (std::size_t i = 0, n = p.size(); i < n; ++i) {
+      segs.push_back({int(c), int(i), int(n), K::Segment_2(point(p[i]), point(p[(i + 1) % n]))});
+      lo_x = std::min(lo_x, p[i].x), hi_x = std::max(hi_x, p[i].x), lo_y = std::min(lo_y, p[i].y), hi_y = std::max(hi_y, p[i].y);
+    }
+  }
+  if (segs.empty()) return std::nullopt;
+  // A uniform grid of about one cell per segment; pairs are tested only within a cell.
+  const int cells = int(std::clamp(std::sqrt(double(segs.size())), 1.0, 2048.0));
+  const double wx = std::max(hi_x - lo_x, 1e-300) / cells, wy = std::max(hi_y - lo_y, 1e-300) / cells;
+  auto cx = [&](double x) { return std::clamp(int((x - lo_x) / wx), 0, cells - 1); };
+  auto cy = [&](double y) { return std::clamp(int((y - lo_y) / wy), 0, cells - 1); };
+  std::vector<std::vector<int>> grid(std::size_t(cells) * std::size_t(cells));
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const auto box = segs[k].s.bbox();
+    for (int y = cy(box.ymin()); y <= cy(box.ymax()); ++y)
+      for (int x = cx(box.xmin()); x <= cx(box.xmax()); ++x) grid[std::size_t(y) * std::size_t(cells) + std::size_t(x)].push_back(int(k));
+  }
+  for (const auto& cell : grid)
+    for (std::size_t i = 0; i < cell.size(); ++i)
+      for (std::size_t j = i + 1; j < cell.size(); ++j) {
+        const Seg &a = segs[std::size_t(cell[i])], &b = segs[std::size_t(cell[j])];
+        if (a.contour == b.contour) {
+          const int d = (b.index - a.index + a.size) % a.size;
+          if (d == 1 || d == a.size - 1) {
+            // Consecutive edges share a vertex; they meet elsewhere only when they fold back.
+            const Seg &first = d == 1 ? a : b, &second = d == 1 ? b : a;
+            const auto p = first.s.source(), q = first.s.target(), r = second.s.target();
+            if (CGAL::collinear(p, q, r) && !CGAL::collinear_are_ordered_along_line(p, q, r))
+              return ContourCrossing{a.contour, a.contour};
+            continue;
+          }
+        }
+        if (CGAL::do_intersect(a.s, b.s)) return ContourCrossing{a.contour, b.contour};
+      }
+  return std::nullopt;
+}
+
+struct RegionTriangulation::Impl {
+  CDT cdt;
+  ContourWinding wa, wb;
+  FillRule fill_a, fill_b;
+  std::map<CDT::Constraint_id, int> region_of;  // 0: a contour of A, 1: of B
+
+  Impl(const Region& A, FillRule fa, const Region& B, FillRule fb) : wa(A), wb(B), fill_a(fa), fill_b(fb) {}
+
+  // Winding numbers of A and B in every face's info, from the infinite faces (0) across edges:
+  // an edge on a contour running a→b has the face it bounds counter-clockwise on its left, where
+  // that contour winds once more than on its right.
+  void find_windings() {
+    std::vector<CDT::Face_handle> stack;
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+      f->info() = FaceInfo{};
+      if (cdt.is_infinite(f)) f->info().seen = true, stack.push_back(f);
+    }
+    while (!stack.empty()) {
+      const CDT::Face_handle f = stack.back();
+      stack.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        const CDT::Face_handle g = f->neighbor(i);
+        if (g->info().seen) continue;
+        std::array<int, 2> there = f->info().winding;
+        if (cdt.is_constrained(CDT::Edge(f, i))) {
+          const CDT::Vertex_handle a = f->vertex(CDT::ccw(i)), b = f->vertex(CDT::cw(i));
+          for (auto c = cdt.contexts_begin(a, b); c != cdt.contexts_end(a, b); ++c)
+            there[std::size_t(region_of.at(c->id()))] += *c->current() == a ? -1 : 1;
+        }
+        g->info().winding = there, g->info().seen = true, stack.push_back(g);
+      }
+    }
+  }
+};
+
+namespace {
+
+// The input points, every edge split into pieces no longer than h (corners stay exact), per
+// contour.
+Region split_edges(const Region& r, double h) {
+  Region out;
+  for (const auto& c : r) {
+    std::vector<Vec2> p;
+    for (std::size_t i = 0, n = c.size(); i < n; ++i) {
+      const Vec2 a = c[i], b = c[(i + 1) % n];
+      const int pieces = int(std::min(1e6, std::max(1.0, std::ceil(distance(a, b) / h))));
+      for (int k = 0; k < pieces; ++k) p.push_back(lerp(a, b, double(k) / pieces));
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// Points of a hexagonal lattice of spacing h inside A∪B, none nearer than 0.45·h to a contour
+// (a uniform grid of cells of side h finds the contours near a point).
+std::vector<Vec2> lattice(const Region& A, const Region& B, const ContourWinding& wa, const ContourWinding& wb,
+                          FillRule fa, FillRule fb, double h) {
+  double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+  for (const Region* r : {&A, &B})
+    for (const auto& c : *r)
+      for (Vec2 p : c) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+  const double nx = std::ceil((hi_x - lo_x) / h) + 1, ny = std::ceil((hi_y - lo_y) / h) + 1;
+  if (!(nx * ny < 4e7)) return {};  // an edge bound far below the size: boundary points only
+  const int cx = int(nx), cy = int(ny);
+  std::vector<std::vector<std::pair<Vec2, Vec2>>> cells(std::size_t(cx) * std::size_t(cy));
+  auto cell = [&](double v, double lo, int n) { return std::clamp(int((v - lo) / h), 0, n - 1); };
+  for (const Region* r : {&A, &B})
+    for (const auto& c : *r)
+      for (std::size_t i = 0, n = c.size(); i < n; ++i) {
+        const Vec2 a = c[i], b = c[(i + 1) % n];
+        for (int y = cell(std::min(a.y, b.y), lo_y, cy); y <= cell(std::max(a.y, b.y), lo_y, cy); ++y)
+          for (int x = cell(std::min(a.x, b.x), lo_x, cx); x <= cell(std::max(a.x, b.x), lo_x, cx); ++x)
+            cells[std::size_t(y) * std::size_t(cx) + std::size_t(x)].push_back({a, b});
+      }
+  auto near_contour = [&](Vec2 p, double r) {
+    const int x0 = cell(p.x, lo_x, cx), y0 = cell(p.y, lo_y, cy);
+    for (int y = std::max(0, y0 - 1); y <= std::min(cy - 1, y0 + 1); ++y)
+      for (int x = std::max(0, x0 - 1); x <= std::min(cx - 1, x0 + 1); ++x)
+        for (const auto& [a, b] : cells[std::size_t(y) * std::size_t(cx) + std::size_t(x)]) {
+          const Vec2 d = b - a;
+          const double len2 = dot(d, d);
+          const double u = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+          if (distance(p, lerp(a, b, u)) < r) return true;
+        }
+    return false;
+  };
+  std::vector<Vec2> out;
+  const double row = h * std::sqrt(3.0) / 2;
+  for (int j = 0; lo_y + (j + 0.5) * row < hi_y; ++j)
+    for (int i = 0; lo_x + (i + 0.25 + 0.5 * (j % 2)) * h < hi_x; ++i) {
+      const Vec2 p{lo_x + (i + 0.25 + 0.5 * (j % 2)) * h, lo_y + (j + 0.5) * row};
+      if ((inside_by(wa.at(p), fa) || inside_by(wb.at(p), fb)) && !near_contour(p, 0.45 * h))
+        out.push_back(p);
+    }
+  return out;
+}
+
+}  // namespace
+
+RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, const Region& B_in, FillRule fill_b,
+                                         double max_edge)
+    : impl_(std::make_unique<Impl>(A_in, fill_a, B_in, fill_b)) {
+  CDT& cdt = impl_->cdt;
+  // No Delaunay refinement: between near-identical outlines it puts points without end into the
+  // slivers. Edges split to the bound and a lattice inside give the field its resolution, and
+  // negative cotangent weights are clamped by the solver.
+  const Region A = split_edges(A_in, max_edge), B = split_edges(B_in, max_edge);
+  std::vector<K::Point_2> points;
+  for (const Region* r : {&A, &B})
+    for (const auto& c : *r)
+      for (Vec2 p : c) points.push_back(point(p));
+  for (Vec2 p : lattice(A_in, B_in, impl_->wa, impl_->wb, fill_a, fill_b, max_edge)) points.push_back(point(p));
+  cdt.insert(points.begin(), points.end());
+  for (int side = 0; side < 2; ++side)
+    for (const auto& c : side == 0 ? A : B) {
+      std::vector<K::Point_2> ring;
+      for (Vec2 p : c) ring.push_back(point(p));
+      impl_->region_of.emplace(cdt.insert_constraint(ring.begin(), ring.end(), true), side);
+    }
+}
+
+RegionTriangulation::~RegionTriangulation() = default;
+
+void RegionTriangulation::insert(const std::vector<Vec2>& points) {
+  std::vector<K::Point_2> p;
+  for (Vec2 v : points) p.push_back(point(v));
+  impl_->cdt.insert(p.begin(), p.end());
+}
+
+RegionMesh RegionTriangulation::mesh() {
+  CDT& cdt = impl_->cdt;
+  RegionMesh out;
+  if (cdt.dimension() != 2) return out;
+  impl_->find_windings();
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = -1;
+  std::vector<CDT::Face_handle> faces;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    const auto w = f->info().winding;
+    const bool in_a = inside_by(w[0], impl_->fill_a), in_b = inside_by(w[1], impl_->fill_b);
+    if (!in_a && !in_b) continue;
+    std::array<int, 3> tri;
+    for (int k = 0; k < 3; ++k) {
+      const CDT::Vertex_handle v = f->vertex(k);
+      if (v->info() < 0) v->info() = int(out.vertices.size()), out.vertices.push_back({v->point().x(), v->point().y()});
+      tri[std::size_t(k)] = v->info();
+    }
+    f->info().index = int(out.triangles.size());
+    faces.push_back(f);
+    out.triangles.push_back(tri);
+    out.kind.push_back(in_a && in_b ? RegionPiece::Core : in_a ? RegionPiece::Absorbed : RegionPiece::Grown);
+  }
+  out.neighbours.resize(out.triangles.size());
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const CDT::Face_handle g = faces[i]->neighbor(k);
+      out.neighbours[i][std::size_t(k)] = cdt.is_infinite(g) ? -1 : g->info().index;
+    }
+  return out;
+}
+
+}  // namespace coremorph::detail

@@ -1,0 +1,522 @@
+// Region growth: validation, the parts and their fields, the timing, and the frames (the design
+// is in region_morph.hpp).
+#include "coremorph/region_morph.hpp"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+#include <sstream>
+#include <unordered_map>
+
+#include "coremorph/errors.hpp"
+#include "detail/coordinate_range.hpp"
+#include "detail/parallel.hpp"
+#include "detail/region_mesh.hpp"
+#include "detail/stage_timer.hpp"
+#include "detail/sublevel_area.hpp"
+#include "detail/union_find.hpp"
+
+namespace coremorph {
+
+// What the frames are evaluated from. Output vertices: the mesh's own (fixed), then one per
+// part triangle (its corner P2), then one per edge of a part (the point at the part's level on
+// that edge).
+// A part's field is kept as logit(u) = log(u / (1 − u)), from two solves (for u and for 1 − u):
+// in a long stem fed from one end, u approaches 1 exponentially (1 − u near 1e-12 half-way up a
+// glyph's stem), where u itself has no digits left to order the level sets by.
+constexpr double kLogitBound = 36.0;  // the boundary values: logit of about 2e-16 and 1 − 2e-16
+inline double logit(double u) { return std::clamp(std::log(u) - std::log1p(-u), -kLogitBound, kLogitBound); }
+
+class RegionTracks {
+ public:
+  struct EdgePoint {
+    int a, b;       // mesh vertices, u(a) ≤ u(b) in the part's order
+    double ua, ub;
+    int part;
+  };
+  struct Corner {   // P2 of a part triangle: on edge 01 (an edge point) up to u1, then on 12
+    int edge01, v1, v2;
+    double u1, u2;
+    int part;
+  };
+  struct Clock {
+    bool absorbed;
+    HarmonicTiming timing;
+    detail::SublevelArea area;
+    /// The part's level at morph time t: its share of area shown is t (grown) or 1 − t.
+    double level(double t) const {
+      const double share = absorbed ? 1.0 - t : t;
+      if (share <= 0) return -2 * kLogitBound;  // exact ends: nothing of the part, or all of it
+      if (share >= 1) return 2 * kLogitBound;
+      return timing == HarmonicTiming::Level ? logit(share) : area.level_for(share);
+    }
+  };
+
+  std::vector<Vec2> fixed;
+  std::vector<EdgePoint> edges;
+  std::vector<Corner> corners;
+  std::vector<Clock> clocks;
+  std::vector<std::int32_t> triangles, part_of;
+  std::vector<RegionPiece> pieces;
+
+  std::size_t vertex_count() const { return fixed.size() + edges.size() + corners.size(); }
+
+  void evaluate(double t, double* out) const {
+    t = std::clamp(t, 0.0, 1.0);
+    std::vector<double> level(clocks.size());
+    for (std::size_t p = 0; p < clocks.size(); ++p) level[p] = clocks[p].level(t);
+    auto put = [&](std::size_t i, Vec2 v) { out[2 * i] = v.x, out[2 * i + 1] = v.y; };
+    auto along = [&](int a, int b, double ua, double ub, double s) {
+      if (s <= ua) return fixed[std::size_t(a)];
+      if (s >= ub) return fixed[std::size_t(b)];
+      return lerp(fixed[std::size_t(a)], fixed[std::size_t(b)], (s - ua) / (ub - ua));
+    };
+    for (std::size_t i = 0; i < fixed.size(); ++i) put(i, fixed[i]);
+    const std::size_t c0 = fixed.size(), e0 = c0 + corners.size();
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const EdgePoint& e = edges[i];
+      const double s = level[std::size_t(e.part)];
+      // Equal values: the point is at a until the level reaches them, then at b.
+      put(e0 + i, e.ub > e.ua ? along(e.a, e.b, e.ua, e.ub, s) : fixed[std::size_t(s >= e.ub ? e.b : e.a)]);
+    }
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      const Corner& c = corners[i];
+      const double s = level[std::size_t(c.part)];
+      if (s <= c.u1) {
+        const std::size_t j = e0 + std::size_t(c.edge01);
+        out[2 * (c0 + i)] = out[2 * j], out[2 * (c0 + i) + 1] = out[2 * j + 1];
+      } else {
+        put(c0 + i, c.u2 > c.u1 ? along(c.v1, c.v2, c.u1, c.u2, s) : fixed[std::size_t(c.v2)]);
+      }
+    }
+  }
+};
+
+RegionMorph::RegionMorph(std::shared_ptr<const RegionTracks> tracks, RegionMorphInfo info)
+    : tracks_(std::move(tracks)), info_(std::move(info)) {}
+std::size_t RegionMorph::vertex_count() const { return tracks_->vertex_count(); }
+const std::vector<std::int32_t>& RegionMorph::triangles() const { return tracks_->triangles; }
+const std::vector<RegionPiece>& RegionMorph::pieces() const { return tracks_->pieces; }
+const std::vector<std::int32_t>& RegionMorph::parts() const { return tracks_->part_of; }
+void RegionMorph::evaluate(double t, double* out) const { tracks_->evaluate(t, out); }
+void RegionMorph::sample(const double* times, std::size_t count, double* out) const {
+  const std::size_t stride = 2 * vertex_count();
+  detail::parallel_for(count, 8, [&](std::size_t k) { tracks_->evaluate(times[k], out + k * stride); });
+}
+
+namespace {
+
+using detail::RegionMesh;
+
+double signed_area(const std::vector<Vec2>& p) {
+  double a = 0;
+  for (std::size_t i = 0, n = p.size(); i < n; ++i) a += cross(p[i], p[(i + 1) % n]);
+  return 0.5 * a;
+}
+
+// Finite, ≥ 3 distinct points, non-zero area; consecutive repeats and a closing repeat removed.
+Region validated(const Region& in, const std::string& which) {
+  if (in.empty()) throw InputError(which + " region is empty: it has no contours");
+  Region out;
+  double max_abs = 0, lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+  for (std::size_t c = 0; c < in.size(); ++c) {
+    auto where = [&] {
+      std::ostringstream m;
+      m << which << " contour " << c;
+      return m.str();
+    };
+    std::vector<Vec2> p;
+    for (std::size_t i = 0; i < in[c].size(); ++i) {
+      const Vec2 v = in[c][i];
+      if (!std::isfinite(v.x) || !std::isfinite(v.y))
+        throw InputError(where() + " has a non-finite coordinate at point " + std::to_string(i));
+      if (p.empty() || v.x != p.back().x || v.y != p.back().y) p.push_back(v);
+      max_abs = std::max({max_abs, std::abs(v.x), std::abs(v.y)});
+      lo_x = std::min(lo_x, v.x), hi_x = std::max(hi_x, v.x), lo_y = std::min(lo_y, v.y), hi_y = std::max(hi_y, v.y);
+    }
+    while (p.size() > 1 && p.back().x == p.front().x && p.back().y == p.front().y) p.pop_back();
+    std::vector<Vec2> sorted = p;
+    std::sort(sorted.begin(), sorted.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    const auto distinct = std::unique(sorted.begin(), sorted.end(), [](Vec2 a, Vec2 b) { return a.x == b.x && a.y == b.y; }) - sorted.begin();
+    if (distinct < 3)
+      throw InputError(where() + " has fewer than 3 distinct points (" + std::to_string(distinct) + ")");
+    bool collinear = true;
+    for (const Vec2& v : p) collinear = collinear && cross(p[1] - p[0], v - p[0]) == 0.0;
+    if (collinear) throw InputError(where() + " has zero area: its points are collinear");
+    out.push_back(std::move(p));
+  }
+  detail::check_coordinate_range(max_abs, std::max(hi_x - lo_x, hi_y - lo_y), which + " region");
+  return out;
+}
+
+// Even-odd contours that cross are filled by the nonzero rule; the repair is reported.
+FillRule fill_rule(const Region& r, FillRule asked, const std::string& which, std::vector<std::string>& repairs) {
+  if (asked == FillRule::NonZero) return asked;
+  auto crossing = detail::find_crossing(r);
+  if (!crossing) return FillRule::EvenOdd;
+  std::ostringstream m;
+  if (crossing->a == crossing->b) m << which << " contour " << crossing->a << " crosses or touches itself";
+  else m << which << " contours " << crossing->a << " and " << crossing->b << " cross or touch";
+  m << ": " << which << " is filled by the nonzero rule instead of even-odd";
+  repairs.push_back(m.str());
+  return FillRule::NonZero;
+}
+
+// The default longest edge: half the mean stroke width (2·area / perimeter), so that thin
+// strokes get a few triangles across, within 1/400 and 1/40 of the regions' diagonal.
+double default_max_edge(const Region& A, const Region& B) {
+  double area = 0, perimeter = 0, lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+  for (const Region* r : {&A, &B})
+    for (const auto& c : *r) {
+      area += std::abs(signed_area(c));
+      for (std::size_t i = 0, n = c.size(); i < n; ++i) {
+        perimeter += distance(c[i], c[(i + 1) % n]);
+        lo_x = std::min(lo_x, c[i].x), hi_x = std::max(hi_x, c[i].x), lo_y = std::min(lo_y, c[i].y), hi_y = std::max(hi_y, c[i].y);
+      }
+    }
+  const double diag = std::hypot(hi_x - lo_x, hi_y - lo_y);
+  return std::clamp(0.5 * area / perimeter, diag / 400, diag / 40);
+}
+
+// The parts of a mesh and the boundary values of their fields.
+struct Parts {
+  std::vector<int> of;         // per triangle: its part, -1 for core
+  std::vector<bool> absorbed;  // per part
+  int count = 0, core_components = 0;
+  // Per part: its vertices (mesh indices) and their values: 0 (touches the core), 1 (rest of
+  // the boundary) or NaN (interior, free).
+  std::vector<std::vector<int>> vertices;
+  std::vector<std::vector<double>> value;
+};
+
+Parts find_parts(const RegionMesh& m) {
+  const std::size_t nt = m.triangles.size(), nv = m.vertices.size();
+  detail::UnionFind uf(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int n = m.neighbours[t][std::size_t(k)];
+      if (n >= 0 && m.kind[std::size_t(n)] == m.kind[t]) uf.join(int(t), n);
+    }
+  Parts P;
+  P.of.assign(nt, -1);
+  std::unordered_map<int, int> part_of_root, core_roots;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const int root = uf.find(int(t));
+    if (m.kind[t] == RegionPiece::Core) {
+      core_roots.emplace(root, 0);
+      continue;
+    }
+    auto [it, fresh] = part_of_root.emplace(root, P.count);
+    if (fresh) ++P.count, P.absorbed.push_back(m.kind[t] == RegionPiece::Absorbed);
+    P.of[t] = it->second;
+  }
+  P.core_components = int(core_roots.size());
+  // Per vertex: touches core, lies on the outside of A∪B; per (part, vertex): incident count.
+  std::vector<char> core(nv, 0), outside(nv, 0);
+  std::vector<int> degree(nv, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int v = m.triangles[t][std::size_t(k)];
+      ++degree[std::size_t(v)];
+      if (m.kind[t] == RegionPiece::Core) core[std::size_t(v)] = 1;
+      if (m.neighbours[t][std::size_t(k)] < 0)  // the edge opposite corner k
+        outside[std::size_t(m.triangles[t][std::size_t((k + 1) % 3)])] = 1,
+            outside[std::size_t(m.triangles[t][std::size_t((k + 2) % 3)])] = 1;
+    }
+  P.vertices.resize(std::size_t(P.count));
+  P.value.resize(std::size_t(P.count));
+  std::vector<int> local_degree(nv, 0), stamp(nv, -1);
+  std::vector<std::vector<int>> tris(std::size_t(P.count));
+  for (std::size_t t = 0; t < nt; ++t)
+    if (P.of[t] >= 0) tris[std::size_t(P.of[t])].push_back(int(t));
+  for (int p = 0; p < P.count; ++p) {
+    auto& vs = P.vertices[std::size_t(p)];
+    for (int t : tris[std::size_t(p)])
+      for (int v : m.triangles[std::size_t(t)]) {
+        if (stamp[std::size_t(v)] != p) stamp[std::size_t(v)] = p, local_degree[std::size_t(v)] = 0, vs.push_back(v);
+        ++local_degree[std::size_t(v)];
+      }
+    auto& val = P.value[std::size_t(p)];
+    for (int v : vs) {
+      const bool interior = local_degree[std::size_t(v)] == degree[std::size_t(v)] && !outside[std::size_t(v)];
+      val.push_back(interior ? NAN : core[std::size_t(v)] ? 0.0 : 1.0);
+    }
+  }
+  return P;
+}
+
+// Points to add so that every part's field is non-constant on every triangle and edge inside
+// it: the centroid of a triangle whose corners are all boundary with one value (an ear), and the
+// midpoint of an inner edge whose ends are (a chord).
+std::vector<Vec2> points_to_add(const RegionMesh& m, const Parts& P) {
+  std::vector<Vec2> out;
+  std::vector<double> value(m.vertices.size(), NAN);
+  std::vector<int> owner(m.vertices.size(), -1);
+  std::vector<std::vector<int>> tris(std::size_t(P.count));
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    if (P.of[t] >= 0) tris[std::size_t(P.of[t])].push_back(int(t));
+  for (int p = 0; p < P.count; ++p) {
+    const auto& vs = P.vertices[std::size_t(p)];
+    for (std::size_t i = 0; i < vs.size(); ++i) value[std::size_t(vs[i])] = P.value[std::size_t(p)][i];
+    for (int t : tris[std::size_t(p)]) {
+      const auto& tri = m.triangles[std::size_t(t)];
+      const double a = value[std::size_t(tri[0])], b = value[std::size_t(tri[1])], c = value[std::size_t(tri[2])];
+      if (a == b && b == c) {  // NaN never compares equal: interior corners are never ears
+        out.push_back((1.0 / 3.0) * (m.vertices[std::size_t(tri[0])] + m.vertices[std::size_t(tri[1])] + m.vertices[std::size_t(tri[2])]));
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const int n = m.neighbours[std::size_t(t)][std::size_t(k)];
+        const int u = tri[std::size_t((k + 1) % 3)], v = tri[std::size_t((k + 2) % 3)];
+        if (n > t && P.of[std::size_t(n)] == p && value[std::size_t(u)] == value[std::size_t(v)])
+          out.push_back(0.5 * (m.vertices[std::size_t(u)] + m.vertices[std::size_t(v)]));
+      }
+    }
+  }
+  return out;
+}
+
+// The interior vertex farthest (along edges) from the part's boundary, or -1.
+int farthest_interior(const RegionMesh& m, const std::vector<int>& tris, const std::vector<int>& local,
+                      const std::vector<int>& vs, const std::vector<double>& value) {
+  std::vector<std::vector<std::pair<int, double>>> adj(vs.size());
+  for (int t : tris)
+    for (int k = 0; k < 3; ++k) {
+      const int a = local[std::size_t(m.triangles[std::size_t(t)][std::size_t(k)])];
+      const int b = local[std::size_t(m.triangles[std::size_t(t)][std::size_t((k + 1) % 3)])];
+      const double d = distance(m.vertices[std::size_t(vs[std::size_t(a)])], m.vertices[std::size_t(vs[std::size_t(b)])]);
+      adj[std::size_t(a)].push_back({b, d}), adj[std::size_t(b)].push_back({a, d});
+    }
+  std::vector<double> dist(vs.size(), INFINITY);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (std::size_t i = 0; i < vs.size(); ++i)
+    if (!std::isnan(value[i])) dist[i] = 0, queue.push({0.0, int(i)});
+  while (!queue.empty()) {
+    auto [d, i] = queue.top();
+    queue.pop();
+    if (d > dist[std::size_t(i)]) continue;
+    for (auto [j, w] : adj[std::size_t(i)])
+      if (d + w < dist[std::size_t(j)]) dist[std::size_t(j)] = d + w, queue.push({d + w, j});
+  }
+  int best = -1;
+  for (std::size_t i = 0; i < vs.size(); ++i)
+    if (std::isnan(value[i]) && (best < 0 || dist[i] > dist[std::size_t(best)])) best = int(i);
+  return best;
+}
+
+// One part's field: logit(u) at its vertices (local order); u by cotangent weights clamped at
+// zero from below, so that the discrete maximum principle holds on any mesh.
+struct Field {
+  std::vector<double> u;
+  int seed = -1;     // local index, or -1
+  int saddles = 0;
+};
+
+Field solve_part(const RegionMesh& m, const std::vector<int>& tris, const std::vector<int>& vs,
+                 std::vector<double> value) {
+  Field f;
+  std::vector<int> local(m.vertices.size(), -1);
+  for (std::size_t i = 0; i < vs.size(); ++i) local[std::size_t(vs[i])] = int(i);
+  bool has0 = false, has1 = false;
+  for (double v : value) has0 = has0 || v == 0.0, has1 = has1 || v == 1.0;
+  if (!has0 || !has1) {
+    f.seed = farthest_interior(m, tris, local, vs, value);
+    if (f.seed >= 0) value[std::size_t(f.seed)] = has0 ? 1.0 : 0.0;
+  }
+  std::vector<int> unknown(vs.size(), -1);
+  int n = 0;
+  for (std::size_t i = 0; i < vs.size(); ++i)
+    if (std::isnan(value[i])) unknown[i] = n++;
+  f.u = value;
+  if (n > 0) {
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n), rhs_w = Eigen::VectorXd::Zero(n);
+    for (int t : tris) {
+      const auto& tri = m.triangles[std::size_t(t)];
+      for (int k = 0; k < 3; ++k) {
+        const int i = local[std::size_t(tri[std::size_t((k + 1) % 3)])], j = local[std::size_t(tri[std::size_t((k + 2) % 3)])];
+        const Vec2 o = m.vertices[std::size_t(tri[std::size_t(k)])];
+        const Vec2 a = m.vertices[std::size_t(vs[std::size_t(i)])] - o, b = m.vertices[std::size_t(vs[std::size_t(j)])] - o;
+        const double c = std::abs(cross(a, b));
+        // Half the cotangent of the angle at o, clamped: a negative weight breaks the maximum
+        // principle (a Delaunay mesh has none but where refinement was capped).
+        const double w = std::max(0.5 * dot(a, b) / std::max(c, 1e-300), 1e-6);
+        for (auto [x, y] : {std::pair{i, j}, std::pair{j, i}}) {
+          if (unknown[std::size_t(x)] < 0) continue;
+          entries.emplace_back(unknown[std::size_t(x)], unknown[std::size_t(x)], w);
+          if (unknown[std::size_t(y)] >= 0) entries.emplace_back(unknown[std::size_t(x)], unknown[std::size_t(y)], -w);
+          else rhs[unknown[std::size_t(x)]] += w * value[std::size_t(y)], rhs_w[unknown[std::size_t(x)]] += w * (1 - value[std::size_t(y)]);
+        }
+      }
+    }
+    Eigen::SparseMatrix<double> L(n, n);
+    L.setFromTriplets(entries.begin(), entries.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(L);
+    const bool ok = ldlt.info() == Eigen::Success;
+    const Eigen::VectorXd x = ok ? Eigen::VectorXd(ldlt.solve(rhs)) : Eigen::VectorXd::Constant(n, 0.5);
+    const Eigen::VectorXd y = ok ? Eigen::VectorXd(ldlt.solve(rhs_w)) : Eigen::VectorXd::Constant(n, 0.5);
+    for (std::size_t i = 0; i < vs.size(); ++i)
+      if (unknown[i] >= 0) {
+        const double u = x[unknown[i]], w = y[unknown[i]];
+        f.u[i] = std::isfinite(u) && std::isfinite(w) ? std::clamp(std::log(std::max(u, 1e-300)) - std::log(std::max(w, 1e-300)), -kLogitBound, kLogitBound) : 0.0;
+      }
+  }
+  // Boundary values at the bounds; a vertex left without a value (a part too small to seed) in the middle.
+  for (std::size_t i = 0; i < vs.size(); ++i)
+    if (unknown[i] < 0) f.u[i] = std::isnan(value[i]) ? 0.0 : value[i] == 0.0 ? -kLogitBound : kLogitBound;
+  // Saddles: interior vertices round which u − u(v) changes sign four or more times (ties
+  // broken by index, as the frames order equal values).
+  std::vector<int> next(vs.size(), -1);
+  std::vector<std::vector<std::pair<int, int>>> link(vs.size());
+  for (int t : tris) {
+    const auto& tri = m.triangles[std::size_t(t)];
+    for (int k = 0; k < 3; ++k)
+      link[std::size_t(local[std::size_t(tri[std::size_t(k)])])].push_back(
+          {local[std::size_t(tri[std::size_t((k + 1) % 3)])], local[std::size_t(tri[std::size_t((k + 2) % 3)])]});
+  }
+  auto above = [&](int w, int v) { return f.u[std::size_t(w)] > f.u[std::size_t(v)] || (f.u[std::size_t(w)] == f.u[std::size_t(v)] && w > v); };
+  for (std::size_t v = 0; v < vs.size(); ++v) {
+    if (!std::isnan(value[v])) continue;
+    int changes = 0;
+    for (auto [a, b] : link[v]) changes += above(a, int(v)) != above(b, int(v));
+    if (changes >= 4) f.saddles += changes / 2 - 1;
+  }
+  return f;
+}
+
+}  // namespace
+
+RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMorphOptions& options) {
+  RegionMorphInfo info;
+  detail::StageTimer timer;
+  const Region A = validated(A_in, "source"), B = validated(B_in, "target");
+  const FillRule fill_a = fill_rule(A, options.source_fill, "source", info.repairs);
+  const FillRule fill_b = fill_rule(B, options.target_fill, "target", info.repairs);
+  if (!(options.max_edge >= 0) || !std::isfinite(options.max_edge))
+    throw InputError("max_edge must be a non-negative number, got " + std::to_string(options.max_edge));
+  const double max_edge = options.max_edge > 0 ? options.max_edge : default_max_edge(A, B);
+  {
+    double area = 0, perimeter = 0;
+    for (const Region* r : {&A, &B})
+      for (const auto& c : *r) {
+        area += std::abs(signed_area(c));
+        for (std::size_t i = 0, n = c.size(); i < n; ++i) perimeter += distance(c[i], c[(i + 1) % n]);
+      }
+    if (perimeter / max_edge + area / (0.8 * max_edge * max_edge) > 2e7)
+      throw InputError("max_edge " + std::to_string(max_edge) + " would mesh the regions with over 20,000,000 points; "
+                       "choose a larger one");
+  }
+  const double t_checks = timer.lap();
+  detail::RegionTriangulation triangulation(A, fill_a, B, fill_b, max_edge);
+  const double t_triangulate = timer.lap();
+
+  RegionMesh mesh = triangulation.mesh();
+  Parts parts = find_parts(mesh);
+  for (int round = 0; round < 8; ++round) {
+    const std::vector<Vec2> extra = points_to_add(mesh, parts);
+    if (extra.empty()) break;
+    timer.report("regions: round %d adds %zu points\n", round, extra.size());
+    triangulation.insert(extra);
+    mesh = triangulation.mesh();
+    parts = find_parts(mesh);
+  }
+  const double t_mesh = timer.lap();
+  double area_a = 0, area_b = 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const double a = 0.5 * cross(mesh.vertices[std::size_t(tri[1])] - mesh.vertices[std::size_t(tri[0])],
+                                 mesh.vertices[std::size_t(tri[2])] - mesh.vertices[std::size_t(tri[0])]);
+    if (mesh.kind[t] != RegionPiece::Grown) area_a += a;
+    if (mesh.kind[t] != RegionPiece::Absorbed) area_b += a;
+  }
+  if (!(area_a > 0)) throw InputError("source region is empty: its contours enclose no area under its fill rule");
+  if (!(area_b > 0)) throw InputError("target region is empty: its contours enclose no area under its fill rule");
+
+  std::vector<std::vector<int>> tris(std::size_t(parts.count));
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (parts.of[t] >= 0) tris[std::size_t(parts.of[t])].push_back(int(t));
+  std::vector<Field> fields(std::size_t(parts.count));
+  detail::parallel_for(std::size_t(parts.count), 4, [&](std::size_t p) {
+    fields[p] = solve_part(mesh, tris[p], parts.vertices[p], parts.value[p]);
+  });
+
+  const double t_solve = timer.lap();
+  auto tracks = std::make_shared<RegionTracks>();
+  tracks->fixed = mesh.vertices;
+  // Output vertices: the mesh's, then one corner per part triangle, then the edge points.
+  std::size_t part_triangles = 0;
+  for (const auto& ts : tris) part_triangles += ts.size();
+  const int c0 = int(mesh.vertices.size()), e0 = c0 + int(part_triangles);
+  std::vector<double> u_of(mesh.vertices.size(), 0.0);
+  for (int p = 0; p < parts.count; ++p) {
+    const Field& f = fields[std::size_t(p)];
+    const auto& vs = parts.vertices[std::size_t(p)];
+    for (std::size_t i = 0; i < vs.size(); ++i) u_of[std::size_t(vs[i])] = f.u[i];
+    info.seeded_parts += f.seed >= 0;
+    info.topology_events += (f.seed >= 0) + f.saddles;
+    (parts.absorbed[std::size_t(p)] ? info.absorbed_parts : info.grown_parts) += 1;
+    // The part's clock, from its triangles' corner values.
+    std::vector<std::array<double, 3>> corners;
+    std::vector<double> areas;
+    for (int t : tris[std::size_t(p)]) {
+      const auto& tri = mesh.triangles[std::size_t(t)];
+      std::array<double, 3> c{u_of[std::size_t(tri[0])], u_of[std::size_t(tri[1])], u_of[std::size_t(tri[2])]};
+      std::sort(c.begin(), c.end());
+      corners.push_back(c);
+      areas.push_back(0.5 * std::abs(cross(mesh.vertices[std::size_t(tri[1])] - mesh.vertices[std::size_t(tri[0])],
+                                           mesh.vertices[std::size_t(tri[2])] - mesh.vertices[std::size_t(tri[0])])));
+    }
+    tracks->clocks.push_back({bool(parts.absorbed[std::size_t(p)]), options.timing, detail::SublevelArea(corners, areas)});
+    // Edge points (shared by the part's triangles) and the output triangles.
+    std::unordered_map<std::uint64_t, int> edge_index;
+    auto lower = [&](int a, int b) {  // the part's order: by u, ties by index
+      return u_of[std::size_t(a)] < u_of[std::size_t(b)] || (u_of[std::size_t(a)] == u_of[std::size_t(b)] && a < b);
+    };
+    auto edge_point = [&](int a, int b) {  // a lower than b
+      const std::uint64_t key = (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+      auto [it, fresh] = edge_index.emplace(key, int(tracks->edges.size()));
+      if (fresh) tracks->edges.push_back({a, b, u_of[std::size_t(a)], u_of[std::size_t(b)], p});
+      return it->second;
+    };
+    for (int t : tris[std::size_t(p)]) {
+      std::array<int, 3> v = mesh.triangles[std::size_t(t)];
+      // Sort the corners by the part's order; an odd permutation flips the orientation.
+      bool flipped = false;
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2 - i; ++j)
+          if (lower(v[std::size_t(j + 1)], v[std::size_t(j)])) std::swap(v[std::size_t(j)], v[std::size_t(j + 1)]), flipped = !flipped;
+      const int e01 = edge_point(v[0], v[1]), e02 = edge_point(v[0], v[2]);
+      const int corner = c0 + int(tracks->corners.size());
+      tracks->corners.push_back({e01, v[1], v[2], u_of[std::size_t(v[1])], u_of[std::size_t(v[2])], p});
+      // The quad v0, P1, P2, P3 as two triangles, counter-clockwise.
+      const int p1 = e0 + e01, p3 = e0 + e02;
+      const std::array<int, 6> quad = flipped ? std::array<int, 6>{v[0], corner, p1, v[0], p3, corner}
+                                              : std::array<int, 6>{v[0], p1, corner, v[0], corner, p3};
+      tracks->triangles.insert(tracks->triangles.end(), quad.begin(), quad.end());
+      for (int k = 0; k < 2; ++k) {
+        tracks->part_of.push_back(p);
+        tracks->pieces.push_back(parts.absorbed[std::size_t(p)] ? RegionPiece::Absorbed : RegionPiece::Grown);
+      }
+    }
+  }
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (mesh.kind[t] == RegionPiece::Core) {
+      for (int v : mesh.triangles[t]) tracks->triangles.push_back(v);
+      tracks->pieces.push_back(RegionPiece::Core);
+      tracks->part_of.push_back(-1);
+    }
+  timer.report("regions: checks %.2f ms, triangulation %.2f ms, parts and insertions %.2f ms, fields %.2f ms, "
+               "tracks %.2f ms (%zu triangles, %d parts)\n", 1e3 * t_checks, 1e3 * t_triangulate, 1e3 * t_mesh,
+               1e3 * t_solve, 1e3 * timer.lap(), mesh.triangles.size(), parts.count);
+  info.core_components = parts.core_components;
+  info.mesh_vertices = int(mesh.vertices.size());
+  info.mesh_triangles = int(mesh.triangles.size());
+  return RegionMorph(std::move(tracks), std::move(info));
+}
+
+}  // namespace coremorph
