@@ -32,11 +32,13 @@ def inputs(tmp_path):
     return src, tgt
 
 
-@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection", "harmonic"])
+@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection", "harmonic --outline"])
 def test_grow2d_writes_frames_from_source_to_target(tmp_path, inputs, method):
     src, tgt = inputs
     out, svg = tmp_path / "morph.json", tmp_path / "strip.svg"
-    r = run_cli("grow2d", str(src), str(tgt), "--method", method, "--frames", "5", "--out", str(out), "--svg", str(svg))
+    r = run_cli("grow2d", str(src), str(tgt), "--method", *method.split(), "--frames", "5", "--out", str(out),
+                "--svg", str(svg))
+    method = method.split()[0]
     assert r.returncode == 0, r.stderr
     doc = json.loads(out.read_text())
     assert doc["method"] == method and doc["times"] == [0.0, 0.25, 0.5, 0.75, 1.0]
@@ -46,11 +48,43 @@ def test_grow2d_writes_frames_from_source_to_target(tmp_path, inputs, method):
     assert svg.read_text().count("<path") >= 5
 
 
-def test_grow2d_grows_harmonically_by_default(tmp_path, inputs):
+def mesh_area(frame) -> float:
+    v, t = np.array(frame["vertices"]), np.array(frame["triangles"], int).reshape(-1, 3)
+    a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+    return float(0.5 * np.cross(b - a, c - a).sum())
+
+
+def test_grow2d_grows_regions_harmonically_by_default(tmp_path, inputs):
     src, tgt = inputs
     out = tmp_path / "morph.json"
     assert run_cli("grow2d", str(src), str(tgt), "--frames", "3", "--out", str(out)).returncode == 0
-    assert json.loads(out.read_text())["method"] == "harmonic"
+    doc = json.loads(out.read_text())
+    assert doc["method"] == "harmonic" and doc["format"] == "mesh" and len(doc["frames"]) == 3
+    assert abs(mesh_area(doc["frames"][0]) - 16) < 1e-9 and abs(mesh_area(doc["frames"][-1]) - 26) < 1e-9
+
+
+def test_grow2d_regions_with_holes_from_json_and_svg(tmp_path):
+    """An annulus (JSON contours) closes into a disk with two holes (SVG, even-odd), and the
+    words of a glyph file work the same way."""
+    from coremorph.io.glyphs import text_contours
+
+    ring = tmp_path / "ring.json"
+    ring.write_text(json.dumps({"contours": [rect(0, 0, 6, 4).tolist(), rect(1, 1, 5, 3).tolist()]}))
+    svg = tmp_path / "holes.svg"
+    svg.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path fill-rule="evenodd" '
+                   'd="M0 0 H6 V-4 H0 Z M1 -1 H2 V-3 H1 Z M4 -1 H5 V-3 H4 Z"/></svg>')
+    out, strip = tmp_path / "o.json", tmp_path / "o.svg"
+    r = run_cli("grow2d", str(ring), str(svg), "--frames", "5", "--out", str(out), "--svg", str(strip))
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    assert abs(mesh_area(doc["frames"][0]) - 16) < 1e-9 and abs(mesh_area(doc["frames"][-1]) - 20) < 1e-9
+    assert doc["info"]["grown_parts"] == 1 and doc["info"]["absorbed_parts"] == 0  # the ring lies in the slab
+    assert strip.read_text().count('fill="#3a7bd5"') == 5
+    words = [tmp_path / "cat.json", tmp_path / "dog.json"]
+    for path, word in zip(words, ("CAT", "DOG")):
+        path.write_text(json.dumps({"contours": [c.tolist() for c in text_contours(word)]}))
+    assert run_cli("grow2d", *map(str, words), "--frames", "4", "--out", str(out)).returncode == 0
+    assert len(json.loads(out.read_text())["frames"]) == 4
 
 
 def test_grow2d_reads_svg_paths_with_curves(tmp_path):
@@ -64,18 +98,19 @@ def test_grow2d_reads_svg_paths_with_curves(tmp_path):
     assert len(json.loads(out.read_text())["frames"]) == 3
 
 
-@pytest.mark.parametrize("make, message", [
-    (lambda p: p.write_text("{not json"), "invalid JSON"),
-    (lambda p: p.write_text('{"pts": []}'), 'no "points" key'),
-    (lambda p: p.write_text("1 2 3\n"), "expected 'x y'"),
-    (lambda p: p.write_text(json.dumps([[10, 10], [11, 10], [11, 11]])), "do not overlap"),
-    (lambda p: p.write_text(json.dumps([[0, 0], [2, 2], [2, 0], [0, 2]])), "not simple"),
+@pytest.mark.parametrize("make, message, method", [
+    (lambda p: p.write_text("{not json"), "invalid JSON", "harmonic"),
+    (lambda p: p.write_text('{"pts": []}'), 'no "points" key', "harmonic"),
+    (lambda p: p.write_text("1 2 3\n"), "expected 'x y'", "harmonic"),
+    (lambda p: p.write_text(json.dumps({"contours": [[[0, 0], [1, 1], [2, 2]]]})), "contour 0 has zero area", "harmonic"),
+    (lambda p: p.write_text(json.dumps([[10, 10], [11, 10], [11, 11]])), "do not overlap", "perimeter"),
+    (lambda p: p.write_text(json.dumps([[0, 0], [2, 2], [2, 0], [0, 2]])), "not simple", "perimeter"),
 ])
-def test_bad_input_exits_2_with_one_line(tmp_path, inputs, make, message):
+def test_bad_input_exits_2_with_one_line(tmp_path, inputs, make, message, method):
     src, _ = inputs
     bad = tmp_path / "bad.txt"
     make(bad)
-    r = run_cli("grow2d", str(src), str(bad), "--out", str(tmp_path / "o.json"))
+    r = run_cli("grow2d", str(src), str(bad), "--method", method, "--out", str(tmp_path / "o.json"))
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], r.stderr

@@ -15,11 +15,36 @@ from .morph import (DEFAULT_INTERPOLATION, DEFAULT_METHOD_2D, DEFAULT_METHOD_3D,
                   METHODS_2D, METHODS_3D, TIMINGS, morph_meshes, morph_polygons, read_mesh)
 
 
+def _grow_regions(args) -> int:
+    """Harmonic growth between regions: every contour, mesh frames."""
+    from .io.polygons import read_region, write_region_frames_json
+    from .regions import morph_regions
+
+    source, target = read_region(args.source), read_region(args.target)
+    morph = morph_regions(source, target, timing=args.timing, max_edge=args.spacing)
+    times = np.linspace(0.0, 1.0, args.frames)
+    frames = morph.sample(times)
+    info = morph.info.as_dict()
+    write_region_frames_json(args.out, times, frames, morph.triangles, info)
+    if args.svg:
+        from .io.svg import write_region_filmstrip
+
+        write_region_filmstrip(args.svg, frames, morph.triangles, times, source.contours, target.contours)
+    for repair in morph.repairs:
+        print(f"warning: {repair}", file=sys.stderr)
+    print(f"{args.out}: {args.frames} frames of {morph.vertex_count} vertices and {len(morph.triangles)} triangles "
+          f"({info['absorbed_parts']} parts absorbed, {info['grown_parts']} grown, {info['core_components']} core "
+          f"component(s), {info['topology_events']} topology events)", file=sys.stderr)
+    return 0
+
+
 def _grow2d(args) -> int:
     from .io.polygons import read_polygon, write_frames_json
 
     if args.frames < 2:
         raise ValueError(f"--frames must be at least 2, got {args.frames}")
+    if args.method == "harmonic" and not args.outline:
+        return _grow_regions(args)
     source = read_polygon(args.source)
     target = read_polygon(args.target)
     morph = morph_polygons(source, target, method=args.method, spacing=args.spacing, timing=args.timing,
@@ -290,10 +315,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"coremorph {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    g2 = sub.add_parser("grow2d", help="2D growth morph between two polygons",
-                        description="Grow polygon SOURCE into polygon TARGET. Inputs: JSON "
-                        "({\"points\": [[x,y],...]} or [[x,y],...]), text ('x y' per line) or SVG "
-                        "(first closed path or polygon).")
+    g2 = sub.add_parser("grow2d", help="2D growth morph between two regions (text, shapes with holes)",
+                        description="Grow region SOURCE into region TARGET. Inputs: JSON "
+                        "({\"contours\": [[[x,y],...],...]}, filled even-odd, or one contour as "
+                        "{\"points\": [[x,y],...]} or [[x,y],...]), text ('x y' per line) or SVG (every closed "
+                        "subpath, with its fill-rule). Harmonic (the default) writes each frame as a filled "
+                        "mesh {\"vertices\", \"triangles\"}; the other methods, and --outline, take one "
+                        "simple polygon per side (the first closed path of an SVG) and write outlines.")
     g2.add_argument("source")
     g2.add_argument("target")
     g2.add_argument("--method", choices=METHODS_2D, default=DEFAULT_METHOD_2D,
@@ -301,11 +329,13 @@ def build_parser() -> argparse.ArgumentParser:
                     "perimeter, midpoint, projection: the report's methods")
     g2.add_argument("--frames", type=int, default=30, help="frames from t=0 to t=1 inclusive")
     g2.add_argument("--out", required=True, help="output JSON with times and frames")
-    g2.add_argument("--spacing", type=float, default=None, help="equidistant resampling spacing")
+    g2.add_argument("--spacing", type=float, default=None, help="equidistant resampling spacing (harmonic regions: the mesh's longest edge)")
     g2.add_argument("--interpolation", choices=INTERPOLATIONS, default=DEFAULT_INTERPOLATION)
     g2.add_argument("--timing", choices=TIMINGS, default=DEFAULT_TIMING,
                     help="harmonic: fronts that sweep even areas (area) or u = 1 - t (level)")
     g2.add_argument("--svg", default=None, help="also write a filmstrip of the frames")
+    g2.add_argument("--outline", action="store_true",
+                    help="harmonic: the outline morph of one simple polygon per side (frames as outlines)")
     g2.set_defaults(run=_grow2d)
 
     g3 = sub.add_parser("grow3d", help="3D growth morph between two closed triangle meshes",

@@ -459,7 +459,7 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
     for (std::size_t i = 0; i < vs.size(); ++i) u_of[std::size_t(vs[i])] = f.u[i];
     info.seeded_parts += f.seed >= 0;
     info.topology_events += (f.seed >= 0) + f.saddles;
-    (parts.absorbed[std::size_t(p)] ? info.absorbed_parts : info.grown_parts) += 1;
+
     // The part's clock, from its triangles' corner values.
     std::vector<std::array<double, 3>> corners;
     std::vector<double> areas;
@@ -472,6 +472,9 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
                                            mesh.vertices[std::size_t(tri[2])] - mesh.vertices[std::size_t(tri[0])])));
     }
     tracks->clocks.push_back({bool(parts.absorbed[std::size_t(p)]), options.timing, detail::SublevelArea(corners, areas)});
+    // Slivers of rounding (where outlines coincide) are parts too, but not counted as such.
+    if (tracks->clocks.back().area.total() > 1e-12 * (area_a + area_b))
+      (parts.absorbed[std::size_t(p)] ? info.absorbed_parts : info.grown_parts) += 1;
     // Edge points (shared by the part's triangles) and the output triangles.
     std::unordered_map<std::uint64_t, int> edge_index;
     auto lower = [&](int a, int b) {  // the part's order: by u, ties by index

@@ -8,7 +8,7 @@ import re
 
 import numpy as np
 
-from .svg import read_svg_polygon
+from .svg import read_svg_polygon, read_svg_region
 
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?|nan|inf", re.IGNORECASE)
 
@@ -23,23 +23,54 @@ def _points(value, path: str) -> np.ndarray:
     return arr
 
 
+def _read_text(path: str) -> str:
+    if not os.path.isfile(path):
+        raise ValueError(f"{path}: no such file")
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return fh.read()
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
+
+
+def _read_json(path: str, text: str):
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: invalid JSON ({exc})") from None
+
+
+def _is_json(path: str, text: str) -> bool:
+    return os.path.splitext(path)[1].lower() == ".json" or text.lstrip().startswith(("{", "["))
+
+
+def read_region(path: str):
+    """A region from JSON ({"contours": [[[x,y],...],...], "fill_rule": "evenodd"|"nonzero"},
+    or any polygon form), text (one contour) or SVG (every closed subpath, its fill-rule)."""
+    from ..regions import Region, as_region
+
+    if os.path.splitext(path)[1].lower() == ".svg":
+        if not os.path.isfile(path):
+            raise ValueError(f"{path}: no such file")
+        contours, rule = read_svg_region(path)
+        return Region(contours, rule)
+    text = _read_text(path)
+    if _is_json(path, text):
+        data = _read_json(path, text)
+        if isinstance(data, dict) and "contours" in data:
+            return as_region(data, path)
+    return as_region([read_polygon(path)], path)
+
+
 def read_polygon(path: str) -> np.ndarray:
     """A polygon as (N,2) from JSON ({"points": [[x,y],...]} or [[x,y],...]), text or SVG."""
     if not os.path.isfile(path):
         raise ValueError(f"{path}: no such file")
-    ext = os.path.splitext(path)[1].lower()
-    if ext == ".svg":
+    if os.path.splitext(path)[1].lower() == ".svg":
         return read_svg_polygon(path)
-    try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"{path}: not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
-    if ext == ".json" or text.lstrip().startswith(("{", "[")):
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ValueError(f"{path}: invalid JSON ({exc})") from None
+    text = _read_text(path)
+    if _is_json(path, text):
+        data = _read_json(path, text)
         if isinstance(data, dict):
             if "points" not in data:
                 raise ValueError(f'{path}: JSON object has no "points" key')
@@ -55,6 +86,21 @@ def read_polygon(path: str) -> np.ndarray:
             raise ValueError(f"{path}:{lineno}: expected 'x y' or 'x,y', got {line!r}")
         rows.append([float(v) for v in nums])
     return _points(rows, path) if rows else _points(np.zeros((0, 2)), path)
+
+
+def write_region_frames_json(path: str, times, frames, triangles, info) -> None:
+    """{"method": "harmonic", "format": "mesh", "times": [...], "info": {...}, "frames":
+    [{"vertices": [[x,y],...], "triangles": [[i,j,k],...]}, ...]}: each frame's region is the union
+    of its triangles (only the non-degenerate ones are listed; vertices keep one numbering)."""
+    frames = np.asarray(frames)
+    out = []
+    for f in frames:
+        tri = f[triangles]
+        area = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        out.append({"vertices": f.tolist(), "triangles": triangles[area > 0].tolist()})
+    doc = {"method": "harmonic", "format": "mesh", "times": [float(t) for t in times], "info": info, "frames": out}
+    with open(path, "w", encoding="utf-8") as fh:
+        json.dump(doc, fh)
 
 
 def write_frames_json(path: str, method: str, times, frames) -> None:

@@ -159,6 +159,49 @@ def read_svg_polygon(path: str) -> np.ndarray:
     raise ValueError(f"{path}: no closed path, polygon or rect found")
 
 
+def _fill_rule(el) -> str:
+    """An element's fill-rule, from its attribute or style; SVG's default is nonzero."""
+    rule = el.get("fill-rule")
+    for item in el.get("style", "").split(";"):
+        key, _, value = item.partition(":")
+        if key.strip() == "fill-rule":
+            rule = value.strip()
+    return "evenodd" if rule == "evenodd" else "nonzero"
+
+
+def read_svg_region(path: str):
+    """Every closed subpath of every path, polygon and rect of an SVG file, y pointing up, as
+    (contours, fill rule): even-odd when every element says so, else nonzero (SVG's default)."""
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise ValueError(f"{path}: not a valid SVG file ({exc})") from None
+    contours, rules = [], set()
+    for el in root.iter():
+        tag = el.tag.rsplit("}", 1)[-1] if isinstance(el.tag, str) else ""
+        try:
+            with np.errstate(all="ignore"):
+                if tag == "path":
+                    found = [sub for sub, closed in parse_path(el.get("d", ""))
+                             if closed or (len(sub) > 2 and np.allclose(sub[0], sub[-1]))]
+                else:
+                    one = _element_points(tag, el)
+                    found = [] if one is None else [one]
+        except ValueError as exc:
+            raise ValueError(f"{path}: <{tag}> {exc}") from None
+        for pts in found:
+            if not np.all(np.isfinite(pts)):
+                raise ValueError(f"{path}: <{tag}> has a non-finite coordinate")
+            if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
+                pts = pts[:-1]
+            contours.append(pts * np.array([1.0, -1.0]))  # SVG's y axis points down
+        if found:
+            rules.add(_fill_rule(el))
+    if not contours:
+        raise ValueError(f"{path}: no closed path, polygon or rect found")
+    return contours, ("evenodd" if rules == {"evenodd"} else "nonzero")
+
+
 def _element_points(tag: str, el) -> Optional[np.ndarray]:
     """The outline of one path, polygon or rect element, or None (open path, other tags)."""
     with np.errstate(all="ignore"):  # inf/nan in the file: refused by the caller
@@ -177,6 +220,38 @@ def _element_points(tag: str, el) -> Optional[np.ndarray]:
             w, h = float(el.get("width", 0)), float(el.get("height", 0))
             pts = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]])
         return pts
+
+
+def write_region_filmstrip(path: str, frames: np.ndarray, triangles: np.ndarray, times, source=(), target=()) -> None:
+    """An SVG strip of region frames (T,V,2) over fixed triangles (F,3): each frame's shown
+    triangles filled, the source and target contours (lists of (N,2)) as grey outlines."""
+    frames = np.asarray(frames)
+    pts = np.vstack([frames.reshape(-1, 2)] + [np.asarray(c) for c in list(source) + list(target)])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    size = max(hi - lo) or 1.0
+    cell, pad = 120.0, 10.0
+    scale = (cell - 2 * pad) / size
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{cell * len(frames):.0f}" height="{cell + 20:.0f}">',
+             '<rect width="100%" height="100%" fill="white"/>']
+
+    def xy(p, ox):
+        return f"{ox + pad + (p[0] - lo[0]) * scale:.2f},{pad + (hi[1] - p[1]) * scale:.2f}"
+
+    for k, (frame, t) in enumerate(zip(frames, times)):
+        ox = k * cell
+        for ghosts in (source, target):
+            if len(ghosts):
+                d = " ".join("M" + " L".join(xy(p, ox) for p in c) + " Z" for c in ghosts)
+                parts.append(f'<path d="{d}" fill="none" stroke="#bbb" stroke-width="0.7"/>')
+        tri = frame[triangles]
+        area = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        d = " ".join("M" + " L".join(xy(p, ox) for p in t3) + " Z" for t3 in tri[area > 0])
+        # A hairline stroke of the fill's colour closes the seams between triangles.
+        parts.append(f'<path d="{d}" fill="#3a7bd5" stroke="#3a7bd5" stroke-width="0.3" fill-rule="nonzero"/>')
+        parts.append(f'<text x="{ox + cell / 2:.1f}" y="{cell + 14:.1f}" font-size="12" text-anchor="middle" font-family="sans-serif">t={t:.2f}</text>')
+    parts.append("</svg>")
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write("\n".join(parts) + "\n")
 
 
 def write_filmstrip(path: str, frames: np.ndarray, times, source=None, target=None) -> None:

@@ -132,7 +132,12 @@ Region split_edges(const Region& r, double h) {
     for (std::size_t i = 0, n = c.size(); i < n; ++i) {
       const Vec2 a = c[i], b = c[(i + 1) % n];
       const int pieces = int(std::min(1e6, std::max(1.0, std::ceil(distance(a, b) / h))));
-      for (int k = 0; k < pieces; ++k) p.push_back(lerp(a, b, double(k) / pieces));
+      for (int k = 0; k < pieces; ++k) {
+        Vec2 q = lerp(a, b, double(k) / pieces);
+        if (a.x == b.x) q.x = a.x;  // (1-u)·a + u·a need not round to a: keep axis-parallel edges exact
+        if (a.y == b.y) q.y = a.y;
+        p.push_back(q);
+      }
     }
     out.push_back(std::move(p));
   }
