@@ -263,8 +263,8 @@ def test_input_forms_and_nothing_modified():
     copies = [c.copy() for c in A]
     one = coremorph.morph_regions(A, {"contours": [c.tolist() for c in glyph_contours("e")]})
     assert all(np.array_equal(a, c) for a, c in zip(A, copies))
-    single = coremorph.morph_regions(glyph_contours("l")[0], glyph_contours("i"))
-    assert single.info.grown_parts >= 1
+    single = coremorph.morph_regions(rect(0, 0, 2, 1), rect(1, 0, 3, 1).tolist())  # one array, one list
+    assert (single.info.absorbed_parts, single.info.core_components, single.info.grown_parts) == (1, 1, 1)
     region = coremorph.Region(A, "nonzero")
     assert coremorph.morph_regions(region, A).info.absorbed_parts == 0
     assert one.vertex_count == one.at(0.3).shape[0]
