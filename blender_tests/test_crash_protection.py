@@ -18,14 +18,14 @@ CHILD = """
 import sys
 sys.path[:0] = [{addon!r}, {here!r}]
 import bpy, coremorph
-from coremorph import _native, morph
+from coremorph import _native, morph, regions
 from helpers import mesh_polygon, select
 coremorph.register()
 bpy.ops.wm.read_homefile(use_empty=True)
 mesh_polygon("Hours of work", [(0, 0), (3, 0), (3, 3), (0, 3)], z=2.0)
 {inputs}
-morph.{call} = lambda *args, **kwargs: _native.testing.crash()
-bpy.ops.coremorph.grow()
+{call} = lambda *args, **kwargs: _native.testing.crash()
+bpy.ops.coremorph.grow({options})
 print("the crash did not happen")
 """
 
@@ -40,10 +40,10 @@ select(bpy.data.objects["Sphere"], bpy.data.objects["Cube"])
 """
 
 
-def crash_child(tmp_path, inputs, call):
+def crash_child(tmp_path, inputs, call, options=""):
     """Runs the child in its own temporary directory; returns the objects of the one copy."""
     script = tmp_path / "child.py"
-    script.write_text(CHILD.format(addon=ADDON, here=HERE, inputs=inputs, call=call))
+    script.write_text(CHILD.format(addon=ADDON, here=HERE, inputs=inputs, call=call, options=options))
     env = dict(os.environ, TMP=str(tmp_path), TMPDIR=str(tmp_path))  # Blender's temporary base
     child = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python", str(script)],
                            env=env, capture_output=True, text=True, timeout=300)
@@ -57,11 +57,15 @@ def crash_child(tmp_path, inputs, call):
 
 
 def test_a_native_crash_in_a_2d_morph_leaves_a_recoverable_file(tmp_path):
-    assert crash_child(tmp_path, FLAT, "morph_polygons") == {"Hours of work", "Square", "Bar"}
+    assert crash_child(tmp_path, FLAT, "regions.morph_regions") == {"Hours of work", "Square", "Bar"}
+
+
+def test_a_native_crash_in_a_2d_outline_morph_leaves_a_recoverable_file(tmp_path):
+    assert crash_child(tmp_path, FLAT, "morph.morph_polygons", "method='perimeter'") == {"Hours of work", "Square", "Bar"}
 
 
 def test_a_native_crash_in_a_3d_morph_leaves_a_recoverable_file(tmp_path):
-    assert crash_child(tmp_path, SOLID, "morph_meshes") == {"Hours of work", "Sphere", "Cube"}
+    assert crash_child(tmp_path, SOLID, "morph.morph_meshes") == {"Hours of work", "Sphere", "Cube"}
 
 
 def test_the_copy_lasts_only_while_the_native_call_runs(tmp_path, monkeypatch):

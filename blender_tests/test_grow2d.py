@@ -8,6 +8,7 @@ import pytest
 from mathutils import Matrix
 
 import coremorph
+import coremorph.io.glyphs
 from coremorph.blender import shapes2d
 
 from helpers import evaluated_world_vertices, file_digest, mesh_polygon, poly_curve, select
@@ -35,7 +36,34 @@ def test_operator_is_registered_in_the_object_menu():
     assert "coremorph.grow" in {op.bl_idname for op in [bpy.types.COREMORPH_OT_grow]}
 
 
-def test_auto_grows_outlines_harmonically():
+def shown_area(obj, frame, points=()):
+    """The evaluated object's area at a frame (world space), and whether each world point (P,3)
+    lies in one of its non-degenerate triangles."""
+    co = evaluated_world_vertices(obj, frame)
+    tri = np.array([p.vertices[:] for p in obj.data.polygons])
+    a, b, c = co[tri[:, 0]], co[tri[:, 1]], co[tri[:, 2]]
+    normal = np.cross(b - a, c - a)
+    area = 0.5 * np.linalg.norm(normal, axis=1)
+    shown = area > 1e-12
+    a, b, c, normal = a[shown], b[shown], c[shown], normal[shown]
+    inside = []
+    for p in np.asarray(points, float).reshape(-1, 3):
+        sides = [np.einsum("ij,ij->i", np.cross(q1 - p, q2 - p), normal) for q1, q2 in ((a, b), (b, c), (c, a))]
+        inside.append(bool(np.any((sides[0] > 0) & (sides[1] > 0) & (sides[2] > 0))))
+    return float(area.sum()), inside
+
+
+def filled_area(obj):
+    """Area of a flat object's own filled faces (text, filled curve, mesh), world space."""
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    ev = obj.evaluated_get(depsgraph)
+    mesh = ev.to_mesh()
+    area = sum(p.area for p in mesh.polygons) * abs(np.linalg.det(np.array(obj.matrix_world)[:3, :3])) ** (2 / 3)
+    ev.to_mesh_clear()
+    return area
+
+
+def test_auto_grows_regions_harmonically():
     src = mesh_polygon("Square", SQUARE)
     tgt = mesh_polygon("Bar", SQUARE_AND_BAR)
     select(src, tgt)
@@ -43,12 +71,83 @@ def test_auto_grows_outlines_harmonically():
     assert run_grow() == {"FINISHED"}
     result = bpy.context.active_object
     assert result["coremorph_method"] == "harmonic"
-    morph = coremorph.morph_polygons(np.array(SQUARE, float), np.array(SQUARE_AND_BAR, float), method="harmonic")
-    np.testing.assert_allclose(evaluated_world_vertices(result, bpy.context.scene.frame_end)[:, :2], morph.at(1.0),
-                               atol=1e-5)
+    scene = bpy.context.scene
+    assert shown_area(result, scene.frame_start)[0] == pytest.approx(16.0, rel=1e-9)
+    assert shown_area(result, scene.frame_end)[0] == pytest.approx(26.0, rel=1e-9)
+    mid = shown_area(result, (scene.frame_start + scene.frame_end) // 2)[0]
+    assert 16.0 < mid < 26.0
 
 
-@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection", "harmonic"])
+def text_object(name, body, matrix=None):
+    font = bpy.data.fonts.load("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", check_existing=True)
+    curve = bpy.data.curves.new(name, "FONT")
+    curve.body, curve.font = body, font
+    obj = bpy.data.objects.new(name, curve)
+    bpy.context.scene.collection.objects.link(obj)
+    if matrix is not None:
+        obj.matrix_world = matrix
+    return obj
+
+
+TILT = Matrix.Translation((1, 2, 3)) @ Matrix.Rotation(math.radians(35), 4, "X") @ Matrix.Rotation(0.4, 4, "Z")
+
+
+@pytest.mark.parametrize("a,b", [("OB", "OD"), ("OCEAN", "OPERA")])
+def test_text_grows_into_text_in_a_tilted_plane(a, b):
+    """Every letter, hole and island: the ends' areas are the texts' own, and the O's counter,
+    a hole of both, is still a hole mid-way while the O's ring is shown."""
+    from coremorph import outline
+
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 21
+    src, tgt = text_object(a, a, TILT), text_object(b, b, TILT)
+    loops = shapes2d.world_outlines(src, bpy.context.evaluated_depsgraph_get())
+    select(src, tgt)
+    assert run_grow() == {"FINISHED"}, a
+    result = bpy.context.active_object
+    assert shown_area(result, 1)[0] == pytest.approx(filled_area(src), rel=1e-3)
+    assert shown_area(result, 21)[0] == pytest.approx(filled_area(tgt), rel=1e-3)
+    # The O (first in both words): its outer contour starts leftmost, its counter lies inside it.
+    plane = outline.fit_plane(np.vstack(loops))
+    flat = [plane.to_2d(l) for l in loops]
+    outer = min(range(len(flat)), key=lambda k: flat[k][:, 0].min())
+    counter = next(k for k in range(len(flat)) if k != outer and outline.point_in_polygon(flat[k][0], flat[outer]))
+    centre = flat[counter].mean(0)
+    left = 0.5 * (flat[outer][flat[outer][:, 0].argmin()] + flat[counter][flat[counter][:, 0].argmin()])
+    _, (in_hole, on_ring) = shown_area(result, 11, plane.to_3d(np.array([centre, left])))
+    assert not in_hole and on_ring
+
+
+def curve_with_hole(name, outer, inner):
+    curve = bpy.data.curves.new(name, "CURVE")
+    curve.dimensions, curve.fill_mode = "2D", "BOTH"
+    for pts in (outer, inner):
+        sp = curve.splines.new("POLY")
+        sp.points.add(len(pts) - 1)
+        sp.points.foreach_set("co", np.c_[np.array(pts, float), np.zeros(len(pts)), np.ones(len(pts))].reshape(-1))
+        sp.use_cyclic_u = True
+    obj = bpy.data.objects.new(name, curve)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def test_a_curve_with_a_hole_closes_into_a_square():
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 11
+    ring = curve_with_hole("Ring", [(0, 0), (6, 0), (6, 6), (0, 6)], [(2, 2), (4, 2), (4, 4), (2, 4)])
+    square = mesh_polygon("Full", [(0, 0), (6, 0), (6, 6), (0, 6)])
+    assert filled_area(ring) == pytest.approx(32.0)
+    select(ring, square)
+    assert run_grow() == {"FINISHED"}
+    result = bpy.context.active_object
+    assert shown_area(result, 1)[0] == pytest.approx(32.0, rel=1e-9)
+    assert shown_area(result, 11)[0] == pytest.approx(36.0, rel=1e-9)
+    area, (centre, rim) = shown_area(result, 6, [(3, 3, 0), (1, 1, 0)])
+    assert area == pytest.approx(34.0, rel=1e-6)  # even area: half the hole is filled
+    assert not centre and rim  # the hole closes from its rim: its centre is the last to fill
+
+
+@pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection"])
 def test_evaluated_ends_match_the_morph(method):
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, 25
@@ -89,7 +188,7 @@ def test_shapes_in_a_tilted_plane_keep_world_positions():
     tgt = mesh_polygon("Bar", SQUARE_AND_BAR, matrix=tilt)
     select(src, tgt)
     scene = bpy.context.scene
-    assert run_grow(shape_keys=6) == {"FINISHED"}
+    assert run_grow(shape_keys=6, method="projection") == {"FINISHED"}  # outline vertices: on the outlines
     result = bpy.context.active_object
     start = evaluated_world_vertices(result, scene.frame_start)
     end = evaluated_world_vertices(result, scene.frame_end)
@@ -121,7 +220,7 @@ def test_text_objects_grow_into_each_other():
     assert run_grow(method="projection") == {"FINISHED"}
     result = bpy.context.active_object
     scene = bpy.context.scene
-    for frame, (outline,) in ((scene.frame_start, outlines[0]), (scene.frame_end, outlines[1])):
+    for frame, (outline,) in ((scene.frame_start, outlines[0]), (scene.frame_end, outlines[1])):  # outline methods
         got = evaluated_world_vertices(result, frame)
         assert distance_to_outline(got, outline).max() < 1e-5
         assert distance_to_outline(outline, got).max() < 1e-5
@@ -139,19 +238,24 @@ def test_curve_with_several_splines_uses_the_largest_and_warns():
     bpy.context.scene.collection.objects.link(tgt)
     src = poly_curve("Square", SQUARE)
     select(src, tgt)
-    assert run_grow() == {"FINISHED"}
+    assert run_grow(method="projection", hide_inputs=False) == {"FINISHED"}
     end = evaluated_world_vertices(bpy.context.active_object, bpy.context.scene.frame_end)
     assert end[:, 0].max() == pytest.approx(9.0, abs=1e-5)
+    # Harmonic growth takes every spline: the small triangle grows from a seed.
+    select(src, tgt)
+    assert run_grow() == {"FINISHED"}
+    assert shown_area(bpy.context.active_object, bpy.context.scene.frame_end)[0] == pytest.approx(26.5, rel=1e-9)
 
 
-@pytest.mark.parametrize("case, message", [
-    ("apart", "do not overlap"),
-    ("not_coplanar", "not coplanar"),
-    ("camera", "not a flat shape"),
-    ("hole", "holes"),
-    ("self_intersecting", "not simple"),
+@pytest.mark.parametrize("case, message, method", [
+    ("apart", "do not overlap", "projection"),
+    ("not_coplanar", "not coplanar", "auto"),
+    ("camera", "not a flat shape", "auto"),
+    ("hole", "holes", "projection"),
+    ("self_intersecting", "not simple", "projection"),
+    ("zero_area", "zero area", "auto"),
 ])
-def test_bad_input_is_reported_and_leaves_the_file_unchanged(case, message):
+def test_bad_input_is_reported_and_leaves_the_file_unchanged(case, message, method):
     src = mesh_polygon("Square", SQUARE)
     if case == "apart":
         tgt = mesh_polygon("Far", [(10, 10), (12, 10), (12, 12), (10, 12)])
@@ -168,12 +272,14 @@ def test_bad_input_is_reported_and_leaves_the_file_unchanged(case, message):
         mesh.from_pydata(outer + inner, [], faces)
         tgt = bpy.data.objects.new("Ring", mesh)
         bpy.context.scene.collection.objects.link(tgt)
+    elif case == "zero_area":
+        tgt = poly_curve("Line", [(0, 0), (1, 1), (2, 2)])
     else:
         tgt = mesh_polygon("Bow", [(0, 0), (4, 4), (4, 0), (0, 4)])
     select(src, tgt)
     before = file_digest()
     with pytest.raises(RuntimeError, match=message):
-        run_grow()
+        run_grow(method=method)
     assert file_digest() == before
 
 

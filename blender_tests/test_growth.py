@@ -58,8 +58,8 @@ def test_a_2d_result_has_a_growth_slider_keyed_over_the_frame_range():
 
 
 def test_growth_0_half_1_give_the_frames_start_middle_and_end():
-    obj = grow_2d(method="harmonic")
-    morph = coremorph.morph_polygons(np.array(SQUARE, float), np.array(SQUARE_AND_BAR, float), method="harmonic")
+    obj = grow_2d(method="perimeter")
+    morph = coremorph.morph_polygons(np.array(SQUARE, float), np.array(SQUARE_AND_BAR, float), method="perimeter")
     for value, frame, t in ((0.0, START, 0.0), (0.5, (START + END) // 2, 0.5), (1.0, END, 1.0)):
         played = evaluated_world_vertices(obj, frame)
         np.testing.assert_allclose(played[:, :2], morph.at(t), atol=1e-5)

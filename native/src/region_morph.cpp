@@ -22,7 +22,8 @@
 
 namespace coremorph {
 
-// What the frames are evaluated from. Output vertices: the mesh's own (fixed), then one per
+// What the frames are evaluated from. Output vertices: the mesh's own that some triangle uses
+// (those only at the far end of their parts' fields are never a quad's fixed corner), then one per
 // part triangle (its corner P2), then one per edge of a part (the point at the part's level on
 // that edge).
 // A part's field is kept as logit(u) = log(u / (1 − u)), from two solves (for u and for 1 − u):
@@ -56,14 +57,15 @@ class RegionTracks {
     }
   };
 
-  std::vector<Vec2> fixed;
+  std::vector<Vec2> fixed;           // every mesh vertex
+  std::vector<std::int32_t> emitted;  // the mesh vertices output, in output order
   std::vector<EdgePoint> edges;
   std::vector<Corner> corners;
   std::vector<Clock> clocks;
   std::vector<std::int32_t> triangles, part_of;
   std::vector<RegionPiece> pieces;
 
-  std::size_t vertex_count() const { return fixed.size() + edges.size() + corners.size(); }
+  std::size_t vertex_count() const { return emitted.size() + edges.size() + corners.size(); }
 
   void evaluate(double t, double* out) const {
     t = std::clamp(t, 0.0, 1.0);
@@ -75,8 +77,8 @@ class RegionTracks {
       if (s >= ub) return fixed[std::size_t(b)];
       return lerp(fixed[std::size_t(a)], fixed[std::size_t(b)], (s - ua) / (ub - ua));
     };
-    for (std::size_t i = 0; i < fixed.size(); ++i) put(i, fixed[i]);
-    const std::size_t c0 = fixed.size(), e0 = c0 + corners.size();
+    for (std::size_t i = 0; i < emitted.size(); ++i) put(i, fixed[std::size_t(emitted[i])]);
+    const std::size_t c0 = emitted.size(), e0 = c0 + corners.size();
     for (std::size_t i = 0; i < edges.size(); ++i) {
       const EdgePoint& e = edges[i];
       const double s = level[std::size_t(e.part)];
@@ -516,6 +518,18 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   timer.report("regions: checks %.2f ms, triangulation %.2f ms, parts and insertions %.2f ms, fields %.2f ms, "
                "tracks %.2f ms (%zu triangles, %d parts)\n", 1e3 * t_checks, 1e3 * t_triangulate, 1e3 * t_mesh,
                1e3 * t_solve, 1e3 * timer.lap(), mesh.triangles.size(), parts.count);
+  // Only the mesh vertices that triangles use are output; corners and edge points move down.
+  {
+    const int nv = int(mesh.vertices.size());
+    std::vector<char> used(mesh.vertices.size(), 0);
+    for (std::int32_t i : tracks->triangles)
+      if (i < nv) used[std::size_t(i)] = 1;
+    std::vector<std::int32_t> out_index(mesh.vertices.size(), -1);
+    for (int v = 0; v < nv; ++v)
+      if (used[std::size_t(v)]) out_index[std::size_t(v)] = std::int32_t(tracks->emitted.size()), tracks->emitted.push_back(v);
+    const int shift = nv - int(tracks->emitted.size());
+    for (std::int32_t& i : tracks->triangles) i = i < nv ? out_index[std::size_t(i)] : i - shift;
+  }
   info.core_components = parts.core_components;
   info.mesh_vertices = int(mesh.vertices.size());
   info.mesh_triangles = int(mesh.triangles.size());

@@ -58,6 +58,24 @@ def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame
     return obj
 
 
+def bake_region_morph(name: str, frames3d: np.ndarray, triangles: np.ndarray, times: np.ndarray, frame_start: int,
+                      frame_end: int, collection, material=None):
+    """A new object of fixed triangles whose shape keys play frames3d (T,V,3) at times (T,):
+    the triangles of parts not yet reached have zero area, so each frame shows its region."""
+    mesh = new_mesh(name, frames3d[0], triangles)
+    obj = bpy.data.objects.new(name, mesh)
+    try:
+        if material is not None:
+            mesh.materials.append(material)
+        growth.add(obj, frame_start, frame_end)
+        _animate(obj, frames3d, times, obj)
+        collection.objects.link(obj)
+    except Exception:
+        remove_object(obj)
+        raise
+    return obj
+
+
 def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_end: int, collection,
                     looks=(), progress=None):
     """One object per piece of a 3D morph, with driven shape keys and visibility, parented to

@@ -8,7 +8,7 @@ import numpy as np
 
 import bpy
 
-from .. import morph
+from .. import morph, regions
 from ..jobs import Cancelled, NativeJob
 from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, growth, looks, properties, shapes2d, solids
@@ -67,11 +67,13 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         meshes = self._solids(context, source, target)
         if meshes is not None:
             return self._run_3d(context, wm, source, target, meshes, frame_start, frame_end)
-        a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
-        wm.progress_update(20)
         method = properties.resolved_method(self.method, 2)
         keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)
         times = np.linspace(0.0, 1.0, keys + 1)
+        if method == "harmonic":
+            return self._run_regions(context, wm, source, target, depsgraph, times, frame_start, frame_end)
+        a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
+        wm.progress_update(20)
         with recovery_copy(self._warn):
             result = morph.morph_polygons(a, b, method=method, interpolation=self.interpolation, timing=self.timing,
                                        spacing=self.spacing if self.spacing > 0 else None)
@@ -89,6 +91,29 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
             self.report({"WARNING"}, w)
         self.report({"INFO"}, f"{obj.name}: {result.vertex_count} vertices, {keys} shape keys "
                               f"({result.info.absorbed_parts} parts absorbed, {result.info.grown_parts} grown)")
+        return {"FINISHED"}
+
+    def _run_regions(self, context, wm, source, target, depsgraph, times, frame_start, frame_end):
+        """Harmonic growth of every outline: letters, holes and islands (one object, fixed triangles)."""
+        a, b, plane = shapes2d.common_plane_regions(source, target, depsgraph)
+        wm.progress_update(20)
+        with recovery_copy(self._warn):
+            result = regions.morph_regions(a, b, timing=self.timing, max_edge=self.spacing if self.spacing > 0 else None)
+            wm.progress_update(60)
+            frames3d = plane.to_3d(result.sample(times))
+        wm.progress_update(80)
+        # Nothing in the file has changed so far: a failure above leaves the scene as it was.
+        collection = target.users_collection[0] if target.users_collection else context.scene.collection
+        obj = bake.bake_region_morph(f"{source.name}→{target.name}", frames3d, result.triangles, times, frame_start,
+                                     frame_end, collection, material=source.active_material or target.active_material)
+        obj["coremorph_method"] = "harmonic"
+        self._finish(context, source, target, [obj])
+        for repair in result.repairs:
+            self.report({"WARNING"}, f"repaired: {repair}")
+        info = result.info
+        self.report({"INFO"}, f"{obj.name}: {len(result.triangles)} triangles, {len(times) - 1} shape keys "
+                              f"({info.absorbed_parts} parts absorbed, {info.grown_parts} grown, "
+                              f"{info.core_components} core components, {info.topology_events} topology events)")
         return {"FINISHED"}
 
     def _run_3d(self, context, wm, source, target, meshes, frame_start, frame_end):

@@ -11,8 +11,8 @@ _LABELS = {
     "perimeter": ("Perimeter", "Vertices travel along the part's perimeter (report §4.2.1)"),
     "midpoint": ("Midpoint", "Vertices travel through midpoints of equal-distance pairs"),
     "projection": ("Projection", "Vertices go straight to their projected partners"),
-    "harmonic": ("Harmonic", "2D: the outline moves as level curves of a harmonic field: it never folds, never "
-                             "uncovers the core and never leaves the two shapes"),
+    "harmonic": ("Harmonic", "2D: every outline (letters, holes, islands) grows as the level sets of a harmonic "
+                             "field: it never folds, never uncovers the core and never leaves the two shapes"),
     "area": ("Even Area", "Harmonic: each front sweeps an equal share of its part per frame"),
     "level": ("Level u = 1 − t", "Harmonic: the front at time t is the level curve u = 1 − t"),
     "linear": ("Linear", "Piecewise linear along each vertex path"),
@@ -56,7 +56,8 @@ def _grow_options(extra):
         interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default=morph.DEFAULT_INTERPOLATION,
                                    **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
-                              description="Resample outlines to this vertex spacing (0: off)", **extra),
+                              description="Resample outlines to this vertex spacing; harmonic 2D: the longest "
+                                          "triangle edge (0: automatic)", **extra),
         repair_voxel_size=FloatProperty(
             name="Voxel Repair", default=0.0, min=0.0, unit="LENGTH",
             description="3D: voxel-remesh both meshes at this size first, which repairs self-intersecting, "

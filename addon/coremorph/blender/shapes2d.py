@@ -1,4 +1,4 @@
-"""Flat shapes from Blender objects: curves, text and meshes, as polygons in a common plane."""
+"""Flat shapes from Blender objects: curves, text and meshes, as regions or polygons in a common plane."""
 
 from __future__ import annotations
 
@@ -44,8 +44,8 @@ def world_outlines(obj, depsgraph) -> List[np.ndarray]:
     return [world[l] for l in loops]
 
 
-def common_plane_polygons(source, target, depsgraph) -> Tuple[np.ndarray, np.ndarray, outline.Plane, List[str]]:
-    """Source and target as 2D polygons in their common plane, plus that plane and warnings."""
+def _common_plane(source, target, depsgraph):
+    """Both objects' closed outlines in world space, and the plane they share."""
     loops = {o.name: world_outlines(o, depsgraph) for o in (source, target)}
     for name, ls in loops.items():
         if not ls:
@@ -58,6 +58,19 @@ def common_plane_polygons(source, target, depsgraph) -> Tuple[np.ndarray, np.nda
         off = float(plane.distances(np.vstack(ls)).max())
         if off > tol:
             raise ValueError(f"inputs are not coplanar: {name} lies up to {off:.4g} off the common plane")
+    return loops, plane
+
+
+def common_plane_regions(source, target, depsgraph) -> Tuple[List[np.ndarray], List[np.ndarray], outline.Plane]:
+    """Source and target as regions in their common plane (every closed outline: letters,
+    holes, islands, filled even-odd as Blender fills curves and text), plus that plane."""
+    loops, plane = _common_plane(source, target, depsgraph)
+    return [plane.to_2d(l) for l in loops[source.name]], [plane.to_2d(l) for l in loops[target.name]], plane
+
+
+def common_plane_polygons(source, target, depsgraph) -> Tuple[np.ndarray, np.ndarray, outline.Plane, List[str]]:
+    """Source and target as 2D polygons in their common plane, plus that plane and warnings."""
+    loops, plane = _common_plane(source, target, depsgraph)
     warnings = []
     polys = []
     for obj in (source, target):
