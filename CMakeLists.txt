@@ -80,7 +80,8 @@ if(COREMORPH_TESTS)
     native/tests/test_face_composite.cpp
     native/tests/test_face_space.cpp
     native/tests/test_sphere_domain.cpp
-    native/tests/test_harmonic.cpp)
+    native/tests/test_harmonic.cpp
+    native/tests/test_region_morph.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   target_include_directories(coremorph_tests PRIVATE native/src native/testing)  # detail headers; test inputs
   include(GoogleTest)
@@ -89,7 +90,7 @@ endif()
 
 # Fuzz targets (native/fuzz): with COREMORPH_FUZZ they link libFuzzer; in the normal test build
 # each one replays its seed corpus and every past finding (native/fuzz/regressions) as a test.
-set(COREMORPH_FUZZ_TARGETS polygon_morph polygon_pairs mesh_morph mesh_pairs mesh_reader face_warp)
+set(COREMORPH_FUZZ_TARGETS polygon_morph polygon_pairs region_morph mesh_morph mesh_pairs mesh_reader face_warp)
 if(COREMORPH_FUZZ)
   foreach(target ${COREMORPH_FUZZ_TARGETS})
     add_executable(fuzz_${target} native/fuzz/fuzz_${target}.cpp)

@@ -2,6 +2,8 @@
 """Benchmarks. They print figures and ratios to their targets; tests never assert timings.
 
     scripts/bench.py grow2d     two ~10,000-vertex polygons: morph_polygons + 60 frames
+    scripts/bench.py regions    region growth: every ordered pair of [A-Za-z0-9] of DejaVu Sans with 60
+                                frames (median), a five-letter word pair, and the 10k + 10k pair
     scripts/bench.py fronts     the real-outline test pairs: one morph + 30 frames each (median),
                                 next to flubber (npm) on the same pairs when node has it
     scripts/bench.py grow3d     two ~100,000-triangle meshes: morph_meshes vs CGAL's Booleans,
@@ -73,6 +75,37 @@ def bench_grow2d(repeat):
             total = best_of(lambda: coremorph.morph_polygons(a, b, method=method, interpolation=interp).sample(times), repeat)
             print(f"{method:<11} {interp:<7} {m.vertex_count:>6} {morph_t * 1e3:>9.1f} {sample_t * 1e3:>13.1f} "
                   f"{total * 1e3:>9.1f} {total * 1e3 / target_ms:>6.2f}x of {target_ms:.0f}")
+
+
+def bench_regions(repeat):
+    import string
+
+    from coremorph.io.glyphs import glyph_contours, text_contours
+
+    times = np.linspace(0, 1, 60)
+    chars = string.ascii_uppercase + string.ascii_lowercase + string.digits
+    glyphs = {c: glyph_contours(c) for c in chars}
+    pairs = [(glyphs[a], glyphs[b]) for a in chars for b in chars if a != b]
+    each = []
+    for a, b in pairs:
+        t0 = time.perf_counter()
+        coremorph.morph_regions(a, b).sample(times)
+        each.append((time.perf_counter() - t0) * 1e3)
+    print(f"regions: {len(pairs)} ordered glyph pairs of DejaVu Sans, morph_regions + 60 frames, once each")
+    print(f"glyph pair: median {np.median(each):.1f} ms (quartiles {np.percentile(each, 25):.1f} … "
+          f"{np.percentile(each, 75):.1f}, slowest {max(each):.0f}), {np.median(each) / 10:.2f}x of the 10 ms target")
+    a, b = text_contours("HELLO"), text_contours("WORLD")
+    word = best_of(lambda: coremorph.morph_regions(a, b).sample(times), repeat) * 1e3
+    m = coremorph.morph_regions(a, b)
+    print(f"HELLO→WORLD: {m.info.mesh_triangles} mesh triangles, {word:.1f} ms with 60 frames (best of {repeat}), "
+          f"{word / 50:.2f}x of the 50 ms target")
+    a = wavy_disk(10000, 1.0, 7, 0.15, (0, 0))
+    b = wavy_disk(10000, 1.0, 5, 0.2, (0.5, 0), phase=0.3, squash=0.8)
+    big = best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3
+    outline = best_of(lambda: coremorph.morph_polygons(a, b).sample(times), repeat) * 1e3
+    m = coremorph.morph_regions([a], [b])
+    print(f"10k + 10k: {m.info.mesh_triangles} mesh triangles, {big:.1f} ms with 60 frames (best of {repeat}), "
+          f"{big / 200:.2f}x of the 200 ms target; the outline morph takes {outline:.1f} ms on it")
 
 
 def bench_fronts(repeat):
@@ -295,7 +328,7 @@ print(time.perf_counter() - t, resource.getrusage(resource.RUSAGE_SELF).ru_maxrs
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    benches = {"grow2d": bench_grow2d, "fronts": bench_fronts, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite, "heads": bench_heads,
+    benches = {"grow2d": bench_grow2d, "regions": bench_regions, "fronts": bench_fronts, "grow3d": bench_grow3d, "large3d": bench_large3d, "composite": bench_composite, "heads": bench_heads,
                "facespace": bench_facespace, "photos": bench_photos, "stream": bench_stream}
     parser.add_argument("bench", choices=list(benches))
     parser.add_argument("--repeat", type=int, default=5)

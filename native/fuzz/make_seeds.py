@@ -74,6 +74,22 @@ def pair_seeds():
                   + u16(5) + u16(0) + radii)
 
 
+def region_seeds():
+    """flags, scale, noise level, seed, then per region: contours - 1, and per contour:
+    points - 3 and the points."""
+    def region(*contours):
+        return u16(len(contours) - 1) + b"".join(polygon(c) for c in contours)
+
+    ring = ([(0, 0), (4, 0), (4, 4), (0, 4)], [(1, 1), (3, 1), (3, 3), (1, 3)])
+    two = ([(0, 0), (1, 0), (1, 4), (0, 4)], [(3, 0), (4, 0), (4, 4), (3, 4)])
+    head = bytes([0]) + u16(4) + u16(0) + u16(0)
+    write("region_morph", "ring_to_square", bytes([0]) + b"\0" + head[1:] + region(*ring) + region(ring[0]))
+    write("region_morph", "bars_to_ring", bytes([2]) + b"\0" + head[1:] + region(*two) + region(*ring))
+    write("region_morph", "nudged_copy", bytes([1]) + b"\0" + head[1:] + region(*ring) + region(*ring))
+    write("region_morph", "crossing", bytes([0]) + b"\0" + head[1:] + region(ring[0], [(2, 2), (6, 2), (6, 6), (2, 6)])
+          + region(*two))
+
+
 def reader_seeds():
     off = b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
     obj = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1 4/1/1\nf -1 -2 -3\n"
@@ -107,5 +123,6 @@ if __name__ == "__main__":
     polygon_seeds()
     mesh_seeds()
     pair_seeds()
+    region_seeds()
     reader_seeds()
     warp_seeds()

@@ -1,0 +1,119 @@
+#include "coremorph/region_morph.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "coremorph/errors.hpp"
+#include "detail/sublevel_area.hpp"
+
+using namespace coremorph;
+
+namespace {
+
+std::vector<Vec2> rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+std::vector<Vec2> circle(double r, Vec2 c, int n = 64) {
+  std::vector<Vec2> p;
+  for (int k = 0; k < n; ++k) p.push_back({c.x + r * std::cos(2 * M_PI * k / n), c.y + r * std::sin(2 * M_PI * k / n)});
+  return p;
+}
+
+// Areas of a frame's triangles by piece: core, absorbed, grown; and the most negative one.
+struct Areas {
+  double by_piece[3] = {0, 0, 0};
+  double most_negative = 0;
+};
+
+Areas areas(const RegionMorph& m, double t) {
+  std::vector<double> v(2 * m.vertex_count());
+  m.evaluate(t, v.data());
+  Areas out;
+  const auto& tri = m.triangles();
+  for (std::size_t f = 0; f < tri.size() / 3; ++f) {
+    const Vec2 a{v[2 * tri[3 * f]], v[2 * tri[3 * f] + 1]}, b{v[2 * tri[3 * f + 1]], v[2 * tri[3 * f + 1] + 1]},
+        c{v[2 * tri[3 * f + 2]], v[2 * tri[3 * f + 2] + 1]};
+    const double area = 0.5 * cross(b - a, c - a);
+    out.by_piece[int(m.pieces()[f])] += area;
+    out.most_negative = std::min(out.most_negative, area);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(RegionMorph, AnnulusClosesIntoADiskWithExactEndsAndEvenArea) {
+  const Region A{rect(0, 0, 6, 6), rect(2, 2, 4, 4)}, B{rect(0, 0, 6, 6)};
+  const RegionMorph m = morph_regions(A, B);
+  EXPECT_EQ(m.info().core_components, 1);
+  EXPECT_EQ(m.info().grown_parts, 1);
+  EXPECT_EQ(m.info().absorbed_parts, 0);
+  EXPECT_EQ(m.info().seeded_parts, 1);  // the hole is bounded by core only: it closes at a seed
+  for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    const Areas a = areas(m, t);
+    EXPECT_NEAR(a.by_piece[0], 32.0, 1e-9);
+    EXPECT_NEAR(a.by_piece[2], 4.0 * t, 1e-9) << t;
+    EXPECT_GE(a.most_negative, -1e-12);
+  }
+}
+
+TEST(RegionMorph, DisjointRegionsShrinkToAndGrowFromSeeds) {
+  const RegionMorph m = morph_regions({circle(1, {0, 0})}, {circle(1, {5, 0})});
+  EXPECT_EQ(m.info().core_components, 0);
+  EXPECT_EQ(m.info().seeded_parts, 2);
+  const Areas half = areas(m, 0.5), start = areas(m, 0.0);
+  EXPECT_NEAR(half.by_piece[1], 0.5 * start.by_piece[1], 1e-9);  // each shows half its area
+  EXPECT_NEAR(half.by_piece[2], 0.5 * start.by_piece[1], 1e-9);  // (the disks are congruent)
+  EXPECT_NEAR(areas(m, 0.0).by_piece[2], 0.0, 0.0);
+  EXPECT_NEAR(areas(m, 1.0).by_piece[1], 0.0, 0.0);
+}
+
+TEST(RegionMorph, SeveralCoresAndSaddles) {
+  // Two bars become a frame: the grown part touches both cores, and its fronts meet.
+  const Region A{rect(0, 0, 1, 4), rect(3, 0, 4, 4)}, B{rect(0, 0, 4, 4), rect(1, 1, 3, 3)};
+  const RegionMorph m = morph_regions(A, B);
+  EXPECT_EQ(m.info().core_components, 2);
+  EXPECT_EQ(m.info().grown_parts, 2);
+  EXPECT_GE(m.info().topology_events, 2);
+  EXPECT_NEAR(areas(m, 1.0).by_piece[2], 4.0, 1e-9);
+}
+
+TEST(RegionMorph, BadInputNamesTheContour) {
+  const std::vector<Vec2> sq = rect(0, 0, 1, 1);
+  EXPECT_THROW(morph_regions({}, {sq}), InputError);
+  try {
+    morph_regions({sq, {{0, 0}, {1, 1}, {2, 2}}}, {sq});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("source contour 1 has zero area"), std::string::npos) << e.what();
+  }
+  try {
+    morph_regions({sq}, {sq, {{0.5, 0.5}, {NAN, 0}, {1, 1}}});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("target contour 1 has a non-finite coordinate at point 1"), std::string::npos);
+  }
+  RegionMorphOptions tiny;
+  tiny.max_edge = 1e-7;
+  EXPECT_THROW(morph_regions({sq}, {sq}, tiny), InputError);
+}
+
+TEST(RegionMorph, CrossingContoursAreFilledByTheNonzeroRule) {
+  const RegionMorph m = morph_regions({rect(0, 0, 1, 1)}, {rect(0, 0, 1, 1), rect(0.5, 0.5, 1.5, 1.5)});
+  ASSERT_EQ(m.info().repairs.size(), 1u);
+  const Areas end = areas(m, 1.0);
+  EXPECT_NEAR(end.by_piece[0] + end.by_piece[2], 1.75, 1e-12);
+}
+
+TEST(SublevelArea, MatchesTheTrianglesAndInvertsExactly) {
+  // One triangle with corner values 0, 1, 3 and area 2: a quadratic up to 1, another up to 3.
+  const detail::SublevelArea area({{0.0, 1.0, 3.0}, {5.0, 5.0, 5.0}}, {2.0, 1.0});
+  EXPECT_DOUBLE_EQ(area.total(), 3.0);
+  EXPECT_NEAR(area.at(0.5), 2.0 * 0.25 / 3.0, 1e-15);
+  EXPECT_NEAR(area.at(2.0), 2.0 * (1 - 1.0 / 6.0), 1e-15);
+  EXPECT_NEAR(area.at(5.0), 3.0, 0.0);  // the flat triangle counts at its level
+  EXPECT_NEAR(area.at(4.9), 2.0, 1e-15);
+  for (double share : {0.01, 0.2, 0.5, 0.6}) EXPECT_NEAR(area.at(area.level_for(share)), 3.0 * share, 1e-12);
+  EXPECT_DOUBLE_EQ(area.level_for(0.9), 5.0);  // reached by the jump
+}
