@@ -419,11 +419,12 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
 
   RegionMesh mesh = triangulation.mesh();
   Parts parts = find_parts(mesh);
+  int added = 0;
   for (int round = 0; round < 8; ++round) {
     const std::vector<Vec2> extra = points_to_add(mesh, parts);
     if (extra.empty()) break;
-    timer.report("regions: round %d adds %zu points\n", round, extra.size());
     triangulation.insert(extra);
+    added += int(extra.size());
     mesh = triangulation.mesh();
     parts = find_parts(mesh);
   }
@@ -516,8 +517,8 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
       tracks->part_of.push_back(-1);
     }
   timer.report("regions: checks %.2f ms, triangulation %.2f ms, parts and insertions %.2f ms, fields %.2f ms, "
-               "tracks %.2f ms (%zu triangles, %d parts)\n", 1e3 * t_checks, 1e3 * t_triangulate, 1e3 * t_mesh,
-               1e3 * t_solve, 1e3 * timer.lap(), mesh.triangles.size(), parts.count);
+               "tracks %.2f ms (%zu triangles, %d parts, %d points added)\n", 1e3 * t_checks, 1e3 * t_triangulate,
+               1e3 * t_mesh, 1e3 * t_solve, 1e3 * timer.lap(), mesh.triangles.size(), parts.count, added);
   // Only the mesh vertices that triangles use are output; corners and edge points move down.
   {
     const int nv = int(mesh.vertices.size());
