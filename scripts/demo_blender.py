@@ -20,18 +20,6 @@ METHODS = ("perimeter", "midpoint", "projection", "harmonic")
 ROW = 1.05
 
 
-def text_object(body, font, y, material, name):
-    curve = bpy.data.curves.new(name, "FONT")
-    curve.body = body
-    curve.font = font
-    obj = bpy.data.objects.new(name, curve)
-    obj.location.y = y
-    bpy.context.scene.collection.objects.link(obj)
-    if material is not None:
-        curve.materials.append(material)
-    return obj
-
-
 def build_scene():
     scene = render_sheet.fresh_scene(1, 48)
     font = bpy.data.fonts.load(FONT)
@@ -39,10 +27,10 @@ def build_scene():
     grey = render_sheet.emission_material("Label", (0.45, 0.45, 0.45))
     for row, method in enumerate(METHODS):
         y = -row * ROW
-        source = text_object("C", font, y, None, f"C_{method}")
-        target = text_object("G", font, y, blue, f"G_{method}")
+        source = render_sheet.text_object("C", font, y, None, f"C_{method}")
+        target = render_sheet.text_object("G", font, y, blue, f"G_{method}")
         render_sheet.grow(source, target, method=method, hide_inputs=True)
-        label = text_object(method, font, y + 0.25, grey, f"label_{method}")
+        label = render_sheet.text_object(method, font, y + 0.25, grey, f"label_{method}")
         label.data.size = 0.16
         label.location.x = -0.75
     return scene
@@ -55,11 +43,7 @@ def main():
     render_sheet.white_world(scene)
     render_sheet.top_camera(scene, center=(-0.05, 0.35 - 1.5 * ROW), ortho_scale=4.4)
     render_sheet.setup_cycles(scene, width=180, height=440)
-    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "demo_2d.blend"))
-    step = (scene.frame_end - scene.frame_start) / (args.frames - 1)
-    frames = [round(scene.frame_start + k * step) for k in range(args.frames)]
-    render_sheet.render_contact_sheet(scene, frames, os.path.join(out, "demo_2d.png"),
-                                      os.path.join(out, "frames_2d"))
+    render_sheet.save_and_render(scene, out, "demo_2d", args.frames)
 
 
 main()

@@ -22,17 +22,6 @@ PAIRS = (("CAT", "DOG", "sans"), ("2025", "2026", "sans"), ("Blend", "Blond", "s
 ROW = 1.0
 
 
-def text_object(body, font, y, material, name):
-    curve = bpy.data.curves.new(name, "FONT")
-    curve.body, curve.font = body, font
-    obj = bpy.data.objects.new(name, curve)
-    obj.location.y = y
-    bpy.context.scene.collection.objects.link(obj)
-    if material is not None:
-        curve.materials.append(material)
-    return obj
-
-
 def bounds(objects):
     """The (lo, hi) of x and y over every shape key of the result meshes."""
     import numpy as np
@@ -53,8 +42,8 @@ def build_scene():
     blue = render_sheet.emission_material("Growth", (0.08, 0.25, 0.75))
     for row, (a, b, font) in enumerate(PAIRS):
         y = -row * ROW
-        source = text_object(a, fonts[font], y, blue, f"{a}_{row}")
-        target = text_object(b, fonts[font], y, blue, f"{b}_{row}")
+        source = render_sheet.text_object(a, fonts[font], y, blue, f"{a}_{row}")
+        target = render_sheet.text_object(b, fonts[font], y, blue, f"{b}_{row}")
         render_sheet.grow(source, target, hide_inputs=True)
     return scene
 
@@ -70,11 +59,7 @@ def main():
     scale = 1.08 * (max(wide, tall * width / height) if width >= height else max(tall, wide * height / width))
     render_sheet.top_camera(scene, center=tuple((lo + hi) / 2), ortho_scale=scale)
     render_sheet.setup_cycles(scene, width=width, height=height)
-    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "demo_words.blend"))
-    step = (scene.frame_end - scene.frame_start) / (args.frames - 1)
-    frames = [round(scene.frame_start + k * step) for k in range(args.frames)]
-    render_sheet.render_contact_sheet(scene, frames, os.path.join(out, "demo_words.png"),
-                                      os.path.join(out, "frames_words"))
+    render_sheet.save_and_render(scene, out, "demo_words", args.frames)
 
 
 main()

@@ -136,6 +136,27 @@ def _render(scene, path):
     return px.reshape(h, w, 4)
 
 
+def text_object(body, font, y, material, name):
+    """A text object at height y with `material`, linked to the scene."""
+    curve = bpy.data.curves.new(name, "FONT")
+    curve.body, curve.font = body, font
+    obj = bpy.data.objects.new(name, curve)
+    obj.location.y = y
+    bpy.context.scene.collection.objects.link(obj)
+    if material is not None:
+        curve.materials.append(material)
+    return obj
+
+
+def save_and_render(scene, out, name, count):
+    """Saves OUT/NAME.blend, then renders `count` frames spread evenly over the scene's range
+    into the contact sheet OUT/NAME.png (single frames in OUT/frames_NAME)."""
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, f"{name}.blend"))
+    step = (scene.frame_end - scene.frame_start) / (count - 1)
+    frames = [round(scene.frame_start + k * step) for k in range(count)]
+    render_contact_sheet(scene, frames, os.path.join(out, f"{name}.png"), os.path.join(out, f"frames_{name}"))
+
+
 def render_contact_sheet(scene, frames, path, tmp_dir):
     """Renders each frame and writes them side by side to `path` (PNG)."""
     os.makedirs(tmp_dir, exist_ok=True)

@@ -10,7 +10,7 @@ from typing import List, NamedTuple, Optional
 import numpy as np
 
 from . import _native
-from .morph import DEFAULT_TIMING, TIMINGS, _check_choice, _times
+from .morph import DEFAULT_TIMING, TIMINGS, _as_points, _check_choice, _times
 
 
 FILL_RULES = _native.FILL_RULES
@@ -45,15 +45,7 @@ def as_region(value, name: str = "region") -> Region:
         raise ValueError(f"{name} must be a list of (N, 2) contours or one (N, 2) array") from None
     if items and np.ndim(items[0]) == 1:  # one contour given as a list of points
         items = [items]
-    contours = []
-    for k, c in enumerate(items):
-        try:
-            arr = np.asarray(c, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise ValueError(f"{name} contour {k} must be an (N, 2) array of numbers") from None
-        if arr.ndim != 2 or arr.shape[1] != 2:
-            raise ValueError(f"{name} contour {k} must be an (N, 2) array of coordinates, got shape {arr.shape}")
-        contours.append(np.ascontiguousarray(arr))
+    contours = [_as_points(f"{name} contour {k}", c, 2) for k, c in enumerate(items)]
     if not contours:
         raise ValueError(f"{name} is empty: it has no contours")
     return Region(contours, fill_rule)

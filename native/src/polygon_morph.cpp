@@ -29,6 +29,7 @@
 #include "detail/polygon_core.hpp"
 #include "detail/segment_grid.hpp"
 #include "detail/parallel.hpp"
+#include "detail/polygon_area.hpp"
 #include "detail/sample_frames.hpp"
 #include "detail/vertex_track.hpp"
 
@@ -36,12 +37,6 @@ namespace coremorph {
 namespace {
 
 using detail::SegmentGrid;
-
-double signed_area(const std::vector<Vec2>& p) {
-  double a = 0;
-  for (std::size_t i = 0, n = p.size(); i < n; ++i) a += cross(p[i], p[(i + 1) % n]);
-  return 0.5 * a;
-}
 
 // Finite values, ≥ 3 distinct vertices, simple, non-zero area; returned counter-clockwise
 // without consecutive repeats. These checks are the preconditions of CGAL's Booleans.
@@ -78,7 +73,7 @@ std::vector<Vec2> validated(const std::vector<Vec2>& in, const std::string& whic
   for (const Vec2& v : p) collinear = collinear && cross(p[1] - p[0], v - p[0]) == 0.0;
   if (collinear) throw InputError(which + " polygon has zero area: all its vertices are collinear");
   detail::check_simple(p, which);
-  double area = signed_area(p);
+  double area = detail::signed_area(p);
   if (area < 0) std::reverse(p.begin(), p.end());
   return p;
 }
@@ -260,7 +255,7 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
   PolygonMorphInfo info;
   info.core_components = int(cores.size());
   const std::vector<Vec2>& C = *std::max_element(cores.begin(), cores.end(), [](auto& a, auto& b) {
-    return signed_area(a) < signed_area(b);
+    return detail::signed_area(a) < detail::signed_area(b);
   });
 
   double diag = 0;

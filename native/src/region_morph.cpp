@@ -15,6 +15,7 @@
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
 #include "detail/parallel.hpp"
+#include "detail/polygon_area.hpp"
 #include "detail/region_mesh.hpp"
 #include "detail/stage_timer.hpp"
 #include "detail/sublevel_area.hpp"
@@ -114,12 +115,6 @@ namespace {
 
 using detail::RegionMesh;
 
-double signed_area(const std::vector<Vec2>& p) {
-  double a = 0;
-  for (std::size_t i = 0, n = p.size(); i < n; ++i) a += cross(p[i], p[(i + 1) % n]);
-  return 0.5 * a;
-}
-
 // Finite, ≥ 3 distinct points, non-zero area; consecutive repeats and a closing repeat removed.
 Region validated(const Region& in, const std::string& which) {
   if (in.empty()) throw InputError(which + " region is empty: it has no contours");
@@ -168,20 +163,36 @@ FillRule fill_rule(const Region& r, FillRule asked, const std::string& which, st
   return FillRule::NonZero;
 }
 
-// The default longest edge: half the mean stroke width (2·area / perimeter), so that thin
-// strokes get a few triangles across, within 1/400 and 1/40 of the regions' diagonal.
-double default_max_edge(const Region& A, const Region& B) {
-  double area = 0, perimeter = 0, lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+// The contours' total area (each counted whole), perimeter and bounding-box diagonal.
+struct Size {
+  double area = 0, perimeter = 0, diagonal = 0;
+};
+
+Size size_of(const Region& A, const Region& B) {
+  Size out;
+  double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
   for (const Region* r : {&A, &B})
     for (const auto& c : *r) {
-      area += std::abs(signed_area(c));
+      out.area += std::abs(detail::signed_area(c));
       for (std::size_t i = 0, n = c.size(); i < n; ++i) {
-        perimeter += distance(c[i], c[(i + 1) % n]);
+        out.perimeter += distance(c[i], c[(i + 1) % n]);
         lo_x = std::min(lo_x, c[i].x), hi_x = std::max(hi_x, c[i].x), lo_y = std::min(lo_y, c[i].y), hi_y = std::max(hi_y, c[i].y);
       }
     }
-  const double diag = std::hypot(hi_x - lo_x, hi_y - lo_y);
-  return std::clamp(0.5 * area / perimeter, diag / 400, diag / 40);
+  out.diagonal = std::hypot(hi_x - lo_x, hi_y - lo_y);
+  return out;
+}
+
+// The longest mesh edge: by default half the mean stroke width (2·area / perimeter), so that
+// thin strokes get a few triangles across, within 1/400 and 1/40 of the regions' diagonal.
+double max_edge_for(const Size& size, double asked) {
+  if (!(asked >= 0) || !std::isfinite(asked))
+    throw InputError("max_edge must be a non-negative number, got " + std::to_string(asked));
+  const double h = asked > 0 ? asked : std::clamp(0.5 * size.area / size.perimeter, size.diagonal / 400, size.diagonal / 40);
+  if (size.perimeter / h + size.area / (0.8 * h * h) > 2e7)
+    throw InputError("max_edge " + std::to_string(h) + " would mesh the regions with over 20,000,000 points; "
+                     "choose a larger one");
+  return h;
 }
 
 // The parts of a mesh and the boundary values of their fields.
@@ -399,20 +410,7 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   const Region A = validated(A_in, "source"), B = validated(B_in, "target");
   const FillRule fill_a = fill_rule(A, options.source_fill, "source", info.repairs);
   const FillRule fill_b = fill_rule(B, options.target_fill, "target", info.repairs);
-  if (!(options.max_edge >= 0) || !std::isfinite(options.max_edge))
-    throw InputError("max_edge must be a non-negative number, got " + std::to_string(options.max_edge));
-  const double max_edge = options.max_edge > 0 ? options.max_edge : default_max_edge(A, B);
-  {
-    double area = 0, perimeter = 0;
-    for (const Region* r : {&A, &B})
-      for (const auto& c : *r) {
-        area += std::abs(signed_area(c));
-        for (std::size_t i = 0, n = c.size(); i < n; ++i) perimeter += distance(c[i], c[(i + 1) % n]);
-      }
-    if (perimeter / max_edge + area / (0.8 * max_edge * max_edge) > 2e7)
-      throw InputError("max_edge " + std::to_string(max_edge) + " would mesh the regions with over 20,000,000 points; "
-                       "choose a larger one");
-  }
+  const double max_edge = max_edge_for(size_of(A, B), options.max_edge);
   const double t_checks = timer.lap();
   detail::RegionTriangulation triangulation(A, fill_a, B, fill_b, max_edge);
   const double t_triangulate = timer.lap();

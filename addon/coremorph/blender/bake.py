@@ -42,26 +42,10 @@ def _animate(obj, frames3d: np.ndarray, times: np.ndarray, holder, rest=None) ->
 
 
 def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame_start: int,
-                       frame_end: int, collection, material=None):
-    """A new object whose shape keys play frames3d (T,K,3) at times (T,)."""
-    mesh = new_mesh(name, frames3d[0])
-    obj = bpy.data.objects.new(name, mesh)
-    try:
-        if material is not None:
-            mesh.materials.append(material)
-        growth.add(obj, frame_start, frame_end)
-        _animate(obj, frames3d, times, obj)
-        collection.objects.link(obj)
-    except Exception:
-        remove_object(obj)
-        raise
-    return obj
-
-
-def bake_region_morph(name: str, frames3d: np.ndarray, triangles: np.ndarray, times: np.ndarray, frame_start: int,
-                      frame_end: int, collection, material=None):
-    """A new object of fixed triangles whose shape keys play frames3d (T,V,3) at times (T,):
-    the triangles of parts not yet reached have zero area, so each frame shows its region."""
+                       frame_end: int, collection, material=None, triangles=None):
+    """A new object whose shape keys play frames3d (T,K,3) at times (T,): one n-gon through the
+    K vertices of an outline morph, or the fixed (F,3) `triangles` of a region morph (those of
+    parts not yet reached have zero area, so each frame shows its region)."""
     mesh = new_mesh(name, frames3d[0], triangles)
     obj = bpy.data.objects.new(name, mesh)
     try:

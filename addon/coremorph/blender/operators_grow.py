@@ -104,8 +104,9 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         wm.progress_update(80)
         # Nothing in the file has changed so far: a failure above leaves the scene as it was.
         collection = target.users_collection[0] if target.users_collection else context.scene.collection
-        obj = bake.bake_region_morph(f"{source.name}→{target.name}", frames3d, result.triangles, times, frame_start,
-                                     frame_end, collection, material=source.active_material or target.active_material)
+        obj = bake.bake_polygon_morph(f"{source.name}→{target.name}", frames3d, times, frame_start, frame_end, collection,
+                                      material=source.active_material or target.active_material,
+                                      triangles=result.triangles)
         obj["coremorph_method"] = "harmonic"
         self._finish(context, source, target, [obj])
         for repair in result.repairs:
