@@ -27,22 +27,19 @@ namespace coremorph {
 // (those only at the far end of their parts' fields are never a quad's fixed corner), then one per
 // part triangle (its corner P2), then one per edge of a part (the point at the part's level on
 // that edge).
-// A part's field is kept as logit(u) = log(u / (1 − u)), from two solves (for u and for 1 − u):
-// in a long stem fed from one end, u approaches 1 exponentially (1 − u near 1e-12 half-way up a
-// glyph's stem), where u itself has no digits left to order the level sets by.
+// A part's field is kept as logit(u) (detail/sublevel_area.hpp), from two solves: for u and for
+// 1 − u. The frames stay linear in u on each triangle.
 constexpr double kLogitBound = 36.0;  // the boundary values: logit of about 2e-16 and 1 − 2e-16
 inline double logit(double u) { return std::clamp(std::log(u) - std::log1p(-u), -kLogitBound, kLogitBound); }
 
 class RegionTracks {
  public:
   struct EdgePoint {
-    int a, b;       // mesh vertices, u(a) ≤ u(b) in the part's order
-    double ua, ub;
+    int a, b;  // mesh vertices, u(a) ≤ u(b) in the part's order
     int part;
   };
-  struct Corner {   // P2 of a part triangle: on edge 01 (an edge point) up to u1, then on 12
+  struct Corner {  // P2 of a part triangle: on edge 01 (an edge point) up to u1, then on 12
     int edge01, v1, v2;
-    double u1, u2;
     int part;
   };
   struct Clock {
@@ -59,6 +56,7 @@ class RegionTracks {
   };
 
   std::vector<Vec2> fixed;           // every mesh vertex
+  std::vector<detail::Level> level;  // its field's value (each part vertex is in one field, or on a boundary)
   std::vector<std::int32_t> emitted;  // the mesh vertices output, in output order
   std::vector<EdgePoint> edges;
   std::vector<Corner> corners;
@@ -70,30 +68,28 @@ class RegionTracks {
 
   void evaluate(double t, double* out) const {
     t = std::clamp(t, 0.0, 1.0);
-    std::vector<double> level(clocks.size());
-    for (std::size_t p = 0; p < clocks.size(); ++p) level[p] = clocks[p].level(t);
+    std::vector<detail::Level> at(clocks.size());
+    for (std::size_t p = 0; p < clocks.size(); ++p) at[p] = detail::level_of(clocks[p].level(t));
     auto put = [&](std::size_t i, Vec2 v) { out[2 * i] = v.x, out[2 * i + 1] = v.y; };
-    auto along = [&](int a, int b, double ua, double ub, double s) {
-      if (s <= ua) return fixed[std::size_t(a)];
-      if (s >= ub) return fixed[std::size_t(b)];
-      return lerp(fixed[std::size_t(a)], fixed[std::size_t(b)], (s - ua) / (ub - ua));
+    // The point at level s on the edge a → b; equal values: at a until s reaches them, then at b.
+    auto along = [&](int a, int b, const detail::Level& s) {
+      const detail::Level &la = level[std::size_t(a)], &lb = level[std::size_t(b)];
+      if (s.l <= la.l && la.l < lb.l) return fixed[std::size_t(a)];
+      if (s.l >= lb.l) return fixed[std::size_t(b)];
+      if (!(lb.l > la.l)) return fixed[std::size_t(a)];
+      return lerp(fixed[std::size_t(a)], fixed[std::size_t(b)], detail::level_fraction(la, lb, s));
     };
     for (std::size_t i = 0; i < emitted.size(); ++i) put(i, fixed[std::size_t(emitted[i])]);
     const std::size_t c0 = emitted.size(), e0 = c0 + corners.size();
-    for (std::size_t i = 0; i < edges.size(); ++i) {
-      const EdgePoint& e = edges[i];
-      const double s = level[std::size_t(e.part)];
-      // Equal values: the point is at a until the level reaches them, then at b.
-      put(e0 + i, e.ub > e.ua ? along(e.a, e.b, e.ua, e.ub, s) : fixed[std::size_t(s >= e.ub ? e.b : e.a)]);
-    }
+    for (std::size_t i = 0; i < edges.size(); ++i) put(e0 + i, along(edges[i].a, edges[i].b, at[std::size_t(edges[i].part)]));
     for (std::size_t i = 0; i < corners.size(); ++i) {
       const Corner& c = corners[i];
-      const double s = level[std::size_t(c.part)];
-      if (s <= c.u1) {
+      const detail::Level& s = at[std::size_t(c.part)];
+      if (s.l <= level[std::size_t(c.v1)].l) {
         const std::size_t j = e0 + std::size_t(c.edge01);
         out[2 * (c0 + i)] = out[2 * j], out[2 * (c0 + i) + 1] = out[2 * j + 1];
       } else {
-        put(c0 + i, c.u2 > c.u1 ? along(c.v1, c.v2, c.u1, c.u2, s) : fixed[std::size_t(c.v2)]);
+        put(c0 + i, along(c.v1, c.v2, s));
       }
     }
   }
@@ -484,7 +480,7 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
     auto edge_point = [&](int a, int b) {  // a lower than b
       const std::uint64_t key = (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
       auto [it, fresh] = edge_index.emplace(key, int(tracks->edges.size()));
-      if (fresh) tracks->edges.push_back({a, b, u_of[std::size_t(a)], u_of[std::size_t(b)], p});
+      if (fresh) tracks->edges.push_back({a, b, p});
       return it->second;
     };
     for (int t : tris[std::size_t(p)]) {
@@ -496,7 +492,7 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
           if (lower(v[std::size_t(j + 1)], v[std::size_t(j)])) std::swap(v[std::size_t(j)], v[std::size_t(j + 1)]), flipped = !flipped;
       const int e01 = edge_point(v[0], v[1]), e02 = edge_point(v[0], v[2]);
       const int corner = c0 + int(tracks->corners.size());
-      tracks->corners.push_back({e01, v[1], v[2], u_of[std::size_t(v[1])], u_of[std::size_t(v[2])], p});
+      tracks->corners.push_back({e01, v[1], v[2], p});
       // The quad v0, P1, P2, P3 as two triangles, counter-clockwise.
       const int p1 = e0 + e01, p3 = e0 + e02;
       const std::array<int, 6> quad = flipped ? std::array<int, 6>{v[0], corner, p1, v[0], p3, corner}
@@ -508,6 +504,7 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
       }
     }
   }
+  for (double u : u_of) tracks->level.push_back(detail::level_of(u));
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     if (mesh.kind[t] == RegionPiece::Core) {
       for (int v : mesh.triangles[t]) tracks->triangles.push_back(v);

@@ -107,13 +107,21 @@ TEST(RegionMorph, CrossingContoursAreFilledByTheNonzeroRule) {
 }
 
 TEST(SublevelArea, MatchesTheTrianglesAndInvertsExactly) {
-  // One triangle with corner values 0, 1, 3 and area 2: a quadratic up to 1, another up to 3.
-  const detail::SublevelArea area({{0.0, 1.0, 3.0}, {5.0, 5.0, 5.0}}, {2.0, 1.0});
+  // Levels are logits; the triangles are linear in u. One triangle with u = 0.1, 0.3, 0.9 and
+  // area 2, and a flat one at u = 0.95 of area 1.
+  auto logit = [](double u) { return std::log(u / (1 - u)); };
+  const double u0 = 0.1, u1 = 0.3, u2 = 0.9;
+  const detail::SublevelArea area({{logit(u0), logit(u1), logit(u2)}, {logit(0.95), logit(0.95), logit(0.95)}}, {2.0, 1.0});
   EXPECT_DOUBLE_EQ(area.total(), 3.0);
-  EXPECT_NEAR(area.at(0.5), 2.0 * 0.25 / 3.0, 1e-15);
-  EXPECT_NEAR(area.at(2.0), 2.0 * (1 - 1.0 / 6.0), 1e-15);
-  EXPECT_NEAR(area.at(5.0), 3.0, 0.0);  // the flat triangle counts at its level
-  EXPECT_NEAR(area.at(4.9), 2.0, 1e-15);
+  auto exact = [&](double u) {  // the first triangle's area below u
+    return u <= u1 ? 2.0 * (u - u0) * (u - u0) / ((u1 - u0) * (u2 - u0)) : 2.0 * (1 - (u2 - u) * (u2 - u) / ((u2 - u0) * (u2 - u1)));
+  };
+  for (double u : {0.15, 0.3, 0.5, 0.8}) EXPECT_NEAR(area.at(logit(u)), exact(u), 1e-14) << u;
+  EXPECT_NEAR(area.at(logit(0.95)), 3.0, 0.0);  // the flat triangle counts at its level
+  EXPECT_NEAR(area.at(logit(0.94)), 2.0, 1e-15);
   for (double share : {0.01, 0.2, 0.5, 0.6}) EXPECT_NEAR(area.at(area.level_for(share)), 3.0 * share, 1e-12);
-  EXPECT_DOUBLE_EQ(area.level_for(0.9), 5.0);  // reached by the jump
+  EXPECT_DOUBLE_EQ(area.level_for(0.9), logit(0.95));  // reached by the jump
+  // Near u = 1 the fractions keep their digits: levels 1 − 1e-12 and 1 − 3e-12.
+  const double a = std::log1p(-1e-12) - std::log(1e-12), b = std::log1p(-3e-12) - std::log(3e-12);
+  EXPECT_NEAR(detail::level_fraction(b, a, detail::level_between(b, a)), 0.5, 1e-12);
 }
