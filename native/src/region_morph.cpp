@@ -264,7 +264,6 @@ Parts find_parts(const RegionMesh& m) {
 std::vector<Vec2> points_to_add(const RegionMesh& m, const Parts& P) {
   std::vector<Vec2> out;
   std::vector<double> value(m.vertices.size(), NAN);
-  std::vector<int> owner(m.vertices.size(), -1);
   std::vector<std::vector<int>> tris(std::size_t(P.count));
   for (std::size_t t = 0; t < m.triangles.size(); ++t)
     if (P.of[t] >= 0) tris[std::size_t(P.of[t])].push_back(int(t));
@@ -318,8 +317,8 @@ int farthest_interior(const RegionMesh& m, const std::vector<int>& tris, const s
   return best;
 }
 
-// One part's field: logit(u) at its vertices (local order); u by cotangent weights clamped at
-// zero from below, so that the discrete maximum principle holds on any mesh.
+// One part's field: logit(u) at its vertices (local order); u by cotangent weights held above a
+// small positive floor, so that the discrete maximum principle holds on any mesh.
 struct Field {
   std::vector<double> u;
   int seed = -1;     // local index, or -1
@@ -352,8 +351,8 @@ Field solve_part(const RegionMesh& m, const std::vector<int>& tris, const std::v
         const Vec2 o = m.vertices[std::size_t(tri[std::size_t(k)])];
         const Vec2 a = m.vertices[std::size_t(vs[std::size_t(i)])] - o, b = m.vertices[std::size_t(vs[std::size_t(j)])] - o;
         const double c = std::abs(cross(a, b));
-        // Half the cotangent of the angle at o, clamped: a negative weight breaks the maximum
-        // principle (a Delaunay mesh has none but where refinement was capped).
+        // Half the cotangent of the angle at o, held above a floor: a negative weight breaks the
+        // maximum principle, and a constrained Delaunay mesh has obtuse angles at constraints.
         const double w = std::max(0.5 * dot(a, b) / std::max(c, 1e-300), 1e-6);
         for (auto [x, y] : {std::pair{i, j}, std::pair{j, i}}) {
           if (unknown[std::size_t(x)] < 0) continue;
