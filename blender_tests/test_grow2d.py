@@ -147,6 +147,26 @@ def test_a_curve_with_a_hole_closes_into_a_square():
     assert not centre and rim  # the hole closes from its rim: its centre is the last to fill
 
 
+def test_a_flat_mesh_ring_and_a_second_piece_grow_whole():
+    """A mesh whose faces leave a hole, plus a separate square: both pieces and the hole count."""
+    mesh = bpy.data.meshes.new("Ring")
+    outer = [(-1, -1, 0), (5, -1, 0), (5, 5, 0), (-1, 5, 0)]
+    inner = [(1, 1, 0), (3, 1, 0), (3, 3, 0), (1, 3, 0)]
+    island = [(7, 0, 0), (8, 0, 0), (8, 1, 0), (7, 1, 0)]
+    faces = [(0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7), (8, 9, 10, 11)]
+    mesh.from_pydata(outer + inner + island, [], faces)
+    ring = bpy.data.objects.new("Ring", mesh)
+    bpy.context.scene.collection.objects.link(ring)
+    square = mesh_polygon("Square", SQUARE)
+    select(square, ring)
+    assert run_grow() == {"FINISHED"}
+    result = bpy.context.active_object
+    scene = bpy.context.scene
+    assert shown_area(result, scene.frame_start)[0] == pytest.approx(16.0, rel=1e-9)
+    area, (hole, island_centre) = shown_area(result, scene.frame_end, [(2, 2, 0), (7.5, 0.5, 0)])
+    assert area == pytest.approx(36 - 4 + 1, rel=1e-9) and not hole and island_centre
+
+
 @pytest.mark.parametrize("method", ["perimeter", "midpoint", "projection"])
 def test_evaluated_ends_match_the_morph(method):
     scene = bpy.context.scene

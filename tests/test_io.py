@@ -151,3 +151,29 @@ def test_python_readers_name_the_file_for_fuzzing_findings(tmp_path, name, data,
     path.write_bytes(data)
     with pytest.raises(ValueError, match=str(path).replace(".", r"\.")):
         fn(str(path))
+
+
+def test_svg_regions_take_every_closed_subpath_and_honour_fill_rule(tmp_path):
+    from coremorph.io.polygons import read_region
+
+    nested = "M0 0 H4 V-4 H0 Z M1 -1 H3 V-3 H1 Z"  # the inner square drawn the same way round
+    path = tmp_path / "a.svg"
+    path.write_text(f'<svg xmlns="http://www.w3.org/2000/svg"><path d="{nested}"/>'
+                    '<polygon points="10,0 12,0 12,-2"/><path d="M20 0 L21 0" /></svg>')
+    region = read_region(str(path))
+    assert region.fill_rule == "nonzero" and len(region.contours) == 3  # the open path is left out
+    assert region.contours[0][:, 1].max() == 4.0  # y points up
+    path.write_text(f'<svg xmlns="http://www.w3.org/2000/svg"><path style="fill:#000;fill-rule:evenodd" d="{nested}"/></svg>')
+    region = read_region(str(path))
+    assert region.fill_rule == "evenodd"
+    filled = coremorph.morph_regions(coremorph.Region(region.contours, "nonzero"), region)
+    areas = []
+    for t in (0.0, 1.0):
+        v = filled.at(t)
+        a, b, c = (v[filled.triangles[:, k]] for k in range(3))
+        areas.append(float(0.5 * np.cross(b - a, c - a).sum()))
+    assert areas == pytest.approx([16.0, 12.0])  # nonzero fills the inner square, even-odd does not
+    bad = tmp_path / "none.svg"
+    bad.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 L1 1"/></svg>')
+    with pytest.raises(ValueError, match="no closed path"):
+        read_region(str(bad))
