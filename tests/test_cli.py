@@ -98,6 +98,17 @@ def test_grow2d_reads_svg_paths_with_curves(tmp_path):
     assert len(json.loads(out.read_text())["frames"]) == 3
 
 
+def test_grow2d_repairs_crossing_contours_with_a_warning(tmp_path, inputs):
+    src, _ = inputs
+    crossing = tmp_path / "crossing.json"
+    crossing.write_text(json.dumps({"contours": [rect(0, 0, 4, 4).tolist(), rect(2, 2, 6, 6).tolist()]}))
+    out = tmp_path / "o.json"
+    r = run_cli("grow2d", str(src), str(crossing), "--frames", "2", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "warning: target contours 0 and 1 cross or touch: target is filled by the nonzero rule" in r.stderr
+    assert abs(mesh_area(json.loads(out.read_text())["frames"][-1]) - 28) < 1e-9  # the union
+
+
 @pytest.mark.parametrize("make, message, method", [
     (lambda p: p.write_text("{not json"), "invalid JSON", "harmonic"),
     (lambda p: p.write_text('{"pts": []}'), 'no "points" key', "harmonic"),
