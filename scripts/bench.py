@@ -122,8 +122,11 @@ def bench_fronts(repeat):
     ours = [best_of(lambda: coremorph.morph_polygons(a, b).sample(times), repeat) * 1e3 for a, b in pairs.values()]
     print(f"fronts: {len(pairs)} single-core pairs of tests/real_outlines.py (traced, jagged, combs, glyphs), "
           f"one morph + 30 frames, best of {repeat}")
-    print(f"harmonic (default): median {np.median(ours):.1f} ms, quartiles {np.percentile(ours, 25):.1f} … "
+    print(f"harmonic outline morph: median {np.median(ours):.1f} ms, quartiles {np.percentile(ours, 25):.1f} … "
           f"{np.percentile(ours, 75):.1f} ms, slowest {max(ours):.0f} ms")
+    regions = [best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3 for a, b in pairs.values()]
+    print(f"region growth (the 2D default of grow2d and Blender): median {np.median(regions):.1f} ms, quartiles "
+          f"{np.percentile(regions, 25):.1f} … {np.percentile(regions, 75):.1f} ms, slowest {max(regions):.0f} ms")
     # flubber: `npm install --prefix out/flubber flubber` puts it where this finds it.
     modules = os.path.join(ROOT, "out", "flubber", "node_modules")
     if not (shutil.which("node") and os.path.isdir(os.path.join(modules, "flubber"))):
@@ -140,8 +143,9 @@ def bench_fronts(repeat):
     theirs = json.loads(run.stdout)
     version = subprocess.run(["node", "-e", "console.log(require('flubber/package.json').version)"],
                              capture_output=True, text=True, env={**os.environ, "NODE_PATH": modules}).stdout.strip()
-    print(f"flubber {version}: median {np.median(theirs):.1f} ms; "
-          f"harmonic growing is {np.median(theirs) / np.median(ours):.1f}x faster at the median")
+    print(f"flubber {version}: median {np.median(theirs):.1f} ms; at the median the outline morph takes "
+          f"{np.median(ours) / np.median(theirs):.2f}x and region growth {np.median(regions) / np.median(theirs):.2f}x "
+          f"flubber's time")
 
 
 def bench_grow3d(repeat):
