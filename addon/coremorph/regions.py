@@ -25,6 +25,16 @@ class Region(NamedTuple):
     fill_rule: str = "evenodd"
 
 
+def shown_triangles(vertices, triangles, tol: float = 0.0) -> np.ndarray:
+    """The triangles (F,3) of a region frame whose area in `vertices` (V,2) is above tol: the
+    frame's region is their union (the others have collapsed)."""
+    v = np.asarray(vertices, float)
+    t = np.asarray(triangles)
+    a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+    area = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+    return t[area > tol]
+
+
 def as_region(value, name: str = "region") -> Region:
     """A Region from a Region, a list of (N,2) contours, one (N,2) array, or a dict
     {"contours": [...]} (as the CLI's JSON). Raises ValueError naming the bad contour."""
@@ -90,11 +100,7 @@ class RegionFrames:
 
     def shown(self, vertices: np.ndarray, tol: float = 0.0) -> np.ndarray:
         """The triangles with area above tol in a frame's vertices: (F', 3)."""
-        v = np.asarray(vertices, float)
-        t = self.triangles
-        a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
-        area = 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
-        return t[area > tol]
+        return shown_triangles(vertices, self.triangles, tol)
 
     def __repr__(self) -> str:
         return f"<RegionFrames V={self.vertex_count} F={len(self.triangles)} {self.info}>"

@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <queue>
@@ -196,9 +197,11 @@ struct Parts {
   std::vector<int> of;         // per triangle: its part, -1 for core
   std::vector<bool> absorbed;  // per part
   int count = 0, core_components = 0;
-  // Per part: its vertices (mesh indices) and their values: 0 (touches the core), 1 (rest of
-  // the boundary) or NaN (interior, free).
-  std::vector<std::vector<int>> vertices;
+  // Per part: its triangles, its vertices (mesh indices) and their values: 0 (touches the
+  // core), 1 (rest of the boundary) or NaN (interior, free), and its triangles' corners as
+  // indices into its vertices.
+  std::vector<std::vector<int>> triangles, vertices;
+  std::vector<std::vector<std::array<int, 3>>> corners;
   std::vector<std::vector<double>> value;
 };
 
@@ -238,17 +241,24 @@ Parts find_parts(const RegionMesh& m) {
     }
   P.vertices.resize(std::size_t(P.count));
   P.value.resize(std::size_t(P.count));
-  std::vector<int> local_degree(nv, 0), stamp(nv, -1);
-  std::vector<std::vector<int>> tris(std::size_t(P.count));
+  std::vector<int> local_degree(nv, 0), stamp(nv, -1), slot(nv, -1);
+  P.triangles.resize(std::size_t(P.count));
+  P.corners.resize(std::size_t(P.count));
   for (std::size_t t = 0; t < nt; ++t)
-    if (P.of[t] >= 0) tris[std::size_t(P.of[t])].push_back(int(t));
+    if (P.of[t] >= 0) P.triangles[std::size_t(P.of[t])].push_back(int(t));
   for (int p = 0; p < P.count; ++p) {
     auto& vs = P.vertices[std::size_t(p)];
-    for (int t : tris[std::size_t(p)])
-      for (int v : m.triangles[std::size_t(t)]) {
-        if (stamp[std::size_t(v)] != p) stamp[std::size_t(v)] = p, local_degree[std::size_t(v)] = 0, vs.push_back(v);
+    for (int t : P.triangles[std::size_t(p)]) {
+      std::array<int, 3> local;
+      for (int k = 0; k < 3; ++k) {
+        const int v = m.triangles[std::size_t(t)][std::size_t(k)];
+        if (stamp[std::size_t(v)] != p)
+          stamp[std::size_t(v)] = p, local_degree[std::size_t(v)] = 0, slot[std::size_t(v)] = int(vs.size()), vs.push_back(v);
         ++local_degree[std::size_t(v)];
+        local[std::size_t(k)] = slot[std::size_t(v)];
       }
+      P.corners[std::size_t(p)].push_back(local);
+    }
     auto& val = P.value[std::size_t(p)];
     for (int v : vs) {
       const bool interior = local_degree[std::size_t(v)] == degree[std::size_t(v)] && !outside[std::size_t(v)];
@@ -264,13 +274,10 @@ Parts find_parts(const RegionMesh& m) {
 std::vector<Vec2> points_to_add(const RegionMesh& m, const Parts& P) {
   std::vector<Vec2> out;
   std::vector<double> value(m.vertices.size(), NAN);
-  std::vector<std::vector<int>> tris(std::size_t(P.count));
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-    if (P.of[t] >= 0) tris[std::size_t(P.of[t])].push_back(int(t));
   for (int p = 0; p < P.count; ++p) {
     const auto& vs = P.vertices[std::size_t(p)];
     for (std::size_t i = 0; i < vs.size(); ++i) value[std::size_t(vs[i])] = P.value[std::size_t(p)][i];
-    for (int t : tris[std::size_t(p)]) {
+    for (int t : P.triangles[std::size_t(p)]) {
       const auto& tri = m.triangles[std::size_t(t)];
       const double a = value[std::size_t(tri[0])], b = value[std::size_t(tri[1])], c = value[std::size_t(tri[2])];
       if (a == b && b == c) {  // NaN never compares equal: interior corners are never ears
@@ -289,13 +296,12 @@ std::vector<Vec2> points_to_add(const RegionMesh& m, const Parts& P) {
 }
 
 // The interior vertex farthest (along edges) from the part's boundary, or -1.
-int farthest_interior(const RegionMesh& m, const std::vector<int>& tris, const std::vector<int>& local,
-                      const std::vector<int>& vs, const std::vector<double>& value) {
+int farthest_interior(const RegionMesh& m, const std::vector<std::array<int, 3>>& tris, const std::vector<int>& vs,
+                      const std::vector<double>& value) {
   std::vector<std::vector<std::pair<int, double>>> adj(vs.size());
-  for (int t : tris)
+  for (const auto& tri : tris)
     for (int k = 0; k < 3; ++k) {
-      const int a = local[std::size_t(m.triangles[std::size_t(t)][std::size_t(k)])];
-      const int b = local[std::size_t(m.triangles[std::size_t(t)][std::size_t((k + 1) % 3)])];
+      const int a = tri[std::size_t(k)], b = tri[std::size_t((k + 1) % 3)];
       const double d = distance(m.vertices[std::size_t(vs[std::size_t(a)])], m.vertices[std::size_t(vs[std::size_t(b)])]);
       adj[std::size_t(a)].push_back({b, d}), adj[std::size_t(b)].push_back({a, d});
     }
@@ -325,15 +331,14 @@ struct Field {
   int saddles = 0;
 };
 
-Field solve_part(const RegionMesh& m, const std::vector<int>& tris, const std::vector<int>& vs,
+// tris: the part's triangles as indices into vs, its vertices.
+Field solve_part(const RegionMesh& m, const std::vector<std::array<int, 3>>& tris, const std::vector<int>& vs,
                  std::vector<double> value) {
   Field f;
-  std::vector<int> local(m.vertices.size(), -1);
-  for (std::size_t i = 0; i < vs.size(); ++i) local[std::size_t(vs[i])] = int(i);
   bool has0 = false, has1 = false;
   for (double v : value) has0 = has0 || v == 0.0, has1 = has1 || v == 1.0;
   if (!has0 || !has1) {
-    f.seed = farthest_interior(m, tris, local, vs, value);
+    f.seed = farthest_interior(m, tris, vs, value);
     if (f.seed >= 0) value[std::size_t(f.seed)] = has0 ? 1.0 : 0.0;
   }
   std::vector<int> unknown(vs.size(), -1);
@@ -344,11 +349,10 @@ Field solve_part(const RegionMesh& m, const std::vector<int>& tris, const std::v
   if (n > 0) {
     std::vector<Eigen::Triplet<double>> entries;
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n), rhs_w = Eigen::VectorXd::Zero(n);
-    for (int t : tris) {
-      const auto& tri = m.triangles[std::size_t(t)];
+    for (const auto& tri : tris) {
       for (int k = 0; k < 3; ++k) {
-        const int i = local[std::size_t(tri[std::size_t((k + 1) % 3)])], j = local[std::size_t(tri[std::size_t((k + 2) % 3)])];
-        const Vec2 o = m.vertices[std::size_t(tri[std::size_t(k)])];
+        const int i = tri[std::size_t((k + 1) % 3)], j = tri[std::size_t((k + 2) % 3)];
+        const Vec2 o = m.vertices[std::size_t(vs[std::size_t(tri[std::size_t(k)])])];
         const Vec2 a = m.vertices[std::size_t(vs[std::size_t(i)])] - o, b = m.vertices[std::size_t(vs[std::size_t(j)])] - o;
         const double c = std::abs(cross(a, b));
         // Half the cotangent of the angle at o, held above a floor: a negative weight breaks the
@@ -379,14 +383,9 @@ Field solve_part(const RegionMesh& m, const std::vector<int>& tris, const std::v
     if (unknown[i] < 0) f.u[i] = std::isnan(value[i]) ? 0.0 : value[i] == 0.0 ? -kLogitBound : kLogitBound;
   // Saddles: interior vertices round which u − u(v) changes sign four or more times (ties
   // broken by index, as the frames order equal values).
-  std::vector<int> next(vs.size(), -1);
   std::vector<std::vector<std::pair<int, int>>> link(vs.size());
-  for (int t : tris) {
-    const auto& tri = m.triangles[std::size_t(t)];
-    for (int k = 0; k < 3; ++k)
-      link[std::size_t(local[std::size_t(tri[std::size_t(k)])])].push_back(
-          {local[std::size_t(tri[std::size_t((k + 1) % 3)])], local[std::size_t(tri[std::size_t((k + 2) % 3)])]});
-  }
+  for (const auto& tri : tris)
+    for (int k = 0; k < 3; ++k) link[std::size_t(tri[std::size_t(k)])].push_back({tri[std::size_t((k + 1) % 3)], tri[std::size_t((k + 2) % 3)]});
   auto above = [&](int w, int v) { return f.u[std::size_t(w)] > f.u[std::size_t(v)] || (f.u[std::size_t(w)] == f.u[std::size_t(v)] && w > v); };
   for (std::size_t v = 0; v < vs.size(); ++v) {
     if (!std::isnan(value[v])) continue;
@@ -433,12 +432,10 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   if (!(area_a > 0)) throw InputError("source region is empty: its contours enclose no area under its fill rule");
   if (!(area_b > 0)) throw InputError("target region is empty: its contours enclose no area under its fill rule");
 
-  std::vector<std::vector<int>> tris(std::size_t(parts.count));
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    if (parts.of[t] >= 0) tris[std::size_t(parts.of[t])].push_back(int(t));
+  const std::vector<std::vector<int>>& tris = parts.triangles;
   std::vector<Field> fields(std::size_t(parts.count));
   detail::parallel_for(std::size_t(parts.count), 4, [&](std::size_t p) {
-    fields[p] = solve_part(mesh, tris[p], parts.vertices[p], parts.value[p]);
+    fields[p] = solve_part(mesh, parts.corners[p], parts.vertices[p], parts.value[p]);
   });
 
   const double t_solve = timer.lap();

@@ -92,12 +92,9 @@ def write_region_frames_json(path: str, times, frames, triangles, info) -> None:
     """{"method": "harmonic", "format": "mesh", "times": [...], "info": {...}, "frames":
     [{"vertices": [[x,y],...], "triangles": [[i,j,k],...]}, ...]}: each frame's region is the union
     of its triangles (only the non-degenerate ones are listed; vertices keep one numbering)."""
-    frames = np.asarray(frames)
-    out = []
-    for f in frames:
-        tri = f[triangles]
-        area = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-        out.append({"vertices": f.tolist(), "triangles": triangles[area > 0].tolist()})
+    from ..regions import shown_triangles
+
+    out = [{"vertices": f.tolist(), "triangles": shown_triangles(f, triangles).tolist()} for f in np.asarray(frames)]
     doc = {"method": "harmonic", "format": "mesh", "times": [float(t) for t in times], "info": info, "frames": out}
     with open(path, "w", encoding="utf-8") as fh:
         json.dump(doc, fh)

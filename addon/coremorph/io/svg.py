@@ -138,8 +138,9 @@ def parse_path(d: str) -> List[np.ndarray]:
     return subpaths
 
 
-def read_svg_polygon(path: str) -> np.ndarray:
-    """The first closed path, polygon or rect of an SVG file, as (N,2) with y pointing up."""
+def _closed_outlines(path: str):
+    """(element, (N,2) points with y pointing up) for every closed subpath of every path,
+    polygon and rect of an SVG file, in document order, read as they are asked for."""
     try:
         root = ET.parse(path).getroot()
     except ET.ParseError as exc:
@@ -147,15 +148,27 @@ def read_svg_polygon(path: str) -> np.ndarray:
     for el in root.iter():
         tag = el.tag.rsplit("}", 1)[-1] if isinstance(el.tag, str) else ""
         try:
-            pts = _element_points(tag, el)
+            with np.errstate(all="ignore"):  # inf/nan in the file: refused below
+                if tag == "path":
+                    found = [sub for sub, closed in parse_path(el.get("d", ""))
+                             if closed or (len(sub) > 2 and np.allclose(sub[0], sub[-1]))]
+                else:
+                    one = _element_points(tag, el)
+                    found = [] if one is None else [one]
         except ValueError as exc:
             raise ValueError(f"{path}: <{tag}> {exc}") from None
-        if pts is not None:
+        for pts in found:
             if not np.all(np.isfinite(pts)):
                 raise ValueError(f"{path}: <{tag}> has a non-finite coordinate")
             if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
                 pts = pts[:-1]
-            return pts * np.array([1.0, -1.0])  # SVG's y axis points down
+            yield el, pts * np.array([1.0, -1.0])  # SVG's y axis points down
+
+
+def read_svg_polygon(path: str) -> np.ndarray:
+    """The first closed path, polygon or rect of an SVG file, as (N,2) with y pointing up."""
+    for _el, pts in _closed_outlines(path):
+        return pts
     raise ValueError(f"{path}: no closed path, polygon or rect found")
 
 
@@ -172,46 +185,20 @@ def _fill_rule(el) -> str:
 def read_svg_region(path: str):
     """Every closed subpath of every path, polygon and rect of an SVG file, y pointing up, as
     (contours, fill rule): even-odd when every element says so, else nonzero (SVG's default)."""
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as exc:
-        raise ValueError(f"{path}: not a valid SVG file ({exc})") from None
     contours, rules = [], set()
-    for el in root.iter():
-        tag = el.tag.rsplit("}", 1)[-1] if isinstance(el.tag, str) else ""
-        try:
-            with np.errstate(all="ignore"):
-                if tag == "path":
-                    found = [sub for sub, closed in parse_path(el.get("d", ""))
-                             if closed or (len(sub) > 2 and np.allclose(sub[0], sub[-1]))]
-                else:
-                    one = _element_points(tag, el)
-                    found = [] if one is None else [one]
-        except ValueError as exc:
-            raise ValueError(f"{path}: <{tag}> {exc}") from None
-        for pts in found:
-            if not np.all(np.isfinite(pts)):
-                raise ValueError(f"{path}: <{tag}> has a non-finite coordinate")
-            if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
-                pts = pts[:-1]
-            contours.append(pts * np.array([1.0, -1.0]))  # SVG's y axis points down
-        if found:
-            rules.add(_fill_rule(el))
+    for el, pts in _closed_outlines(path):
+        contours.append(pts)
+        rules.add(_fill_rule(el))
     if not contours:
         raise ValueError(f"{path}: no closed path, polygon or rect found")
     return contours, ("evenodd" if rules == {"evenodd"} else "nonzero")
 
 
 def _element_points(tag: str, el) -> Optional[np.ndarray]:
-    """The outline of one path, polygon or rect element, or None (open path, other tags)."""
+    """The outline of one polygon or rect element, or None (other tags; paths have subpaths)."""
     with np.errstate(all="ignore"):  # inf/nan in the file: refused by the caller
         pts = None
-        if tag == "path":
-            for sub, closed in parse_path(el.get("d", "")):
-                if closed or (len(sub) > 2 and np.allclose(sub[0], sub[-1])):
-                    pts = sub
-                    break
-        elif tag == "polygon":
+        if tag == "polygon":
             nums = [float(v) for v in re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", el.get("points", ""))]
             if len(nums) >= 6 and len(nums) % 2 == 0:
                 pts = np.array(nums).reshape(-1, 2)
@@ -225,6 +212,8 @@ def _element_points(tag: str, el) -> Optional[np.ndarray]:
 def write_region_filmstrip(path: str, frames: np.ndarray, triangles: np.ndarray, times, source=(), target=()) -> None:
     """An SVG strip of region frames (T,V,2) over fixed triangles (F,3): each frame's shown
     triangles filled, the source and target contours (lists of (N,2)) as grey outlines."""
+    from ..regions import shown_triangles
+
     frames = np.asarray(frames)
     pts = np.vstack([frames.reshape(-1, 2)] + [np.asarray(c) for c in list(source) + list(target)])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
@@ -243,9 +232,7 @@ def write_region_filmstrip(path: str, frames: np.ndarray, triangles: np.ndarray,
             if len(ghosts):
                 d = " ".join("M" + " L".join(xy(p, ox) for p in c) + " Z" for c in ghosts)
                 parts.append(f'<path d="{d}" fill="none" stroke="#bbb" stroke-width="0.7"/>')
-        tri = frame[triangles]
-        area = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-        d = " ".join("M" + " L".join(xy(p, ox) for p in t3) + " Z" for t3 in tri[area > 0])
+        d = " ".join("M" + " L".join(xy(p, ox) for p in frame[t3]) + " Z" for t3 in shown_triangles(frame, triangles))
         # A hairline stroke of the fill's colour closes the seams between triangles.
         parts.append(f'<path d="{d}" fill="#3a7bd5" stroke="#3a7bd5" stroke-width="0.3" fill-rule="nonzero"/>')
         parts.append(f'<text x="{ox + cell / 2:.1f}" y="{cell + 14:.1f}" font-size="12" text-anchor="middle" font-family="sans-serif">t={t:.2f}</text>')

@@ -88,11 +88,10 @@ std::optional<ContourCrossing> find_crossing(const Region& region) {
 
 struct RegionTriangulation::Impl {
   CDT cdt;
-  ContourWinding wa, wb;
   FillRule fill_a, fill_b;
   std::map<CDT::Constraint_id, int> region_of;  // 0: a contour of A, 1: of B
 
-  Impl(const Region& A, FillRule fa, const Region& B, FillRule fb) : wa(A), wb(B), fill_a(fa), fill_b(fb) {}
+  Impl(FillRule fa, FillRule fb) : fill_a(fa), fill_b(fb) {}
 
   // Winding numbers of A and B in every face's info, from the infinite faces (0) across edges:
   // an edge on a contour running a→b has the face it bounds counter-clockwise on its left, where
@@ -192,7 +191,7 @@ std::vector<Vec2> lattice(const Region& A, const Region& B, const ContourWinding
 
 RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, const Region& B_in, FillRule fill_b,
                                          double max_edge)
-    : impl_(std::make_unique<Impl>(A_in, fill_a, B_in, fill_b)) {
+    : impl_(std::make_unique<Impl>(fill_a, fill_b)) {
   CDT& cdt = impl_->cdt;
   // No Delaunay refinement: between near-identical outlines it puts points without end into the
   // slivers. Edges split to the bound and a lattice inside give the field its resolution, and
@@ -202,7 +201,8 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
   for (const Region* r : {&A, &B})
     for (const auto& c : *r)
       for (Vec2 p : c) points.push_back(point(p));
-  for (Vec2 p : lattice(A_in, B_in, impl_->wa, impl_->wb, fill_a, fill_b, max_edge)) points.push_back(point(p));
+  for (Vec2 p : lattice(A_in, B_in, ContourWinding(A_in), ContourWinding(B_in), fill_a, fill_b, max_edge))
+    points.push_back(point(p));
   cdt.insert(points.begin(), points.end());
   for (int side = 0; side < 2; ++side)
     for (const auto& c : side == 0 ? A : B) {
