@@ -35,6 +35,9 @@ add_library(coremorph_core STATIC
   native/src/detail/mesh_cgal.cpp
   native/src/detail/mesh_validation.cpp
   native/src/detail/piece_tracks.cpp
+  native/src/solid_growth.cpp
+  native/src/detail/solid_mesh.cpp
+  native/src/detail/logit_field.cpp
   native/src/face_composite.cpp
   native/src/detail/supermesh_remesh.cpp
   native/src/detail/scan_holes.cpp
@@ -51,6 +54,9 @@ target_include_directories(coremorph_core
 target_include_directories(coremorph_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} PRIVATE CGAL::CGAL)
 target_compile_options(coremorph_core PRIVATE -Wall -Wextra)
+# CGAL's interval filters (Mesh_3's above all) need the rounding mode honoured, and template
+# code that several translation units share is linked once: so every one gets the flag.
+target_compile_options(coremorph_core PRIVATE -frounding-math)
 
 if(COREMORPH_PYTHON)
   set(PYBIND11_FINDPYTHON ON)

@@ -9,6 +9,7 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-fonttools python3-opencv python3-dask python3-distributed python3-psutil
   libgtest-dev googletest
   blender fonts-dejavu-core fonts-liberation2 fonts-freefont-ttf
+  libcgal-demo python3-skimage
   "$@"
 )
 missing=()

@@ -58,6 +58,18 @@ def self_intersecting_pairs(vertices, triangles) -> int:
     return int(_native.self_intersecting_pairs((np.asarray(vertices, float), np.asarray(triangles, np.int64))))
 
 
+def soup_crossing_faces(vertices, triangles) -> int:
+    """Faces of a triangle soup (a frame) that cross another; welded by position first, so that
+    neighbours that share positions only are not counted, nor collapsed faces."""
+    return int(_native.soup_crossing_faces((np.asarray(vertices, float), np.asarray(triangles, np.int64))))
+
+
+def winding_numbers(vertices, triangles, points) -> np.ndarray:
+    """Generalised winding numbers (P,) of the soup's surface at points (P,3): ~1 inside, 0 outside."""
+    return _native.winding_numbers((np.asarray(vertices, float), np.asarray(triangles, np.int64)),
+                                   np.asarray(points, float))
+
+
 def bbox_diagonal(*meshes) -> float:
     pts = np.vstack([np.asarray(m[0], float) for m in meshes])
     return float(np.linalg.norm(pts.max(0) - pts.min(0)))

@@ -209,11 +209,20 @@ def morph_meshes(
     edge_length: Optional[float] = None,
     interpolation: str = DEFAULT_INTERPOLATION,
     progress: Optional[Callable[[float], None]] = None,
+    timing: str = DEFAULT_TIMING,
+    cell_size: Optional[float] = None,
 ) -> MeshMorph:
     """Growth morph from closed triangle mesh `source` to `target`, each a (V,3), (F,3) pair.
 
-    method: "perimeter" (two pieces that swap at t=½) | "projection" (one supermesh).
+    method: "perimeter" (the default: two pieces that swap at t=½) | "projection" (two pieces,
+        straight paths) | "harmonic" (A∪B is tetrahedralised and each part of A∖B and B∖A
+        shrinks or grows by the level sets of a harmonic field, so every frame is a closed
+        surface between the core and A∪B; three pieces: A at t = 0, the growth, B at t = 1).
+        Perimeter and Projection frames are not closed surfaces in between (see README).
     edge_length: optional isotropic remeshing of both inputs first.
+    timing (harmonic): "area" — each part shows the share t of its volume (even growth);
+        "level" — the front is the level u = t.
+    cell_size (harmonic): the tetrahedral mesh's edge size; default a fortieth of the diagonal.
     progress: called with a fraction in [0, 1] while the native code runs (GIL released).
     Raises ValueError naming the problem for bad input; safe repairs are listed in .repairs.
     """
@@ -221,14 +230,19 @@ def morph_meshes(
         raise ValueError(f"{method} growing is 2D only so far; use one of: {', '.join(METHODS_3D)}")
     _check_choice("3D growth method", method, METHODS_3D)
     _check_choice("interpolation", interpolation, INTERPOLATIONS)
+    _check_choice("harmonic timing", timing, TIMINGS)
     a = _as_mesh("source", source)
     b = _as_mesh("target", target)
     if edge_length is not None:
         edge_length = float(edge_length)
         if not np.isfinite(edge_length) or edge_length <= 0:
             raise ValueError(f"edge_length must be a positive number, got {edge_length}")
+    if cell_size is not None:
+        cell_size = float(cell_size)
+        if not np.isfinite(cell_size) or cell_size <= 0:
+            raise ValueError(f"cell_size must be a positive number, got {cell_size}")
     try:
-        native = _native.morph_meshes(a, b, method, edge_length, progress)
+        native = _native.morph_meshes(a, b, method, edge_length, progress, timing, cell_size)
     except MemoryError:
         raise MemoryError(f"morph_meshes ran out of memory on {len(a[1])} + {len(b[1])} triangles; nothing was "
                           f"kept (try a coarser mesh, or free memory)") from None

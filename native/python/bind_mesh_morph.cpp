@@ -1,6 +1,7 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <cstring>
 #include <optional>
 
@@ -59,6 +60,8 @@ void bind_mesh_morph(py::module_& m) {
       .field("absorbed_parts", &MeshMorphInfo::absorbed_parts, "Surface components of A outside B.")
       .field("grown_parts", &MeshMorphInfo::grown_parts, "Surface components of B outside A.")
       .field("contained", &MeshMorphInfo::contained, "One mesh contains the other.")
+      .field("tetrahedra", &MeshMorphInfo::tetrahedra, "Harmonic: tetrahedra of the mesh of A∪B.")
+      .field("seeded_parts", &MeshMorphInfo::seeded_parts, "Harmonic: parts grown from or shrunk to a seed.")
       .done();
 
   py::class_<MeshMorph>(m, "MeshMorph", "A 3D growth morph: pieces, repairs, info.")
@@ -67,11 +70,15 @@ void bind_mesh_morph(py::module_& m) {
       .def_readonly("info", &MeshMorph::info);
 
   m.def("morph_meshes", [](const py::tuple& source, const py::tuple& target, const std::string& method,
-                           std::optional<double> edge_length, std::optional<py::function> progress) {
+                           std::optional<double> edge_length, std::optional<py::function> progress,
+                           const std::string& timing, std::optional<double> cell_size) {
     MeshMorphOptions opt;
     opt.method = parse_growth_method(method);
     if (edge_length && !(*edge_length > 0)) throw InputError("edge_length must be a positive number");
     opt.edge_length = edge_length.value_or(0.0);
+    opt.timing = parse_harmonic_timing(timing);
+    if (cell_size && !(*cell_size > 0 && std::isfinite(*cell_size))) throw InputError("cell_size must be a positive number");
+    opt.cell_size = cell_size.value_or(0.0);
     TriangleMesh a = to_mesh(source, "source"), b = to_mesh(target, "target");
     ProgressBridge bridge(std::move(progress));
     opt.progress = bridge.callback();
@@ -79,7 +86,8 @@ void bind_mesh_morph(py::module_& m) {
     bridge.run([&] { result = morph_meshes(a, b, opt); });
     return result;
   }, py::arg("source"), py::arg("target"), py::arg("method") = name(MeshMorphOptions{}.method), py::arg("edge_length") = py::none(),
-     py::arg("progress") = py::none(), "Growth morph between closed triangle meshes (V,F) pairs.");
+     py::arg("progress") = py::none(), py::arg("timing") = name(MeshMorphOptions{}.timing),
+     py::arg("cell_size") = py::none(), "Growth morph between closed triangle meshes (V,F) pairs.");
 
   m.def("closest_points", [](const py::tuple& mesh, const DoubleArray& queries) {
     TriangleMesh tm = to_mesh(mesh, "mesh");
@@ -110,6 +118,23 @@ void bind_mesh_morph(py::module_& m) {
     py::gil_scoped_release release;
     return self_intersecting_pairs(tm);
   }, py::arg("mesh"), "Intersecting face pairs, without adjacent or collapsed faces.");
+
+  m.def("soup_crossing_faces", [](const py::tuple& mesh) {
+    TriangleMesh tm = to_mesh(mesh, "soup");
+    py::gil_scoped_release release;
+    return soup_crossing_faces(tm);
+  }, py::arg("soup"), "Faces of a triangle soup that cross another (welded by position; neighbours and collapsed faces left out).");
+
+  m.def("winding_numbers", [](const py::tuple& mesh, const DoubleArray& queries) {
+    TriangleMesh tm = to_mesh(mesh, "soup");
+    std::vector<Vec3> q = to_vec3(queries, "queries");
+    std::vector<double> w;
+    {
+      py::gil_scoped_release release;
+      w = winding_numbers(tm, q);
+    }
+    return py::array_t<double>(py::ssize_t(w.size()), w.data());
+  }, py::arg("soup"), py::arg("queries"), "Generalised winding numbers (Q,) of a triangle soup's surface.");
 
   m.def("closed_genus", [](const py::tuple& mesh, const std::string& what) {
     return closed_genus(to_mesh(mesh, what), what);

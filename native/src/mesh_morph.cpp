@@ -19,6 +19,7 @@
 #include "detail/point_hash.hpp"
 #include "detail/principal_axes.hpp"
 #include "detail/sample_frames.hpp"
+#include "detail/solid_growth.hpp"
 #include "detail/stage_timer.hpp"
 #include "detail/union_find.hpp"
 #include "detail/vertex_neighbours.hpp"
@@ -262,18 +263,18 @@ std::shared_ptr<PieceTracks> halfway_piece(const TriangleMesh& m, const std::vec
 
 }  // namespace
 
-MeshPiece::MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceTracks> tracks,
+MeshPiece::MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceMotion> motion,
                      std::vector<int> source_faces)
-    : faces_(std::move(faces)), source_faces_(std::move(source_faces)), t0_(t0), t1_(t1), tracks_(std::move(tracks)) {
+    : faces_(std::move(faces)), source_faces_(std::move(source_faces)), t0_(t0), t1_(t1), motion_(std::move(motion)) {
   if (source_faces_.empty()) source_faces_.assign(faces_.size(), -1);
 }
 
-std::size_t MeshPiece::vertex_count() const { return tracks_->pos.size(); }
+std::size_t MeshPiece::vertex_count() const { return motion_->vertex_count(); }
 
-const std::vector<int>& MeshPiece::topological_distance() const { return tracks_->distance; }
+const std::vector<int>& MeshPiece::topological_distance() const { return motion_->topological_distance(); }
 
 void MeshPiece::evaluate(double t, Interpolation interpolation, double* out) const {
-  tracks_->evaluate(t, interpolation, out);
+  motion_->evaluate(t, interpolation, out);
 }
 
 void MeshPiece::sample(const double* times, std::size_t count, Interpolation interpolation, double* out) const {
@@ -284,8 +285,8 @@ void MeshPiece::sample(const double* times, std::size_t count, Interpolation int
 MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, const MeshMorphOptions& options) {
   if (options.method == GrowthMethod::Midpoint)
     throw InputError("midpoint growing is 2D only (report §4.3.1); use perimeter or projection");
-  if (options.method == GrowthMethod::Harmonic)
-    throw InputError("harmonic growing is 2D only so far; use perimeter or projection for meshes");
+  if (!(options.cell_size >= 0) || !std::isfinite(options.cell_size))
+    throw InputError("cell_size must be a finite number ≥ 0");
   if (!(options.edge_length >= 0) || !std::isfinite(options.edge_length))
     throw InputError("edge_length must be a finite number ≥ 0");
   auto progress = [&](double lo, double hi) {
@@ -320,7 +321,11 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
   out.info.absorbed_parts = patches(cp.side_a, cp.patch_a);
   out.info.grown_parts = patches(cp.side_b, cp.patch_b);
 
-  if (options.method == GrowthMethod::Projection && chains) {
+  if (options.method == GrowthMethod::Harmonic) {
+    const double size = options.cell_size > 0 ? options.cell_size : detail::default_cell_size(cp);
+    progress(0.8, 1.0)(0.0);
+    out.pieces = detail::harmonic_growth(cp, options.timing, size, out.info);
+  } else if (options.method == GrowthMethod::Projection && chains) {
     std::vector<Vec3> partner_a, partner_b;
     std::vector<char> moves_a, moves_b;
     projection_partners(cp, partner_a, partner_b, moves_a, moves_b);

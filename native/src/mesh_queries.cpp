@@ -16,6 +16,12 @@ std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec
 
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh) { return detail::self_intersecting_pairs(mesh); }
 
+std::size_t soup_crossing_faces(const TriangleMesh& soup) { return detail::soup_crossing_faces(soup); }
+
+std::vector<double> winding_numbers(const TriangleMesh& soup, const std::vector<Vec3>& queries) {
+  return detail::winding_numbers(soup, queries);
+}
+
 std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {
   std::vector<std::string> repairs;
   return detail::points_inside(detail::prepared_mesh(mesh, "mesh", 0.0, repairs), queries);

@@ -2,19 +2,17 @@
 // is in region_morph.hpp).
 #include "coremorph/region_morph.hpp"
 
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
-#include <queue>
 #include <sstream>
 #include <unordered_map>
 
 #include "coremorph/errors.hpp"
 #include "detail/coordinate_range.hpp"
+#include "detail/logit_field.hpp"
 #include "detail/parallel.hpp"
 #include "detail/polygon_area.hpp"
 #include "detail/region_mesh.hpp"
@@ -30,8 +28,8 @@ namespace coremorph {
 // that edge).
 // A part's field is kept as logit(u) (detail/sublevel_area.hpp), from two solves: for u and for
 // 1 − u. The frames stay linear in u on each triangle.
-constexpr double kLogitBound = 36.0;  // the boundary values: logit of about 2e-16 and 1 − 2e-16
-inline double logit(double u) { return std::clamp(std::log(u) - std::log1p(-u), -kLogitBound, kLogitBound); }
+using detail::kLogitBound;
+using detail::logit;
 
 class RegionTracks {
  public:
@@ -296,33 +294,6 @@ std::vector<Vec2> points_to_add(const RegionMesh& m, const Parts& P) {
 }
 
 // The interior vertex farthest (along edges) from the part's boundary, or -1.
-int farthest_interior(const RegionMesh& m, const std::vector<std::array<int, 3>>& tris, const std::vector<int>& vs,
-                      const std::vector<double>& value) {
-  std::vector<std::vector<std::pair<int, double>>> adj(vs.size());
-  for (const auto& tri : tris)
-    for (int k = 0; k < 3; ++k) {
-      const int a = tri[std::size_t(k)], b = tri[std::size_t((k + 1) % 3)];
-      const double d = distance(m.vertices[std::size_t(vs[std::size_t(a)])], m.vertices[std::size_t(vs[std::size_t(b)])]);
-      adj[std::size_t(a)].push_back({b, d}), adj[std::size_t(b)].push_back({a, d});
-    }
-  std::vector<double> dist(vs.size(), INFINITY);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (std::size_t i = 0; i < vs.size(); ++i)
-    if (!std::isnan(value[i])) dist[i] = 0, queue.push({0.0, int(i)});
-  while (!queue.empty()) {
-    auto [d, i] = queue.top();
-    queue.pop();
-    if (d > dist[std::size_t(i)]) continue;
-    for (auto [j, w] : adj[std::size_t(i)])
-      if (d + w < dist[std::size_t(j)]) dist[std::size_t(j)] = d + w, queue.push({d + w, j});
-  }
-  int best = -1;
-  for (std::size_t i = 0; i < vs.size(); ++i)
-    if (std::isnan(value[i]) && (best < 0 || dist[i] > dist[std::size_t(best)])) best = int(i);
-  return best;
-}
-
 // One part's field: logit(u) at its vertices (local order); u by cotangent weights held above a
 // small positive floor, so that the discrete maximum principle holds on any mesh.
 struct Field {
@@ -338,49 +309,27 @@ Field solve_part(const RegionMesh& m, const std::vector<std::array<int, 3>>& tri
   bool has0 = false, has1 = false;
   for (double v : value) has0 = has0 || v == 0.0, has1 = has1 || v == 1.0;
   if (!has0 || !has1) {
-    f.seed = farthest_interior(m, tris, vs, value);
+    std::vector<detail::WeightedEdge> lengths;
+    for (const auto& tri : tris)
+      for (int k = 0; k < 3; ++k) {
+        const int a = tri[std::size_t(k)], b = tri[std::size_t((k + 1) % 3)];
+        lengths.push_back({a, b, distance(m.vertices[std::size_t(vs[std::size_t(a)])], m.vertices[std::size_t(vs[std::size_t(b)])])});
+      }
+    f.seed = detail::farthest_unvalued(value, lengths);
     if (f.seed >= 0) value[std::size_t(f.seed)] = has0 ? 1.0 : 0.0;
   }
-  std::vector<int> unknown(vs.size(), -1);
-  int n = 0;
-  for (std::size_t i = 0; i < vs.size(); ++i)
-    if (std::isnan(value[i])) unknown[i] = n++;
-  f.u = value;
-  if (n > 0) {
-    std::vector<Eigen::Triplet<double>> entries;
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n), rhs_w = Eigen::VectorXd::Zero(n);
-    for (const auto& tri : tris) {
-      for (int k = 0; k < 3; ++k) {
-        const int i = tri[std::size_t((k + 1) % 3)], j = tri[std::size_t((k + 2) % 3)];
-        const Vec2 o = m.vertices[std::size_t(vs[std::size_t(tri[std::size_t(k)])])];
-        const Vec2 a = m.vertices[std::size_t(vs[std::size_t(i)])] - o, b = m.vertices[std::size_t(vs[std::size_t(j)])] - o;
-        const double c = std::abs(cross(a, b));
-        // Half the cotangent of the angle at o, held above a floor: a negative weight breaks the
-        // maximum principle, and a constrained Delaunay mesh has obtuse angles at constraints.
-        const double w = std::max(0.5 * dot(a, b) / std::max(c, 1e-300), 1e-6);
-        for (auto [x, y] : {std::pair{i, j}, std::pair{j, i}}) {
-          if (unknown[std::size_t(x)] < 0) continue;
-          entries.emplace_back(unknown[std::size_t(x)], unknown[std::size_t(x)], w);
-          if (unknown[std::size_t(y)] >= 0) entries.emplace_back(unknown[std::size_t(x)], unknown[std::size_t(y)], -w);
-          else rhs[unknown[std::size_t(x)]] += w * value[std::size_t(y)], rhs_w[unknown[std::size_t(x)]] += w * (1 - value[std::size_t(y)]);
-        }
-      }
+  std::vector<detail::WeightedEdge> weights;
+  for (const auto& tri : tris)
+    for (int k = 0; k < 3; ++k) {
+      const int i = tri[std::size_t((k + 1) % 3)], j = tri[std::size_t((k + 2) % 3)];
+      const Vec2 o = m.vertices[std::size_t(vs[std::size_t(tri[std::size_t(k)])])];
+      const Vec2 a = m.vertices[std::size_t(vs[std::size_t(i)])] - o, b = m.vertices[std::size_t(vs[std::size_t(j)])] - o;
+      const double c = std::abs(cross(a, b));
+      // Half the cotangent of the angle at o, held above a floor: a negative weight breaks the
+      // maximum principle, and a constrained Delaunay mesh has obtuse angles at constraints.
+      weights.push_back({i, j, std::max(0.5 * dot(a, b) / std::max(c, 1e-300), 1e-6)});
     }
-    Eigen::SparseMatrix<double> L(n, n);
-    L.setFromTriplets(entries.begin(), entries.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(L);
-    const bool ok = ldlt.info() == Eigen::Success;
-    const Eigen::VectorXd x = ok ? Eigen::VectorXd(ldlt.solve(rhs)) : Eigen::VectorXd::Constant(n, 0.5);
-    const Eigen::VectorXd y = ok ? Eigen::VectorXd(ldlt.solve(rhs_w)) : Eigen::VectorXd::Constant(n, 0.5);
-    for (std::size_t i = 0; i < vs.size(); ++i)
-      if (unknown[i] >= 0) {
-        const double u = x[unknown[i]], w = y[unknown[i]];
-        f.u[i] = std::isfinite(u) && std::isfinite(w) ? std::clamp(std::log(std::max(u, 1e-300)) - std::log(std::max(w, 1e-300)), -kLogitBound, kLogitBound) : 0.0;
-      }
-  }
-  // Boundary values at the bounds; a vertex left without a value (a part too small to seed) in the middle.
-  for (std::size_t i = 0; i < vs.size(); ++i)
-    if (unknown[i] < 0) f.u[i] = std::isnan(value[i]) ? 0.0 : value[i] == 0.0 ? -kLogitBound : kLogitBound;
+  f.u = detail::harmonic_logits(value, weights);
   // Saddles: interior vertices round which u − u(v) changes sign four or more times (ties
   // broken by index, as the frames order equal values).
   std::vector<std::vector<std::pair<int, int>>> link(vs.size());

@@ -1,8 +1,12 @@
 #pragma once
 // 3D core-based growth morph between two closed triangle meshes (report §4.3, app. B.3–B.5).
 //
-// The result is a list of pieces. Each piece is a fixed triangle mesh whose vertices move along
-// vertex paths, and it is visible during a time interval. Frame(0) is A, frame(1) is B.
+// The result is a list of pieces. Each piece is a fixed triangle mesh whose vertices move, and
+// it is visible during a time interval. Frame(0) is A, frame(1) is B.
+//
+// Harmonic growing has three pieces: A at t = 0, B at t = 1 and between them the
+// boundary of core ∪ {u ≤ s} for a harmonic field u in each part, on a tetrahedral mesh of
+// A∪B (detail/solid_growth.hpp): closed and nested in every frame, with no swap.
 //
 // Perimeter growing has two pieces. One mesh cannot carry the connectivity change of
 // Fig. 4.12, so the swap happens between pieces:
@@ -32,12 +36,18 @@
 
 namespace coremorph {
 
-/// The growth methods 3D morphs offer (a subset of the 2D ones).
-inline constexpr GrowthMethod kMeshGrowthMethods[] = {GrowthMethod::Perimeter, GrowthMethod::Projection};
+/// The growth methods 3D morphs offer. Harmonic shows a closed solid between the core and A∪B
+/// in every frame; Perimeter and Projection do not (see README).
+inline constexpr GrowthMethod kMeshGrowthMethods[] = {GrowthMethod::Perimeter, GrowthMethod::Projection,
+                                                      GrowthMethod::Harmonic};
 
 struct MeshMorphOptions {
   GrowthMethod method = GrowthMethod::Perimeter;  ///< one of kMeshGrowthMethods
   double edge_length = 0.0;  ///< > 0: isotropic remeshing of both inputs to this edge length
+  /// Harmonic: how each part's shown volume follows t (Area: evenly by volume; Level: u = t).
+  HarmonicTiming timing = HarmonicTiming::Area;
+  /// Harmonic: the tetrahedral mesh's edge and facet size; 0 is a fortieth of the diagonal.
+  double cell_size = 0.0;
   std::function<void(double)> progress;  ///< called with a fraction in [0,1]; may be empty
 };
 
@@ -46,14 +56,16 @@ struct MeshMorphInfo {
   int absorbed_parts = 0;    ///< surface components of A outside B
   int grown_parts = 0;       ///< surface components of B outside A
   bool contained = false;
+  int tetrahedra = 0;        ///< Harmonic: tetrahedra of the mesh of A∪B
+  int seeded_parts = 0;      ///< Harmonic: parts that grow from or shrink to a seed (islands, cavities)
 };
 
-class PieceTracks;  // detail
+class PieceMotion;  // detail: how the piece's vertices move
 
 /// One visible mesh of the morph: fixed faces, moving vertices, a visibility interval.
 class MeshPiece {
  public:
-  MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceTracks> tracks,
+  MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceMotion> motion,
             std::vector<int> source_faces = {});
   const std::vector<Tri>& faces() const { return faces_; }
   /// Per face, the face of the piece's input (A for piece 0, B for piece 1) that it lies in, so
@@ -63,7 +75,7 @@ class MeshPiece {
   double visible_to() const { return t1_; }
   std::size_t vertex_count() const;
   /// Per vertex, BFS steps from the chains: > 0 on C_out, < 0 on C_in, 0 on chains (report
-  /// Fig. 4.11). Empty for Projection pieces.
+  /// Fig. 4.11). Empty for Projection and Harmonic pieces.
   const std::vector<int>& topological_distance() const;
   /// Vertex positions at global time t (clamped to the piece's interval): out is K×3.
   void evaluate(double t, Interpolation interpolation, double* out) const;
@@ -74,7 +86,7 @@ class MeshPiece {
   std::vector<Tri> faces_;
   std::vector<int> source_faces_;
   double t0_, t1_;
-  std::shared_ptr<const PieceTracks> tracks_;
+  std::shared_ptr<const PieceMotion> motion_;
 };
 
 struct MeshMorph {

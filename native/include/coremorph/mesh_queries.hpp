@@ -19,4 +19,13 @@ std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3
 /// (zero-area) faces. The faces must form a combinatorial 2-manifold; positions may fold.
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
 
+/// The same for a triangle soup (a morph's frame, whose neighbouring faces may share positions
+/// but not indices): vertices at identical positions are welded first, then faces that share a
+/// welded vertex or collapse are left out. Returns the number of faces in some crossing pair.
+std::size_t soup_crossing_faces(const TriangleMesh& soup);
+
+/// The generalised winding number of the soup's surface at each query (solid angles over 4π):
+/// about 1 inside a closed outward surface, 0 outside, whatever the triangles' shapes.
+std::vector<double> winding_numbers(const TriangleMesh& soup, const std::vector<Vec3>& queries);
+
 }  // namespace coremorph

@@ -22,9 +22,11 @@
 #include "detail/coordinate_range.hpp"
 #include "detail/mesh_validation.hpp"
 #include "detail/parallel.hpp"
+#include "detail/point_hash.hpp"
 #include "detail/stage_timer.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/box_intersection_d.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -50,6 +52,7 @@
 
 #include <cmath>
 #include <numeric>
+#include <unordered_map>
 #include <sstream>
 
 #include "coremorph/errors.hpp"
@@ -411,6 +414,49 @@ std::size_t self_intersecting_pairs(const TriangleMesh& m) {
   std::size_t n = 0;
   for (auto [f, g] : pairs) n += !degenerate(f) && !degenerate(g) && !share_vertex(f, g);
   return n;
+}
+
+std::size_t soup_crossing_faces(const TriangleMesh& soup) {
+  std::unordered_map<Vec3, int, ExactPointHash, ExactPointEqual> weld;
+  std::vector<int> id(soup.vertices.size());
+  for (std::size_t v = 0; v < soup.vertices.size(); ++v) id[v] = weld.emplace(soup.vertices[v], int(weld.size())).first->second;
+  std::vector<std::array<int, 3>> faces;
+  std::vector<K::Triangle_3> tris;
+  std::vector<CGAL::Box_intersection_d::Box_with_handle_d<double, 3, std::size_t, CGAL::Box_intersection_d::ID_EXPLICIT>> boxes;
+  for (const Tri& f : soup.faces) {
+    const std::array<int, 3> w{id[std::size_t(f[0])], id[std::size_t(f[1])], id[std::size_t(f[2])]};
+    auto p = [&](int k) { const Vec3& q = soup.vertices[std::size_t(f[std::size_t(k)])]; return Point(q[0], q[1], q[2]); };
+    if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2] || CGAL::collinear(p(0), p(1), p(2))) continue;
+    tris.emplace_back(p(0), p(1), p(2));
+    faces.push_back(w);
+    boxes.emplace_back(tris.back().bbox(), tris.size() - 1);
+  }
+  std::vector<char> crossing(tris.size(), 0);
+  auto test = [&](const auto& a, const auto& b) {
+    const std::size_t i = a.handle(), j = b.handle();
+    for (int x : faces[i])
+      for (int y : faces[j])
+        if (x == y) return;  // neighbours: touching is not crossing
+    if (CGAL::do_intersect(tris[i], tris[j])) crossing[i] = crossing[j] = 1;
+  };
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), test);
+  return std::size_t(std::count(crossing.begin(), crossing.end(), 1));
+}
+
+std::vector<double> winding_numbers(const TriangleMesh& soup, const std::vector<Vec3>& queries) {
+  std::vector<std::array<double, 9>> triangles;
+  triangles.reserve(soup.faces.size());
+  for (const Tri& f : soup.faces) {
+    std::array<double, 9> t{};
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) t[std::size_t(3 * k + c)] = soup.vertices[std::size_t(f[std::size_t(k)])][std::size_t(c)];
+    triangles.push_back(t);
+  }
+  std::vector<double> out(queries.size());
+  parallel_for(queries.size(), 16, [&](std::size_t q) {
+    out[q] = winding_number(triangles, Point(queries[q][0], queries[q][1], queries[q][2]));
+  });
+  return out;
 }
 
 std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector<Vec2>& queries) {

@@ -56,6 +56,10 @@ std::vector<MeshPoint> closest_on_triangles(const TriangleMesh& mesh, const std:
 /// See coremorph::points_inside (the mesh must be closed and prepared).
 std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
 
+/// See coremorph::soup_crossing_faces and coremorph::winding_numbers.
+std::size_t soup_crossing_faces(const TriangleMesh& soup);
+std::vector<double> winding_numbers(const TriangleMesh& soup, const std::vector<Vec3>& queries);
+
 /// See coremorph::self_intersecting_pairs.
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
 

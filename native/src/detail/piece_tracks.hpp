@@ -5,10 +5,11 @@
 #include <vector>
 
 #include "coremorph/mesh_morph.hpp"
+#include "detail/piece_motion.hpp"
 
 namespace coremorph {
 
-class PieceTracks {
+class PieceTracks : public PieceMotion {
  public:
   enum Mode : std::uint8_t { kFixed, kTree, kStraight };
 
@@ -24,8 +25,9 @@ class PieceTracks {
 
   /// Builds the derived tables (arc lengths to the roots, ancestor jumps). Call once.
   void finalize();
-  /// Positions at global time t: out is K×3.
-  void evaluate(double t, Interpolation interpolation, double* out) const;
+  std::size_t vertex_count() const override { return pos.size(); }
+  void evaluate(double t, Interpolation interpolation, double* out) const override;
+  const std::vector<int>& topological_distance() const override { return distance; }
 
  private:
   Vec3 along_tree(int v, double s, Interpolation interpolation) const;

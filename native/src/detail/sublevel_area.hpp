@@ -1,16 +1,17 @@
 #pragma once
-// Levels of a field u in (0, 1) that is linear on each triangle, kept as logits
-// λ = log(u / (1 − u)): in a long stem fed from one end u is within 1e-12 of 1, where u itself
-// has no digits left to order the levels by, while λ and 1 − u keep them.
+// Levels of a field u in (0, 1) that is linear on each simplex (triangle or tetrahedron), kept
+// as logits λ = log(u / (1 − u)): in a long stem fed from one end u is within 1e-12 of 1, where
+// u itself has no digits left to order the levels by, while λ and 1 − u keep them.
 //
-// level_fraction gives where level s lies between levels a and b in u (the triangles are linear
-// in u, not in λ). SublevelArea is the area of {u ≤ s} as a function of the level, and its
-// inverse. Inside one triangle with corner values u0 ≤ u1 ≤ u2 and area a the swept area is
-// a·(s−u0)²/((u1−u0)(u2−u0)) up to u1 and a·(1 − (u2−s)²/((u2−u0)(u2−u1))) up to u2, so the
-// total is a quadratic in u between consecutive corner values (the knots). It is evaluated
-// exactly at every knot and half-way between, by a sweep that sums only the triangles the
-// level crosses (summing expanded coefficients instead cancels catastrophically where corner
-// values nearly coincide), and each piece keeps its three values.
+// level_fraction gives where level s lies between levels a and b in u (the simplices are linear
+// in u, not in λ). SublevelMeasure is the area (triangles) or volume (tetrahedra) of {u ≤ s} as
+// a function of the level, and its inverse. Inside one triangle with corner values
+// u0 ≤ u1 ≤ u2 and area a the swept area is a·(s−u0)²/((u1−u0)(u2−u0)) up to u1 and
+// a·(1 − (u2−s)²/((u2−u0)(u2−u1))) up to u2, so the total is a quadratic in u between
+// consecutive corner values (the knots); in a tetrahedron it is a cubic. The total is evaluated
+// exactly at every knot and at the points between that fix the polynomial, by a sweep that sums
+// only the simplices the level crosses (summing expanded coefficients instead cancels
+// catastrophically where corner values nearly coincide).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -36,20 +37,27 @@ inline double level_fraction(const Level& a, const Level& b, const Level& s) {
 }
 inline double level_fraction(double a, double b, double s) { return level_fraction(level_of(a), level_of(b), level_of(s)); }
 
-/// The logit half-way in u between levels a and b.
-inline double level_between(double a, double b) {
+/// The logit at fraction r (in u) from level a to level b.
+inline double level_at(double a, double b, double r) {
   if (std::min(a, b) >= 0) {
-    const double w = 0.5 * (complement(a) + complement(b));
+    const double w = (1 - r) * complement(a) + r * complement(b);
     return std::log1p(-w) - std::log(w);
   }
-  const double u = 0.5 * (from_logit(a) + from_logit(b));
+  const double u = (1 - r) * from_logit(a) + r * from_logit(b);
   return std::log(u) - std::log1p(-u);
 }
+/// The logit half-way in u between levels a and b.
+inline double level_between(double a, double b) { return level_at(a, b, 0.5); }
 
-class SublevelArea {
+/// N = 3: areas of triangles; N = 4: volumes of tetrahedra.
+template <std::size_t N>
+class SublevelMeasure {
+  static_assert(N == 3 || N == 4, "triangles or tetrahedra");
+  static constexpr std::size_t kLast = N - 1;
+
  public:
-  /// corners: per triangle its levels (logits λ0 ≤ λ1 ≤ λ2); areas: per triangle.
-  SublevelArea(const std::vector<std::array<double, 3>>& corners, const std::vector<double>& areas) {
+  /// corners: per simplex its levels (logits, sorted ascending); sizes: per simplex.
+  SublevelMeasure(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas) {
     const std::size_t n = corners.size();
     for (std::size_t t = 0; t < n; ++t) {
       total_ += areas[t];
@@ -57,18 +65,18 @@ class SublevelArea {
     }
     std::sort(knots_.begin(), knots_.end());
     knots_.erase(std::unique(knots_.begin(), knots_.end()), knots_.end());
-    // Evaluation points in order: knot 0, mid 0, knot 1, mid 1, …; each knot's value is taken
-    // just below it (left limit) and at it.
+    // Evaluation points in order: knot 0, the points inside piece 0, knot 1, …; each knot's
+    // value is taken just below it (left limit) and at it.
     std::vector<std::size_t> by_start(n), by_end(n);
     for (std::size_t t = 0; t < n; ++t) by_start[t] = by_end[t] = t;
     std::sort(by_start.begin(), by_start.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
-    std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][2] < corners[b][2]; });
+    std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
     std::vector<std::size_t> active, slot(n, 0);
     std::size_t next_start = 0, next_end = 0;
-    double whole = 0;  // area of the triangles with u2 ≤ the level
-    std::vector<std::array<Level, 3>> at(n);
+    double whole = 0;  // size of the simplices whose last corner is ≤ the level
+    std::vector<std::array<Level, N>> at(n);
     for (std::size_t t = 0; t < n; ++t)
-      for (int k = 0; k < 3; ++k) at[t][std::size_t(k)] = level_of(corners[t][std::size_t(k)]);
+      for (std::size_t k = 0; k < N; ++k) at[t][k] = level_of(corners[t][k]);
     auto partial = [&](double s) {
       const Level level = level_of(s);
       double sum = 0;
@@ -78,10 +86,10 @@ class SublevelArea {
     values_.resize(knots_.size());
     for (std::size_t k = 0; k < knots_.size(); ++k) {
       const double x = knots_[k];
-      // Left limit at x: triangles entered below x, none left yet at x.
+      // Left limit at x: simplices entered below x, none left yet at x.
       const double left = whole + partial(x);
-      // At x: triangles with u2 == x are whole; those with u0 == x join (share 0 there).
-      for (; next_end < n && corners[by_end[next_end]][2] <= x; ++next_end) {
+      // At x: simplices whose last corner is x are whole; those whose first is x join (share 0 there).
+      for (; next_end < n && corners[by_end[next_end]][kLast] <= x; ++next_end) {
         const std::size_t t = by_end[next_end];
         whole += areas[t];
         if (corners[t][0] < x) {  // it was active: swap-remove
@@ -91,17 +99,18 @@ class SublevelArea {
       }
       for (; next_start < n && corners[by_start[next_start]][0] <= x; ++next_start) {
         const std::size_t t = by_start[next_start];
-        if (corners[t][2] > x) slot[t] = active.size(), active.push_back(t);
+        if (corners[t][kLast] > x) slot[t] = active.size(), active.push_back(t);
       }
       values_[k][0] = left;
       values_[k][1] = whole + partial(x);
-      values_[k][2] = k + 1 < knots_.size() ? whole + partial(level_between(x, knots_[k + 1])) : values_[k][1];
+      for (std::size_t i = 1; i + 1 < N; ++i)
+        values_[k][1 + i] = k + 1 < knots_.size() ? whole + partial(level_at(x, knots_[k + 1], double(i) / double(N - 1))) : values_[k][1];
     }
   }
 
   double total() const { return total_; }
 
-  /// Area of {u ≤ s} (s a logit).
+  /// Size of {u ≤ s} (s a logit).
   double at(double s) const {
     auto it = std::upper_bound(knots_.begin(), knots_.end(), s);
     if (it == knots_.begin()) return 0.0;
@@ -110,7 +119,7 @@ class SublevelArea {
     return piece(k, s);
   }
 
-  /// The least level s whose sublevel set holds `share` of the area (share in (0,1)).
+  /// The least level s whose sublevel set holds `share` of the total (share in (0,1)).
   double level_for(double share) const {
     const double want = share * total_;
     if (knots_.empty()) return 0.0;
@@ -132,29 +141,53 @@ class SublevelArea {
   }
 
  private:
-  // The share of a triangle below level s: the triangle v0, P1, P3 (fractions along 01 and 02)
-  // up to λ1, the whole less the one at v2 above.
-  static double share_below(const std::array<Level, 3>& c, const Level& s) {
+  // The share of a simplex below level s. A triangle: the triangle v0, P1, P3 (fractions along
+  // 01 and 02) up to λ1, the whole less the one at v2 above. A tetrahedron: the corner
+  // tetrahedron at v0 up to λ1, the whole less the one at v3 from λ2, and between them the prism
+  // v0 E02 E03 | v1 E12 E13 as three tetrahedra, whose volumes are products of fractions.
+  static double share_below(const std::array<Level, N>& c, const Level& s) {
     if (s.l <= c[0].l) return 0.0;
-    if (s.l >= c[2].l) return 1.0;
-    const double v = s.l <= c[1].l
-                         ? (c[1].l > c[0].l ? level_fraction(c[0], c[1], s) * level_fraction(c[0], c[2], s) : 0.0)
-                         : 1.0 - level_fraction(c[2], c[1], s) * level_fraction(c[2], c[0], s);
+    if (s.l >= c[kLast].l) return 1.0;
+    auto f = [&](std::size_t i, std::size_t j) { return c[j].l > c[i].l ? level_fraction(c[i], c[j], s) : 1.0; };
+    auto g = [&](std::size_t i, std::size_t j) { return level_fraction(c[i], c[j], s); };  // from the top corner down
+    double v;
+    if constexpr (N == 3) {
+      v = s.l <= c[1].l ? (c[1].l > c[0].l ? g(0, 1) * g(0, 2) : 0.0) : 1.0 - g(2, 1) * g(2, 0);
+    } else {
+      if (s.l <= c[1].l) v = c[1].l > c[0].l ? g(0, 1) * g(0, 2) * g(0, 3) : 0.0;
+      else if (s.l >= c[2].l) v = 1.0 - g(3, 2) * g(3, 1) * g(3, 0);
+      else {
+        const double f02 = f(0, 2), f03 = f(0, 3), f12 = f(1, 2), f13 = f(1, 3);
+        v = f02 * f03 * (1 - f13) + f02 * f13 * (1 - f12) + f12 * f13;
+      }
+    }
     return std::clamp(v, 0.0, 1.0);
   }
-  // The quadratic on [knot k, knot k+1) through its value at the knot, half-way (in u) and just
-  // below the next knot (Lagrange form in the fraction of u).
+  // The polynomial on [knot k, knot k+1) through its value at the knot, at the points inside
+  // (equally spaced in u) and just below the next knot (Lagrange form in the fraction of u).
   double piece(std::size_t k, double s) const {
     const double x0 = knots_[k], x1 = knots_[k + 1];
     const double r = level_fraction(x0, x1, s);
-    const double f0 = values_[k][1], fm = values_[k][2], f1 = values_[k + 1][0];
-    const double v = f0 * (2 * r - 1) * (r - 1) + fm * 4 * r * (1 - r) + f1 * r * (2 * r - 1);
+    const double f0 = values_[k][1], f1 = values_[k + 1][0];
+    double v;
+    if constexpr (N == 3) {
+      const double fm = values_[k][2];
+      v = f0 * (2 * r - 1) * (r - 1) + fm * 4 * r * (1 - r) + f1 * r * (2 * r - 1);
+    } else {
+      const double fa = values_[k][2], fb = values_[k][3];  // at r = 1/3 and 2/3
+      const double x = 3 * r;                                // nodes 0, 1, 2, 3
+      v = -f0 * (x - 1) * (x - 2) * (x - 3) / 6 + fa * x * (x - 2) * (x - 3) / 2 - fb * x * (x - 1) * (x - 3) / 2 +
+          f1 * x * (x - 1) * (x - 2) / 6;
+    }
     return std::clamp(v, std::min(f0, f1), std::max(f0, f1));
   }
 
   std::vector<double> knots_;
-  std::vector<std::array<double, 3>> values_;  ///< per knot: left limit, value, value half-way to the next
+  std::vector<std::array<double, N>> values_;  ///< per knot: left limit, value, values inside the piece to the next
   double total_ = 0;
 };
+
+using SublevelArea = SublevelMeasure<3>;
+using SublevelVolume = SublevelMeasure<4>;
 
 }  // namespace coremorph::detail

@@ -1,0 +1,480 @@
+// Harmonic growth in 3D (the design is in detail/solid_growth.hpp).
+#include "detail/solid_growth.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <unordered_map>
+
+#include "detail/logit_field.hpp"
+#include "detail/parallel.hpp"
+#include "detail/piece_tracks.hpp"
+#include "detail/solid_mesh.hpp"
+#include "detail/stage_timer.hpp"
+#include "detail/sublevel_area.hpp"
+#include "detail/union_find.hpp"
+
+namespace coremorph {
+
+// What the growth piece is evaluated from. Output vertices: the mesh's own that a fixed face or
+// a face polygon uses, then one per path. A path is a chain of mesh vertices ascending in its
+// part's field; its point at level s lies on the first edge of the chain whose upper end is
+// above s (at the chain's ends below and above it).
+class SolidTracks : public PieceMotion {
+ public:
+  struct Path {
+    std::array<int, 4> v;
+    int n, part;
+  };
+  struct Clock {
+    bool absorbed;
+    HarmonicTiming timing;
+    detail::SublevelVolume volume;
+    double level(double t) const {
+      const double share = absorbed ? 1.0 - t : t;
+      if (share <= 0) return -2 * detail::kLogitBound;
+      if (share >= 1) return 2 * detail::kLogitBound;
+      return timing == HarmonicTiming::Level ? detail::logit(share) : volume.level_for(share);
+    }
+  };
+
+  std::vector<Vec3> points;
+  std::vector<detail::Level> level;
+  std::vector<int> emitted;
+  std::vector<Path> paths;
+  std::vector<Clock> clocks;
+  double t0 = 0, t1 = 1;
+
+  std::size_t vertex_count() const override { return emitted.size() + paths.size(); }
+
+  void evaluate(double t, Interpolation, double* out) const override {
+    t = std::clamp(t, t0, t1);
+    std::vector<detail::Level> at(clocks.size());
+    for (std::size_t p = 0; p < clocks.size(); ++p) at[p] = detail::level_of(clocks[p].level(t));
+    auto put = [&](std::size_t i, const Vec3& v) { out[3 * i] = v[0], out[3 * i + 1] = v[1], out[3 * i + 2] = v[2]; };
+    for (std::size_t i = 0; i < emitted.size(); ++i) put(i, points[std::size_t(emitted[i])]);
+    for (std::size_t i = 0; i < paths.size(); ++i) put(emitted.size() + i, along(paths[i], at[std::size_t(paths[i].part)]));
+  }
+
+ private:
+  // The point at level s on edge a → b (u(a) ≤ u(b)); equal values: at a until s reaches them,
+  // then at b.
+  Vec3 on_edge(int a, int b, const detail::Level& s) const {
+    const detail::Level &la = level[std::size_t(a)], &lb = level[std::size_t(b)];
+    if (s.l <= la.l && la.l < lb.l) return points[std::size_t(a)];
+    if (s.l >= lb.l) return points[std::size_t(b)];
+    if (!(lb.l > la.l)) return points[std::size_t(a)];
+    const double f = detail::level_fraction(la, lb, s);
+    const Vec3 &p = points[std::size_t(a)], &q = points[std::size_t(b)];
+    return {p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1]), p[2] + f * (q[2] - p[2])};
+  }
+  Vec3 along(const Path& path, const detail::Level& s) const {
+    for (int i = 0; i + 1 < path.n; ++i)
+      if (s.l < level[std::size_t(path.v[std::size_t(i + 1)])].l || i + 2 == path.n)
+        return on_edge(path.v[std::size_t(i)], path.v[std::size_t(i + 1)], s);
+    return points[std::size_t(path.v[0])];
+  }
+};
+
+namespace detail {
+namespace {
+
+struct FaceKey {
+  std::array<int, 3> v;
+  bool operator==(const FaceKey& o) const { return v == o.v; }
+};
+struct FaceKeyHash {
+  std::size_t operator()(const FaceKey& k) const {
+    return (std::size_t(k.v[0]) * 73856093u) ^ (std::size_t(k.v[1]) * 19349663u) ^ (std::size_t(k.v[2]) * 83492791u);
+  }
+};
+
+// The face of a positively oriented tetrahedron opposite corner i, ordered to face outward.
+std::array<int, 3> outward_face(const std::array<int, 4>& t, int i) {
+  std::array<int, 3> f{};
+  for (int k = 0, j = 0; k < 4; ++k)
+    if (k != i) f[std::size_t(j++)] = t[std::size_t(k)];
+  // (a, b, c, i) with a < b < c in corner order has 3 − i inversions: even means (a, b, c)
+  // faces corner i (inward).
+  if ((3 - i) % 2 == 0) std::swap(f[1], f[2]);
+  return f;
+}
+
+double volume(const SolidMesh& m, const std::array<int, 4>& t) {
+  auto d = [&](int k) {
+    const Vec3 &p = m.points[std::size_t(t[std::size_t(k)])], &o = m.points[std::size_t(t[0])];
+    return Eigen::Vector3d(p[0] - o[0], p[1] - o[1], p[2] - o[2]);
+  };
+  return std::abs(d(1).dot(d(2).cross(d(3)))) / 6.0;
+}
+
+// The stiffness weights of one tetrahedron: −|T| ∇φ_i·∇φ_j for each of its six edges (the
+// cotangent weights of the dihedral angles, l_kl cot θ_kl / 6).
+std::array<double, 6> stiffness(const SolidMesh& m, const std::array<int, 4>& t) {
+  const Vec3& o = m.points[std::size_t(t[0])];
+  Eigen::Matrix3d E;
+  for (int k = 1; k < 4; ++k)
+    for (int c = 0; c < 3; ++c) E(k - 1, c) = m.points[std::size_t(t[std::size_t(k)])][std::size_t(c)] - o[std::size_t(c)];
+  const double det = E.determinant();
+  std::array<double, 6> w{};
+  if (!(std::abs(det) > 0)) return w;
+  const Eigen::Matrix3d G = E.inverse();  // column k: ∇φ_{k+1}
+  std::array<Eigen::Vector3d, 4> g{-(G.col(0) + G.col(1) + G.col(2)), G.col(0), G.col(1), G.col(2)};
+  const double vol = std::abs(det) / 6.0;
+  int e = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) w[std::size_t(e++)] = -vol * g[std::size_t(i)].dot(g[std::size_t(j)]);
+  return w;
+}
+
+constexpr std::array<std::array<int, 2>, 6> kTetEdges{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+
+// Sorts corners by level (ties by index); returns whether the permutation is odd.
+template <std::size_t N>
+bool sort_by_level(std::array<int, N>& v, const std::vector<double>& u) {
+  bool odd = false;
+  for (std::size_t i = 0; i + 1 < N; ++i)
+    for (std::size_t j = 0; j + 1 < N - i; ++j) {
+      const int a = v[j], b = v[j + 1];
+      if (u[std::size_t(b)] < u[std::size_t(a)] || (u[std::size_t(b)] == u[std::size_t(a)] && b < a))
+        std::swap(v[j], v[j + 1]), odd = !odd;
+    }
+  return odd;
+}
+
+// Face neighbours, parts and the core contact of a tetrahedral mesh.
+struct Topology {
+  std::vector<std::array<int, 4>> across;  // per tetrahedron and corner: the one across the opposite face, or -1
+  std::vector<int> part_of;                // per tetrahedron, -1 for core
+  std::vector<std::vector<int>> part_tets;
+  std::vector<char> touches_core;          // per vertex
+  // Whether face i of tetrahedron t bounds its part elsewhere than on the core (C_out).
+  bool outer_face(const SolidMesh& m, int t, int i) const {
+    const int o = across[std::size_t(t)][std::size_t(i)];
+    return !(o >= 0 && (m.label[std::size_t(o)] == kCore || part_of[std::size_t(o)] == part_of[std::size_t(t)]));
+  }
+};
+
+Topology topology(const SolidMesh& m) {
+  const std::size_t nt = m.tets.size();
+  Topology top;
+  std::unordered_map<FaceKey, std::pair<int, int>, FaceKeyHash> first_side;  // face → (tet, corner)
+  top.across.assign(nt, {-1, -1, -1, -1});
+  first_side.reserve(2 * nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int i = 0; i < 4; ++i) {
+      std::array<int, 3> f = outward_face(m.tets[t], i);
+      std::sort(f.begin(), f.end());
+      auto [it, fresh] = first_side.emplace(FaceKey{f}, std::pair{int(t), i});
+      if (!fresh) {
+        top.across[t][std::size_t(i)] = it->second.first;
+        top.across[std::size_t(it->second.first)][std::size_t(it->second.second)] = int(t);
+      }
+    }
+  UnionFind uf(nt);
+  top.touches_core.assign(m.points.size(), 0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (m.label[t] == kCore) {
+      for (int v : m.tets[t]) top.touches_core[std::size_t(v)] = 1;
+      continue;
+    }
+    for (int i = 0; i < 4; ++i) {
+      const int o = top.across[t][std::size_t(i)];
+      if (o >= 0 && m.label[std::size_t(o)] == m.label[t]) uf.join(int(t), o);
+    }
+  }
+  top.part_of.assign(nt, -1);
+  std::vector<int> root_part(nt, -1);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (m.label[t] == kCore) continue;
+    int& p = root_part[std::size_t(uf.find(int(t)))];
+    if (p < 0) p = int(top.part_tets.size()), top.part_tets.emplace_back();
+    top.part_of[t] = p;
+    top.part_tets[std::size_t(p)].push_back(int(t));
+  }
+  return top;
+}
+
+// A part tetrahedron whose four corners all touch the core, or all lie on the part's outer
+// boundary, has one value throughout: it would join the shown solid all at once, at the very
+// start or end. Each such one gets an interior edge split at its midpoint, whose value the field
+// then sets; rounds repeat while some are left. Returns the number of tetrahedra.
+std::size_t split_flat_tetrahedra(SolidMesh& m, Topology& top) {
+  for (int round = 0; round < 4; ++round) {
+    std::vector<char> outer(m.points.size(), 0);
+    for (std::size_t t = 0; t < m.tets.size(); ++t)
+      if (top.part_of[t] >= 0)
+        for (int i = 0; i < 4; ++i)
+          if (top.outer_face(m, int(t), i))
+            for (int v : outward_face(m.tets[t], i)) outer[std::size_t(v)] = 1;
+    auto flat = [&](std::size_t t) {
+      int zero = 0, one = 0;
+      for (int v : m.tets[t]) zero += top.touches_core[std::size_t(v)], one += !top.touches_core[std::size_t(v)] && outer[std::size_t(v)];
+      return zero == 4 || one == 4;
+    };
+    std::unordered_map<std::uint64_t, std::vector<int>> ring;  // edge → its tetrahedra
+    auto key = [](int a, int b) { return a < b ? (std::uint64_t(a) << 32) | std::uint32_t(b) : (std::uint64_t(b) << 32) | std::uint32_t(a); };
+    std::vector<std::size_t> todo;
+    for (std::size_t t = 0; t < m.tets.size(); ++t)
+      if (top.part_of[t] >= 0 && flat(t)) todo.push_back(t);
+    if (todo.empty()) break;
+    for (std::size_t t = 0; t < m.tets.size(); ++t)
+      for (const auto& e : kTetEdges) ring[key(m.tets[t][std::size_t(e[0])], m.tets[t][std::size_t(e[1])])].push_back(int(t));
+    // An edge is interior to the part when every face round it joins two of the part's tetrahedra.
+    auto interior = [&](int a, int b, int p) {
+      for (int t : ring[key(a, b)]) {
+        if (top.part_of[std::size_t(t)] != p) return false;
+        for (int i = 0; i < 4; ++i) {
+          const int v = m.tets[std::size_t(t)][std::size_t(i)];
+          if (v != a && v != b && top.outer_face(m, t, i)) return false;
+        }
+      }
+      return true;
+    };
+    auto length2 = [&](int a, int b) {
+      const Vec3 &x = m.points[std::size_t(a)], &y = m.points[std::size_t(b)];
+      return (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]);
+    };
+    std::vector<char> taken(m.tets.size(), 0);
+    std::vector<std::array<int, 2>> splits;
+    for (std::size_t t : todo) {
+      if (taken[t]) continue;
+      int best = -1;
+      for (int e = 0; e < 6; ++e) {
+        const int a = m.tets[t][std::size_t(kTetEdges[std::size_t(e)][0])], b = m.tets[t][std::size_t(kTetEdges[std::size_t(e)][1])];
+        const auto& r = ring[key(a, b)];
+        if (std::any_of(r.begin(), r.end(), [&](int o) { return taken[std::size_t(o)] != 0; })) continue;
+        if (!interior(a, b, top.part_of[t])) continue;
+        if (best < 0 || length2(a, b) > length2(m.tets[t][std::size_t(kTetEdges[std::size_t(best)][0])], m.tets[t][std::size_t(kTetEdges[std::size_t(best)][1])]))
+          best = e;
+      }
+      if (best < 0) continue;
+      const int a = m.tets[t][std::size_t(kTetEdges[std::size_t(best)][0])], b = m.tets[t][std::size_t(kTetEdges[std::size_t(best)][1])];
+      for (int o : ring[key(a, b)]) taken[std::size_t(o)] = 1;
+      splits.push_back({a, b});
+    }
+    if (splits.empty()) break;
+    for (auto [a, b] : splits) {
+      const int mid = int(m.points.size());
+      const Vec3 &x = m.points[std::size_t(a)], &y = m.points[std::size_t(b)];
+      m.points.push_back({0.5 * (x[0] + y[0]), 0.5 * (x[1] + y[1]), 0.5 * (x[2] + y[2])});
+      for (int t : ring[key(a, b)]) {
+        std::array<int, 4> first = m.tets[std::size_t(t)], second = first;  // a → mid, b → mid: both keep their orientation
+        for (int k = 0; k < 4; ++k) {
+          if (first[std::size_t(k)] == a) first[std::size_t(k)] = mid;
+          if (second[std::size_t(k)] == b) second[std::size_t(k)] = mid;
+        }
+        m.tets[std::size_t(t)] = first;
+        m.tets.push_back(second);
+        m.label.push_back(m.label[std::size_t(t)]);
+      }
+    }
+    top = topology(m);
+  }
+  return m.tets.size();
+}
+
+}  // namespace
+
+double default_cell_size(const CorefinedPair& cp) {
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (const TriangleMesh* m : {&cp.A, &cp.B})
+    for (const Vec3& p : m->vertices)
+      for (int c = 0; c < 3; ++c) lo[std::size_t(c)] = std::min(lo[std::size_t(c)], p[std::size_t(c)]), hi[std::size_t(c)] = std::max(hi[std::size_t(c)], p[std::size_t(c)]);
+  const double d = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  return d / 40.0;
+}
+
+std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming timing, double cell_size,
+                                       MeshMorphInfo& info) {
+  StageTimer timer;
+  SolidMesh m = tetrahedralise_union(cp, cell_size);
+  timer.report("  Mesh_3 %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), m.points.size(), m.tets.size());
+
+  Topology top = topology(m);
+  // Specks: parts of a ten-thousandth of the volume or less are where the mesh's labels and the
+  // surfaces disagree (at shared faces, along the chains), not parts of A or B: core they become.
+  {
+    double total = 0;
+    std::vector<double> part_volume(top.part_tets.size(), 0.0);
+    for (std::size_t t = 0; t < m.tets.size(); ++t) {
+      const double v = volume(m, m.tets[t]);
+      total += v;
+      if (top.part_of[t] >= 0) part_volume[std::size_t(top.part_of[t])] += v;
+    }
+    bool relabelled = false;
+    for (std::size_t p = 0; p < part_volume.size(); ++p)
+      if (part_volume[p] <= 1e-4 * total)
+        for (int t : top.part_tets[p]) m.label[std::size_t(t)] = kCore, relabelled = true;
+    if (relabelled) top = topology(m);
+  }
+  info.tetrahedra = int(split_flat_tetrahedra(m, top));
+  const std::size_t nt = m.tets.size(), nv = m.points.size();
+  const auto& across = top.across;
+  const auto& part_of = top.part_of;
+  const auto& part_tets = top.part_tets;
+  const auto& touches_core = top.touches_core;
+  const std::size_t parts = part_tets.size();
+  timer.report("  split flat tetrahedra %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), nv, nt);
+
+  // Each part's field, solved side by side. Vertices are numbered locally per part.
+  std::vector<double> logit_of(nv, 0.0);
+  std::vector<std::vector<int>> part_vertices(parts);
+  std::vector<std::vector<double>> part_logits(parts);
+  std::vector<char> seeded(parts, 0);
+  const double floor = 1e-6 * cell_size;
+  parallel_for(parts, 1, [&](std::size_t p) {
+    std::unordered_map<int, int> local;
+    auto& vs = part_vertices[p];
+    for (int t : part_tets[p])
+      for (int v : m.tets[std::size_t(t)])
+        if (local.emplace(v, int(vs.size())).second) vs.push_back(v);
+    std::vector<double> value(vs.size(), std::numeric_limits<double>::quiet_NaN());
+    for (int t : part_tets[p])
+      for (int i = 0; i < 4; ++i) {
+        if (!top.outer_face(m, t, i)) continue;
+        for (int v : outward_face(m.tets[std::size_t(t)], i)) value[std::size_t(local[v])] = 1.0;
+      }
+    bool has0 = false, has1 = false;
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+      if (touches_core[std::size_t(vs[i])]) value[i] = 0.0;
+      has0 = has0 || value[i] == 0.0, has1 = has1 || value[i] == 1.0;
+    }
+    std::unordered_map<std::uint64_t, double> weight;
+    for (int t : part_tets[p]) {
+      const auto& tet = m.tets[std::size_t(t)];
+      const std::array<double, 6> w = stiffness(m, tet);
+      for (std::size_t e = 0; e < 6; ++e) {
+        int a = local[tet[std::size_t(kTetEdges[e][0])]], b = local[tet[std::size_t(kTetEdges[e][1])]];
+        if (a > b) std::swap(a, b);
+        weight[(std::uint64_t(a) << 32) | std::uint32_t(b)] += w[e];
+      }
+    }
+    std::vector<WeightedEdge> edges, lengths;
+    edges.reserve(weight.size());
+    for (auto [key, w] : weight) {
+      const int a = int(key >> 32), b = int(key & 0xffffffffu);
+      edges.push_back({a, b, std::max(w, floor)});  // a negative weight breaks the maximum principle
+      if (!has0 || !has1) {
+        const Vec3 &x = m.points[std::size_t(vs[std::size_t(a)])], &y = m.points[std::size_t(vs[std::size_t(b)])];
+        lengths.push_back({a, b, std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]))});
+      }
+    }
+    if (!has0 || !has1) {
+      // An island (no core to grow from) starts at its innermost vertex; a cavity (bounded only
+      // by core) ends there.
+      int seed = farthest_unvalued(value, lengths);
+      if (seed < 0) seed = 0;
+      value[std::size_t(seed)] = has0 ? 1.0 : 0.0;
+      seeded[p] = 1;
+    }
+    part_logits[p] = harmonic_logits(value, edges);
+  });
+  for (std::size_t p = 0; p < parts; ++p)
+    for (std::size_t i = 0; i < part_vertices[p].size(); ++i) logit_of[std::size_t(part_vertices[p][i])] = part_logits[p][i];
+  timer.report("  fields %.3f s: %zu parts\n", timer.lap(), parts);
+
+  auto tracks = std::make_shared<SolidTracks>();
+  tracks->points = m.points;
+  tracks->t0 = kEndSpan, tracks->t1 = 1 - kEndSpan;
+  for (double l : logit_of) tracks->level.push_back(level_of(l));
+  for (std::size_t p = 0; p < parts; ++p) {
+    std::vector<std::array<double, 4>> corners;
+    std::vector<double> volumes;
+    for (int t : part_tets[p]) {
+      std::array<double, 4> c{};
+      for (int k = 0; k < 4; ++k) c[std::size_t(k)] = logit_of[std::size_t(m.tets[std::size_t(t)][std::size_t(k)])];
+      std::sort(c.begin(), c.end());
+      corners.push_back(c);
+      volumes.push_back(volume(m, m.tets[std::size_t(t)]));
+    }
+    const bool absorbed = m.label[std::size_t(part_tets[p][0])] == kSourceOnly;
+    tracks->clocks.push_back({absorbed, timing, SublevelVolume(corners, volumes)});
+  }
+
+  // Faces: mesh vertices are output on first use; paths are numbered after them at the end.
+  std::vector<int> out_index(nv, -1);
+  std::vector<std::array<int, 3>> faces;  // path k as −(k + 1) until renumbered
+  auto vertex = [&](int v) {
+    if (out_index[std::size_t(v)] < 0) out_index[std::size_t(v)] = int(tracks->emitted.size()), tracks->emitted.push_back(v);
+    return out_index[std::size_t(v)];
+  };
+  std::unordered_map<std::uint64_t, int> edge_path;  // (a, b) ascending → its path, per part
+  auto path = [&](std::initializer_list<int> chain, int part) {
+    const std::vector<int> c(chain);
+    if (c.size() == 2) {
+      const std::uint64_t key = (std::uint64_t(std::uint32_t(c[0])) << 32) | std::uint32_t(c[1]);
+      auto it = edge_path.find(key);
+      if (it != edge_path.end() && tracks->paths[std::size_t(it->second)].part == part) return -(it->second + 1);
+      edge_path[key] = int(tracks->paths.size());
+    }
+    SolidTracks::Path q{{c[0], c[1], c.size() > 2 ? c[2] : c[1], c.size() > 3 ? c[3] : c[2 % c.size()]}, int(c.size()), part};
+    tracks->paths.push_back(q);
+    return -int(tracks->paths.size());
+  };
+  auto add = [&](int a, int b, int c, bool flip) { faces.push_back(flip ? std::array<int, 3>{a, c, b} : std::array<int, 3>{a, b, c}); };
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tet = m.tets[t];
+    const int p = part_of[t];
+    if (p < 0) {  // core: its faces on the outside of A∪B
+      for (int i = 0; i < 4; ++i)
+        if (across[t][std::size_t(i)] < 0) {
+          const auto f = outward_face(tet, i);
+          add(vertex(f[0]), vertex(f[1]), vertex(f[2]), false);
+        }
+      continue;
+    }
+    // The level surface: corners A (edges 02, 23), B (03), C (01, 13), D (01, 12, 23) of the
+    // corners sorted by level; it faces up the field.
+    std::array<int, 4> w = tet;
+    const bool odd = sort_by_level(w, logit_of);
+    const int A = path({w[0], w[2], w[3]}, p), B = path({w[0], w[3]}, p), C = path({w[0], w[1], w[3]}, p),
+              D = path({w[0], w[1], w[2], w[3]}, p);
+    add(A, B, C, odd);
+    add(A, C, D, odd);
+    // Faces that bound the part, except on the core: the face's sublevel polygon w0, P1, P2, P3.
+    for (int i = 0; i < 4; ++i) {
+      if (!top.outer_face(m, int(t), i)) continue;
+      std::array<int, 3> f = outward_face(tet, i);
+      const bool odd_face = sort_by_level(f, logit_of);
+      const int v0 = vertex(f[0]), P1 = path({f[0], f[1]}, p), P2 = path({f[0], f[1], f[2]}, p), P3 = path({f[0], f[2]}, p);
+      add(v0, P1, P2, odd_face);
+      add(v0, P2, P3, odd_face);
+    }
+  }
+  const int base = int(tracks->emitted.size());
+  std::vector<Tri> out_faces;
+  out_faces.reserve(faces.size());
+  for (const auto& f : faces) {
+    Tri g{};
+    for (int k = 0; k < 3; ++k) g[std::size_t(k)] = f[std::size_t(k)] >= 0 ? f[std::size_t(k)] : base - f[std::size_t(k)] - 1;
+    out_faces.push_back(g);
+  }
+  timer.report("  growth surface %.3f s: %zu vertices, %zu faces\n", timer.lap(), tracks->vertex_count(), out_faces.size());
+
+  auto fixed = [](const TriangleMesh& mesh, double t0, double t1) {
+    auto still = std::make_shared<PieceTracks>();
+    still->pos = mesh.vertices;
+    still->mode.assign(mesh.vertices.size(), PieceTracks::kFixed);
+    still->parent.assign(mesh.vertices.size(), -1);
+    still->grows.assign(mesh.vertices.size(), 0);
+    still->t0 = t0, still->t1 = t1;
+    still->finalize();
+    return still;
+  };
+  std::vector<MeshPiece> pieces;
+  pieces.emplace_back(cp.A.faces, 0.0, kEndSpan, fixed(cp.A, 0.0, kEndSpan), cp.origin_a);
+  pieces.emplace_back(cp.B.faces, 1.0 - kEndSpan, 1.0, fixed(cp.B, 1.0 - kEndSpan, 1.0), cp.origin_b);
+  pieces.emplace_back(std::move(out_faces), kEndSpan, 1.0 - kEndSpan, tracks);
+  int seeds = 0;
+  for (char s : seeded) seeds += s;
+  info.seeded_parts = seeds;
+  return pieces;
+}
+
+}  // namespace detail
+}  // namespace coremorph

@@ -1,0 +1,107 @@
+"""Harmonic growth in 3D: a closed surface between the core and A∪B in every frame, exact ends,
+even volume, on primitives, marching-cubes blobs and CGAL's sample meshes."""
+
+import numpy as np
+import pytest
+
+import coremorph
+from coremorph import measure
+
+import solids3d as S
+
+TIMES = np.linspace(0.1, 0.9, 5)
+
+
+def _pairs():
+    pairs = S.pairs()
+    return {k: pairs[k] for k in ("sphere → sphere with horn", "cylinder through cone", "offset tori",
+                                  "nested spheres", "blob → blob (metaballs, marching cubes)",
+                                  "ball → hand (CGAL hand.off)")}
+
+
+@pytest.fixture(scope="module", params=list(_pairs()))
+def grown(request):
+    a, b = _pairs()[request.param]
+    return request.param, a, b, coremorph.morph_meshes(a, b, method="harmonic")
+
+
+def test_every_frame_is_closed_and_between_core_and_union(grown):
+    name, a, b, morph = grown
+    diag = measure.bbox_diagonal(a, b)
+    core = S.core_samples(a, b, 300)
+    for t in TIMES:
+        fig = S.frame_figures(morph, a, b, t, core, diag)
+        # The mesh's facets are chords of the surfaces: core points within their sag (under 1 %
+        # of the core at the default size) are outside the shown surface.
+        assert fig["uncovered core"] <= 0.012, (name, t, fig["uncovered core"])
+        assert fig["outside"] <= 0.01, (name, t, fig["outside"])
+        assert fig["crossing"] <= 0.01, (name, t, fig["crossing"])
+        v, f = fig["vertices"], fig["faces"]
+        winding_far = measure.winding_numbers(v, f, np.array([[10 * diag, 0, 0]]))
+        assert abs(winding_far[0]) < 1e-6
+
+
+def test_ends_are_the_inputs_and_the_growth_sits_between(grown):
+    name, a, b, morph = grown
+    assert [p.visible[0] for p in morph.pieces] == [0.0, 1.0 - 1e-6, 1e-6]
+    assert [p.visible[1] for p in morph.pieces] == [1e-6, 1.0, 1.0 - 1e-6]
+    first = morph.surface_at(0.0)
+    last = morph.surface_at(1.0)
+    diag = measure.bbox_diagonal(a, b)
+    assert measure.hausdorff(first, a, 3000) <= 1e-6 * diag
+    assert measure.hausdorff(last, b, 3000) <= 1e-6 * diag
+    assert morph.info.tetrahedra > 1000
+
+
+def test_even_volume_timing(grown):
+    """The shown volume moves evenly from vol(A) to vol(B): core + (1 − t)|A∖B| + t|B∖A|."""
+    name, a, b, morph = grown
+    growth = morph.pieces[2]
+    f = growth.faces.astype(np.int64)
+    start, end = S.shown_volume(growth.at(1e-6), f), S.shown_volume(growth.at(1 - 1e-6), f)
+    mid = [S.shown_volume(growth.at(t), f) for t in TIMES]
+    # the parts' volumes |A∖B| + |B∖A|, by sampling the bounding box
+    rng = np.random.default_rng(1)
+    pts = np.vstack([a[0], b[0]])
+    lo, hi = pts.min(0), pts.max(0)
+    q = lo + (hi - lo) * rng.random((20000, 3))
+    in_a, in_b = measure.points_inside(a, q), measure.points_inside(b, q)
+    parts = np.mean(in_a != in_b) * np.prod(hi - lo)
+    for t, vol in zip(TIMES, mid):
+        want = (1 - t) * start + t * end
+        assert abs(vol - want) <= 0.1 * parts, (name, t, vol, want, parts)
+    assert abs(start - S.shown_volume(*a)) <= 0.03 * S.shown_volume(*a)
+    assert abs(end - S.shown_volume(*b)) <= 0.03 * S.shown_volume(*b)
+
+
+def test_level_timing_moves_the_front_with_t():
+    a, b = _pairs()["sphere → sphere with horn"]
+    morph = coremorph.morph_meshes(a, b, method="harmonic", timing="level")
+    growth = morph.pieces[2]
+    f = growth.faces.astype(np.int64)
+    vols = [S.shown_volume(growth.at(t), f) for t in np.linspace(0.05, 0.95, 10)]
+    assert np.all(np.diff(vols) > 0)  # B∖A grows, nothing of A is lost (A ⊂ B here)
+
+
+def test_frames_are_nested():
+    """S(t1) ⊆ S(t2) for t1 < t2 where only B grows (A ⊂ B): points inside once stay inside."""
+    a, b = _pairs()["nested spheres"]
+    morph = coremorph.morph_meshes(a, b, method="harmonic")
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(-1, 1, (1500, 3))
+    inside_before = np.zeros(len(pts), bool)
+    for t in np.linspace(0.05, 0.95, 7):
+        v, f = morph.surface_at(t)
+        inside = measure.winding_numbers(v, f, pts) > 0.5
+        assert not np.any(inside_before & ~inside)
+        inside_before = inside
+
+
+def test_bad_options_are_refused():
+    a, b = _pairs()["offset tori"]
+    with pytest.raises(ValueError, match="cell_size"):
+        coremorph.morph_meshes(a, b, method="harmonic", cell_size=0)
+    with pytest.raises(ValueError, match="timing"):
+        coremorph.morph_meshes(a, b, method="harmonic", timing="fast")
+    with pytest.raises(ValueError, match="overlap"):
+        coremorph.morph_meshes(a, (b[0] + 10.0, b[1]), method="harmonic")
