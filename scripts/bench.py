@@ -156,9 +156,10 @@ def bench_grow3d(repeat):
     print(f"grow3d: source {len(a[1])} and target {len(b[1])} triangles, best of {repeat}")
     baseline = min(_native.testing.boolean_operations_seconds(a, b) for _ in range(repeat))
     print(f"CGAL corefine_and_compute_boolean_operations (4 outputs): {baseline * 1e3:.0f} ms")
-    for method in ("perimeter", "projection"):
+    for method in ("perimeter", "projection", "harmonic"):
         t = best_of(lambda: coremorph.morph_meshes(a, b, method=method), repeat)
-        print(f"morph_meshes {method:<10}: {t * 1e3:.0f} ms = {t / baseline:.2f}x the Booleans (target <= 1.5x)")
+        target = "4x" if method == "harmonic" else "1.5x"
+        print(f"morph_meshes {method:<10}: {t * 1e3:.0f} ms = {t / baseline:.2f}x the Booleans (target <= {target})")
     found = run_blender_bench("bench_bake_blender.py", r"BAKE vertices=(\d+) keys_per_piece=(\[[^]]*\]) seconds=([\d.]+)")
     if not found:
         return

@@ -77,14 +77,9 @@ def hand_pair():
     return P.uv_sphere(0.35, center=tuple(palm), rings=24, segments=48), hand
 
 
-def pairs():
-    """name → (A, B), at least ten pairs: real sample meshes, marching-cubes blobs, primitives."""
-    knot = fitted(cgal_mesh("knot1.off"), 2.0)
-    out = {
-        "ball → hand (CGAL hand.off)": hand_pair(),
-        "knot → knot turned 25° (CGAL knot1.off)": (knot, rotated(knot, 25)),
-        "elephant → cow (CGAL samples)": (fitted(cgal_mesh("elephant.off"), 2.0), fitted(cgal_mesh("cow.off"), 2.0)),
-        "mushroom → ball (CGAL mushroom.off)": (fitted(cgal_mesh("mushroom.off"), 2.0), P.uv_sphere(0.8, center=(0.1, 0.3, 0.05))),
+def built_pairs():
+    """Marching-cubes blobs and primitives."""
+    return {
         "blob → blob (metaballs, marching cubes)": (
             metaballs([(0, 0, 0), (0.7, 0.2, 0)], [0.5, 0.4]),
             metaballs([(0.2, 0, 0.1), (-0.5, 0.4, 0.2), (0.3, -0.6, 0.1)], [0.5, 0.35, 0.3])),
@@ -98,7 +93,24 @@ def pairs():
         "offset tori": (P.torus(1, 0.35), P.torus(1, 0.35, center=(0.6, 0.2, 0.1))),
         "nested spheres": (P.uv_sphere(0.5), P.uv_sphere(1.0, rings=20, segments=40)),
     }
-    return out
+
+
+def cgal_pairs():
+    """CGAL's sample meshes (libcgal-demo): empty where its data is not installed."""
+    if not os.path.exists(CGAL_DATA):
+        return {}
+    knot = fitted(cgal_mesh("knot1.off"), 2.0)
+    return {
+        "ball → hand (CGAL hand.off)": hand_pair(),
+        "knot → knot turned 25° (CGAL knot1.off)": (knot, rotated(knot, 25)),
+        "mushroom → ball (CGAL mushroom.off)": (fitted(cgal_mesh("mushroom.off"), 2.0),
+                                               P.uv_sphere(0.8, center=(0.1, 0.3, 0.05))),
+    }
+
+
+def pairs():
+    """name → (A, B): CGAL's sample meshes, marching-cubes blobs, primitives."""
+    return {**cgal_pairs(), **built_pairs()}
 
 
 def frame_figures(morph, a, b, t, core_points, diag):

@@ -1,6 +1,8 @@
 """Harmonic growth in 3D: a closed surface between the core and A∪B in every frame, exact ends,
 even volume, on primitives, marching-cubes blobs and CGAL's sample meshes."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -13,10 +15,12 @@ TIMES = np.linspace(0.1, 0.9, 5)
 
 
 def _pairs():
-    pairs = S.pairs()
-    return {k: pairs[k] for k in ("sphere → sphere with horn", "cylinder through cone", "offset tori",
-                                  "nested spheres", "blob → blob (metaballs, marching cubes)",
-                                  "ball → hand (CGAL hand.off)")}
+    built = S.built_pairs()
+    pairs = {k: built[k] for k in ("sphere → sphere with horn", "cylinder through cone", "offset tori",
+                                   "nested spheres", "blob → blob (metaballs, marching cubes)")}
+    if os.path.exists(S.CGAL_DATA):  # Debian's libcgal-demo, which scripts/setup.sh installs
+        pairs["ball → hand (CGAL hand.off)"] = S.hand_pair()
+    return pairs
 
 
 @pytest.fixture(scope="module", params=list(_pairs()))
