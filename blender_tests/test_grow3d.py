@@ -128,7 +128,7 @@ def test_a_cancelled_morph_leaves_the_file_unchanged():
     a = mesh_object("A", primitives.uv_sphere(1.0, rings=120, segments=240))
     b = mesh_object("B", primitives.uv_sphere(1.0, center=(0.8, 0.1, 0.0), rings=120, segments=240))
     meshes = solids.solid_inputs(a, b, bpy.context.evaluated_depsgraph_get())
-    options = SimpleNamespace(method="perimeter", interpolation="linear", spacing=0.0, shape_keys=4)
+    options = SimpleNamespace(method="perimeter", interpolation="linear", timing="area", spacing=0.0, shape_keys=4)
     before = file_digest()
     job = Grow3DJob(options, a, b, meshes, 1, 24)
     job.job.start()
@@ -162,3 +162,53 @@ def test_voxel_repair_makes_a_self_intersecting_scan_usable_and_leaves_the_input
     # The repaired source is the union of the two boxes: at frame 1 the morph spans it.
     first = evaluated_world_vertices(pieces[0], 1)
     assert np.allclose(first.min(0), [-1, -1, -1], atol=0.15) and np.allclose(first.max(0), [2, 2, 2], atol=0.15)
+
+
+def _evaluated_world_mesh(obj, frame):
+    """(vertices, triangles) of the object as shown at `frame`, in world space."""
+    bpy.context.scene.frame_set(frame)
+    ev = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    mesh = ev.to_mesh()
+    mesh.calc_loop_triangles()
+    v = np.empty(3 * len(mesh.vertices))
+    mesh.vertices.foreach_get("co", v)
+    t = np.empty(3 * len(mesh.loop_triangles), dtype=np.int64)
+    mesh.loop_triangles.foreach_get("vertices", t)
+    m = np.array(obj.matrix_world)
+    v = v.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
+    ev.to_mesh_clear()
+    return v, t.reshape(-1, 3)
+
+
+def test_harmonic_renders_a_closed_shape_at_the_middle_frame():
+    """A voxel-remeshed Suzanne (as Blender's Remesh modifier makes it) grows into a ball: at
+    the middle frame the one shown piece encloses the core and is the growth between."""
+    from coremorph import measure
+
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 21
+    bpy.ops.mesh.primitive_monkey_add(size=2.0)
+    monkey = bpy.context.active_object
+    remesh = monkey.modifiers.new("Remesh", "REMESH")
+    remesh.mode, remesh.voxel_size = "VOXEL", 0.06
+    ball = mesh_object("Ball", primitives.uv_sphere(0.75, center=(0.3, -0.2, 0.1), rings=16, segments=32))
+    a = _evaluated_world_mesh(monkey, 1)
+    b = _evaluated_world_mesh(ball, 1)
+    select(monkey, ball)
+    assert bpy.ops.coremorph.grow(method="harmonic") == {"FINISHED"}
+    pieces = sorted((o for o in bpy.data.objects if o.name.startswith("Suzanne→Ball") and o.type == "MESH"),
+                    key=lambda o: o.name)
+    assert len(pieces) == 3 and all(o["coremorph_method"] == "harmonic" for o in pieces)
+    assert visible(pieces[0], 1) and not visible(pieces[2], 1)
+    assert visible(pieces[1], 21) and not visible(pieces[2], 21)
+    shown = [o for o in pieces if visible(o, 11)]
+    assert shown == [pieces[2]]
+    v, f = _evaluated_world_mesh(pieces[2], 11)
+    rng = np.random.default_rng(0)
+    lo, hi = np.minimum(a[0].min(0), b[0].min(0)), np.maximum(a[0].max(0), b[0].max(0))
+    q = lo + (hi - lo) * rng.random((20000, 3))
+    core = q[measure.points_inside(a, q) & measure.points_inside(b, q)][:400]
+    assert len(core) > 100
+    assert np.mean(measure.winding_numbers(v, f, core) > 0.5) >= 0.995
+    far = np.array([[hi[0] + 10.0, 0.0, 0.0]])
+    assert abs(measure.winding_numbers(v, f, far)[0]) < 1e-6

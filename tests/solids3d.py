@@ -103,8 +103,9 @@ def cgal_pairs():
     return {
         "ball → hand (CGAL hand.off)": hand_pair(),
         "knot → knot turned 25° (CGAL knot1.off)": (knot, rotated(knot, 25)),
-        "mushroom → ball (CGAL mushroom.off)": (fitted(cgal_mesh("mushroom.off"), 2.0),
-                                               P.uv_sphere(0.8, center=(0.1, 0.3, 0.05))),
+        "elephant → dino (CGAL samples)": (fitted(cgal_mesh("elephant.off"), 2.0), fitted(cgal_mesh("dino.off"), 2.0)),
+        "bunny → armadillo (CGAL samples)": (fitted(cgal_mesh("bunny00.off"), 2.0),
+                                             fitted(cgal_mesh("armadillo.off"), 2.0)),
     }
 
 

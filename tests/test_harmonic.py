@@ -115,12 +115,15 @@ def test_harmonic_is_the_2d_default():
                                   coremorph.morph_polygons(a, b, method="harmonic").at(0.5))
 
 
-def test_harmonic_is_2d_only():
+def test_midpoint_is_2d_only_and_harmonic_grows_cubes_too():
     cube = (np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]], float),
             np.array([[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4],
                       [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]]))
+    moved = (cube[0] + 0.5, cube[1])
     with pytest.raises(ValueError, match="2D only"):
-        coremorph.morph_meshes(cube, (cube[0] + 0.5, cube[1]), method="harmonic")
+        coremorph.morph_meshes(cube, moved, method="midpoint")
+    morph = coremorph.morph_meshes(cube, moved, method="harmonic")  # the 3D version (test_solid_growth.py)
+    assert len(morph.pieces) == 3 and morph.info.tetrahedra > 0
 
 
 def test_both_timings_keep_exact_ends_and_the_same_fronts():

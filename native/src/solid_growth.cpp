@@ -131,6 +131,9 @@ std::array<double, 6> stiffness(const SolidMesh& m, const std::array<int, 4>& t)
   return w;
 }
 
+// Knots of a part's volume table: enough for timing within a fraction of a percent.
+constexpr std::size_t kVolumeKnots = 256;
+
 constexpr std::array<std::array<int, 2>, 6> kTetEdges{{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
 
 // Sorts corners by level (ties by index); returns whether the permutation is odd.
@@ -151,12 +154,12 @@ struct Topology {
   std::vector<std::array<int, 4>> across;  // per tetrahedron and corner: the one across the opposite face, or -1
   std::vector<int> part_of;                // per tetrahedron, -1 for core
   std::vector<std::vector<int>> part_tets;
-  std::vector<char> touches_core;          // per vertex
-  // Whether face i of tetrahedron t bounds its part elsewhere than on the core (C_out).
-  bool outer_face(const SolidMesh& m, int t, int i) const {
-    const int o = across[std::size_t(t)][std::size_t(i)];
-    return !(o >= 0 && (m.label[std::size_t(o)] == kCore || part_of[std::size_t(o)] == part_of[std::size_t(t)]));
-  }
+  // Per vertex: the part fields are 0 there. On the core, and where the two kinds of part meet:
+  // there A's and B's surfaces meet (or the mesh's labels and the surfaces disagree), and the
+  // two parts shrink to and grow from that contact as from the core.
+  std::vector<char> touches_core;
+  // Whether face i of tetrahedron t bounds A∪B (its part's C_out).
+  bool outer_face(int t, int i) const { return across[std::size_t(t)][std::size_t(i)] < 0; }
 };
 
 Topology topology(const SolidMesh& m) {
@@ -176,17 +179,21 @@ Topology topology(const SolidMesh& m) {
       }
     }
   UnionFind uf(nt);
+  std::vector<char> kinds(m.points.size(), 0);  // bit 0: in an A-only tetrahedron, bit 1: B-only
   top.touches_core.assign(m.points.size(), 0);
   for (std::size_t t = 0; t < nt; ++t) {
     if (m.label[t] == kCore) {
       for (int v : m.tets[t]) top.touches_core[std::size_t(v)] = 1;
       continue;
     }
+    for (int v : m.tets[t]) kinds[std::size_t(v)] |= char(m.label[t] == kSourceOnly ? 1 : 2);
     for (int i = 0; i < 4; ++i) {
       const int o = top.across[t][std::size_t(i)];
       if (o >= 0 && m.label[std::size_t(o)] == m.label[t]) uf.join(int(t), o);
     }
   }
+  for (std::size_t v = 0; v < kinds.size(); ++v)
+    if (kinds[v] == 3) top.touches_core[v] = 1;
   top.part_of.assign(nt, -1);
   std::vector<int> root_part(nt, -1);
   for (std::size_t t = 0; t < nt; ++t) {
@@ -201,36 +208,40 @@ Topology topology(const SolidMesh& m) {
 
 // A part tetrahedron whose four corners all touch the core, or all lie on the part's outer
 // boundary, has one value throughout: it would join the shown solid all at once, at the very
-// start or end. Each such one gets an interior edge split at its midpoint, whose value the field
-// then sets; rounds repeat while some are left. Returns the number of tetrahedra.
+// start or end. Each such one gets an edge split at its midpoint, whose value the field then
+// sets between 0 and 1; rounds repeat while some are left. Returns the number of tetrahedra.
 std::size_t split_flat_tetrahedra(SolidMesh& m, Topology& top) {
   for (int round = 0; round < 4; ++round) {
     std::vector<char> outer(m.points.size(), 0);
     for (std::size_t t = 0; t < m.tets.size(); ++t)
       if (top.part_of[t] >= 0)
         for (int i = 0; i < 4; ++i)
-          if (top.outer_face(m, int(t), i))
+          if (top.outer_face(int(t), i))
             for (int v : outward_face(m.tets[t], i)) outer[std::size_t(v)] = 1;
+    // 1: all four corners on the core, 2: all four on ∂(A∪B), 0: neither.
     auto flat = [&](std::size_t t) {
       int zero = 0, one = 0;
       for (int v : m.tets[t]) zero += top.touches_core[std::size_t(v)], one += !top.touches_core[std::size_t(v)] && outer[std::size_t(v)];
-      return zero == 4 || one == 4;
+      return zero == 4 ? 1 : one == 4 ? 2 : 0;
     };
     std::unordered_map<std::uint64_t, std::vector<int>> ring;  // edge → its tetrahedra
     auto key = [](int a, int b) { return a < b ? (std::uint64_t(a) << 32) | std::uint32_t(b) : (std::uint64_t(b) << 32) | std::uint32_t(a); };
     std::vector<std::size_t> todo;
     for (std::size_t t = 0; t < m.tets.size(); ++t)
-      if (top.part_of[t] >= 0 && flat(t)) todo.push_back(t);
+      if (top.part_of[t] >= 0 && flat(t) != 0) todo.push_back(t);
     if (todo.empty()) break;
     for (std::size_t t = 0; t < m.tets.size(); ++t)
       for (const auto& e : kTetEdges) ring[key(m.tets[t][std::size_t(e[0])], m.tets[t][std::size_t(e[1])])].push_back(int(t));
-    // An edge is interior to the part when every face round it joins two of the part's tetrahedra.
-    auto interior = [&](int a, int b, int p) {
+    // The midpoint of edge ab gets a value between 0 and 1 when every tetrahedron round the edge
+    // is the part's (so it touches no core), and, for a tetrahedron whose corners are all on
+    // ∂(A∪B), when the edge is not on ∂(A∪B) either.
+    auto splittable = [&](int a, int b, int p, bool inner) {
       for (int t : ring[key(a, b)]) {
         if (top.part_of[std::size_t(t)] != p) return false;
+        if (!inner) continue;
         for (int i = 0; i < 4; ++i) {
           const int v = m.tets[std::size_t(t)][std::size_t(i)];
-          if (v != a && v != b && top.outer_face(m, t, i)) return false;
+          if (v != a && v != b && top.outer_face(t, i)) return false;
         }
       }
       return true;
@@ -248,7 +259,7 @@ std::size_t split_flat_tetrahedra(SolidMesh& m, Topology& top) {
         const int a = m.tets[t][std::size_t(kTetEdges[std::size_t(e)][0])], b = m.tets[t][std::size_t(kTetEdges[std::size_t(e)][1])];
         const auto& r = ring[key(a, b)];
         if (std::any_of(r.begin(), r.end(), [&](int o) { return taken[std::size_t(o)] != 0; })) continue;
-        if (!interior(a, b, top.part_of[t])) continue;
+        if (!splittable(a, b, top.part_of[t], flat(t) == 2)) continue;
         if (best < 0 || length2(a, b) > length2(m.tets[t][std::size_t(kTetEdges[std::size_t(best)][0])], m.tets[t][std::size_t(kTetEdges[std::size_t(best)][1])]))
           best = e;
       }
@@ -296,22 +307,6 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
   timer.report("  Mesh_3 %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), m.points.size(), m.tets.size());
 
   Topology top = topology(m);
-  // Specks: parts of a ten-thousandth of the volume or less are where the mesh's labels and the
-  // surfaces disagree (at shared faces, along the chains), not parts of A or B: core they become.
-  {
-    double total = 0;
-    std::vector<double> part_volume(top.part_tets.size(), 0.0);
-    for (std::size_t t = 0; t < m.tets.size(); ++t) {
-      const double v = volume(m, m.tets[t]);
-      total += v;
-      if (top.part_of[t] >= 0) part_volume[std::size_t(top.part_of[t])] += v;
-    }
-    bool relabelled = false;
-    for (std::size_t p = 0; p < part_volume.size(); ++p)
-      if (part_volume[p] <= 1e-4 * total)
-        for (int t : top.part_tets[p]) m.label[std::size_t(t)] = kCore, relabelled = true;
-    if (relabelled) top = topology(m);
-  }
   info.tetrahedra = int(split_flat_tetrahedra(m, top));
   const std::size_t nt = m.tets.size(), nv = m.points.size();
   const auto& across = top.across;
@@ -336,7 +331,7 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
     std::vector<double> value(vs.size(), std::numeric_limits<double>::quiet_NaN());
     for (int t : part_tets[p])
       for (int i = 0; i < 4; ++i) {
-        if (!top.outer_face(m, t, i)) continue;
+        if (!top.outer_face(t, i)) continue;
         for (int v : outward_face(m.tets[std::size_t(t)], i)) value[std::size_t(local[v])] = 1.0;
       }
     bool has0 = false, has1 = false;
@@ -393,7 +388,7 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
       volumes.push_back(volume(m, m.tets[std::size_t(t)]));
     }
     const bool absorbed = m.label[std::size_t(part_tets[p][0])] == kSourceOnly;
-    tracks->clocks.push_back({absorbed, timing, SublevelVolume(corners, volumes)});
+    tracks->clocks.push_back({absorbed, timing, SublevelVolume(corners, volumes, kVolumeKnots)});
   }
 
   // Faces: mesh vertices are output on first use; paths are numbered after them at the end.
@@ -436,9 +431,9 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
               D = path({w[0], w[1], w[2], w[3]}, p);
     add(A, B, C, odd);
     add(A, C, D, odd);
-    // Faces that bound the part, except on the core: the face's sublevel polygon w0, P1, P2, P3.
+    // Faces on ∂(A∪B): the face's sublevel polygon w0, P1, P2, P3.
     for (int i = 0; i < 4; ++i) {
-      if (!top.outer_face(m, int(t), i)) continue;
+      if (!top.outer_face(int(t), i)) continue;
       std::array<int, 3> f = outward_face(tet, i);
       const bool odd_face = sort_by_level(f, logit_of);
       const int v0 = vertex(f[0]), P1 = path({f[0], f[1]}, p), P2 = path({f[0], f[1], f[2]}, p), P3 = path({f[0], f[2]}, p);

@@ -205,13 +205,13 @@ class Grow3DJob:
     def __init__(self, options, source, target, meshes, frame_start, frame_end):
         method = properties.resolved_method(options.method, 3)
         if method not in morph.METHODS_3D:
-            raise ValueError(f"{method} growing is 2D only; use perimeter or projection for meshes")
+            raise ValueError(f"{method} growing is 2D only; use {', '.join(morph.METHODS_3D)} for meshes")
         self.source, self.target = source, target
         self.method, self.keys_setting = method, options.shape_keys
         self.frame_start, self.frame_end = frame_start, frame_end
         self.looks = looks.borrow_missing_materials([m.looks for m in meshes])
         self.job = NativeJob(morph.morph_meshes, meshes[0].mesh, meshes[1].mesh, method=method,
-                             interpolation=options.interpolation,
+                             interpolation=options.interpolation, timing=options.timing,
                              edge_length=options.spacing if options.spacing > 0 else None)
 
     def finish(self, context, progress=None):
@@ -220,7 +220,8 @@ class Grow3DJob:
         keys = self.keys_setting or min(self.frame_end - self.frame_start, AUTO_KEY_LIMIT)
         target = self.target
         collection = target.users_collection[0] if target.users_collection else context.scene.collection
-        # Piece 0 shows A, piece 1 shows B: each keeps its input's materials and UVs.
+        # Piece 0 shows A, piece 1 shows B: each keeps its input's materials and UVs. Harmonic
+        # growing adds piece 2, the growth between them.
         objects = bake.bake_mesh_morph(f"{self.source.name}→{target.name}", result, keys, self.frame_start,
                                        self.frame_end, collection, looks=self.looks, progress=progress)
         for obj in objects:

@@ -8,12 +8,16 @@ from .. import morph
 # Labels and tooltips are the UI's; the names, their order and the defaults are the native
 # module's (through morph.py), so a method added there shows up here or fails loudly.
 _LABELS = {
-    "perimeter": ("Perimeter", "Vertices travel along the part's perimeter (report §4.2.1)"),
+    "perimeter": ("Perimeter", "Vertices travel along the part's perimeter (report §4.2.1). 3D: the frames in "
+                               "between are not closed surfaces (parts collapse onto the intersection curves)"),
     "midpoint": ("Midpoint", "Vertices travel through midpoints of equal-distance pairs"),
-    "projection": ("Projection", "Vertices go straight to their projected partners"),
-    "harmonic": ("Harmonic", "2D: every outline (letters, holes, islands) grows as the level sets of a harmonic "
-                             "field: it never folds, never uncovers the core and never leaves the two shapes"),
-    "area": ("Even Area", "Harmonic: each front sweeps an equal share of its part per frame"),
+    "projection": ("Projection", "Vertices go straight to their projected partners. 3D: the frames in between "
+                                 "are not closed surfaces"),
+    "harmonic": ("Harmonic", "Every part grows or shrinks as the level sets of a harmonic field: it never folds, "
+                             "never uncovers the core and never leaves the two shapes. 2D: every outline (letters, "
+                             "holes, islands); 3D: a closed surface in every frame, on a tetrahedral mesh of both "
+                             "(slower; fine detail is shown exactly only at the ends)"),
+    "area": ("Even Area", "Harmonic: each front sweeps an equal share of its part (area, or volume in 3D) per frame"),
     "level": ("Level u = 1 − t", "Harmonic: the front at time t is the level curve u = 1 − t"),
     "linear": ("Linear", "Piecewise linear along each vertex path"),
     "spline": ("Spline", "Centripetal Catmull–Rom through each vertex path"),

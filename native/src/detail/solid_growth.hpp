@@ -5,14 +5,14 @@
 // Tetrahedra are core, absorbed (A only) or grown (B only); the parts are the face-connected
 // components of the last two kinds. Each part has a harmonic field u (stiffness weights held
 // above a small floor, so the discrete maximum principle holds): u = 0 where it touches the
-// core, 1 on the rest of its boundary, or 0/1 at a seed for a part that touches no core or
-// has no other boundary. The shown solid at t is the core plus {u ≤ s} in each part, s from
+// core (or the other kind of part), 1 on ∂(A∪B), or 0/1 at a seed for a part that touches no
+// core or has no other boundary. The shown solid at t is the core plus {u ≤ s} in each part, s from
 // the part's exact volume table (Even Volume timing) or s = t (Level).
 //
 // The surface of that solid is drawn with one fixed connectivity: the core's own faces on
 // ∂(A∪B); in every part tetrahedron the level surface as a quad whose four corners slide along
 // the tetrahedron's edges (a triangle, a quad, a triangle as s passes the corner values); on
-// every part face that bounds A∪B (or the other kind of part) the sublevel polygon of the face.
+// every part face on ∂(A∪B) the sublevel polygon of the face.
 // Corners on the same edge at the same level are computed alike, so the surface is watertight,
 // nested in t, never crosses itself and stays within A∪B; unreached corners collapse.
 //

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace coremorph::detail {
@@ -56,8 +57,12 @@ class SublevelMeasure {
   static constexpr std::size_t kLast = N - 1;
 
  public:
-  /// corners: per simplex its levels (logits, sorted ascending); sizes: per simplex.
-  SublevelMeasure(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas) {
+  /// corners: per simplex its levels (logits, sorted ascending); sizes: per simplex. With
+  /// max_knots > 0, at most that many of the corner values (evenly spread in rank, the first and
+  /// last kept) are knots: the measure is exact at them and interpolated between, and the sweep
+  /// costs that many passes over the simplices the level crosses instead of one per corner value.
+  SublevelMeasure(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas,
+                  std::size_t max_knots = 0) {
     const std::size_t n = corners.size();
     for (std::size_t t = 0; t < n; ++t) {
       total_ += areas[t];
@@ -65,6 +70,11 @@ class SublevelMeasure {
     }
     std::sort(knots_.begin(), knots_.end());
     knots_.erase(std::unique(knots_.begin(), knots_.end()), knots_.end());
+    if (max_knots >= 2 && knots_.size() > max_knots) {
+      std::vector<double> kept;
+      for (std::size_t i = 0; i < max_knots; ++i) kept.push_back(knots_[i * (knots_.size() - 1) / (max_knots - 1)]);
+      knots_ = std::move(kept);
+    }
     // Evaluation points in order: knot 0, the points inside piece 0, knot 1, …; each knot's
     // value is taken just below it (left limit) and at it.
     std::vector<std::size_t> by_start(n), by_end(n);
@@ -72,39 +82,53 @@ class SublevelMeasure {
     std::sort(by_start.begin(), by_start.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
     std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
     std::vector<std::size_t> active, slot(n, 0);
+    std::vector<char> state(n, 0);  // 0 not reached, 1 crossed by the level, 2 wholly below it
     std::size_t next_start = 0, next_end = 0;
-    double whole = 0;  // size of the simplices whose last corner is ≤ the level
+    double whole = 0;  // size of the simplices wholly below the level
     std::vector<std::array<Level, N>> at(n);
     for (std::size_t t = 0; t < n; ++t)
       for (std::size_t k = 0; k < N; ++k) at[t][k] = level_of(corners[t][k]);
-    auto partial = [&](double s) {
+    // Moves the level up to y: simplices whose last corner is below y (or at it, inclusive) are
+    // whole, those whose first is are crossed (a simplex between two evaluation points goes
+    // straight to whole).
+    auto advance = [&](double y, bool inclusive) {
+      auto below = [&](double c) { return inclusive ? c <= y : c < y; };
+      for (; next_end < n && below(corners[by_end[next_end]][kLast]); ++next_end) {
+        const std::size_t t = by_end[next_end];
+        whole += areas[t];
+        if (state[t] == 1) {  // swap-remove
+          const std::size_t i = slot[t];
+          active[i] = active.back(), slot[active[i]] = i, active.pop_back();
+        }
+        state[t] = 2;
+      }
+      for (; next_start < n && below(corners[by_start[next_start]][0]); ++next_start) {
+        const std::size_t t = by_start[next_start];
+        if (state[t] == 0) state[t] = 1, slot[t] = active.size(), active.push_back(t);
+      }
+    };
+    auto measure = [&](double s) {
       const Level level = level_of(s);
-      double sum = 0;
+      double sum = whole;
       for (std::size_t t : active) sum += areas[t] * share_below(at[t], level);
       return sum;
     };
     values_.resize(knots_.size());
     for (std::size_t k = 0; k < knots_.size(); ++k) {
       const double x = knots_[k];
-      // Left limit at x: simplices entered below x, none left yet at x.
-      const double left = whole + partial(x);
-      // At x: simplices whose last corner is x are whole; those whose first is x join (share 0 there).
-      for (; next_end < n && corners[by_end[next_end]][kLast] <= x; ++next_end) {
-        const std::size_t t = by_end[next_end];
-        whole += areas[t];
-        if (corners[t][0] < x) {  // it was active: swap-remove
-          const std::size_t i = slot[t];
-          active[i] = active.back(), slot[active[i]] = i, active.pop_back();
+      advance(x, false);
+      values_[k][0] = measure(x);  // the left limit at x
+      advance(x, true);
+      values_[k][1] = measure(x);
+      for (std::size_t i = 1; i + 1 < N; ++i) {
+        if (k + 1 == knots_.size()) {
+          values_[k][1 + i] = values_[k][1];
+          continue;
         }
+        const double y = level_at(x, knots_[k + 1], double(i) / double(N - 1));
+        advance(y, true);
+        values_[k][1 + i] = measure(y);
       }
-      for (; next_start < n && corners[by_start[next_start]][0] <= x; ++next_start) {
-        const std::size_t t = by_start[next_start];
-        if (corners[t][kLast] > x) slot[t] = active.size(), active.push_back(t);
-      }
-      values_[k][0] = left;
-      values_[k][1] = whole + partial(x);
-      for (std::size_t i = 1; i + 1 < N; ++i)
-        values_[k][1 + i] = k + 1 < knots_.size() ? whole + partial(level_at(x, knots_[k + 1], double(i) / double(N - 1))) : values_[k][1];
     }
   }
 
