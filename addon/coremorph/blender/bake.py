@@ -89,6 +89,11 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
             objects.append(obj)
             obj.parent = holder  # both at the identity: the piece's world space is unchanged
             _animate(obj, frames3d, times, holder, rest=None if rest_first else rest)
+            if index == 2:
+                # Harmonic growth: its faces share positions, not vertices; welding each frame (after
+                # the shape keys) joins them, drops collapsed faces and lets it shade smooth.
+                weld = obj.modifiers.new("Weld", "WELD")
+                weld.merge_threshold = 1e-6 * float(np.linalg.norm(np.ptp(rest, axis=0)) or 1.0)
             growth.drive_visibility(obj, t0, t1, holder)
             collection.objects.link(obj)
             if progress:

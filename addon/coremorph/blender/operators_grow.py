@@ -226,6 +226,10 @@ class Grow3DJob:
                                        self.frame_end, collection, looks=self.looks, progress=progress)
         for obj in objects:
             obj["coremorph_method"] = self.method
+        if len(objects) == 3:  # harmonic: the growth between the inputs wears the target's material
+            material = target.active_material or self.source.active_material
+            if material is not None:
+                objects[2].data.materials.append(material)
         return objects, result
 
 
