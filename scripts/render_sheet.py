@@ -189,3 +189,22 @@ def _save_row(tiles, path):
     sheet.file_format = "PNG"
     sheet.save()
     bpy.data.images.remove(sheet)
+
+
+def mesh_object(name, mesh, location):
+    v, f = mesh
+    data = bpy.data.meshes.new(name)
+    data.from_pydata([tuple(p) for p in v], [], [tuple(int(i) for i in t) for t in f])
+    obj = bpy.data.objects.new(name, data)
+    obj.location = location
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def principled(name, rgb, roughness=0.45):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    bsdf = mat.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*rgb, 1)
+    bsdf.inputs["Roughness"].default_value = roughness
+    return mat
