@@ -41,18 +41,7 @@ class RegionTracks {
     int edge01, v1, v2;
     int part;
   };
-  struct Clock {
-    bool absorbed;
-    HarmonicTiming timing;
-    detail::SublevelArea area;
-    /// The part's level at morph time t: its share of area shown is t (grown) or 1 − t.
-    double level(double t) const {
-      const double share = absorbed ? 1.0 - t : t;
-      if (share <= 0) return -2 * kLogitBound;  // exact ends: nothing of the part, or all of it
-      if (share >= 1) return 2 * kLogitBound;
-      return timing == HarmonicTiming::Level ? logit(share) : area.level_for(share);
-    }
-  };
+  using Clock = detail::PartClock<detail::SublevelArea>;
 
   std::vector<Vec2> fixed;           // every mesh vertex
   std::vector<detail::Level> level;  // its field's value (each part vertex is in one field, or on a boundary)
@@ -415,7 +404,7 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
     }
     tracks->clocks.push_back({bool(parts.absorbed[std::size_t(p)]), options.timing, detail::SublevelArea(corners, areas)});
     // Slivers of rounding (where outlines coincide) are parts too, but not counted as such.
-    if (tracks->clocks.back().area.total() > 1e-12 * (area_a + area_b))
+    if (tracks->clocks.back().measure.total() > 1e-12 * (area_a + area_b))
       (parts.absorbed[std::size_t(p)] ? info.absorbed_parts : info.grown_parts) += 1;
     // Edge points (shared by the part's triangles) and the output triangles.
     std::unordered_map<std::uint64_t, int> edge_index;

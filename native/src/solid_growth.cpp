@@ -30,17 +30,7 @@ class SolidTracks : public PieceMotion {
     std::array<int, 4> v;
     int n, part;
   };
-  struct Clock {
-    bool absorbed;
-    HarmonicTiming timing;
-    detail::SublevelVolume volume;
-    double level(double t) const {
-      const double share = absorbed ? 1.0 - t : t;
-      if (share <= 0) return -2 * detail::kLogitBound;
-      if (share >= 1) return 2 * detail::kLogitBound;
-      return timing == HarmonicTiming::Level ? detail::logit(share) : volume.level_for(share);
-    }
-  };
+  using Clock = detail::PartClock<detail::SublevelVolume>;
 
   std::vector<Vec3> points;
   std::vector<detail::Level> level;

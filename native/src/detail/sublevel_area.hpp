@@ -18,6 +18,9 @@
 #include <utility>
 #include <vector>
 
+#include "coremorph/polygon_morph.hpp"
+#include "detail/logit_field.hpp"
+
 namespace coremorph::detail {
 
 /// u from its logit: exact for u ≤ ½; complement(λ) = 1 − u, exact for u ≥ ½.
@@ -213,5 +216,20 @@ class SublevelMeasure {
 
 using SublevelArea = SublevelMeasure<3>;
 using SublevelVolume = SublevelMeasure<4>;
+
+/// A part's level at morph time t: the share of its measure shown is t (grown parts) or 1 − t
+/// (absorbed), by the measure's inverse (even timing) or as the level itself (Level timing).
+template <class Measure>
+struct PartClock {
+  bool absorbed;
+  HarmonicTiming timing;
+  Measure measure;
+  double level(double t) const {
+    const double share = absorbed ? 1.0 - t : t;
+    if (share <= 0) return -2 * kLogitBound;  // exact ends: nothing of the part, or all of it
+    if (share >= 1) return 2 * kLogitBound;
+    return timing == HarmonicTiming::Level ? logit(share) : measure.level_for(share);
+  }
+};
 
 }  // namespace coremorph::detail
