@@ -21,6 +21,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "detail/stage_timer.hpp"
+
 namespace coremorph::detail {
 namespace {
 
@@ -45,8 +47,10 @@ Surface to_surface(const TriangleMesh& m) {
 }  // namespace
 
 SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size) {
+  StageTimer timer;
   const Surface a = to_surface(cp.A), b = to_surface(cp.B);
   const CGAL::Side_of_triangle_mesh<Surface, K> in_a(a), in_b(b);
+  std::size_t calls = 0;
   CGAL::Bbox_3 box;
   for (const TriangleMesh* m : {&cp.A, &cp.B})
     for (const Vec3& p : m->vertices) box += CGAL::Bbox_3(p[0], p[1], p[2], p[0], p[1], p[2]);
@@ -56,13 +60,16 @@ SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size) {
   box = CGAL::Bbox_3(box.xmin() - margin, box.ymin() - margin, box.zmin() - margin, box.xmax() + margin,
                      box.ymax() + margin, box.zmax() + margin);
   auto label = [&](const Point& p) {
+    ++calls;
     return int(in_a(p) == CGAL::ON_BOUNDED_SIDE) + 2 * int(in_b(p) == CGAL::ON_BOUNDED_SIDE);
   };
   namespace params = CGAL::parameters;
-  Domain domain(params::function = label, params::bounding_object = box, params::relative_error_bound = 1e-7);
+  Domain domain(params::function = label, params::bounding_object = box, params::relative_error_bound = 1e-5);
   Criteria criteria(params::facet_angle = 25, params::facet_size = size, params::facet_distance = size / 25,
                     params::cell_radius_edge_ratio = 3, params::cell_size = size);
+  const double t_setup = timer.lap();
   C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, params::no_perturb(), params::no_exude());
+  timer.report("  Mesh_3 set-up %.3f s, meshing %.3f s, %zu inside tests\n", t_setup, timer.lap(), calls);
 
   SolidMesh out;
   std::unordered_map<Tr::Vertex_handle, int> index;
