@@ -4,7 +4,6 @@ A sphere grows a curved horn: Perimeter growing in the top row, Projection growi
 The data is built in. Saves OUT/demo_3d.blend and renders the contact sheet OUT/demo_3d.png.
 """
 
-import math
 import os
 import sys
 
@@ -37,18 +36,7 @@ def build_scene():
 
 
 def light_and_camera(scene):
-    render_sheet.white_world(scene, strength=0.6)
-    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
-    sun.data.energy = 3.5
-    sun.rotation_euler = (math.radians(40), math.radians(-30), math.radians(20))
-    scene.collection.objects.link(sun)
-    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    cam.data.type = "ORTHO"
-    cam.data.ortho_scale = 8.0
-    cam.location = (0.35, -12, -1.2)
-    cam.rotation_euler = (math.radians(90), 0, 0)
-    scene.collection.objects.link(cam)
-    scene.camera = cam
+    render_sheet.sun_and_front_camera(scene, ortho_scale=8.0, location=(0.35, -12, -1.2))
 
 
 def main():

@@ -5,7 +5,6 @@ right. Run in background Blender; writes OUT/growth3d.png.
     blender -b --factory-startup --python scripts/render_growth3d_sheet.py -- --out docs
 """
 
-import math
 import os
 import sys
 
@@ -43,18 +42,7 @@ def build_scene():
 
 
 def light_and_camera(scene, rows):
-    render_sheet.white_world(scene, strength=0.6)
-    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
-    sun.data.energy = 3.5
-    sun.rotation_euler = (math.radians(40), math.radians(-30), math.radians(20))
-    scene.collection.objects.link(sun)
-    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    cam.data.type = "ORTHO"
-    cam.data.ortho_scale = 3.0 * rows
-    cam.location = (0.0, -12, -1.5 * (rows - 1))
-    cam.rotation_euler = (math.radians(90), 0, 0)
-    scene.collection.objects.link(cam)
-    scene.camera = cam
+    render_sheet.sun_and_front_camera(scene, ortho_scale=3.0 * rows, location=(0.0, -12, -1.5 * (rows - 1)))
 
 
 def main():

@@ -208,3 +208,19 @@ def principled(name, rgb, roughness=0.45):
     bsdf.inputs["Base Color"].default_value = (*rgb, 1)
     bsdf.inputs["Roughness"].default_value = roughness
     return mat
+
+
+def sun_and_front_camera(scene, ortho_scale, location):
+    """A white world, a sun from the upper left and an orthographic camera looking along +y."""
+    white_world(scene, strength=0.6)
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.data.energy = 3.5
+    sun.rotation_euler = (math.radians(40), math.radians(-30), math.radians(20))
+    scene.collection.objects.link(sun)
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type = "ORTHO"
+    cam.data.ortho_scale = ortho_scale
+    cam.location = location
+    cam.rotation_euler = (math.radians(90), 0, 0)
+    scene.collection.objects.link(cam)
+    scene.camera = cam

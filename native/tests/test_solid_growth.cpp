@@ -7,8 +7,10 @@
 
 #include "coremorph/mesh_morph.hpp"
 #include "detail/sublevel_area.hpp"
+#include "boxes.hpp"
 
 using namespace coremorph;
+using test_inputs::box;
 
 namespace {
 
@@ -29,14 +31,6 @@ double sampled_share(const std::array<double, 4>& u, double level, int n = 40000
   return double(below) / n;
 }
 
-TriangleMesh box(double x0, double y0, double z0, double x1, double y1, double z1) {
-  TriangleMesh m;
-  m.vertices = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0},
-                {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
-  m.faces = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-             {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
-  return m;
-}
 
 double volume(const std::vector<double>& xyz, const std::vector<Tri>& faces) {
   double v = 0;
