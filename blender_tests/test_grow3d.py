@@ -180,23 +180,47 @@ def _evaluated_world_mesh(obj, frame):
     return v, t.reshape(-1, 3)
 
 
-def test_harmonic_renders_a_closed_shape_at_the_middle_frame():
-    """A voxel-remeshed Suzanne (as Blender's Remesh modifier makes it) grows into a ball: at
-    the middle frame the one shown piece encloses the core and is the growth between."""
-    from coremorph import measure
-
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, 21
+def _voxel_suzanne():
+    """Suzanne with a voxel Remesh modifier, as Blender's Remesh makes a closed mesh of it."""
     bpy.ops.mesh.primitive_monkey_add(size=2.0)
     monkey = bpy.context.active_object
     remesh = monkey.modifiers.new("Remesh", "REMESH")
     remesh.mode, remesh.voxel_size = "VOXEL", 0.06
+    return monkey
+
+
+def _metaball_blob():
+    """Three metaball elements converted to a mesh, as an artist makes a blob."""
+    data = bpy.data.metaballs.new("Blob")
+    data.resolution = 0.08
+    for co, radius in (((0, 0, 0), 0.8), ((0.7, 0.2, 0.1), 0.6), ((-0.4, 0.5, -0.2), 0.5)):
+        element = data.elements.new()
+        element.co, element.radius = co, radius
+    blob = bpy.data.objects.new("Blob", data)
+    bpy.context.scene.collection.objects.link(blob)
+    bpy.context.view_layer.objects.active = blob
+    for o in bpy.context.selected_objects:
+        o.select_set(False)
+    blob.select_set(True)
+    bpy.ops.object.convert(target="MESH")
+    return bpy.context.active_object
+
+
+@pytest.mark.parametrize("make_source", [_voxel_suzanne, _metaball_blob], ids=["voxel Suzanne", "metaballs"])
+def test_harmonic_renders_a_closed_shape_at_the_middle_frame(make_source):
+    """A closed mesh as Blender makes them grows into a ball: at the middle frame the one shown
+    piece is the growth between, and it encloses the core."""
+    from coremorph import measure
+
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 21
+    source = make_source()
     ball = mesh_object("Ball", primitives.uv_sphere(0.75, center=(0.3, -0.2, 0.1), rings=16, segments=32))
-    a = _evaluated_world_mesh(monkey, 1)
+    a = _evaluated_world_mesh(source, 1)
     b = _evaluated_world_mesh(ball, 1)
-    select(monkey, ball)
+    select(source, ball)
     assert bpy.ops.coremorph.grow(method="harmonic") == {"FINISHED"}
-    pieces = sorted((o for o in bpy.data.objects if o.name.startswith("Suzanne→Ball") and o.type == "MESH"),
+    pieces = sorted((o for o in bpy.data.objects if o.name.startswith(f"{source.name}→Ball") and o.type == "MESH"),
                     key=lambda o: o.name)
     assert len(pieces) == 3 and all(o["coremorph_method"] == "harmonic" for o in pieces)
     assert visible(pieces[0], 1) and not visible(pieces[2], 1)
