@@ -16,14 +16,12 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
 
 #include "detail/stage_timer.hpp"
-#include "detail/union_find.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -32,26 +30,6 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 using Surface = CGAL::Surface_mesh<Point>;
 using Domain = CGAL::Labeled_mesh_domain_3<K>;
-
-// The labelled domain starts Mesh_3 from surface points found along random segments from the
-// box's centre, which miss a shell that lies apart (a second ball, a dot): nothing of it would be
-// meshed. So every shell of both inputs gives a few of its own vertices as starting points too.
-class SeededDomain : public Domain {
- public:
-  using Domain::Domain;
-  std::vector<std::pair<Point, Index>> seeds;
-
-  struct Construct_initial_points {
-    const SeededDomain& domain;
-    template <class OutputIterator>
-    OutputIterator operator()(OutputIterator pts, const int n = 12) const {
-      for (const auto& s : domain.seeds) *pts++ = s;
-      return domain.Domain::construct_initial_points_object()(pts, n);
-    }
-  };
-  Construct_initial_points construct_initial_points_object() const { return {*this}; }
-};
-
 using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
@@ -64,33 +42,6 @@ Surface to_surface(const TriangleMesh& m) {
   Surface out;
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(pts, polys, out);
   return out;
-}
-
-// Up to eight vertices of each shell (off the chains), each with the patch its faces lie on: the
-// labels on its two sides, outside the other mesh (outside | own only), inside it (other only |
-// both) or shared (outside | both), lower first as the domain orders them.
-void seed_shells(const TriangleMesh& m, const std::vector<FaceSide>& side, const std::vector<char>& chain, int own,
-                 int other, SeededDomain& domain) {
-  UnionFind shells(m.vertices.size());
-  std::vector<int> patch(m.vertices.size(), -1);
-  for (std::size_t f = 0; f < m.faces.size(); ++f) {
-    const Tri& t = m.faces[f];
-    shells.join(t[0], t[1]), shells.join(t[1], t[2]);
-    for (int v : t) patch[std::size_t(v)] = side[f] == kOutside ? 0 : side[f] == kInside ? 1 : 2;
-  }
-  std::unordered_map<int, std::vector<int>> members;
-  for (std::size_t v = 0; v < m.vertices.size(); ++v)
-    if (patch[v] >= 0 && !chain[v]) members[shells.find(int(v))].push_back(int(v));
-  for (const auto& [root, vs] : members)
-    for (std::size_t k = 0; k < std::min<std::size_t>(8, vs.size()); ++k) {
-      const int v = vs[k * vs.size() / std::min<std::size_t>(8, vs.size())];
-      const int which = patch[std::size_t(v)];
-      const Domain::Surface_patch_index pair = which == 0 ? Domain::Surface_patch_index(0, own)
-                                               : which == 1 ? Domain::Surface_patch_index(other, 3)
-                                                            : Domain::Surface_patch_index(0, 3);
-      const Vec3& p = m.vertices[std::size_t(v)];
-      domain.seeds.emplace_back(Point(p[0], p[1], p[2]), domain.index_from_surface_patch_index(pair));
-    }
 }
 
 }  // namespace
@@ -113,9 +64,7 @@ SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size) {
     return int(in_a(p) == CGAL::ON_BOUNDED_SIDE) + 2 * int(in_b(p) == CGAL::ON_BOUNDED_SIDE);
   };
   namespace params = CGAL::parameters;
-  SeededDomain domain(params::function = label, params::bounding_object = box, params::relative_error_bound = 1e-5);
-  seed_shells(cp.A, cp.side_a, cp.chain_a, 1, 2, domain);
-  seed_shells(cp.B, cp.side_b, cp.chain_b, 2, 1, domain);
+  Domain domain(params::function = label, params::bounding_object = box, params::relative_error_bound = 1e-5);
   Criteria criteria(params::facet_angle = 25, params::facet_size = size, params::facet_distance = size / 25,
                     params::cell_radius_edge_ratio = 3, params::cell_size = size);
   const double t_setup = timer.lap();
