@@ -299,7 +299,6 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
   Topology top = topology(m);
   info.tetrahedra = int(split_flat_tetrahedra(m, top));
   const std::size_t nt = m.tets.size(), nv = m.points.size();
-  const auto& across = top.across;
   const auto& part_of = top.part_of;
   const auto& part_tets = top.part_tets;
   const auto& touches_core = top.touches_core;
@@ -407,7 +406,7 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
     const int p = part_of[t];
     if (p < 0) {  // core: its faces on the outside of A∪B
       for (int i = 0; i < 4; ++i)
-        if (across[t][std::size_t(i)] < 0) {
+        if (top.outer_face(int(t), i)) {
           const auto f = outward_face(tet, i);
           add(vertex(f[0]), vertex(f[1]), vertex(f[2]), false);
         }

@@ -19,6 +19,7 @@
 // and tolerate crossing constraints; a part CGAL cannot mesh falls back to Projection.
 #include "detail/mesh_cgal.hpp"
 
+#include "detail/cgal_surface.hpp"
 #include "detail/coordinate_range.hpp"
 #include "detail/mesh_validation.hpp"
 #include "detail/parallel.hpp"
@@ -67,17 +68,7 @@ using Mesh = CGAL::Surface_mesh<Point>;
 using face_descriptor = boost::graph_traits<Mesh>::face_descriptor;
 using edge_descriptor = boost::graph_traits<Mesh>::edge_descriptor;
 
-Mesh to_mesh(const TriangleMesh& m) {
-  std::vector<Point> pts;
-  pts.reserve(m.vertices.size());
-  for (const Vec3& v : m.vertices) pts.emplace_back(v[0], v[1], v[2]);
-  std::vector<std::vector<std::size_t>> polys;
-  polys.reserve(m.faces.size());
-  for (const Tri& f : m.faces) polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
-  Mesh mesh;
-  PMP::polygon_soup_to_polygon_mesh(pts, polys, mesh);
-  return mesh;
-}
+Mesh to_mesh(const TriangleMesh& m) { return surface_mesh_of(m); }
 
 TriangleMesh to_soup(const Mesh& mesh) {
   TriangleMesh out;

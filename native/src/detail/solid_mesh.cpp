@@ -11,7 +11,6 @@
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
@@ -21,6 +20,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "detail/cgal_surface.hpp"
 #include "detail/stage_timer.hpp"
 
 namespace coremorph::detail {
@@ -28,27 +28,18 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
-using Surface = CGAL::Surface_mesh<Point>;
+using Surface = SurfaceMesh;
 using Domain = CGAL::Labeled_mesh_domain_3<K>;
 using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
 
-Surface to_surface(const TriangleMesh& m) {
-  std::vector<Point> pts;
-  for (const Vec3& v : m.vertices) pts.emplace_back(v[0], v[1], v[2]);
-  std::vector<std::vector<std::size_t>> polys;
-  for (const Tri& f : m.faces) polys.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
-  Surface out;
-  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(pts, polys, out);
-  return out;
-}
 
 }  // namespace
 
 SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size) {
   StageTimer timer;
-  const Surface a = to_surface(cp.A), b = to_surface(cp.B);
+  const Surface a = surface_mesh_of(cp.A), b = surface_mesh_of(cp.B);
   const CGAL::Side_of_triangle_mesh<Surface, K> in_a(a), in_b(b);
   std::size_t calls = 0;
   CGAL::Bbox_3 box;
