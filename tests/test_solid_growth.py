@@ -109,3 +109,22 @@ def test_bad_options_are_refused():
         coremorph.morph_meshes(a, b, method="harmonic", timing="fast")
     with pytest.raises(ValueError, match="overlap"):
         coremorph.morph_meshes(a, (b[0] + 10.0, b[1]), method="harmonic")
+
+
+def test_a_shell_apart_from_the_rest_is_grown_too():
+    """A is two balls, one far from B: that one (an island of A∖B) shrinks to a seed and is in
+    every frame until it has gone; Mesh_3's random starting points alone missed it."""
+    from coremorph import primitives as P
+
+    near, far = P.uv_sphere(0.5), P.uv_sphere(0.5, center=(3, 0, 0))
+    a = (np.vstack([near[0], far[0]]), np.vstack([near[1], far[1] + len(near[0])]))
+    b = P.uv_sphere(0.6, center=(0.3, 0, 0))
+    morph = coremorph.morph_meshes(a, b, method="harmonic")
+    growth = morph.pieces[2]
+    f = growth.faces.astype(np.int64)
+    start = S.shown_volume(growth.at(1e-6), f)
+    assert abs(start - S.shown_volume(*a)) <= 0.03 * S.shown_volume(*a)
+    assert morph.info.seeded_parts >= 1
+    v = growth.at(0.5)
+    shown = np.unique(f[S._area(v, f) > 0])
+    assert v[shown][:, 0].max() > 2.5  # half of the far ball is still there
