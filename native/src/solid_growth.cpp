@@ -196,11 +196,13 @@ Topology topology(const SolidMesh& m) {
   return top;
 }
 
-// A part tetrahedron whose four corners all touch the core, or all lie on the part's outer
-// boundary, has one value throughout: it would join the shown solid all at once, at the very
-// start or end. Each such one gets an edge split at its midpoint, whose value the field then
-// sets between 0 and 1; rounds repeat while some are left. Returns the number of tetrahedra.
-std::size_t split_flat_tetrahedra(SolidMesh& m, Topology& top) {
+// A part edge whose two ends both touch the core (or both lie on the part's outer boundary) but
+// which runs through the part has one value all along: the sublevel sets keep a sliver round it
+// to the very end (or miss one from the very start), and a tetrahedron whose edges are all such
+// joins the shown solid all at once. Each such edge is split at its midpoint, whose value the
+// field then sets between 0 and 1; rounds repeat while some are left. Returns the number of
+// tetrahedra.
+std::size_t split_flat_edges(SolidMesh& m, Topology& top) {
   for (int round = 0; round < 4; ++round) {
     std::vector<char> outer(m.points.size(), 0);
     for (std::size_t t = 0; t < m.tets.size(); ++t)
@@ -208,23 +210,38 @@ std::size_t split_flat_tetrahedra(SolidMesh& m, Topology& top) {
         for (int i = 0; i < 4; ++i)
           if (top.outer_face(int(t), i))
             for (int v : outward_face(m.tets[t], i)) outer[std::size_t(v)] = 1;
-    // 1: all four corners on the core, 2: all four on ∂(A∪B), 0: neither.
-    auto flat = [&](std::size_t t) {
-      int zero = 0, one = 0;
-      for (int v : m.tets[t]) zero += top.touches_core[std::size_t(v)], one += !top.touches_core[std::size_t(v)] && outer[std::size_t(v)];
-      return zero == 4 ? 1 : one == 4 ? 2 : 0;
+    // 1: both ends on the core, 2: both on ∂(A∪B) (and not on the core), 0: neither.
+    auto flat = [&](int a, int b) {
+      const bool za = top.touches_core[std::size_t(a)], zb = top.touches_core[std::size_t(b)];
+      return za && zb ? 1 : !za && !zb && outer[std::size_t(a)] && outer[std::size_t(b)] ? 2 : 0;
     };
-    std::unordered_map<std::uint64_t, std::vector<int>> ring;  // edge → its tetrahedra
+    std::unordered_map<std::uint64_t, std::vector<int>> ring;  // candidate edge → its tetrahedra
     auto key = [](int a, int b) { return a < b ? (std::uint64_t(a) << 32) | std::uint32_t(b) : (std::uint64_t(b) << 32) | std::uint32_t(a); };
-    std::vector<std::size_t> todo;
-    for (std::size_t t = 0; t < m.tets.size(); ++t)
-      if (top.part_of[t] >= 0 && flat(t) != 0) todo.push_back(t);
+    struct Candidate {
+      int a, b, part;
+      bool inner;
+      double length2;
+    };
+    std::vector<Candidate> todo;
+    for (std::size_t t = 0; t < m.tets.size(); ++t) {
+      if (top.part_of[t] < 0) continue;
+      for (const auto& e : kTetEdges) {
+        const int a = std::min(m.tets[t][std::size_t(e[0])], m.tets[t][std::size_t(e[1])]);
+        const int b = std::max(m.tets[t][std::size_t(e[0])], m.tets[t][std::size_t(e[1])]);
+        if (flat(a, b) != 0) todo.push_back({a, b, top.part_of[t], flat(a, b) == 2, 0.0});
+      }
+    }
     if (todo.empty()) break;
+    ring.reserve(todo.size());
+    for (const Candidate& c : todo) ring.try_emplace(key(c.a, c.b));
     for (std::size_t t = 0; t < m.tets.size(); ++t)
-      for (const auto& e : kTetEdges) ring[key(m.tets[t][std::size_t(e[0])], m.tets[t][std::size_t(e[1])])].push_back(int(t));
+      for (const auto& e : kTetEdges) {
+        auto it = ring.find(key(m.tets[t][std::size_t(e[0])], m.tets[t][std::size_t(e[1])]));
+        if (it != ring.end()) it->second.push_back(int(t));
+      }
     // The midpoint of edge ab gets a value between 0 and 1 when every tetrahedron round the edge
-    // is the part's (so it touches no core), and, for a tetrahedron whose corners are all on
-    // ∂(A∪B), when the edge is not on ∂(A∪B) either.
+    // is the part's (so it touches no core), and, for an edge whose ends are on ∂(A∪B), when the
+    // edge is not on ∂(A∪B) itself.
     auto splittable = [&](int a, int b, int p, bool inner) {
       for (int t : ring[key(a, b)]) {
         if (top.part_of[std::size_t(t)] != p) return false;
@@ -240,23 +257,21 @@ std::size_t split_flat_tetrahedra(SolidMesh& m, Topology& top) {
       const Vec3 &x = m.points[std::size_t(a)], &y = m.points[std::size_t(b)];
       return (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]);
     };
+    // Longest first; one split per edge ring and round.
+    for (Candidate& c : todo) c.length2 = length2(c.a, c.b);
+    std::sort(todo.begin(), todo.end(), [](const Candidate& x, const Candidate& y) {
+      return x.length2 > y.length2 || (x.length2 == y.length2 && std::pair(x.a, x.b) < std::pair(y.a, y.b));
+    });
+    todo.erase(std::unique(todo.begin(), todo.end(), [](const Candidate& x, const Candidate& y) { return x.a == y.a && x.b == y.b; }),
+               todo.end());
     std::vector<char> taken(m.tets.size(), 0);
     std::vector<std::array<int, 2>> splits;
-    for (std::size_t t : todo) {
-      if (taken[t]) continue;
-      int best = -1;
-      for (int e = 0; e < 6; ++e) {
-        const int a = m.tets[t][std::size_t(kTetEdges[std::size_t(e)][0])], b = m.tets[t][std::size_t(kTetEdges[std::size_t(e)][1])];
-        const auto& r = ring[key(a, b)];
-        if (std::any_of(r.begin(), r.end(), [&](int o) { return taken[std::size_t(o)] != 0; })) continue;
-        if (!splittable(a, b, top.part_of[t], flat(t) == 2)) continue;
-        if (best < 0 || length2(a, b) > length2(m.tets[t][std::size_t(kTetEdges[std::size_t(best)][0])], m.tets[t][std::size_t(kTetEdges[std::size_t(best)][1])]))
-          best = e;
-      }
-      if (best < 0) continue;
-      const int a = m.tets[t][std::size_t(kTetEdges[std::size_t(best)][0])], b = m.tets[t][std::size_t(kTetEdges[std::size_t(best)][1])];
-      for (int o : ring[key(a, b)]) taken[std::size_t(o)] = 1;
-      splits.push_back({a, b});
+    for (const Candidate& c : todo) {
+      const auto& r = ring[key(c.a, c.b)];
+      if (std::any_of(r.begin(), r.end(), [&](int o) { return taken[std::size_t(o)] != 0; })) continue;
+      if (!splittable(c.a, c.b, c.part, c.inner)) continue;
+      for (int o : r) taken[std::size_t(o)] = 1;
+      splits.push_back({c.a, c.b});
     }
     if (splits.empty()) break;
     for (auto [a, b] : splits) {
@@ -297,13 +312,13 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
   timer.report("  Mesh_3 %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), m.points.size(), m.tets.size());
 
   Topology top = topology(m);
-  info.tetrahedra = int(split_flat_tetrahedra(m, top));
+  info.tetrahedra = int(split_flat_edges(m, top));
   const std::size_t nt = m.tets.size(), nv = m.points.size();
   const auto& part_of = top.part_of;
   const auto& part_tets = top.part_tets;
   const auto& touches_core = top.touches_core;
   const std::size_t parts = part_tets.size();
-  timer.report("  split flat tetrahedra %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), nv, nt);
+  timer.report("  split flat edges %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), nv, nt);
 
   // Each part's field, solved side by side. Vertices are numbered locally per part.
   std::vector<double> logit_of(nv, 0.0);
