@@ -6,6 +6,9 @@
 // not protected: the mesh follows them within its facet distance.
 #include "detail/solid_mesh.hpp"
 
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
@@ -57,6 +60,65 @@ class SeededDomain : public Domain {
 using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
+using Inside = CGAL::Side_of_triangle_mesh<Surface, K>;
+using Tree = Inside::AABB_tree;
+
+// A point's label (1 A only, 2 B only, 3 both, 0 outside), with the labels of grid cells that no
+// face of either surface crosses found once each: inside tests are most of Mesh_3's time, and
+// most points it asks about (cell centres) lie in such cells. Not thread-safe (Mesh_3 runs
+// sequentially here).
+class SolidLabels {
+ public:
+  SolidLabels(const Tree& a, const Tree& b, const CGAL::Bbox_3& box, double step)
+      : tree_a_(a), tree_b_(b), in_a_(a), in_b_(b), box_(box) {
+    const double extent = std::max({box.xmax() - box.xmin(), box.ymax() - box.ymin(), box.zmax() - box.zmin()});
+    step_ = std::max(step, extent / 160);  // bounded memory for a small cell size
+    for (int k = 0; k < 3; ++k) n_[std::size_t(k)] = std::max(1, int(std::ceil((box.max(k) - box.min(k)) / step_)));
+    state_.assign(std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]), kUnknown);
+  }
+
+  int operator()(const Point& p) const {
+    ++calls_;
+    std::size_t at = 0;
+    int c[3];
+    for (int k = 0; k < 3; ++k) {
+      const double x = (p[k] - box_.min(k)) / step_;
+      if (!(x >= 0 && x < n_[std::size_t(k)])) return exact(p);
+      c[k] = int(x);
+    }
+    at = (std::size_t(c[2]) * std::size_t(n_[1]) + std::size_t(c[1])) * std::size_t(n_[0]) + std::size_t(c[0]);
+    signed char& s = state_[at];
+    if (s == kUnknown) {
+      // The cell's box, a little enlarged: if no face meets it, one label holds all through it.
+      const double pad = 1e-9 * step_;
+      double lo[3], hi[3];
+      for (int k = 0; k < 3; ++k) lo[k] = box_.min(k) + c[k] * step_ - pad, hi[k] = lo[k] + step_ + 2 * pad;
+      const CGAL::Bbox_3 cell(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+      s = tree_a_.do_intersect(cell) || tree_b_.do_intersect(cell)
+              ? kCrossed
+              : static_cast<signed char>(exact(Point(0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]))));
+    }
+    return s == kCrossed ? exact(p) : s;
+  }
+
+  std::size_t calls() const { return calls_; }
+  std::size_t inside_tests() const { return tests_; }
+
+ private:
+  static constexpr signed char kUnknown = -2, kCrossed = -1;
+  int exact(const Point& p) const {
+    ++tests_;
+    return int(in_a_(p) == CGAL::ON_BOUNDED_SIDE) + 2 * int(in_b_(p) == CGAL::ON_BOUNDED_SIDE);
+  }
+
+  const Tree &tree_a_, &tree_b_;
+  const Inside in_a_, in_b_;
+  CGAL::Bbox_3 box_;
+  double step_ = 1;
+  std::array<int, 3> n_{};
+  mutable std::vector<signed char> state_;
+  mutable std::size_t calls_ = 0, tests_ = 0;
+};
 
 // Up to `per_shell` starting points on each connected shell of m: the label's change along the
 // normal segment of half-length `reach` through a face centroid, for faces spread over the shell.
@@ -93,8 +155,8 @@ void seed_shells(const TriangleMesh& m, const Label& label, double reach, std::s
 SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size) {
   StageTimer timer;
   const Surface a = surface_mesh_of(cp.A), b = surface_mesh_of(cp.B);
-  const CGAL::Side_of_triangle_mesh<Surface, K> in_a(a), in_b(b);
-  std::size_t calls = 0;
+  Tree tree_a(faces(a).first, faces(a).second, a), tree_b(faces(b).first, faces(b).second, b);
+  tree_a.build(), tree_b.build();
   CGAL::Bbox_3 box;
   for (const TriangleMesh* m : {&cp.A, &cp.B})
     for (const Vec3& p : m->vertices) box += CGAL::Bbox_3(p[0], p[1], p[2], p[0], p[1], p[2]);
@@ -103,19 +165,18 @@ SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size) {
                                          CGAL::square(box.zmax() - box.zmin()));
   box = CGAL::Bbox_3(box.xmin() - margin, box.ymin() - margin, box.zmin() - margin, box.xmax() + margin,
                      box.ymax() + margin, box.zmax() + margin);
-  auto label = [&](const Point& p) {
-    ++calls;
-    return int(in_a(p) == CGAL::ON_BOUNDED_SIDE) + 2 * int(in_b(p) == CGAL::ON_BOUNDED_SIDE);
-  };
+  const SolidLabels labels(tree_a, tree_b, box, size / 2);
+  auto label = [&](const Point& p) { return labels(p); };
   namespace params = CGAL::parameters;
-  SeededDomain domain(params::function = label, params::bounding_object = box, params::relative_error_bound = 1e-5);
+  SeededDomain domain(params::function = label, params::bounding_object = box, params::relative_error_bound = 1e-4);
   seed_shells(cp.A, label, size / 8, 8, domain);
   seed_shells(cp.B, label, size / 8, 8, domain);
   Criteria criteria(params::facet_angle = 25, params::facet_size = size, params::facet_distance = size / 25,
                     params::cell_radius_edge_ratio = 3, params::cell_size = size);
   const double t_setup = timer.lap();
   C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, params::no_perturb(), params::no_exude());
-  timer.report("  Mesh_3 set-up %.3f s, meshing %.3f s, %zu inside tests\n", t_setup, timer.lap(), calls);
+  timer.report("  Mesh_3 set-up %.3f s, meshing %.3f s, %zu labels, %zu of them by inside tests\n", t_setup, timer.lap(),
+               labels.calls(), labels.inside_tests());
 
   SolidMesh out;
   std::unordered_map<Tr::Vertex_handle, int> index;
