@@ -13,6 +13,9 @@ option(COREMORPH_TESTS "Build the GoogleTest suite" ON)
 option(COREMORPH_FUZZ "Build the libFuzzer targets (needs clang; scripts/fuzz.sh)" OFF)
 
 find_package(CGAL 5.5 REQUIRED)
+# Mesh_3 meshes in parallel with TBB (a dependency of libcgal-dev, so always there with CGAL).
+find_package(TBB REQUIRED)
+include(CGAL_TBB_support)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs photo)
@@ -52,7 +55,7 @@ target_include_directories(coremorph_core
   PUBLIC native/include
   PRIVATE native/src)
 target_include_directories(coremorph_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} PRIVATE CGAL::CGAL)
+target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} PRIVATE CGAL::CGAL CGAL::TBB_support)
 target_compile_options(coremorph_core PRIVATE -Wall -Wextra)
 # CGAL's interval filters (Mesh_3's above all) need the rounding mode honoured, and template
 # code that several translation units share is linked once: so every one gets the flag.

@@ -19,6 +19,7 @@
 #include <CGAL/make_mesh_3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
@@ -57,7 +58,12 @@ class SeededDomain : public Domain {
   Construct_initial_points construct_initial_points_object() const { return {*this}; }
 };
 
-using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+#ifdef CGAL_LINKED_WITH_TBB
+using Concurrency = CGAL::Parallel_tag;
+#else
+using Concurrency = CGAL::Sequential_tag;
+#endif
+using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Concurrency>::type;
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
 using Inside = CGAL::Side_of_triangle_mesh<Surface, K>;
@@ -65,8 +71,8 @@ using Tree = Inside::AABB_tree;
 
 // A point's label (1 A only, 2 B only, 3 both, 0 outside), with the labels of grid cells that no
 // face of either surface crosses found once each: inside tests are most of Mesh_3's time, and
-// most points it asks about (cell centres) lie in such cells. Not thread-safe (Mesh_3 runs
-// sequentially here).
+// most points it asks about (cell centres) lie in such cells. Safe to call from Mesh_3's
+// threads: a cell's label is found at most a few times over, and always the same.
 class SolidLabels {
  public:
   SolidLabels(const Tree& a, const Tree& b, const CGAL::Bbox_3& box, double step)
@@ -74,11 +80,12 @@ class SolidLabels {
     const double extent = std::max({box.xmax() - box.xmin(), box.ymax() - box.ymin(), box.zmax() - box.zmin()});
     step_ = std::max(step, extent / 160);  // bounded memory for a small cell size
     for (int k = 0; k < 3; ++k) n_[std::size_t(k)] = std::max(1, int(std::ceil((box.max(k) - box.min(k)) / step_)));
-    state_.assign(std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]), kUnknown);
+    state_ = std::vector<std::atomic<signed char>>(std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]));
+    for (auto& s : state_) s.store(kUnknown, std::memory_order_relaxed);
   }
 
   int operator()(const Point& p) const {
-    ++calls_;
+    calls_.fetch_add(1, std::memory_order_relaxed);
     std::size_t at = 0;
     int c[3];
     for (int k = 0; k < 3; ++k) {
@@ -87,7 +94,7 @@ class SolidLabels {
       c[k] = int(x);
     }
     at = (std::size_t(c[2]) * std::size_t(n_[1]) + std::size_t(c[1])) * std::size_t(n_[0]) + std::size_t(c[0]);
-    signed char& s = state_[at];
+    signed char s = state_[at].load(std::memory_order_relaxed);
     if (s == kUnknown) {
       // The cell's box, a little enlarged: if no face meets it, one label holds all through it.
       const double pad = 1e-9 * step_;
@@ -97,6 +104,7 @@ class SolidLabels {
       s = tree_a_.do_intersect(cell) || tree_b_.do_intersect(cell)
               ? kCrossed
               : static_cast<signed char>(exact(Point(0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]))));
+      state_[at].store(s, std::memory_order_relaxed);
     }
     return s == kCrossed ? exact(p) : s;
   }
@@ -107,7 +115,7 @@ class SolidLabels {
  private:
   static constexpr signed char kUnknown = -2, kCrossed = -1;
   int exact(const Point& p) const {
-    ++tests_;
+    tests_.fetch_add(1, std::memory_order_relaxed);
     return int(in_a_(p) == CGAL::ON_BOUNDED_SIDE) + 2 * int(in_b_(p) == CGAL::ON_BOUNDED_SIDE);
   }
 
@@ -116,8 +124,8 @@ class SolidLabels {
   CGAL::Bbox_3 box_;
   double step_ = 1;
   std::array<int, 3> n_{};
-  mutable std::vector<signed char> state_;
-  mutable std::size_t calls_ = 0, tests_ = 0;
+  mutable std::vector<std::atomic<signed char>> state_;
+  mutable std::atomic<std::size_t> calls_{0}, tests_{0};
 };
 
 // Up to `per_shell` starting points on each connected shell of m: the label's change along the
