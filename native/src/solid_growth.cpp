@@ -394,6 +394,7 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
     const bool absorbed = m.label[std::size_t(part_tets[p][0])] == kSourceOnly;
     tracks->clocks.push_back({absorbed, timing, SublevelVolume(corners, volumes, kVolumeKnots)});
   }
+  timer.report("  volume tables %.3f s\n", timer.lap());
 
   // Faces: mesh vertices are output on first use; paths are numbered after them at the end.
   std::vector<int> out_index(nv, -1);

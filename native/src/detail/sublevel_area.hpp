@@ -20,6 +20,7 @@
 
 #include "coremorph/polygon_morph.hpp"
 #include "detail/logit_field.hpp"
+#include "detail/parallel.hpp"
 
 namespace coremorph::detail {
 
@@ -59,6 +60,57 @@ class SublevelMeasure {
   static_assert(N == 3 || N == 4, "triangles or tetrahedra");
   static constexpr std::size_t kLast = N - 1;
 
+  // The measure of {u ≤ y} for rising y: the simplices the level crosses are kept in a list,
+  // those wholly below it summed once.
+  class Sweep {
+   public:
+    Sweep(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas)
+        : corners_(corners), areas_(areas), by_start_(corners.size()), by_end_(corners.size()),
+          slot_(corners.size(), 0), state_(corners.size(), 0), at_(corners.size()) {
+      const std::size_t n = corners.size();
+      for (std::size_t t = 0; t < n; ++t) by_start_[t] = by_end_[t] = t;
+      std::sort(by_start_.begin(), by_start_.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
+      std::sort(by_end_.begin(), by_end_.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
+      for (std::size_t t = 0; t < n; ++t)
+        for (std::size_t k = 0; k < N; ++k) at_[t][k] = level_of(corners[t][k]);
+    }
+    // Moves the level up to y: simplices whose last corner is below y (or at it, inclusive) are
+    // whole, those whose first is are crossed (a simplex between two evaluation points goes
+    // straight to whole).
+    void advance(double y, bool inclusive) {
+      const std::size_t n = corners_.size();
+      auto below = [&](double c) { return inclusive ? c <= y : c < y; };
+      for (; next_end_ < n && below(corners_[by_end_[next_end_]][kLast]); ++next_end_) {
+        const std::size_t t = by_end_[next_end_];
+        whole_ += areas_[t];
+        if (state_[t] == 1) {  // swap-remove
+          const std::size_t i = slot_[t];
+          active_[i] = active_.back(), slot_[active_[i]] = i, active_.pop_back();
+        }
+        state_[t] = 2;
+      }
+      for (; next_start_ < n && below(corners_[by_start_[next_start_]][0]); ++next_start_) {
+        const std::size_t t = by_start_[next_start_];
+        if (state_[t] == 0) state_[t] = 1, slot_[t] = active_.size(), active_.push_back(t);
+      }
+    }
+    double measure(double s) const {
+      const Level level = level_of(s);
+      double sum = whole_;
+      for (std::size_t t : active_) sum += areas_[t] * share_below(at_[t], level);
+      return sum;
+    }
+
+   private:
+    const std::vector<std::array<double, N>>& corners_;
+    const std::vector<double>& areas_;
+    std::vector<std::size_t> by_start_, by_end_, active_, slot_;
+    std::vector<char> state_;  // 0 not reached, 1 crossed by the level, 2 wholly below it
+    std::vector<std::array<Level, N>> at_;
+    std::size_t next_start_ = 0, next_end_ = 0;
+    double whole_ = 0;  // size of the simplices wholly below the level
+  };
+
  public:
   /// corners: per simplex its levels (logits, sorted ascending); sizes: per simplex. With
   /// max_knots > 0, at most that many of the corner values (evenly spread in rank, the first and
@@ -80,59 +132,33 @@ class SublevelMeasure {
     }
     // Evaluation points in order: knot 0, the points inside piece 0, knot 1, …; each knot's
     // value is taken just below it (left limit) and at it.
-    std::vector<std::size_t> by_start(n), by_end(n);
-    for (std::size_t t = 0; t < n; ++t) by_start[t] = by_end[t] = t;
-    std::sort(by_start.begin(), by_start.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
-    std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
-    std::vector<std::size_t> active, slot(n, 0);
-    std::vector<char> state(n, 0);  // 0 not reached, 1 crossed by the level, 2 wholly below it
-    std::size_t next_start = 0, next_end = 0;
-    double whole = 0;  // size of the simplices wholly below the level
-    std::vector<std::array<Level, N>> at(n);
-    for (std::size_t t = 0; t < n; ++t)
-      for (std::size_t k = 0; k < N; ++k) at[t][k] = level_of(corners[t][k]);
-    // Moves the level up to y: simplices whose last corner is below y (or at it, inclusive) are
-    // whole, those whose first is are crossed (a simplex between two evaluation points goes
-    // straight to whole).
-    auto advance = [&](double y, bool inclusive) {
-      auto below = [&](double c) { return inclusive ? c <= y : c < y; };
-      for (; next_end < n && below(corners[by_end[next_end]][kLast]); ++next_end) {
-        const std::size_t t = by_end[next_end];
-        whole += areas[t];
-        if (state[t] == 1) {  // swap-remove
-          const std::size_t i = slot[t];
-          active[i] = active.back(), slot[active[i]] = i, active.pop_back();
-        }
-        state[t] = 2;
-      }
-      for (; next_start < n && below(corners[by_start[next_start]][0]); ++next_start) {
-        const std::size_t t = by_start[next_start];
-        if (state[t] == 0) state[t] = 1, slot[t] = active.size(), active.push_back(t);
-      }
-    };
-    auto measure = [&](double s) {
-      const Level level = level_of(s);
-      double sum = whole;
-      for (std::size_t t : active) sum += areas[t] * share_below(at[t], level);
-      return sum;
+    struct Task {
+      double y;
+      bool inclusive;
+      double* out;
     };
     values_.resize(knots_.size());
+    std::vector<Task> tasks;
+    tasks.reserve(N * knots_.size());
     for (std::size_t k = 0; k < knots_.size(); ++k) {
-      const double x = knots_[k];
-      advance(x, false);
-      values_[k][0] = measure(x);  // the left limit at x
-      advance(x, true);
-      values_[k][1] = measure(x);
-      for (std::size_t i = 1; i + 1 < N; ++i) {
-        if (k + 1 == knots_.size()) {
-          values_[k][1 + i] = values_[k][1];
-          continue;
-        }
-        const double y = level_at(x, knots_[k + 1], double(i) / double(N - 1));
-        advance(y, true);
-        values_[k][1 + i] = measure(y);
-      }
+      tasks.push_back({knots_[k], false, &values_[k][0]});
+      tasks.push_back({knots_[k], true, &values_[k][1]});
+      if (k + 1 < knots_.size())
+        for (std::size_t i = 1; i + 1 < N; ++i)
+          tasks.push_back({level_at(knots_[k], knots_[k + 1], double(i) / double(N - 1)), true, &values_[k][1 + i]});
     }
+    // Large tables are swept in contiguous runs of points on several threads, each run with
+    // its own sweep from the lowest level; small ones on the calling thread.
+    const std::size_t runs = n < 20000 ? 1 : std::min<std::size_t>(thread_count(), tasks.size());
+    parallel_for(runs, 1, [&](std::size_t r) {
+      Sweep sweep(corners, areas);
+      for (std::size_t i = r * tasks.size() / runs, end = (r + 1) * tasks.size() / runs; i < end; ++i) {
+        sweep.advance(tasks[i].y, tasks[i].inclusive);
+        *tasks[i].out = sweep.measure(tasks[i].y);
+      }
+    });
+    if (!knots_.empty())
+      for (std::size_t i = 1; i + 1 < N; ++i) values_.back()[1 + i] = values_.back()[1];
   }
 
   double total() const { return total_; }
