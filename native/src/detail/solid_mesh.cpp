@@ -17,6 +17,9 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
 
 #include <algorithm>
 #include <atomic>
@@ -26,6 +29,7 @@
 #include <utility>
 
 #include "detail/cgal_surface.hpp"
+#include "detail/parallel.hpp"
 #include "detail/stage_timer.hpp"
 #include "detail/union_find.hpp"
 
@@ -182,6 +186,10 @@ SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size) {
   Criteria criteria(params::facet_angle = 25, params::facet_size = size, params::facet_distance = size / 25,
                     params::cell_radius_edge_ratio = 3, params::cell_size = size);
   const double t_setup = timer.lap();
+#ifdef CGAL_LINKED_WITH_TBB
+  // As many threads as every other parallel loop here (COREMORPH_THREADS on a cluster worker).
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, thread_count());
+#endif
   C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, params::no_perturb(), params::no_exude());
   timer.report("  Mesh_3 set-up %.3f s, meshing %.3f s, %zu labels, %zu of them by inside tests\n", t_setup, timer.lap(),
                labels.calls(), labels.inside_tests());
