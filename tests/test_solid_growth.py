@@ -111,6 +111,22 @@ def test_bad_options_are_refused():
         coremorph.morph_meshes(a, (b[0] + 10.0, b[1]), method="harmonic")
 
 
+def test_overlap_and_parts_are_read_off_the_tetrahedral_mesh():
+    """Harmonic growth does not corefine: its own mesh says whether the solids share volume,
+    whether they are one shape, and what grows."""
+    from coremorph import primitives as P
+
+    ball = P.uv_sphere(0.5)
+    with pytest.raises(ValueError, match="same shape"):
+        coremorph.morph_meshes(ball, ball, method="harmonic")
+    with pytest.raises(ValueError, match="no common volume"):  # boxes overlap, the balls do not
+        coremorph.morph_meshes(ball, P.uv_sphere(0.5, center=(0.9, 0.9, 0)), method="harmonic")
+    info = coremorph.morph_meshes(*_pairs()["nested spheres"], method="harmonic").info
+    assert info.contained and (info.absorbed_parts, info.grown_parts) == (0, 1)
+    info = coremorph.morph_meshes(*_pairs()["offset tori"], method="harmonic").info
+    assert not info.contained and info.absorbed_parts >= 1 and info.grown_parts >= 1
+
+
 def test_a_shell_apart_from_the_rest_is_grown_too():
     """A is two balls, one far from B: that one (an island of A∖B) shrinks to a seed and is in
     every frame until it has gone; Mesh_3's random starting points alone missed it."""

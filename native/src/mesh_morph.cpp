@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <exception>
 
 #include <cmath>
@@ -26,6 +27,21 @@
 
 namespace coremorph {
 namespace {
+
+// Whether the bounding boxes of two meshes meet (closed boxes).
+bool boxes_overlap(const TriangleMesh& a, const TriangleMesh& b) {
+  auto box = [](const TriangleMesh& m) {
+    std::array<Vec3, 2> out{Vec3{INFINITY, INFINITY, INFINITY}, Vec3{-INFINITY, -INFINITY, -INFINITY}};
+    for (const Vec3& p : m.vertices)
+      for (std::size_t k = 0; k < 3; ++k) out[0][k] = std::min(out[0][k], p[k]), out[1][k] = std::max(out[1][k], p[k]);
+    return out;
+  };
+  const auto p = box(a), q = box(b);
+  for (std::size_t k = 0; k < 3; ++k)
+    if (p[1][k] < q[0][k] || q[1][k] < p[0][k]) return false;
+  return true;
+}
+
 
 using detail::CorefinedPair;
 using detail::FaceSide;
@@ -297,6 +313,18 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
   MeshMorph out;
   detail::StageTimer timer;
   auto lap = [&timer](const char* what) { timer.report("%-28s %7.3f s\n", what, timer.lap()); };
+  if (options.method == GrowthMethod::Harmonic) {
+    // The tetrahedral mesh labels A only, B only and both by itself: no corefinement.
+    const detail::PreparedPair pair = detail::prepare_pair(source, target, options.edge_length, out.repairs);
+    lap("validation");
+    if (!boxes_overlap(pair.A, pair.B)) throw InputError("source and target do not overlap");
+    const double size = options.cell_size > 0 ? options.cell_size : detail::default_cell_size(pair);
+    progress(0.0, 1.0)(0.1);
+    out.pieces = detail::harmonic_growth(pair, options.timing, size, out.info);
+    lap("harmonic growth");
+    if (options.progress) options.progress(1.0);
+    return out;
+  }
   CorefinedPair cp = detail::prepare_and_corefine(source, target, options.edge_length, out.repairs, progress(0.0, 0.8));
   lap("validation and corefinement");
 
@@ -321,11 +349,7 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
   out.info.absorbed_parts = patches(cp.side_a, cp.patch_a);
   out.info.grown_parts = patches(cp.side_b, cp.patch_b);
 
-  if (options.method == GrowthMethod::Harmonic) {
-    const double size = options.cell_size > 0 ? options.cell_size : detail::default_cell_size(cp);
-    progress(0.8, 1.0)(0.0);
-    out.pieces = detail::harmonic_growth(cp, options.timing, size, out.info);
-  } else if (options.method == GrowthMethod::Projection && chains) {
+  if (options.method == GrowthMethod::Projection && chains) {
     std::vector<Vec3> partner_a, partner_b;
     std::vector<char> moves_a, moves_b;
     projection_partners(cp, partner_a, partner_b, moves_a, moves_b);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <unordered_map>
 
+#include "coremorph/errors.hpp"
 #include "detail/logit_field.hpp"
 #include "detail/parallel.hpp"
 #include "detail/piece_tracks.hpp"
@@ -296,7 +297,7 @@ std::size_t split_flat_edges(SolidMesh& m, Topology& top) {
 
 }  // namespace
 
-double default_cell_size(const CorefinedPair& cp) {
+double default_cell_size(const PreparedPair& cp) {
   Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   for (const TriangleMesh* m : {&cp.A, &cp.B})
     for (const Vec3& p : m->vertices)
@@ -305,7 +306,7 @@ double default_cell_size(const CorefinedPair& cp) {
   return d / 40.0;
 }
 
-std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming timing, double cell_size,
+std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming timing, double cell_size,
                                        MeshMorphInfo& info) {
   StageTimer timer;
   SolidMesh m = tetrahedralise_union(cp, cell_size);
@@ -319,6 +320,25 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
   const auto& touches_core = top.touches_core;
   const std::size_t parts = part_tets.size();
   timer.report("  split flat edges %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), nv, nt);
+  {
+    double core = 0, total = 0;
+    std::vector<double> part_volume(parts, 0.0);
+    for (std::size_t t = 0; t < nt; ++t) {
+      const double v = volume(m, m.tets[t]);
+      total += v;
+      (part_of[t] < 0 ? core : part_volume[std::size_t(part_of[t])]) += v;
+    }
+    if (!(core > 1e-9 * total)) throw InputError("source and target do not overlap: they have no common volume");
+    // Slivers where the surfaces nearly coincide are parts too, but not counted as such.
+    info.absorbed_parts = info.grown_parts = 0;
+    for (std::size_t p = 0; p < parts; ++p)
+      if (part_volume[p] > 1e-6 * total)
+        (m.label[std::size_t(part_tets[p][0])] == kSourceOnly ? info.absorbed_parts : info.grown_parts) += 1;
+    if (info.absorbed_parts == 0 && info.grown_parts == 0)
+      throw InputError("source and target are the same shape (to within the tetrahedral mesh): nothing to morph");
+    info.contained = info.absorbed_parts == 0 || info.grown_parts == 0;
+    info.chain_vertices = 0;
+  }
 
   // Each part's field, solved side by side. Vertices are numbered locally per part.
   std::vector<double> logit_of(nv, 0.0);

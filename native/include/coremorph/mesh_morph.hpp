@@ -52,10 +52,10 @@ struct MeshMorphOptions {
 };
 
 struct MeshMorphInfo {
-  int chain_vertices = 0;    ///< vertices on intersection chains (in A's corefined copy)
-  int absorbed_parts = 0;    ///< surface components of A outside B
-  int grown_parts = 0;       ///< surface components of B outside A
-  bool contained = false;
+  int chain_vertices = 0;    ///< vertices on intersection chains (in A's corefined copy); 0 for Harmonic
+  int absorbed_parts = 0;    ///< surface components of A outside B (Harmonic: solid parts of A∖B)
+  int grown_parts = 0;       ///< surface components of B outside A (Harmonic: solid parts of B∖A)
+  bool contained = false;    ///< one solid inside the other: the surfaces do not cross
   int tetrahedra = 0;        ///< Harmonic: tetrahedra of the mesh of A∪B
   int seeded_parts = 0;      ///< Harmonic: parts that grow from or shrink to a seed (islands, cavities)
 };

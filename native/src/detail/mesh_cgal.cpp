@@ -265,9 +265,11 @@ TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, dou
   return to_soup(prepare(in, which, edge_length, repairs));
 }
 
-CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
-                                   std::vector<std::string>& repairs, const std::function<void(double)>& progress) {
-  // The inputs are validated side by side; a source error is reported first (item 0).
+namespace {
+
+// The inputs are validated side by side; a source error is reported first (item 0).
+std::pair<Mesh, Mesh> prepare_both(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
+                                   std::vector<std::string>& repairs) {
   Mesh a, b;
   std::vector<std::string> repairs_b;
   parallel_for(2, 1, [&](std::size_t i) {
@@ -275,6 +277,33 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
     else b = prepare(B, "target", edge_length, repairs_b);
   });
   repairs.insert(repairs.end(), repairs_b.begin(), repairs_b.end());
+  return {std::move(a), std::move(b)};
+}
+
+std::vector<int> origins(Mesh& m) {
+  const OriginMap map = origin_map(m);
+  std::vector<int> origin;
+  origin.reserve(m.number_of_faces());
+  for (auto f : m.faces()) origin.push_back(map[f]);
+  return origin;
+}
+
+}  // namespace
+
+PreparedPair prepare_pair(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
+                          std::vector<std::string>& repairs) {
+  std::pair<Mesh, Mesh> both = prepare_both(A, B, edge_length, repairs);
+  PreparedPair out;
+  Mesh &a = both.first, &b = both.second;
+  out.A = to_soup(a), out.B = to_soup(b);
+  out.origin_a = origins(a), out.origin_b = origins(b);
+  return out;
+}
+
+CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
+                                   std::vector<std::string>& repairs, const std::function<void(double)>& progress) {
+  std::pair<Mesh, Mesh> both = prepare_both(A, B, edge_length, repairs);
+  Mesh &a = both.first, &b = both.second;
   if (progress) progress(0.1);
   auto ecm_a = a.add_property_map<edge_descriptor, bool>("e:chain", false).first;
   auto ecm_b = b.add_property_map<edge_descriptor, bool>("e:chain", false).first;
@@ -301,13 +330,6 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
   out.chain_b = chains(b, ecm_b);
   out.A = to_soup(a);
   out.B = to_soup(b);
-  auto origins = [](Mesh& m) {
-    const OriginMap map = origin_map(m);
-    std::vector<int> origin;
-    origin.reserve(m.number_of_faces());
-    for (auto f : m.faces()) origin.push_back(map[f]);
-    return origin;
-  };
   out.origin_a = origins(a);
   out.origin_b = origins(b);
   timer.report("  corefine alone %.3f s, classify and copy %.3f s\n", corefine_seconds, timer.lap());

@@ -20,16 +20,24 @@ TriangleMesh prepared_mesh(const TriangleMesh& in, const std::string& which, dou
 /// Side of a corefined face relative to the other mesh.
 enum FaceSide : signed char { kInside = -1, kShared = 0, kOutside = 1 };
 
-struct CorefinedPair {
-  TriangleMesh A, B;                 ///< corefined copies: chains are edges of both
+/// Two validated (and repaired, or remeshed) meshes.
+struct PreparedPair {
+  TriangleMesh A, B;
+  std::vector<int> origin_a, origin_b;  ///< per face: the input face it lies in (-1 if remeshed)
+};
+
+/// Validates and repairs A and B as prepared_mesh does, on two threads; a source error first.
+PreparedPair prepare_pair(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
+                          std::vector<std::string>& repairs);
+
+struct CorefinedPair : PreparedPair {  // A and B corefined: chains are edges of both
   std::vector<char> chain_a, chain_b;  ///< per vertex: lies on an intersection edge
   std::vector<FaceSide> side_a, side_b;  ///< per face: inside / outside the other mesh
   std::vector<int> patch_a, patch_b;     ///< per face: surface patch between chains
-  std::vector<int> origin_a, origin_b;   ///< per face: the input face it lies in (-1 if remeshed)
 };
 
-/// Validates and repairs A and B (as prepared_mesh does, on two threads), corefines them and
-/// classifies every face. progress gets [0,1].
+/// Validates and repairs A and B (as prepare_pair does), corefines them and classifies every
+/// face. progress gets [0,1].
 CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B, double edge_length,
                                    std::vector<std::string>& repairs, const std::function<void(double)>& progress);
 

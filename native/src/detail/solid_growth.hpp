@@ -30,10 +30,12 @@ namespace coremorph::detail {
 constexpr double kEndSpan = 1e-6;
 
 /// The tetrahedral mesh's size for harmonic growth by default: a fortieth of the diagonal of A∪B.
-double default_cell_size(const CorefinedPair& cp);
+double default_cell_size(const PreparedPair& cp);
 
-/// The three pieces of harmonic growth; info gets the tetrahedra and parts.
-std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming timing, double cell_size,
+/// The three pieces of harmonic growth; info gets the tetrahedra, parts and containment.
+/// Throws InputError if A and B have no common volume, or no volume apart (the same shape, to
+/// within the mesh).
+std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming timing, double cell_size,
                                        MeshMorphInfo& info);
 
 }  // namespace coremorph::detail

@@ -164,7 +164,7 @@ void seed_shells(const TriangleMesh& m, const Label& label, double reach, std::s
 
 }  // namespace
 
-SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size) {
+SolidMesh tetrahedralise_union(const PreparedPair& cp, double size) {
   StageTimer timer;
   const Surface a = surface_mesh_of(cp.A), b = surface_mesh_of(cp.B);
   Tree tree_a(faces(a).first, faces(a).second, a), tree_b(faces(b).first, faces(b).second, b);

@@ -17,9 +17,9 @@ struct SolidMesh {
   std::vector<SolidLabel> label;         ///< per tetrahedron
 };
 
-/// Tetrahedralises A∪B of a corefined pair, labelled by solid: facets and tetrahedra no larger
+/// Tetrahedralises A∪B of a pair, labelled by solid: facets and tetrahedra no larger
 /// than `size`, facets within size/25 of the surfaces. Throws std::runtime_error if CGAL gives
 /// no tetrahedra.
-SolidMesh tetrahedralise_union(const CorefinedPair& cp, double size);
+SolidMesh tetrahedralise_union(const PreparedPair& cp, double size);
 
 }  // namespace coremorph::detail
