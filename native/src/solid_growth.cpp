@@ -30,6 +30,7 @@ class SolidTracks : public PieceMotion {
   struct Path {
     std::array<int, 4> v;
     int n, part;
+    std::array<double, 3> floor{};  ///< per edge of the chain: the least fraction along it while shown
   };
   using Clock = detail::PartClock<detail::SublevelVolume>;
 
@@ -52,21 +53,19 @@ class SolidTracks : public PieceMotion {
   }
 
  private:
-  // The point at level s on edge a → b (u(a) ≤ u(b)); equal values: at a until s reaches them,
-  // then at b.
-  Vec3 on_edge(int a, int b, const detail::Level& s) const {
+  // The point at level s on edge a → b (u(a) ≤ u(b)), at least `floor` of the way; equal
+  // values: at a until s reaches them, then at b.
+  Vec3 on_edge(int a, int b, const detail::Level& s, double floor) const {
     const detail::Level &la = level[std::size_t(a)], &lb = level[std::size_t(b)];
-    if (s.l <= la.l && la.l < lb.l) return points[std::size_t(a)];
     if (s.l >= lb.l) return points[std::size_t(b)];
-    if (!(lb.l > la.l)) return points[std::size_t(a)];
-    const double f = detail::level_fraction(la, lb, s);
+    const double f = std::max(floor, s.l <= la.l || !(lb.l > la.l) ? 0.0 : detail::level_fraction(la, lb, s));
     const Vec3 &p = points[std::size_t(a)], &q = points[std::size_t(b)];
     return {p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1]), p[2] + f * (q[2] - p[2])};
   }
   Vec3 along(const Path& path, const detail::Level& s) const {
     for (int i = 0; i + 1 < path.n; ++i)
       if (s.l < level[std::size_t(path.v[std::size_t(i + 1)])].l || i + 2 == path.n)
-        return on_edge(path.v[std::size_t(i)], path.v[std::size_t(i + 1)], s);
+        return on_edge(path.v[std::size_t(i)], path.v[std::size_t(i + 1)], s, path.floor[std::size_t(i)]);
     return points[std::size_t(path.v[0])];
   }
 };
@@ -295,6 +294,60 @@ std::size_t split_flat_edges(SolidMesh& m, Topology& top) {
   return m.tets.size();
 }
 
+// The mesh's facets between a part and the core are chords of the other input's surface (∂A
+// for B's parts, ∂B for A's). Where that surface bulges into the part, the core reaches past
+// the facets by up to the facet distance, and the part's first (grown) or last (absorbed) frame
+// would leave that sliver of core uncovered. Per core vertex and kind of part: how far, and the
+// direction into the part (faces averaged).
+struct CoreSag {
+  std::vector<double> depth[2];  // [0]: into A's parts, [1]: into B's
+  std::vector<Eigen::Vector3d> normal[2];
+};
+
+CoreSag core_sag(const SolidMesh& m, const Topology& top, const PreparedPair& cp) {
+  struct Face {
+    std::array<int, 3> v;
+    Eigen::Vector3d inward;
+  };
+  CoreSag out;
+  std::vector<Face> faces[2];
+  for (int k = 0; k < 2; ++k) out.depth[k].assign(m.points.size(), 0.0), out.normal[k].assign(m.points.size(), Eigen::Vector3d::Zero());
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    if (top.part_of[t] < 0) continue;
+    for (int i = 0; i < 4; ++i) {
+      const int o = top.across[t][std::size_t(i)];
+      if (o < 0 || top.part_of[std::size_t(o)] >= 0) continue;
+      const std::array<int, 3> f = outward_face(m.tets[t], i);
+      const Eigen::Vector3d a(m.points[std::size_t(f[0])].data()), b(m.points[std::size_t(f[1])].data()),
+          c(m.points[std::size_t(f[2])].data());
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      if (n.norm() > 0) faces[m.label[t] == kSourceOnly ? 0 : 1].push_back({f, -n.normalized()});
+    }
+  }
+  for (int k = 0; k < 2; ++k) {
+    if (faces[k].empty()) continue;
+    std::vector<Vec3> centres;
+    for (const Face& f : faces[k]) {
+      Vec3 c{0, 0, 0};
+      for (int v : f.v)
+        for (int j = 0; j < 3; ++j) c[std::size_t(j)] += m.points[std::size_t(v)][std::size_t(j)] / 3;
+      centres.push_back(c);
+    }
+    const std::vector<Vec3> near = closest_points(k == 0 ? cp.B : cp.A, centres);
+    for (std::size_t j = 0; j < faces[k].size(); ++j) {
+      const Face& f = faces[k][j];
+      const double sag = (Eigen::Vector3d(near[j].data()) - Eigen::Vector3d(centres[j].data())).dot(f.inward);
+      for (int v : f.v) {
+        out.normal[k][std::size_t(v)] += f.inward;
+        out.depth[k][std::size_t(v)] = std::max(out.depth[k][std::size_t(v)], sag);
+      }
+    }
+    for (auto& n : out.normal[k])
+      if (n.norm() > 0) n.normalize();
+  }
+  return out;
+}
+
 }  // namespace
 
 double default_cell_size(const PreparedPair& cp) {
@@ -397,6 +450,9 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
     for (std::size_t i = 0; i < part_vertices[p].size(); ++i) logit_of[std::size_t(part_vertices[p][i])] = part_logits[p][i];
   timer.report("  fields %.3f s: %zu parts\n", timer.lap(), parts);
 
+  const CoreSag sag = core_sag(m, top, cp);
+  timer.report("  core sag %.3f s\n", timer.lap());
+
   auto tracks = std::make_shared<SolidTracks>();
   tracks->points = m.points;
   tracks->t0 = kEndSpan, tracks->t1 = 1 - kEndSpan;
@@ -424,6 +480,17 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
     return out_index[std::size_t(v)];
   };
   std::unordered_map<std::uint64_t, int> edge_path;  // (a, b) ascending → its path, per part
+  // An edge from the core into a part is shown at least far enough along to cover the core's
+  // sag, but no more than twice the sag along it where it runs nearly along the core. A function
+  // of the edge alone, so that every path on it agrees.
+  auto floor_of = [&](int a, int b, int part) {
+    const int kind = m.label[std::size_t(part_tets[std::size_t(part)][0])] == kSourceOnly ? 0 : 1;
+    const double depth = sag.depth[kind][std::size_t(a)];
+    if (!(depth > 0) || touches_core[std::size_t(b)]) return 0.0;
+    const Eigen::Vector3d e = Eigen::Vector3d(m.points[std::size_t(b)].data()) - Eigen::Vector3d(m.points[std::size_t(a)].data());
+    const double rise = e.dot(sag.normal[kind][std::size_t(a)]);
+    return rise > 0 ? std::min(1.0, depth / std::max(rise, 0.5 * e.norm())) : 0.0;
+  };
   auto path = [&](std::initializer_list<int> chain, int part) {
     const std::vector<int> c(chain);
     if (c.size() == 2) {
@@ -433,6 +500,7 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
       edge_path[key] = int(tracks->paths.size());
     }
     SolidTracks::Path q{{c[0], c[1], c.size() > 2 ? c[2] : c[1], c.size() > 3 ? c[3] : c[2 % c.size()]}, int(c.size()), part};
+    for (std::size_t i = 0; i + 1 < c.size(); ++i) q.floor[i] = floor_of(c[i], c[i + 1], part);
     tracks->paths.push_back(q);
     return -int(tracks->paths.size());
   };
