@@ -304,7 +304,7 @@ struct CoreSag {
   std::vector<Eigen::Vector3d> normal[2];
 };
 
-CoreSag core_sag(const SolidMesh& m, const Topology& top, const PreparedPair& cp) {
+CoreSag core_sag(const SolidMesh& m, const Topology& top) {
   struct Face {
     std::array<int, 3> v;
     Eigen::Vector3d inward;
@@ -333,7 +333,7 @@ CoreSag core_sag(const SolidMesh& m, const Topology& top, const PreparedPair& cp
         for (int j = 0; j < 3; ++j) c[std::size_t(j)] += m.points[std::size_t(v)][std::size_t(j)] / 3;
       centres.push_back(c);
     }
-    const std::vector<Vec3> near = closest_points(k == 0 ? cp.B : cp.A, centres);
+    const std::vector<Vec3> near = m.surfaces->closest(k == 0 ? 1 : 0, centres);
     for (std::size_t j = 0; j < faces[k].size(); ++j) {
       const Face& f = faces[k][j];
       const double sag = (Eigen::Vector3d(near[j].data()) - Eigen::Vector3d(centres[j].data())).dot(f.inward);
@@ -450,7 +450,7 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
     for (std::size_t i = 0; i < part_vertices[p].size(); ++i) logit_of[std::size_t(part_vertices[p][i])] = part_logits[p][i];
   timer.report("  fields %.3f s: %zu parts\n", timer.lap(), parts);
 
-  const CoreSag sag = core_sag(m, top, cp);
+  const CoreSag sag = core_sag(m, top);
   timer.report("  core sag %.3f s\n", timer.lap());
 
   auto tracks = std::make_shared<SolidTracks>();

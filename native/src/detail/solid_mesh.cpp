@@ -162,13 +162,33 @@ void seed_shells(const TriangleMesh& m, const Label& label, double reach, std::s
   }
 }
 
+// Built in place and never moved: the trees refer to the surfaces.
+struct Surfaces final : SolidSurfaces {
+  explicit Surfaces(const PreparedPair& cp)
+      : a(surface_mesh_of(cp.A)), b(surface_mesh_of(cp.B)), tree_a(faces(a).first, faces(a).second, a),
+        tree_b(faces(b).first, faces(b).second, b) {
+    tree_a.build(), tree_b.build();
+    tree_a.accelerate_distance_queries(), tree_b.accelerate_distance_queries();
+  }
+  std::vector<Vec3> closest(int which, const std::vector<Vec3>& queries) const override {
+    const Tree& tree = which == 0 ? tree_a : tree_b;
+    std::vector<Vec3> out(queries.size());
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      const Point q = tree.closest_point(Point(queries[i][0], queries[i][1], queries[i][2]));
+      out[i] = {q.x(), q.y(), q.z()};
+    }
+    return out;
+  }
+  Surface a, b;
+  Tree tree_a, tree_b;
+};
+
 }  // namespace
 
 SolidMesh tetrahedralise_union(const PreparedPair& cp, double size) {
   StageTimer timer;
-  const Surface a = surface_mesh_of(cp.A), b = surface_mesh_of(cp.B);
-  Tree tree_a(faces(a).first, faces(a).second, a), tree_b(faces(b).first, faces(b).second, b);
-  tree_a.build(), tree_b.build();
+  auto surfaces = std::make_shared<const Surfaces>(cp);
+  const Tree &tree_a = surfaces->tree_a, &tree_b = surfaces->tree_b;
   CGAL::Bbox_3 box;
   for (const TriangleMesh* m : {&cp.A, &cp.B})
     for (const Vec3& p : m->vertices) box += CGAL::Bbox_3(p[0], p[1], p[2], p[0], p[1], p[2]);
@@ -213,6 +233,7 @@ SolidMesh tetrahedralise_union(const PreparedPair& cp, double size) {
     out.label.push_back(SolidLabel(label));
   }
   if (out.tets.empty()) throw std::runtime_error("harmonic growing: CGAL Mesh_3 gave no tetrahedra for A∪B");
+  out.surfaces = std::move(surfaces);
   return out;
 }
 
