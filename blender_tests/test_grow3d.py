@@ -100,13 +100,13 @@ def test_bad_meshes_are_reported_and_leave_the_file_unchanged(case, message):
     assert file_digest() == before
 
 
-def test_auto_grows_meshes_by_perimeter():
+def test_auto_grows_meshes_by_harmonic():
     a = mesh_object("A", primitives.uv_sphere(1.0, rings=12, segments=24))
     b = mesh_object("B", primitives.uv_sphere(1.0, center=(0.8, 0, 0), rings=12, segments=24))
     select(a, b)
     assert bpy.ops.coremorph.grow() == {"FINISHED"}  # method "auto", the panel's default
     pieces = [o for o in bpy.context.selected_objects if "coremorph_method" in o]
-    assert pieces and all(o["coremorph_method"] == "perimeter" for o in pieces)
+    assert pieces and all(o["coremorph_method"] == "harmonic" for o in pieces)
 
 
 def test_midpoint_is_refused_for_meshes():
@@ -155,8 +155,8 @@ def test_voxel_repair_makes_a_self_intersecting_scan_usable_and_leaves_the_input
         bpy.ops.coremorph.grow()
     assert bpy.ops.coremorph.grow(repair_voxel_size=0.1) == {"FINISHED"}
     pieces = [o for o in bpy.data.objects if o.name.startswith("Twin→Ball") and o.type == "MESH"]
-    assert len(pieces) == 2
-    assert len(bpy.data.meshes) == meshes_before + 2  # the two pieces; the repair copies are gone
+    assert len(pieces) == 3  # harmonic growth, the default: A, B and the growth between
+    assert len(bpy.data.meshes) == meshes_before + 3  # the pieces; the repair copies are gone
     for o in (src, tgt):
         assert np.array_equal(np.array([v.co[:] for v in o.data.vertices]), before[o.name])
     # The repaired source is the union of the two boxes: at frame 1 the morph spans it.

@@ -1,6 +1,6 @@
 """The 3D part of the demo, run by scripts/demo.sh in background Blender.
 
-A sphere grows a curved horn: Perimeter growing in the top row, Projection growing below.
+A sphere grows a curved horn: Harmonic growing (the default) in the top row, Perimeter below.
 The data is built in. Saves OUT/demo_3d.blend and renders the contact sheet OUT/demo_3d.png.
 """
 
@@ -23,8 +23,8 @@ mesh_object, principled = render_sheet.mesh_object, render_sheet.principled
 def build_scene():
     scene = render_sheet.fresh_scene(1, 48)
     pairs = [
-        ("perimeter", primitives.uv_sphere(rings=32, segments=64), primitives.sphere_with_horn(rings=32, segments=64), (0, 0, 0)),
-        ("projection", primitives.uv_sphere(rings=32, segments=64), primitives.sphere_with_horn(rings=32, segments=64), (0, 0, -3.6)),
+        ("harmonic", primitives.uv_sphere(rings=32, segments=64), primitives.sphere_with_horn(rings=32, segments=64), (0, 0, 0)),
+        ("perimeter", primitives.uv_sphere(rings=32, segments=64), primitives.sphere_with_horn(rings=32, segments=64), (0, 0, -3.6)),
     ]
     mat = principled("Horn", (0.75, 0.42, 0.2))
     for method, a, b, loc in pairs:

@@ -154,7 +154,8 @@ def test_grow3d_writes_obj_frames_and_a_manifest(tmp_path):
     assert "grow3d: 100%" in r.stderr
     assert sorted(p.name for p in out.iterdir()) == [f"frame_{k:04d}.obj" for k in range(4)] + ["morph.json"]
     doc = json.loads((out / "morph.json").read_text())
-    assert [p["visible"] for p in doc["pieces"]] == [[0.0, 0.5], [0.5, 1.0]]
+    # harmonic growth, the default: A, B, and the growth between
+    assert [p["visible"] for p in doc["pieces"]] == [[0.0, 1e-6], [1.0 - 1e-6, 1.0], [1e-6, 1.0 - 1e-6]]
     first = np.array([list(map(float, l.split()[1:])) for l in (out / "frame_0000.obj").read_text().splitlines() if l.startswith("v ")])
     assert len(first) >= len(a[0])
 

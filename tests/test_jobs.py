@@ -15,21 +15,25 @@ def big_pair():
     return a, b
 
 
-def test_a_job_runs_to_completion_with_progress():
+@pytest.mark.parametrize("method, pieces", [("harmonic", 3), ("perimeter", 2)])
+def test_a_job_runs_to_completion_with_progress(method, pieces):
     a, b = big_pair()
-    job = coremorph.NativeJob(coremorph.morph_meshes, a, b)
+    job = coremorph.NativeJob(coremorph.morph_meshes, a, b, method=method)
     job.start()
     morph = job.wait(120)
-    assert len(morph.pieces) == 2 and job.fraction == 1.0
+    assert len(morph.pieces) == pieces and job.fraction == 1.0
 
 
-def test_cancel_stops_the_native_work_early_and_raises_cancelled():
+@pytest.mark.parametrize("method", ["harmonic", "perimeter"])
+def test_cancel_stops_the_native_work_early_and_raises_cancelled(method):
+    """Harmonic growth reports after each stage (Mesh_3 reports nothing), perimeter growth
+    during corefinement: either stops at its next report."""
     a, b = big_pair()
     t0 = time.perf_counter()
-    coremorph.morph_meshes(a, b)
+    coremorph.morph_meshes(a, b, method=method)
     full = time.perf_counter() - t0
 
-    job = coremorph.NativeJob(coremorph.morph_meshes, a, b).start()
+    job = coremorph.NativeJob(coremorph.morph_meshes, a, b, method=method).start()
     while job.fraction < 0.15 and not job.done():
         time.sleep(0.002)
     t1 = time.perf_counter()

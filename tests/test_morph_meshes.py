@@ -62,7 +62,7 @@ def test_in_between_figures_are_reported(pairs):
 
 def test_pieces_swap_halfway_and_meet_at_the_chains():
     a, b = built_pairs()["sphere→sphere with horn"]
-    morph = coremorph.morph_meshes(a, b)
+    morph = coremorph.morph_meshes(a, b, method="perimeter")
     assert [p.visible for p in morph.pieces] == [(0.0, 0.5), (0.5, 1.0)]
     assert [len(morph.visible_pieces(t)) for t in (0.0, 0.3, 0.5, 0.7, 1.0)] == [1, 1, 2, 1, 1]
     # at t=½ both pieces are collapsed: every moved vertex sits on a chain vertex of both
@@ -76,7 +76,7 @@ def test_pieces_swap_halfway_and_meet_at_the_chains():
 
 def test_topological_distance_is_signed_by_side():
     a, b = built_pairs()["cylinder through cone (two chains)"]
-    morph = coremorph.morph_meshes(a, b)
+    morph = coremorph.morph_meshes(a, b, method="perimeter")
     d0 = morph.pieces[0].topological_distance
     assert d0.shape == (morph.pieces[0].vertex_count,)
     # the cylinder (radius 0.4) leaves the cone through its base (z=-1) and its side (z=0.2):
@@ -216,7 +216,7 @@ def test_extreme_coordinate_scales(scale):
 def test_every_piece_face_lies_in_the_input_face_it_names():
     a = primitives.uv_sphere(rings=10, segments=20)
     b = primitives.uv_sphere(center=(0.9, 0, 0.1), rings=10, segments=20)
-    morph = coremorph.morph_meshes(a, b)
+    morph = coremorph.morph_meshes(a, b, method="perimeter")
     for piece, (v, f), t in zip(morph.pieces, (a, b), (0.0, 1.0)):
         src = piece.source_faces
         assert src.shape == (len(piece.faces),) and src.min() >= 0 and src.max() < len(f)
@@ -227,5 +227,5 @@ def test_every_piece_face_lies_in_the_input_face_it_names():
         normal /= np.linalg.norm(normal, axis=1)[:, None]
         for k in range(3):
             assert np.abs(((rest[piece.faces[:, k]] - tri[:, 0]) * normal).sum(1)).max() < 1e-9
-    remeshed = coremorph.morph_meshes(a, b, edge_length=0.2)
+    remeshed = coremorph.morph_meshes(a, b, edge_length=0.2, method="perimeter")
     assert all((p.source_faces == -1).all() for p in remeshed.pieces)

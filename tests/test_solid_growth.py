@@ -113,8 +113,8 @@ def test_bad_options_are_refused():
 
 
 def test_overlap_and_parts_are_read_off_the_tetrahedral_mesh():
-    """Harmonic growth does not corefine: its own mesh says whether the solids share volume,
-    whether they are one shape, and what grows."""
+    """Harmonic growth does not corefine: its own mesh says whether the solids share volume and
+    what grows; the very same mesh twice is refused."""
     from coremorph import primitives as P
 
     ball = P.uv_sphere(0.5)

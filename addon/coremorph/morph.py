@@ -214,11 +214,12 @@ def morph_meshes(
 ) -> MeshMorph:
     """Growth morph from closed triangle mesh `source` to `target`, each a (V,3), (F,3) pair.
 
-    method: "perimeter" (the default: two pieces that swap at t=½) | "projection" (two pieces,
-        straight paths) | "harmonic" (A∪B is tetrahedralised and each part of A∖B and B∖A
+    method: "harmonic" (the default: A∪B is tetrahedralised and each part of A∖B and B∖A
         shrinks or grows by the level sets of a harmonic field, so every frame is a closed
-        surface between the core and A∪B; three pieces: A at t = 0, the growth, B at t = 1).
-        Perimeter and Projection frames are not closed surfaces in between (see README).
+        surface between the core and A∪B; three pieces: A at t = 0, the growth, B at t = 1) |
+        "perimeter" (two pieces that swap at t=½; a fraction of harmonic's time) |
+        "projection" (two pieces, straight paths). Perimeter and Projection frames are not
+        closed surfaces in between (see README).
     edge_length: optional isotropic remeshing of both inputs first.
     timing (harmonic): "area" — each part shows the share t of its volume (even growth);
         "level" — the front is the level u = t.

@@ -320,7 +320,7 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
     if (!boxes_overlap(pair.A, pair.B)) throw InputError("source and target do not overlap");
     const double size = options.cell_size > 0 ? options.cell_size : detail::default_cell_size(pair);
     progress(0.0, 1.0)(0.1);
-    out.pieces = detail::harmonic_growth(pair, options.timing, size, out.info);
+    out.pieces = detail::harmonic_growth(pair, options.timing, size, out.info, progress(0.1, 1.0));
     lap("harmonic growth");
     if (options.progress) options.progress(1.0);
     return out;

@@ -360,9 +360,13 @@ double default_cell_size(const PreparedPair& cp) {
 }
 
 std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming timing, double cell_size,
-                                       MeshMorphInfo& info) {
+                                       MeshMorphInfo& info, const std::function<void(double)>& progress) {
   StageTimer timer;
+  auto done = [&](double f) {
+    if (progress) progress(f);
+  };
   SolidMesh m = tetrahedralise_union(cp, cell_size);
+  done(0.6);
   timer.report("  Mesh_3 %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), m.points.size(), m.tets.size());
 
   Topology top = topology(m);
@@ -373,6 +377,7 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
   const auto& touches_core = top.touches_core;
   const std::size_t parts = part_tets.size();
   timer.report("  split flat edges %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), nv, nt);
+  done(0.7);
   {
     double core = 0, total = 0;
     std::vector<double> part_volume(parts, 0.0);
@@ -387,8 +392,10 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
     for (std::size_t p = 0; p < parts; ++p)
       if (part_volume[p] > 1e-6 * total)
         (m.label[std::size_t(part_tets[p][0])] == kSourceOnly ? info.absorbed_parts : info.grown_parts) += 1;
-    if (info.absorbed_parts == 0 && info.grown_parts == 0)
-      throw InputError("source and target are the same shape (to within the tetrahedral mesh): nothing to morph");
+    // Nearly the same shapes are morphed (their ends are exact, the growth between is the core);
+    // the very same mesh twice is refused, as the other methods refuse it.
+    if (parts == 0 && cp.A.vertices == cp.B.vertices && cp.A.faces == cp.B.faces)
+      throw InputError("source and target are the same shape: nothing to morph");
     info.contained = info.absorbed_parts == 0 || info.grown_parts == 0;
     info.chain_vertices = 0;
   }
@@ -449,6 +456,7 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
   for (std::size_t p = 0; p < parts; ++p)
     for (std::size_t i = 0; i < part_vertices[p].size(); ++i) logit_of[std::size_t(part_vertices[p][i])] = part_logits[p][i];
   timer.report("  fields %.3f s: %zu parts\n", timer.lap(), parts);
+  done(0.75);
 
   const CoreSag sag = core_sag(m, top);
   timer.report("  core sag %.3f s\n", timer.lap());
@@ -471,6 +479,7 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
     tracks->clocks.push_back({absorbed, timing, SublevelVolume(corners, volumes, kVolumeKnots)});
   }
   timer.report("  volume tables %.3f s\n", timer.lap());
+  done(0.9);
 
   // Faces: mesh vertices are output on first use; paths are numbered after them at the end.
   std::vector<int> out_index(nv, -1);

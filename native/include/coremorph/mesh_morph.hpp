@@ -42,7 +42,7 @@ inline constexpr GrowthMethod kMeshGrowthMethods[] = {GrowthMethod::Perimeter, G
                                                       GrowthMethod::Harmonic};
 
 struct MeshMorphOptions {
-  GrowthMethod method = GrowthMethod::Perimeter;  ///< one of kMeshGrowthMethods
+  GrowthMethod method = GrowthMethod::Harmonic;  ///< one of kMeshGrowthMethods
   double edge_length = 0.0;  ///< > 0: isotropic remeshing of both inputs to this edge length
   /// Harmonic: how each part's shown volume follows t (Area: evenly by volume; Level: u = t).
   HarmonicTiming timing = HarmonicTiming::Area;

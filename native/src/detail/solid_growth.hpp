@@ -1,7 +1,7 @@
 #pragma once
 // Harmonic growth in 3D: the 2D region construction (region_morph.hpp) one dimension up.
 //
-// A∪B is tetrahedralised once with both surfaces as conforming boundaries (solid_mesh.hpp).
+// A∪B is tetrahedralised once, its facets following both surfaces (solid_mesh.hpp).
 // Tetrahedra are core, absorbed (A only) or grown (B only); the parts are the face-connected
 // components of the last two kinds. Each part has a harmonic field u (stiffness weights held
 // above a small floor, so the discrete maximum principle holds): u = 0 where it touches the
@@ -18,7 +18,10 @@
 //
 // The tetrahedral mesh approximates the input surfaces (within 1/25 of its size), so the
 // exact inputs are shown at the ends: piece 0 is A for t ≤ kEndSpan, piece 1 is B from
-// 1 − kEndSpan, piece 2 the growth between.
+// 1 − kEndSpan, piece 2 the growth between. Each edge from the core into a part is shown at
+// least as far as the core reaches past the mesh's facet there, so that the growth's end frames
+// enclose the core too.
+#include <functional>
 #include <vector>
 
 #include "coremorph/mesh_morph.hpp"
@@ -32,10 +35,11 @@ constexpr double kEndSpan = 1e-6;
 /// The tetrahedral mesh's size for harmonic growth by default: a fortieth of the diagonal of A∪B.
 double default_cell_size(const PreparedPair& cp);
 
-/// The three pieces of harmonic growth; info gets the tetrahedra, parts and containment.
+/// The three pieces of harmonic growth; info gets the tetrahedra, parts and containment;
+/// progress gets [0,1] after each stage (none during Mesh_3, which reports nothing).
 /// Throws InputError if A and B have no common volume, or no volume apart (the same shape, to
 /// within the mesh).
 std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming timing, double cell_size,
-                                       MeshMorphInfo& info);
+                                       MeshMorphInfo& info, const std::function<void(double)>& progress = {});
 
 }  // namespace coremorph::detail
