@@ -20,6 +20,7 @@
 import argparse
 import os
 import platform
+import re
 import sys
 import time
 
@@ -160,11 +161,14 @@ def bench_grow3d(repeat):
         t = best_of(lambda: coremorph.morph_meshes(a, b, method=method), repeat)
         target = "4x" if method == "harmonic" else "1.5x"
         print(f"morph_meshes {method:<10}: {t * 1e3:.0f} ms = {t / baseline:.2f}x the Booleans (target <= {target})")
-    found = run_blender_bench("bench_bake_blender.py", r"BAKE vertices=(\d+) keys_per_piece=(\[[^]]*\]) seconds=([\d.]+)")
+    pattern = r"BAKE method=(\w+) vertices=(\d+) keys_per_piece=(\[[^]]*\]) seconds=([\d.]+)"
+    found = run_blender_bench("bench_bake_blender.py", pattern)
     if not found:
         return
-    v, keys, secs = found.groups()
-    print(f"Blender write: {v} vertices, shape keys per piece {keys}: {float(secs) * 1e3:.0f} ms (target < 1000 ms)")
+    for line in re.finditer(pattern, found.string):
+        method, v, keys, secs = line.groups()
+        target = " (target < 1000 ms)" if method == "perimeter" else ""
+        print(f"Blender write, {method}: {v} vertices, shape keys per piece {keys}: {float(secs) * 1e3:.0f} ms{target}")
 
 
 def bench_composite(repeat):
@@ -249,16 +253,17 @@ a = uv_sphere(1.0, rings=rings, segments=segments)
 b = uv_sphere(1.0, center=(0.8, 0.1, 0.05), rings=rings, segments=segments)
 calls = []
 t = time.perf_counter()
-m = coremorph.morph_meshes(a, b, progress=calls.append)
+m = coremorph.morph_meshes(a, b, method={method!r}, progress=calls.append)
 dt = time.perf_counter() - t
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-print(f"{{len(a[1]) + len(b[1]):>10}} {{dt:>8.1f}} {{len(calls):>9}} {{peak:>12.0f}}")
+print(f"{{{method!r}:>10}} {{len(a[1]) + len(b[1]):>10}} {{dt:>8.1f}} {{len(calls):>9}} {{peak:>12.0f}}")
 """
-    print("large3d: two overlapping UV spheres, Perimeter growing, one run each")
-    print(f"{'triangles':>10} {'time s':>8} {'progress':>9} {'peak RSS MB':>12}")
-    for rings, segments in ((500, 1000), (790, 1580)):
-        subprocess.run([sys.executable, "-c", code.format(addon=os.path.join(ROOT, "addon"), rings=rings,
-                                                          segments=segments)], check=True)
+    print("large3d: two overlapping UV spheres, one run each")
+    print(f"{'method':>10} {'triangles':>10} {'time s':>8} {'progress':>9} {'peak RSS MB':>12}")
+    for method, sizes in (("perimeter", ((500, 1000), (790, 1580))), ("harmonic", ((500, 1000),))):
+        for rings, segments in sizes:
+            subprocess.run([sys.executable, "-c", code.format(addon=os.path.join(ROOT, "addon"), rings=rings,
+                                                              segments=segments, method=method)], check=True)
 
 
 def _peak_rss_mb():
