@@ -42,7 +42,6 @@ bool boxes_overlap(const TriangleMesh& a, const TriangleMesh& b) {
   return true;
 }
 
-
 using detail::CorefinedPair;
 using detail::FaceSide;
 
