@@ -60,6 +60,10 @@ target_compile_options(coremorph_core PRIVATE -Wall -Wextra)
 # CGAL's interval filters (Mesh_3's above all) need the rounding mode honoured, and template
 # code that several translation units share is linked once: so every one gets the flag.
 target_compile_options(coremorph_core PRIVATE -frounding-math)
+# CGAL's parallel Mesh_3 copies refinement zones whose locate type is not set yet
+# (Triangulation_mesher_level_traits_3.h): UBSan's enum check would stop every 3D harmonic run
+# in the sanitizer build. The check stays on for every other unit.
+set_source_files_properties(native/src/detail/solid_mesh.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=enum")
 
 if(COREMORPH_PYTHON)
   set(PYBIND11_FINDPYTHON ON)

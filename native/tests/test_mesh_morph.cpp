@@ -27,9 +27,10 @@ bool inside_box(const Vec3& p, const TriangleMesh& b, double tol) {
   return true;
 }
 
-void expect_error(const TriangleMesh& a, const TriangleMesh& b, const std::string& needle) {
+void expect_error(const TriangleMesh& a, const TriangleMesh& b, const std::string& needle,
+                  GrowthMethod method = MeshMorphOptions{}.method) {
   try {
-    morph_meshes(a, b);
+    morph_meshes(a, b, {method, 0.0, {}});
     ADD_FAILURE() << "no error; expected: " << needle;
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
@@ -40,7 +41,7 @@ void expect_error(const TriangleMesh& a, const TriangleMesh& b, const std::strin
 
 TEST(MeshMorph, PerimeterEndsAreExactAndPiecesSwapHalfway) {
   TriangleMesh a = box(0, 0, 0, 2, 2, 2), b = box(1, 0.5, 0.5, 3, 1.5, 1.5);
-  MeshMorph m = morph_meshes(a, b);
+  MeshMorph m = morph_meshes(a, b, {GrowthMethod::Perimeter, 0.0, {}});
   ASSERT_EQ(m.pieces.size(), 2u);
   EXPECT_EQ(m.pieces[0].visible_from(), 0.0);
   EXPECT_EQ(m.pieces[0].visible_to(), 0.5);
@@ -94,7 +95,8 @@ TEST(MeshMorph, BadInputIsRefusedWithCounts) {
   open.faces.pop_back();
   expect_error(open, a, "not closed: 3 boundary edges");
   expect_error(a, box(5, 5, 5, 6, 6, 6), "do not overlap");
-  expect_error(a, box(2, 0, 0, 3, 2, 2), "zero volume");  // touching face to face
+  expect_error(a, box(2, 0, 0, 3, 2, 2), "no common volume");  // touching face to face
+  expect_error(a, box(2, 0, 0, 3, 2, 2), "zero volume", GrowthMethod::Perimeter);
   expect_error(a, a, "same shape");
   expect_error(TriangleMesh{}, a, "source mesh is empty");
   TriangleMesh nan = a;
