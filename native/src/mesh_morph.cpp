@@ -5,7 +5,6 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <array>
 #include <exception>
 
 #include <cmath>
@@ -15,6 +14,7 @@
 #include <unordered_map>
 
 #include "coremorph/errors.hpp"
+#include "detail/mesh_box.hpp"
 #include "detail/mesh_cgal.hpp"
 #include "detail/piece_tracks.hpp"
 #include "detail/point_hash.hpp"
@@ -27,20 +27,6 @@
 
 namespace coremorph {
 namespace {
-
-// Whether the bounding boxes of two meshes meet (closed boxes).
-bool boxes_overlap(const TriangleMesh& a, const TriangleMesh& b) {
-  auto box = [](const TriangleMesh& m) {
-    std::array<Vec3, 2> out{Vec3{INFINITY, INFINITY, INFINITY}, Vec3{-INFINITY, -INFINITY, -INFINITY}};
-    for (const Vec3& p : m.vertices)
-      for (std::size_t k = 0; k < 3; ++k) out[0][k] = std::min(out[0][k], p[k]), out[1][k] = std::max(out[1][k], p[k]);
-    return out;
-  };
-  const auto p = box(a), q = box(b);
-  for (std::size_t k = 0; k < 3; ++k)
-    if (p[1][k] < q[0][k] || q[1][k] < p[0][k]) return false;
-  return true;
-}
 
 using detail::CorefinedPair;
 using detail::FaceSide;
@@ -316,7 +302,8 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
     // The tetrahedral mesh labels A only, B only and both by itself: no corefinement.
     const detail::PreparedPair pair = detail::prepare_pair(source, target, options.edge_length, out.repairs);
     lap("validation");
-    if (!boxes_overlap(pair.A, pair.B)) throw InputError("source and target do not overlap");
+    if (!detail::bounding_box({&pair.A}).meets(detail::bounding_box({&pair.B})))
+      throw InputError("source and target do not overlap");
     const double size = options.cell_size > 0 ? options.cell_size : detail::default_cell_size(pair);
     progress(0.0, 1.0)(0.1);
     out.pieces = detail::harmonic_growth(pair, options.timing, size, out.info, progress(0.1, 1.0));

@@ -12,6 +12,7 @@
 
 #include "coremorph/errors.hpp"
 #include "detail/logit_field.hpp"
+#include "detail/mesh_box.hpp"
 #include "detail/parallel.hpp"
 #include "detail/piece_tracks.hpp"
 #include "detail/solid_mesh.hpp"
@@ -350,14 +351,7 @@ CoreSag core_sag(const SolidMesh& m, const Topology& top) {
 
 }  // namespace
 
-double default_cell_size(const PreparedPair& cp) {
-  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-  for (const TriangleMesh* m : {&cp.A, &cp.B})
-    for (const Vec3& p : m->vertices)
-      for (int c = 0; c < 3; ++c) lo[std::size_t(c)] = std::min(lo[std::size_t(c)], p[std::size_t(c)]), hi[std::size_t(c)] = std::max(hi[std::size_t(c)], p[std::size_t(c)]);
-  const double d = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
-  return d / 40.0;
-}
+double default_cell_size(const PreparedPair& cp) { return bounding_box({&cp.A, &cp.B}).diagonal() / 40.0; }
 
 std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming timing, double cell_size,
                                        MeshMorphInfo& info, const std::function<void(double)>& progress) {

@@ -29,6 +29,7 @@
 #include <utility>
 
 #include "detail/cgal_surface.hpp"
+#include "detail/mesh_box.hpp"
 #include "detail/parallel.hpp"
 #include "detail/stage_timer.hpp"
 #include "detail/union_find.hpp"
@@ -189,14 +190,11 @@ SolidMesh tetrahedralise_union(const PreparedPair& cp, double size) {
   StageTimer timer;
   auto surfaces = std::make_shared<const Surfaces>(cp);
   const Tree &tree_a = surfaces->tree_a, &tree_b = surfaces->tree_b;
-  CGAL::Bbox_3 box;
-  for (const TriangleMesh* m : {&cp.A, &cp.B})
-    for (const Vec3& p : m->vertices) box += CGAL::Bbox_3(p[0], p[1], p[2], p[0], p[1], p[2]);
   // A margin, so that the box's own faces never touch the solids.
-  const double margin = 0.05 * std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                                         CGAL::square(box.zmax() - box.zmin()));
-  box = CGAL::Bbox_3(box.xmin() - margin, box.ymin() - margin, box.zmin() - margin, box.xmax() + margin,
-                     box.ymax() + margin, box.zmax() + margin);
+  const Box3 both = bounding_box({&cp.A, &cp.B});
+  const double margin = 0.05 * both.diagonal();
+  const CGAL::Bbox_3 box(both.lo[0] - margin, both.lo[1] - margin, both.lo[2] - margin, both.hi[0] + margin,
+                         both.hi[1] + margin, both.hi[2] + margin);
   const SolidLabels labels(tree_a, tree_b, box, size / 2);
   auto label = [&](const Point& p) { return labels(p); };
   namespace params = CGAL::parameters;
