@@ -372,13 +372,14 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
   const std::size_t parts = part_tets.size();
   timer.report("  split flat edges %.3f s: %zu vertices, %zu tetrahedra\n", timer.lap(), nv, nt);
   done(0.7);
+  std::vector<double> tet_volume(nt);
+  for (std::size_t t = 0; t < nt; ++t) tet_volume[t] = volume(m, m.tets[t]);
   {
     double core = 0, total = 0;
     std::vector<double> part_volume(parts, 0.0);
     for (std::size_t t = 0; t < nt; ++t) {
-      const double v = volume(m, m.tets[t]);
-      total += v;
-      (part_of[t] < 0 ? core : part_volume[std::size_t(part_of[t])]) += v;
+      total += tet_volume[t];
+      (part_of[t] < 0 ? core : part_volume[std::size_t(part_of[t])]) += tet_volume[t];
     }
     if (!(core > 1e-9 * total)) throw InputError("source and target do not overlap: they have no common volume");
     // Slivers where the surfaces nearly coincide are parts too, but not counted as such.
@@ -467,7 +468,7 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
       for (int k = 0; k < 4; ++k) c[std::size_t(k)] = logit_of[std::size_t(m.tets[std::size_t(t)][std::size_t(k)])];
       std::sort(c.begin(), c.end());
       corners.push_back(c);
-      volumes.push_back(volume(m, m.tets[std::size_t(t)]));
+      volumes.push_back(tet_volume[std::size_t(t)]);
     }
     const bool absorbed = m.label[std::size_t(part_tets[p][0])] == kSourceOnly;
     tracks->clocks.push_back({absorbed, timing, SublevelVolume(corners, volumes, kVolumeKnots)});

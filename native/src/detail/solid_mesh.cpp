@@ -80,8 +80,10 @@ using Tree = Inside::AABB_tree;
 // threads: a cell's label is found at most a few times over, and always the same.
 class SolidLabels {
  public:
-  SolidLabels(const Tree& a, const Tree& b, const CGAL::Bbox_3& box, double step)
-      : tree_a_(a), tree_b_(b), in_a_(a), in_b_(b), box_(box) {
+  /// counting: keep the counts of calls and inside tests (for timing reports; shared counters
+  /// would cost the threads on every call otherwise).
+  SolidLabels(const Tree& a, const Tree& b, const CGAL::Bbox_3& box, double step, bool counting)
+      : tree_a_(a), tree_b_(b), in_a_(a), in_b_(b), box_(box), counting_(counting) {
     const double extent = std::max({box.xmax() - box.xmin(), box.ymax() - box.ymin(), box.zmax() - box.zmin()});
     step_ = std::max(step, extent / 160);  // bounded memory for a small cell size
     for (int k = 0; k < 3; ++k) n_[std::size_t(k)] = std::max(1, int(std::ceil((box.max(k) - box.min(k)) / step_)));
@@ -90,7 +92,7 @@ class SolidLabels {
   }
 
   int operator()(const Point& p) const {
-    calls_.fetch_add(1, std::memory_order_relaxed);
+    if (counting_) calls_.fetch_add(1, std::memory_order_relaxed);
     std::size_t at = 0;
     int c[3];
     for (int k = 0; k < 3; ++k) {
@@ -120,13 +122,14 @@ class SolidLabels {
  private:
   static constexpr signed char kUnknown = -2, kCrossed = -1;
   int exact(const Point& p) const {
-    tests_.fetch_add(1, std::memory_order_relaxed);
+    if (counting_) tests_.fetch_add(1, std::memory_order_relaxed);
     return int(in_a_(p) == CGAL::ON_BOUNDED_SIDE) + 2 * int(in_b_(p) == CGAL::ON_BOUNDED_SIDE);
   }
 
   const Tree &tree_a_, &tree_b_;
   const Inside in_a_, in_b_;
   CGAL::Bbox_3 box_;
+  bool counting_;
   double step_ = 1;
   std::array<int, 3> n_{};
   mutable std::vector<std::atomic<signed char>> state_;
@@ -195,7 +198,7 @@ SolidMesh tetrahedralise_union(const PreparedPair& cp, double size) {
   const double margin = 0.05 * both.diagonal();
   const CGAL::Bbox_3 box(both.lo[0] - margin, both.lo[1] - margin, both.lo[2] - margin, both.hi[0] + margin,
                          both.hi[1] + margin, both.hi[2] + margin);
-  const SolidLabels labels(tree_a, tree_b, box, size / 2);
+  const SolidLabels labels(tree_a, tree_b, box, size / 2, timer.on());
   auto label = [&](const Point& p) { return labels(p); };
   namespace params = CGAL::parameters;
   SeededDomain domain(params::function = label, params::bounding_object = box, params::relative_error_bound = 1e-4);

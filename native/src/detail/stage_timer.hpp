@@ -12,6 +12,9 @@ class StageTimer {
  public:
   StageTimer() : on_(std::getenv("COREMORPH_TIMING") != nullptr), last_(Clock::now()) {}
 
+  /// Whether reports are printed (COREMORPH_TIMING is set).
+  bool on() const { return on_; }
+
   /// Seconds since construction or the previous lap.
   double lap() {
     const auto now = Clock::now();
