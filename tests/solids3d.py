@@ -114,11 +114,27 @@ def pairs():
     return {**cgal_pairs(), **built_pairs()}
 
 
+def open_edges(v, f):
+    """Directed edges of a frame without an equal count of reverse edges, after welding equal
+    positions (a closed surface has none; collapsed faces are left out)."""
+    _, weld = np.unique(np.asarray(v), axis=0, return_inverse=True)
+    w = weld.ravel()[np.asarray(f)]
+    w = w[(w[:, 0] != w[:, 1]) & (w[:, 1] != w[:, 2]) & (w[:, 0] != w[:, 2])]
+    n = np.int64(weld.max() + 1)
+    edges = np.concatenate([w[:, k] * n + w[:, (k + 1) % 3] for k in range(3)])
+    keys, counts = np.unique(edges, return_counts=True)
+    reverse = (keys % n) * n + keys // n
+    at = np.searchsorted(keys, reverse).clip(0, len(keys) - 1)
+    back = np.where(keys[at] == reverse, counts[at], 0)
+    return int(np.count_nonzero(back != counts))
+
+
 def frame_figures(morph, a, b, t, core_points, diag):
     """Per-frame measures of the surface shown at t: core points not enclosed (winding < ½),
-    vertices farther than 0.5 % of the diagonal outside A∪B, and crossing faces per piece."""
+    vertices farther than 0.5 % of the diagonal outside A∪B, crossing faces and open edges per
+    piece."""
     shown = morph.visible_pieces(t)
-    vs, fs, off, crossing, faces = [], [], 0, 0, 0
+    vs, fs, off, crossing, faces, opened = [], [], 0, 0, 0, 0
     for p in shown:
         v = p.at(t)
         f = p.faces.astype(np.int64)
@@ -126,13 +142,14 @@ def frame_figures(morph, a, b, t, core_points, diag):
         fs.append(f + off)
         off += len(v)
         crossing += measure.soup_crossing_faces(v, f)
+        opened += open_edges(v, f)
         faces += len(f)
     v, f = np.vstack(vs), np.vstack(fs)
     w = measure.winding_numbers(v, f, core_points)
     used = np.unique(f[_area(v, f) > 0].ravel())
     outside = measure.share_outside_union(v[used], a, b, 0.005 * diag) if len(used) else 0.0
     return {"uncovered core": float(np.mean(w < 0.5)), "outside": outside,
-            "crossing": crossing / max(faces, 1), "vertices": v, "faces": f}
+            "crossing": crossing / max(faces, 1), "open edges": opened, "vertices": v, "faces": f}
 
 
 def _area(v, f):

@@ -44,6 +44,7 @@ def test_every_frame_is_closed_and_between_core_and_union(grown):
         # Open defect: in about one run in twenty (Mesh_3 in parallel differs between runs) the
         # growth's last frame on sphere → horn has up to 1.3 % crossing faces.
         assert fig["crossing"] <= (0.02 if t == last else 0.001), (name, t, fig["crossing"])
+        assert fig["open edges"] == 0, (name, t, fig["open edges"])
         v, f = fig["vertices"], fig["faces"]
         winding_far = measure.winding_numbers(v, f, np.array([[10 * diag, 0, 0]]))
         assert abs(winding_far[0]) < 1e-6
@@ -129,6 +130,21 @@ def test_overlap_and_parts_are_read_off_the_tetrahedral_mesh():
     assert info.contained and (info.absorbed_parts, info.grown_parts) == (0, 1)
     info = coremorph.morph_meshes(*_pairs()["offset tori"], method="harmonic").info
     assert not info.contained and info.absorbed_parts >= 1 and info.grown_parts >= 1
+
+
+def test_a_part_without_a_vertex_of_its_own_is_not_seeded():
+    """Where the surfaces of A and B cross, Mesh_3 may leave a sliver part whose every corner
+    touches the core. Its field is 0 throughout; seeding it at one of those corners set that
+    corner to 1 for the neighbouring part too, which then showed a hole. Mesh_3 runs in
+    parallel and its mesh differs between runs (such a sliver came in two runs of three on
+    box → torus), hence several runs."""
+    a, b = S.built_pairs()["box → torus"]
+    for run in range(4):
+        morph = coremorph.morph_meshes(a, b, method="harmonic")
+        assert morph.info.seeded_parts == 0, run
+        growth = morph.pieces[2]
+        for t in (0.1, 0.5, 0.9):
+            assert S.open_edges(growth.at(t), growth.faces) == 0, (run, t)
 
 
 def test_a_shell_apart_from_the_rest_is_grown_too():

@@ -440,11 +440,11 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
     }
     if (!has0 || !has1) {
       // An island (no core to grow from) starts at its innermost vertex; a cavity (bounded only
-      // by core) ends there.
-      int seed = farthest_unvalued(value, lengths);
-      if (seed < 0) seed = 0;
-      value[std::size_t(seed)] = has0 ? 1.0 : 0.0;
-      seeded[p] = 1;
+      // by core) ends there. A part with no vertex of its own (a sliver whose every corner is on
+      // the core, or a sheet whose every corner is on ∂(A∪B)) keeps its one value: its corners
+      // are other parts' too, and their values must agree.
+      const int seed = farthest_unvalued(value, lengths);
+      if (seed >= 0) value[std::size_t(seed)] = has0 ? 1.0 : 0.0, seeded[p] = 1;
     }
     part_logits[p] = harmonic_logits(value, edges);
   });
