@@ -65,7 +65,9 @@ class RegionTracks {
       if (s.l <= la.l && la.l < lb.l) return fixed[std::size_t(a)];
       if (s.l >= lb.l) return fixed[std::size_t(b)];
       if (!(lb.l > la.l)) return fixed[std::size_t(a)];
-      return lerp(fixed[std::size_t(a)], fixed[std::size_t(b)], detail::level_fraction(la, lb, s));
+      const detail::EdgeFraction f = detail::level_fractions(la, lb, s);
+      const Vec2 &p = fixed[std::size_t(a)], &q = fixed[std::size_t(b)];
+      return Vec2{f.at(p.x, q.x), f.at(p.y, q.y)};
     };
     for (std::size_t i = 0; i < emitted.size(); ++i) put(i, fixed[std::size_t(emitted[i])]);
     const std::size_t c0 = emitted.size(), e0 = c0 + corners.size();

@@ -59,9 +59,10 @@ class SolidTracks : public PieceMotion {
   Vec3 on_edge(int a, int b, const detail::Level& s, double floor) const {
     const detail::Level &la = level[std::size_t(a)], &lb = level[std::size_t(b)];
     if (s.l >= lb.l) return points[std::size_t(b)];
-    const double f = std::max(floor, s.l <= la.l || !(lb.l > la.l) ? 0.0 : detail::level_fraction(la, lb, s));
+    detail::EdgeFraction f = s.l <= la.l || !(lb.l > la.l) ? detail::EdgeFraction{} : detail::level_fractions(la, lb, s);
+    if (floor > f.from_a) f = {floor, 1 - floor};
     const Vec3 &p = points[std::size_t(a)], &q = points[std::size_t(b)];
-    return {p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1]), p[2] + f * (q[2] - p[2])};
+    return {f.at(p[0], q[0]), f.at(p[1], q[1]), f.at(p[2], q[2])};
   }
   Vec3 along(const Path& path, const detail::Level& s) const {
     for (int i = 0; i + 1 < path.n; ++i)

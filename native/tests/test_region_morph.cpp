@@ -125,3 +125,24 @@ TEST(SublevelArea, MatchesTheTrianglesAndInvertsExactly) {
   const double a = std::log1p(-1e-12) - std::log(1e-12), b = std::log1p(-3e-12) - std::log(3e-12);
   EXPECT_NEAR(detail::level_fraction(b, a, detail::level_between(b, a)), 0.5, 1e-12);
 }
+
+TEST(SublevelArea, EdgePointsNearAnEndLieOnIt) {
+  using detail::level_of;
+  // From the core (logit −36) to the outer boundary (36), at u = 1 − 1e-11: a point 1e-11 of the
+  // edge from its end is the end itself; at 1 − 1e-8 it is not.
+  const detail::EdgeFraction top = detail::level_fractions(level_of(-36), level_of(36), level_of(25.33));
+  EXPECT_EQ(top.from_a, 1.0);
+  EXPECT_EQ(top.from_b, 0.0);
+  EXPECT_EQ(top.at(0.1, 0.37), 0.37);
+  EXPECT_LT(detail::level_fractions(level_of(-36), level_of(36), level_of(18.42)).at(0.1, 0.37), 0.37);
+  const detail::EdgeFraction bottom = detail::level_fractions(level_of(-36), level_of(36), level_of(-25.33));
+  EXPECT_EQ(bottom.at(0.1, 0.37), 0.1);
+  // Elsewhere the two fractions add up to one, and each end's is taken from its own digits:
+  // between 1 − 1e-6 and 1 − 3e-6 (logits about 13.8 and 12.7).
+  const double a = std::log1p(-3e-6) - std::log(3e-6), b = std::log1p(-1e-6) - std::log(1e-6);
+  const double s = std::log1p(-1.5e-6) - std::log(1.5e-6);
+  const detail::EdgeFraction mid = detail::level_fractions(level_of(a), level_of(b), level_of(s));
+  EXPECT_NEAR(mid.from_a, 0.75, 1e-9);
+  EXPECT_NEAR(mid.from_b, 0.25, 1e-9);
+  EXPECT_NEAR(mid.at(0.0, 4.0), 3.0, 1e-9);
+}

@@ -42,6 +42,26 @@ inline double level_fraction(const Level& a, const Level& b, const Level& s) {
 }
 inline double level_fraction(double a, double b, double s) { return level_fraction(level_of(a), level_of(b), level_of(s)); }
 
+/// Where level s lies from level a to level b (a below b), as the fraction from each end, each
+/// with its own digits. A point less than 1e-9 of the edge from an end is put on that end: one a
+/// few ulps from it lies off its edge by about as much, in a direction that depends on the edge,
+/// and neighbouring faces of a frame would cross there. Any points on the edges give a frame
+/// without crossings, as long as every tetrahedron (or triangle) round an edge agrees on its point.
+struct EdgeFraction {
+  double from_a = 0, from_b = 1;
+  /// The coordinate at this fraction between coordinates p (at a) and q (at b).
+  double at(double p, double q) const { return from_a <= 0.5 ? p + from_a * (q - p) : q + from_b * (p - q); }
+};
+inline EdgeFraction level_fractions(const Level& a, const Level& b, const Level& s) {
+  auto rise = [](const Level& x, const Level& y) { return std::min(x.l, y.l) >= 0 ? x.w - y.w : y.u - x.u; };
+  const double whole = rise(a, b), up = rise(a, s) / whole, down = rise(s, b) / whole;
+  if (!(std::isfinite(up) && std::isfinite(down))) return s.l >= b.l ? EdgeFraction{1, 0} : EdgeFraction{0, 1};
+  constexpr double kSnap = 1e-9;
+  if (!(up > kSnap)) return {0, 1};
+  if (!(down > kSnap)) return {1, 0};
+  return {std::min(up, 1.0), std::min(down, 1.0)};
+}
+
 /// The logit at fraction r (in u) from level a to level b.
 inline double level_at(double a, double b, double r) {
   if (std::min(a, b) >= 0) {
