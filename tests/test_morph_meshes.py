@@ -118,6 +118,19 @@ def test_cube_shuffled_is_repaired_and_the_repair_is_reported(shared_data):
     assert measure.hausdorff(morph.surface_at(0.0), cube, samples=4000) <= 1e-6 * diag
 
 
+@pytest.mark.parametrize("make", [primitives.box, primitives.uv_sphere, primitives.torus, primitives.cylinder,
+                                  primitives.cone, primitives.sphere_with_horn])
+def test_primitives_are_closed_and_face_outward(make):
+    """What the demos and tests build from needs no repair: every edge is walked once each way."""
+    from solids3d import open_edges
+
+    v, f = make()
+    assert open_edges(v, f) == 0
+    assert primitives._signed_volume(v, f) > 0
+    morph = coremorph.morph_meshes((v, f), primitives.uv_sphere(0.4, center=v[0]))
+    assert not any("orientation" in r for r in morph.repairs), morph.repairs
+
+
 def test_remeshing_to_an_edge_length():
     a, b = built_pairs()["offset tori"]
     morph = coremorph.morph_meshes(a, b, edge_length=0.08)

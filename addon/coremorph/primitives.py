@@ -86,6 +86,8 @@ def box(lo=(-1, -1, -1), hi=(1, 1, 1), divisions=4):
                         p[a1] = lo[a1] + t[i + di] * (hi[a1] - lo[a1])
                         p[a2] = lo[a2] + t[j + dj] * (hi[a2] - lo[a2])
                         quad.append(vid(p))
+                    if (side == 0) != (axis == 1):  # the quad runs clockwise seen from outside
+                        quad.reverse()
                     faces += [(quad[0], quad[1], quad[2]), (quad[0], quad[2], quad[3])]
     return _finish(np.array(verts), np.array(faces))
 
