@@ -99,6 +99,10 @@ void RegionMorph::sample(const double* times, std::size_t count, double* out) co
 
 namespace {
 
+// Knots of a part's area table: enough for timing within a fraction of a percent, and the
+// table's cost stays that many passes over the triangles the level crosses.
+constexpr std::size_t kAreaKnots = 256;
+
 using detail::RegionMesh;
 
 // Finite, ≥ 3 distinct points, non-zero area; consecutive repeats and a closing repeat removed.
@@ -404,7 +408,7 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
       areas.push_back(0.5 * std::abs(cross(mesh.vertices[std::size_t(tri[1])] - mesh.vertices[std::size_t(tri[0])],
                                            mesh.vertices[std::size_t(tri[2])] - mesh.vertices[std::size_t(tri[0])])));
     }
-    tracks->clocks.push_back({bool(parts.absorbed[std::size_t(p)]), options.timing, detail::SublevelArea(corners, areas)});
+    tracks->clocks.push_back({bool(parts.absorbed[std::size_t(p)]), options.timing, detail::SublevelArea(corners, areas, kAreaKnots)});
     // Slivers of rounding (where outlines coincide) are parts too, but not counted as such.
     if (tracks->clocks.back().measure.total() > 1e-12 * (area_a + area_b))
       (parts.absorbed[std::size_t(p)] ? info.absorbed_parts : info.grown_parts) += 1;
