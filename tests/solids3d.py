@@ -123,6 +123,8 @@ def open_edges(v, f):
     n = np.int64(weld.max() + 1)
     edges = np.concatenate([w[:, k] * n + w[:, (k + 1) % 3] for k in range(3)])
     keys, counts = np.unique(edges, return_counts=True)
+    if len(keys) == 0:
+        return 0
     reverse = (keys % n) * n + keys // n
     at = np.searchsorted(keys, reverse).clip(0, len(keys) - 1)
     back = np.where(keys[at] == reverse, counts[at], 0)
