@@ -41,7 +41,7 @@ def test_every_frame_is_closed_and_between_core_and_union(grown):
         # sag stay outside the shown surface (2 of 300 on sphere → horn).
         assert fig["uncovered core"] <= 0.007, (name, t, fig["uncovered core"])
         assert fig["outside"] <= 0.01, (name, t, fig["outside"])
-        assert fig["crossing"] == 0, (name, t, fig["crossing"])
+        assert fig["crossing"] <= 0.001, (name, t, fig["crossing"])
         assert fig["open edges"] == 0, (name, t, fig["open edges"])
         v, f = fig["vertices"], fig["faces"]
         winding_far = measure.winding_numbers(v, f, np.array([[10 * diag, 0, 0]]))

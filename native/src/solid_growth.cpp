@@ -535,8 +535,16 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
       std::array<int, 3> f = outward_face(tet, i);
       const bool odd_face = sort_by_level(f, logit_of);
       const int v0 = vertex(f[0]), P1 = path({f[0], f[1]}, p), P2 = path({f[0], f[1], f[2]}, p), P3 = path({f[0], f[2]}, p);
-      add(v0, P1, P2, odd_face);
-      add(v0, P2, P3, odd_face);
+      // Where a floor shows P2's last edge whole, P2 sits on f2 and the diagonal v0–P2 runs
+      // along the edge that holds P3, which would be left a vertex on another face's side
+      // (a T-junction): the other diagonal then.
+      if (floor_of(f[1], f[2], p) >= 1 && floor_of(f[0], f[2], p) < 1) {
+        add(v0, P1, P3, odd_face);
+        add(P1, P2, P3, odd_face);
+      } else {
+        add(v0, P1, P2, odd_face);
+        add(v0, P2, P3, odd_face);
+      }
     }
   }
   const int base = int(tracks->emitted.size());
