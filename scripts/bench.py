@@ -135,18 +135,23 @@ def bench_fronts(repeat):
         return
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as fh:
         json.dump([[a.tolist(), b.tolist()] for a, b in pairs.values()], fh)
-    run = subprocess.run(["node", os.path.join(ROOT, "scripts", "bench_js", "flubber_pairs.js"), fh.name, str(repeat)],
-                         capture_output=True, text=True, env={**os.environ, "NODE_PATH": modules})
-    os.unlink(fh.name)
-    if run.returncode != 0:
-        print("flubber failed:", run.stderr[-2000:])
-        return
-    theirs = json.loads(run.stdout)
+    env = {**os.environ, "NODE_PATH": modules}
     version = subprocess.run(["node", "-e", "console.log(require('flubber/package.json').version)"],
-                             capture_output=True, text=True, env={**os.environ, "NODE_PATH": modules}).stdout.strip()
-    print(f"flubber {version}: median {np.median(theirs):.1f} ms; at the median the outline morph takes "
-          f"{np.median(ours) / np.median(theirs):.2f}x and region growth {np.median(regions) / np.median(theirs):.2f}x "
-          f"flubber's time")
+                             capture_output=True, text=True, env=env).stdout.strip()
+    # Arrays without added points is like for like with our output; the defaults (SVG path
+    # strings, points added along segments longer than 10) are how flubber's README calls it.
+    for label, options in (("arrays of points, no points added", '{"string": false, "maxSegmentLength": 1e308}'),
+                           ("its defaults: SVG path strings", "{}")):
+        run = subprocess.run(["node", os.path.join(ROOT, "scripts", "bench_js", "flubber_pairs.js"), fh.name, str(repeat),
+                              options], capture_output=True, text=True, env=env)
+        if run.returncode != 0:
+            print("flubber failed:", run.stderr[-2000:])
+            break
+        theirs = json.loads(run.stdout)
+        print(f"flubber {version}, {label}: median {np.median(theirs):.1f} ms; at the median the outline morph takes "
+              f"{np.median(ours) / np.median(theirs):.2f}x and region growth {np.median(regions) / np.median(theirs):.2f}x "
+              f"flubber's time")
+    os.unlink(fh.name)
 
 
 def bench_grow3d(repeat):
