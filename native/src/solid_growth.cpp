@@ -486,15 +486,17 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
   };
   std::unordered_map<std::uint64_t, int> edge_path;  // (a, b) ascending → its path, per part
   // An edge from the core into a part is shown at least far enough along to cover the core's
-  // sag, but no more than twice the sag along it where it runs nearly along the core. A function
-  // of the edge alone, so that every path on it agrees.
+  // sag, but no more than twice the sag along it where it runs nearly along the core (or below
+  // its mean plane: with no floor there, the level surface of a tetrahedron at the very end
+  // would lie flat in a face, across its neighbour's). A function of the edge alone, so that
+  // every path on it agrees.
   auto floor_of = [&](int a, int b, int part) {
     const int kind = m.label[std::size_t(part_tets[std::size_t(part)][0])] == kSourceOnly ? 0 : 1;
     const double depth = sag.depth[kind][std::size_t(a)];
     if (!(depth > 0) || touches_core[std::size_t(b)]) return 0.0;
     const Eigen::Vector3d e = Eigen::Vector3d(m.points[std::size_t(b)].data()) - Eigen::Vector3d(m.points[std::size_t(a)].data());
     const double rise = e.dot(sag.normal[kind][std::size_t(a)]);
-    return rise > 0 ? std::min(1.0, depth / std::max(rise, 0.5 * e.norm())) : 0.0;
+    return std::min(1.0, depth / std::max(rise, 0.5 * e.norm()));
   };
   auto path = [&](std::initializer_list<int> chain, int part) {
     const std::vector<int> c(chain);
