@@ -540,7 +540,8 @@ std::vector<MeshPiece> harmonic_growth(const PreparedPair& cp, HarmonicTiming ti
       // Where a floor shows P2's last edge whole, P2 sits on f2 and the diagonal v0–P2 runs
       // along the edge that holds P3, which would be left a vertex on another face's side
       // (a T-junction): the other diagonal then.
-      if (floor_of(f[1], f[2], p) >= 1 && floor_of(f[0], f[2], p) < 1) {
+      auto floor_on = [&](int id, int edge) { return tracks->paths[std::size_t(-id - 1)].floor[std::size_t(edge)]; };
+      if (floor_on(P2, 1) >= 1 && floor_on(P3, 0) < 1) {
         add(v0, P1, P3, odd_face);
         add(P1, P2, P3, odd_face);
       } else {
