@@ -3,6 +3,7 @@
 // InputError; a crash, a hang or another exception is a finding.
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>

@@ -19,6 +19,7 @@
 // and tolerate crossing constraints; a part CGAL cannot mesh falls back to Projection.
 #include "detail/mesh_cgal.hpp"
 
+#include "detail/cgal_compat.hpp"
 #include "detail/cgal_surface.hpp"
 #include "detail/coordinate_range.hpp"
 #include "detail/mesh_validation.hpp"
@@ -493,7 +494,7 @@ std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector
 double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B) {
   Mesh a = to_mesh(A), b = to_mesh(B);
   Mesh out_union, out_inter, out_ab, out_ba;
-  std::array<boost::optional<Mesh*>, 4> outputs;
+  std::array<CgalOptional<Mesh*>, 4> outputs;
   outputs[PMP::Corefinement::UNION] = &out_union;
   outputs[PMP::Corefinement::INTERSECTION] = &out_inter;
   outputs[PMP::Corefinement::TM1_MINUS_TM2] = &out_ab;
