@@ -16,7 +16,12 @@ find_package(CGAL 5.5 REQUIRED)
 # Mesh_3 meshes in parallel with TBB (a dependency of libcgal-dev, so always there with CGAL).
 find_package(TBB REQUIRED)
 include(CGAL_TBB_support)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# No version in the call: Eigen 5's config accepts only requests for major version 5, and a
+# range 3.4...5 is refused by Eigen 3.4's same-major check.
+find_package(Eigen3 REQUIRED NO_MODULE)
+if(Eigen3_VERSION VERSION_LESS 3.4)
+  message(FATAL_ERROR "coremorph needs Eigen 3.4 or newer, found ${Eigen3_VERSION}")
+endif()
 find_package(Threads REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs photo)
 
@@ -67,7 +72,9 @@ set_source_files_properties(native/src/detail/solid_mesh.cpp PROPERTIES COMPILE_
 
 if(COREMORPH_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
-  find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
+  # Any CPython from 3.11 (Blender 4.2-5.0, Debian 12) to 3.14 (sid); the module's ABI is
+  # that of the interpreter found (the preset names /usr/bin/python3).
+  find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_native
     native/python/module.cpp
