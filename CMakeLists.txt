@@ -23,7 +23,10 @@ if(Eigen3_VERSION VERSION_LESS 3.4)
   message(FATAL_ERROR "coremorph needs Eigen 3.4 or newer, found ${Eigen3_VERSION}")
 endif()
 find_package(Threads REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs photo)
+# Only the modules the code uses (image files go through stb, header-only): imgcodecs alone
+# would bring some 170 shared libraries into the add-on's package.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc photo)
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)  # Debian: libstb-dev
 
 # The library: every source is listed by hand (no GLOB), CGAL stays inside native/src.
 add_library(coremorph_core STATIC
@@ -52,6 +55,7 @@ add_library(coremorph_core STATIC
   native/src/detail/face_inputs.cpp
   native/src/closed_composite.cpp
   native/src/image_warp.cpp
+  native/src/image_io.cpp
   native/src/silhouette.cpp
   native/src/face_space.cpp
   native/src/sphere_domain.cpp
@@ -60,6 +64,7 @@ target_include_directories(coremorph_core
   PUBLIC native/include
   PRIVATE native/src)
 target_include_directories(coremorph_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_include_directories(coremorph_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} PRIVATE CGAL::CGAL CGAL::TBB_support)
 target_compile_options(coremorph_core PRIVATE -Wall -Wextra)
 # CGAL's interval filters (Mesh_3's above all) need the rounding mode honoured, and template

@@ -1,15 +1,13 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <cstring>
 #include <optional>
 
 #include "bindings.hpp"
 #include "coremorph/errors.hpp"
 #include "coremorph/face_composite.hpp"
+#include "coremorph/image_io.hpp"
 
 namespace coremorph {
 namespace {
@@ -257,24 +255,19 @@ void bind_face_composite(py::module_& m) {
   }, "Umeyama similarity (3, 4) [sR | t] taking points `from` onto `to`.");
 
   m.def("read_image", [](const std::string& path) {
-    cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
-    if (img.empty()) throw InputError(path + ": cannot read image");
-    if (img.depth() != CV_8U) img.convertTo(img, CV_8U, img.depth() == CV_16U ? 1.0 / 257 : 1.0);
-    if (img.channels() == 1) cv::cvtColor(img, img, cv::COLOR_GRAY2RGB);
-    else if (img.channels() == 3) cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
-    else if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2RGBA);
-    Image out{img.cols, img.rows, img.channels(), {}};
-    out.pixels.assign(img.data, img.data + img.total() * img.channels());
-    return from_image(std::move(out));
-  }, py::arg("path"), "An image file as (H, W, 3|4) uint8 RGB(A).");
+    Image img;
+    {
+      py::gil_scoped_release release;
+      img = read_image(path);
+    }
+    return from_image(std::move(img));
+  }, py::arg("path"), "An image file (PNG, JPEG, BMP, TGA …) as (H, W, 3|4) uint8 RGB(A).");
 
   m.def("write_image", [](const std::string& path, const U8Array& a) {
     Image img = to_image(a, "image");
-    cv::Mat m(img.height, img.width, CV_8UC(img.channels), img.pixels.data());
-    cv::Mat bgr;
-    cv::cvtColor(m, bgr, img.channels == 4 ? cv::COLOR_RGBA2BGRA : cv::COLOR_RGB2BGR);
-    if (!cv::imwrite(path, bgr)) throw InputError(path + ": cannot write image");
-  }, py::arg("path"), py::arg("image"), "Writes (H, W, 3|4) uint8 RGB(A) (PNG, JPEG …).");
+    py::gil_scoped_release release;
+    write_image(path, img);
+  }, py::arg("path"), py::arg("image"), "Writes (H, W, 3|4) uint8 RGB(A) as .png, .jpg, .bmp or .tga.");
 }
 
 }  // namespace coremorph
