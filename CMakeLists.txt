@@ -59,6 +59,8 @@ add_library(coremorph_core STATIC
   native/src/silhouette.cpp
   native/src/face_space.cpp
   native/src/sphere_domain.cpp
+  native/src/point_queries.cpp
+  native/src/detail/point_search.cpp
 )
 target_include_directories(coremorph_core
   PUBLIC native/include
@@ -88,7 +90,8 @@ if(COREMORPH_PYTHON)
     native/python/bind_region_morph.cpp
     native/python/bind_mesh_morph.cpp
     native/python/bind_face_composite.cpp
-    native/python/bind_face_space.cpp)
+    native/python/bind_face_space.cpp
+    native/python/bind_point_queries.cpp)
   target_link_libraries(_native PRIVATE coremorph_core)
   # The sanitizer build puts its module elsewhere, so that it never replaces the add-on's.
   set(COREMORPH_MODULE_DIR ${CMAKE_SOURCE_DIR}/addon/coremorph CACHE PATH "Where _native is written")

@@ -170,8 +170,6 @@ def region_masks(result: CompositeResult, falloff: float = 0.5, shape: Optional[
     weights as the renderer interpolates them, so the texture mask follows the shape mask;
     texels outside every UV island copy the nearest covered one, so filtering across seams
     stays in the region. They sum to 1 at every texel."""
-    from scipy import ndimage  # Debian: python3-scipy
-
     if shape is None:
         if result.texture is None:
             raise ValueError("region masks need a composite with a texture, or a shape (H, W)")
@@ -184,7 +182,7 @@ def region_masks(result: CompositeResult, falloff: float = 0.5, shape: Optional[
     if outside.all():
         raise ValueError("the composite's UVs cover no texel of the texture")
     if outside.any():
-        _, (iy, ix) = ndimage.distance_transform_edt(outside, return_distances=True, return_indices=True)
+        iy, ix = _native.nearest_set_pixels(~outside)
         field = field[iy, ix]
     return {n: field[..., k] for k, n in enumerate(names)}
 
@@ -328,17 +326,14 @@ def mirror_map(result: CompositeResult, tol: float = 1e-6):
     """For each supermesh vertex, its mirror partner: (indices (V,k), weights (V,k), exact).
     On a symmetric supermesh (the canonical face) the partners are exact vertex pairs;
     otherwise each is interpolated from the three nearest vertices."""
-    from scipy.spatial import cKDTree  # Debian: python3-scipy
-
     rest = result.supermesh_vertices
-    tree = cKDTree(rest)
     size = float(np.linalg.norm(rest.max(0) - rest.min(0)))
     # A first plane from the landmarks, then refitted to the vertex pairs it finds, so that a
     # symmetric supermesh gets its exact symmetry plane.
     result.template.needs("mirror_pairs", "symmetry")
     plane = mirror_plane(_landmarks_on(result, rest), result.template.mirror_pairs)
     for _ in range(3):
-        _, j = tree.query(reflect(rest, plane))
+        j = _native.nearest_neighbours(rest, reflect(rest, plane), 1)[1][:, 0]
         gap = rest - rest[j]
         far = np.linalg.norm(gap, axis=1) > 1e-3 * size
         if far.sum() < 3:
@@ -347,7 +342,7 @@ def mirror_map(result: CompositeResult, tol: float = 1e-6):
         dirs *= np.sign(dirs @ plane[1])[:, None]
         n = dirs.mean(0)
         plane = ((rest + rest[j]).mean(0) / 2, n / np.linalg.norm(n))
-    d, i = tree.query(reflect(rest, plane), k=3)
+    d, i = _native.nearest_neighbours(rest, reflect(rest, plane), min(3, len(rest)))
     if np.all(d[:, 0] <= tol * size) and np.array_equal(i[:, 0][i[:, 0]], np.arange(len(rest))):
         return i[:, :1], np.ones((len(rest), 1)), True
     w = 1.0 / np.maximum(d, 1e-12 * size)

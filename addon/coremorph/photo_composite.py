@@ -109,9 +109,7 @@ def _frame(width, height) -> np.ndarray:
 
 def _frame_triangulation(target, width, height) -> np.ndarray:
     """Delaunay triangles (T,3) of the target landmarks and the frame: the same for every image."""
-    from scipy.spatial import Delaunay  # Debian: python3-scipy
-
-    return Delaunay(np.vstack([target, _frame(width, height)])).simplices.astype(np.int64)
+    return _native.delaunay_triangles(np.vstack([target, _frame(width, height)])).astype(np.int64)
 
 
 def _warp(image, source, target, width, height, warp, template, constants, triangles=None):

@@ -113,5 +113,6 @@ void bind_region_morph(py::module_& m);
 void bind_mesh_morph(py::module_& m);
 void bind_face_composite(py::module_& m);
 void bind_face_space(py::module_& m);
+void bind_point_queries(py::module_& m);
 
 }  // namespace coremorph

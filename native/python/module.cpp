@@ -41,4 +41,5 @@ PYBIND11_MODULE(_native, m) {
   coremorph::bind_mesh_morph(m);
   coremorph::bind_face_composite(m);
   coremorph::bind_face_space(m);
+  coremorph::bind_point_queries(m);
 }
