@@ -5,8 +5,8 @@ import bpy
 
 class ReportingOperator:
     """execute() runs self._run(context, window_manager) between progress_begin/end. A
-    ValueError (bad input) or RuntimeError (an internal failure) becomes an ERROR report and
-    {'CANCELLED'}; _run creates nothing before its
+    ValueError (bad input), RuntimeError (an internal failure) or ImportError (a Python module
+    this Blender lacks) becomes an ERROR report and {'CANCELLED'}; _run creates nothing before its
     inputs are checked, so a failure leaves the file as it was."""
 
     def execute(self, context):
@@ -20,8 +20,17 @@ class ReportingOperator:
         except RuntimeError as exc:  # an internal failure of the native code: reported, not raised
             self.report({"ERROR"}, f"{self.bl_label} failed inside coremorph: {exc}")
             return {"CANCELLED"}
+        except ImportError as exc:
+            self.report({"ERROR"}, missing_module(self.bl_label, exc))
+            return {"CANCELLED"}
         finally:
             wm.progress_end()
+
+
+def missing_module(label: str, exc: ImportError) -> str:
+    """The report for an ImportError: official Blender builds bundle only some Python packages."""
+    name = f" '{exc.name}'" if getattr(exc, "name", None) else ""
+    return f"{label} needs the Python module{name}, which this Blender cannot import: {exc}"
 
 
 def active_object(context):

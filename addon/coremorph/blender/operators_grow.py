@@ -10,7 +10,7 @@ import bpy
 
 from .. import morph, regions
 from ..jobs import Cancelled, NativeJob
-from .operator_base import ReportingOperator, active_object, selected_objects
+from .operator_base import ReportingOperator, active_object, missing_module, selected_objects
 from . import bake, growth, looks, properties, shapes2d, solids
 from .recovery import recovery_copy
 
@@ -154,6 +154,9 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        except ImportError as exc:
+            self.report({"ERROR"}, missing_module(self.bl_label, exc))
+            return {"CANCELLED"}
         # The recovery copy lasts while the worker runs; modal() closes it.
         self._recovery = contextlib.ExitStack()
         self._recovery.enter_context(recovery_copy(self._warn))
@@ -178,6 +181,9 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
             return self._complete(context, self._job)
         except (ValueError, RuntimeError) as exc:
             self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        except ImportError as exc:
+            self.report({"ERROR"}, missing_module(self.bl_label, exc))
             return {"CANCELLED"}
         finally:
             wm.progress_end()
