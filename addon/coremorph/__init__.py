@@ -18,6 +18,15 @@ __version__ = ".".join(map(str, bl_info["version"]))
 
 import sys as _sys  # noqa: E402
 
+try:
+    from . import _native  # noqa: E402
+except ImportError as _exc:  # say which Pythons the package has modules for, not only that one failed
+    import glob as _glob
+    import os as _os
+
+    _have = sorted({_os.path.basename(f).split(".")[1] for f in _glob.glob(_os.path.join(_os.path.dirname(__file__), "_native.*.so"))})
+    raise ImportError(f"coremorph's native module does not load in Python {_sys.version_info[0]}.{_sys.version_info[1]} "
+                      f"(this package has: {', '.join(_have) or 'none; build it with scripts/build.sh'}): {_exc}") from _exc
 from .morph import MeshMorph, MeshPiece, PolygonMorph, VertexPaths, morph_meshes, morph_polygons, read_mesh  # noqa: E402
 from .regions import Region, RegionFrames, morph_regions  # noqa: E402
 from .face_composite import CompositeResult, composite  # noqa: E402
