@@ -5,6 +5,8 @@ import hashlib
 import bpy
 import numpy as np
 
+from coremorph.blender import compat
+
 
 def mesh_polygon(name, points, z=0.0, matrix=None):
     """A mesh object holding one n-gon through 2D points at height z."""
@@ -75,7 +77,7 @@ def file_digest():
                     kb.data.foreach_get("co", co)
                     h.update(kb.name.encode() + co.tobytes() + np.float64(kb.value).tobytes())
             elif isinstance(idb, bpy.types.Action):
-                for fc in idb.fcurves:
+                for fc in compat.action_fcurves(idb):
                     pts = np.empty(len(fc.keyframe_points) * 2)
                     fc.keyframe_points.foreach_get("co", pts)
                     h.update(fc.data_path.encode() + pts.tobytes())

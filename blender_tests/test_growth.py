@@ -6,7 +6,7 @@ import pytest
 
 import coremorph
 from coremorph import primitives
-from coremorph.blender import growth, solids
+from coremorph.blender import compat, growth, solids
 
 from helpers import evaluated_world_vertices, mesh_polygon, select
 from test_grow2d import SQUARE, SQUARE_AND_BAR
@@ -50,7 +50,7 @@ def test_a_2d_result_has_a_growth_slider_keyed_over_the_frame_range():
     assert growth.holder_of(obj) is obj
     ui = obj.id_properties_ui(growth.PROPERTY).as_dict()
     assert (ui["min"], ui["max"]) == (0.0, 1.0)
-    fc = obj.animation_data.action.fcurves.find(growth.PATH)
+    fc = compat.find_fcurve(obj.animation_data.action, obj, growth.PATH)
     assert [tuple(k.co) for k in fc.keyframe_points] == [(START, 0.0), (END, 1.0)]
     key = obj.data.shape_keys
     assert key.animation_data.action is None  # values are driven, not keyed
@@ -68,7 +68,7 @@ def test_growth_0_half_1_give_the_frames_start_middle_and_end():
 
 def test_an_eased_growth_curve_changes_the_timing_and_nothing_else():
     obj = grow_2d(shape_keys=8)
-    fc = obj.animation_data.action.fcurves.find(growth.PATH)
+    fc = compat.find_fcurve(obj.animation_data.action, obj, growth.PATH)
     for kp in fc.keyframe_points:
         kp.interpolation = "BEZIER"
         kp.easing = "EASE_IN_OUT"
@@ -118,7 +118,7 @@ def test_3d_pieces_follow_growth_with_hide_flags_and_scale():
 
 def test_baking_replaces_the_drivers_by_keyframes_that_play_the_same():
     holder, pieces = grow_3d()
-    fc = holder.animation_data.action.fcurves.find(growth.PATH)
+    fc = compat.find_fcurve(holder.animation_data.action, holder, growth.PATH)
     fc.keyframe_points[1].co.x = 20  # retimed: done by frame 20, held to the end
     fc.update()
     scene = bpy.context.scene

@@ -1,6 +1,6 @@
 """The few calls that differ between Blender versions, kept in one place.
 
-Tested on Debian's Blender 3.4.1. Blender 4.4 introduced slotted actions (F-curves live in
+Tested on Debian's Blender 3.4.1 (Debian 12), 4.3.2 (Debian 13) and 5.2 (sid). Blender 4.4 introduced slotted actions (F-curves live in
 channel bags, reached through `fcurve_ensure_for_datablock`), and 5.0 removed
 `Action.fcurves`; the helpers below pick whichever API the running Blender has.
 """
@@ -33,6 +33,14 @@ def find_fcurve(action, id_data, data_path: str, index: int = 0):
 
     bag = anim_utils.action_get_channelbag_for_slot(action, id_data.animation_data.action_slot)
     return bag.fcurves.find(data_path, index=index) if bag is not None else None
+
+
+def action_fcurves(action) -> list:
+    """Every F-curve of `action`, whichever slots they animate."""
+    layers = getattr(action, "layers", None)
+    if layers:  # a layered action (Blender 4.4+; the only kind from 5.0)
+        return [fc for layer in layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
+    return list(getattr(action, "fcurves", ()))
 
 
 def set_property_range(id_data, name: str, low: float, high: float, description: str) -> None:
