@@ -2,16 +2,12 @@
 # Installs the Debian packages coremorph needs, only when some are missing.
 # Runs apt-get update once before installing (a fresh machine has no package lists).
 # Extra packages for optional jobs can be named as arguments (scripts/fuzz.sh adds clang).
+# The packages are listed in scripts/packages/*.list, one a line.
 set -euo pipefail
-PACKAGES=(
-  build-essential cmake ccache pkg-config
-  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libopencv-dev
-  pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-fonttools python3-opencv python3-dask python3-distributed python3-psutil
-  libgtest-dev googletest
-  blender fonts-dejavu-core fonts-liberation2 fonts-freefont-ttf
-  libcgal-demo python3-skimage
-  "$@"
-)
+suite=$(. /etc/os-release && echo "${VERSION_CODENAME:-bookworm}")
+# The lists in scripts/packages/ (the chroots of scripts/chroot.sh read the same files).
+mapfile -t PACKAGES < <("$(dirname "$0")/packages/list.sh" "$suite" build blender-tests tests tools package)
+PACKAGES+=("$@")
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
