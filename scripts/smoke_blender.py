@@ -23,6 +23,9 @@ import numpy as np
 BLOCKED = ("scipy", "fontTools", "cv2", "skimage", "dask", "distributed", "shapely", "sklearn", "PIL", "pytest")
 
 
+PACKAGE = []  # the add-on package's name, once loaded
+
+
 class Blocker(importlib.abc.MetaPathFinder):
     """Refuses the BLOCKED packages, as if they were not installed."""
 
@@ -77,20 +80,12 @@ def select(objs, active):
 
 
 def evaluated(obj, frame):
-    """World vertices (V,3) and faces of an object at a frame, or None while it is hidden."""
+    """World vertices (V,3) and triangles of an object at a frame, or None while it is hidden."""
     bpy.context.scene.frame_set(frame)
     if obj.hide_render:
         return None
-    ev = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
-    mesh = ev.to_mesh()
-    mesh.calc_loop_triangles()
-    co = np.empty(len(mesh.vertices) * 3)
-    mesh.vertices.foreach_get("co", co)
-    tri = np.empty(len(mesh.loop_triangles) * 3, np.int64)
-    mesh.loop_triangles.foreach_get("vertices", tri)
-    ev.to_mesh_clear()
-    m = np.array(obj.matrix_world)
-    return co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3], tri.reshape(-1, 3)
+    solids = importlib.import_module(PACKAGE[0] + ".blender.solids")
+    return solids.world_triangles(obj, bpy.context.evaluated_depsgraph_get())
 
 
 def area(v, t):
@@ -159,6 +154,7 @@ def main():
     sys.meta_path.insert(0, Blocker())
     print(f"smoke: Blender {bpy.app.version_string}, Python {sys.version.split()[0]}, numpy {np.__version__}")
     pkg = load_package(args)
+    PACKAGE.append(pkg.__name__)
     import_every_module(pkg)
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
