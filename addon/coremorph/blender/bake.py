@@ -16,7 +16,7 @@ import numpy as np
 
 import bpy
 
-from . import growth
+from . import compat, growth
 from . import looks as looks_
 from .mesh_data import new_mesh
 
@@ -26,14 +26,14 @@ def _animate(obj, frames3d: np.ndarray, times: np.ndarray, holder, rest=None) ->
     first frame, or `rest` (K,3) when given: then every frame gets a key."""
     times = np.asarray(times, float)
     if rest is None:
-        obj.shape_key_add(name="Basis", from_mix=False)
+        compat.new_shape_key(obj, "Basis")
         keyed, key_times, basis_time = frames3d[1:], times[1:], times[0]
     else:
-        obj.shape_key_add(name="Basis", from_mix=False).data.foreach_set("co", np.asarray(rest, np.float64).reshape(-1))
+        compat.new_shape_key(obj, "Basis").data.foreach_set("co", np.asarray(rest, np.float64).reshape(-1))
         keyed, key_times, basis_time = frames3d, times, None
     names = []
     for k, co in enumerate(keyed, 1):
-        kb = obj.shape_key_add(name=f"grow {k:03d}", from_mix=False)
+        kb = compat.new_shape_key(obj, f"grow {k:03d}")
         kb.data.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
         names.append(kb.name)
     key = obj.data.shape_keys

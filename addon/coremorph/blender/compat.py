@@ -43,6 +43,14 @@ def action_fcurves(action) -> list:
     return list(getattr(action, "fcurves", ()))
 
 
+def new_shape_key(obj, name: str):
+    """A new shape key on obj, from the basis (not the mix), at value 0. Blender 5 gives new
+    keys the value 1; coremorph's keys start off, so that the mix shows the basis."""
+    kb = obj.shape_key_add(name=name, from_mix=False)
+    kb.value = 0.0
+    return kb
+
+
 def set_property_range(id_data, name: str, low: float, high: float, description: str) -> None:
     """The slider range and tooltip of custom property id_data[name] (Blender 3.0+ API)."""
     ui = id_data.id_properties_ui(name)

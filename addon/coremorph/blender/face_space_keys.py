@@ -27,7 +27,7 @@ import bpy
 
 from .. import face_space
 from ..face_templates import DEFAULT_TEMPLATE
-from . import drivers
+from . import compat, drivers
 
 MAX_LIVE_TEXTURES = 32
 TEXTURE_SIZE = 512
@@ -135,7 +135,7 @@ def region_attribute(region):
 
 
 def _add_key(obj, name, co, vertex_group="", slider=(0.0, 1.0)):
-    kb = obj.shape_key_add(name=name, from_mix=False)
+    kb = compat.new_shape_key(obj, name)
     kb.data.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
     kb.slider_min, kb.slider_max = slider
     kb.vertex_group = vertex_group
@@ -257,6 +257,6 @@ def symmetrize_key(obj, block_name):
     plane = face_space.mirror_plane(marks, [tuple(p) for p in pairs] if pairs else DEFAULT_TEMPLATE.mirror_pairs)
     partner = (shape[idx] * w[..., None]).sum(1)
     sym = 0.5 * (shape + face_space.reflect(partner, plane))
-    out = obj.shape_key_add(name=f"{block_name} symmetric", from_mix=False)
+    out = compat.new_shape_key(obj, f"{block_name} symmetric")
     out.data.foreach_set("co", sym.reshape(-1))
     return out

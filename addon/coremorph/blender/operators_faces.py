@@ -11,7 +11,7 @@ from mathutils import Vector
 from .. import face_composite as facemod
 from .. import face_space, face_templates, synthetic
 from .operator_base import ReportingOperator, active_object, selected_objects
-from . import bake, face_objects, face_space_keys
+from . import bake, compat, face_objects, face_space_keys
 from .mesh_data import new_mesh
 from .recovery import recovery_copy
 
@@ -189,9 +189,9 @@ def build_composite_object(name, result, face_names, collection):
         if result.texture is not None:
             images.append(face_objects.array_to_image(f"{name} texture", result.texture))
             mesh.materials.append(textured_material(f"{name} material", images[-1]))
-        obj.shape_key_add(name="Basis", from_mix=False)
+        compat.new_shape_key(obj, "Basis")
         for face_name, co in zip(face_names, result.remeshed):
-            kb = obj.shape_key_add(name=f"face: {face_name}", from_mix=False)
+            kb = compat.new_shape_key(obj, f"face: {face_name}")
             kb.data.foreach_set("co", np.asarray(co, float).reshape(-1))
         obj["coremorph_faces"] = list(face_names)
         collection.objects.link(obj)

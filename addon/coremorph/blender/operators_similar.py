@@ -8,7 +8,7 @@ import numpy as np
 from bpy.props import BoolProperty
 
 from .. import correspondence
-from . import face_objects
+from . import compat, face_objects
 from .operator_base import ReportingOperator, active_object, selected_objects
 
 
@@ -68,9 +68,9 @@ class COREMORPH_OT_morph_similar(ReportingOperator, bpy.types.Operator):
         for c in base.users_collection or [context.scene.collection]:
             c.objects.link(obj)
         if obj.data.shape_keys is None:
-            obj.shape_key_add(name="Basis", from_mix=False)
+            compat.new_shape_key(obj, "Basis")
         for target, m in zip(targets, morphs):
-            kb = obj.shape_key_add(name=f"morph: {target.name}", from_mix=False)
+            kb = compat.new_shape_key(obj, f"morph: {target.name}")
             kb.data.foreach_set("co", m.vertices.reshape(-1))
             kb.slider_min, kb.slider_max = 0.0, 1.0
         for o in selected_objects(context):
