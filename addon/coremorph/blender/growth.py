@@ -3,9 +3,9 @@
 The result's holder (the 2D object, or the empty that parents the pieces of a 3D morph) has a
 custom property `growth` in [0, 1], keyed linearly over the frame range. Frame shape key i (at
 morph time t_i) is driven from it through the driver F-curve's own keyframes, a hat
-0 → 1 → 0 over t_{i-1}, t_i, t_{i+1}: played back it is the same piecewise-linear blend as
-keying the values over scene frames, and one F-curve on `growth` retimes the whole morph.
-Neighbouring keys' values sum to 1, so the Basis cancels out: it can be a rest shape.
+0 → 1 → 0 over t_{i-1}, t_i, t_{i+1} (at DRIVER_SCALE · t): played back it is the same
+piecewise-linear blend as keying the values over scene frames, and one F-curve on `growth`
+retimes the whole morph. Neighbouring keys' values sum to 1, so the Basis cancels out: it can be a rest shape.
 
 A piece of a 3D morph is shown only while growth is in its interval [t0, t1]: its hide flags
 and its scale (0 outside, so that exporters which drop hide flags agree) are driven by simple
@@ -26,6 +26,10 @@ PROPERTY = "growth"
 PATH = f'["{PROPERTY}"]'
 BAKED = "coremorph_growth_baked"
 INTERVAL = "coremorph_visible"  # (t0, t1) of a piece, on the piece
+# The frame keys' drivers read growth × DRIVER_SCALE: Blender (4.3 and later) merges F-curve
+# keys less than 0.01 apart whenever a curve updates, and a morph puts hundreds of keys in
+# growth 0..1.
+DRIVER_SCALE = 1000.0
 
 
 def add(holder, frame_start: float, frame_end: float) -> None:
@@ -51,11 +55,13 @@ def drive_frame_keys(key, names, key_times, holder, basis_time=None) -> None:
     it the first key holds 1 to the left, and the Basis is only a rest shape)."""
     n = len(names)
     for i, name in enumerate(names):
-        fc = drivers.drive(key, f'key_blocks["{name}"].value', holder, PATH, name=PROPERTY)
+        fc = drivers.drive(key, f'key_blocks["{name}"].value', holder, PATH,
+                           expression=f"{PROPERTY} * {DRIVER_SCALE:g}", name=PROPERTY)
         left = key_times[i - 1] if i > 0 else basis_time
         pts = ([(left, 0.0)] if left is not None else []) + [(key_times[i], 1.0)]
         if i + 1 < n:
             pts.append((key_times[i + 1], 0.0))
+        pts = [(DRIVER_SCALE * t, v) for t, v in pts]
         _set_keys(fc, pts, "LINEAR")
 
 
@@ -87,7 +93,7 @@ def bake(holder, objects, frame_start: int, frame_end: int) -> None:
         key = obj.data.shape_keys if obj.type == "MESH" else None
         if key is not None and key.animation_data:
             for fc in list(key.animation_data.drivers):
-                values = [fc.evaluate(g) for g in growth]
+                values = [fc.evaluate(DRIVER_SCALE * g) for g in growth]
                 path = fc.data_path
                 key.animation_data.drivers.remove(fc)
                 _set_keys(compat.ensure_fcurve(key, path, action_name=f"{key.name}Action"),
@@ -117,9 +123,9 @@ def _growth_fcurve(holder):
 def _set_keys(fc, points, interpolation: str) -> None:
     while fc.keyframe_points:
         fc.keyframe_points.remove(fc.keyframe_points[0], fast=True)
+    fc.extrapolation = "CONSTANT"  # before the keys: setting it updates (and merges) them
     fc.keyframe_points.add(len(points))
     fc.keyframe_points.foreach_set("co", np.asarray(points, float).reshape(-1))
     for kp in fc.keyframe_points:  # a few per curve, or one per frame when baked
         kp.interpolation = interpolation
-    fc.extrapolation = "CONSTANT"
     fc.update()
