@@ -10,6 +10,7 @@ import pytest
 from scipy.spatial import cKDTree
 
 from coremorph import primitives
+from coremorph.blender import compat
 
 from helpers import mesh_polygon, select
 from test_grow2d import SQUARE, SQUARE_AND_BAR
@@ -69,7 +70,7 @@ def round_trip(path):
     for name in [n for n in INPUTS if n in bpy.data.objects]:  # export the result alone (a hidden piece cannot be selected: export all)
         bpy.data.objects.remove(bpy.data.objects[name])
     bpy.ops.export_scene.gltf(filepath=path, export_format="GLB", export_animations=True, export_morph=True,
-                              export_nla_strips=False, export_apply=False)
+                              export_apply=False, **compat.gltf_one_animation())
     bpy.ops.wm.read_homefile(use_empty=True)
     bpy.ops.import_scene.gltf(filepath=path)
     first, last = imported_frame_range()

@@ -57,6 +57,16 @@ def set_property_range(id_data, name: str, low: float, high: float, description:
     ui.update(min=low, max=high, soft_min=low, soft_max=high, description=description)
 
 
+def gltf_one_animation() -> dict:
+    """glTF export options that put every assigned action (shape key weights and the pieces'
+    scales) into one animation: Blender 3.6 replaced the switch export_nla_strips (now
+    ignored) by export_animation_mode."""
+    props = bpy.ops.export_scene.gltf.get_rna_type().properties
+    if "export_animation_mode" in props:
+        return {"export_animation_mode": "ACTIVE_ACTIONS"}
+    return {"export_nla_strips": False}
+
+
 def object_menu():
     """The 3D Viewport's Object menu class."""
     return bpy.types.VIEW3D_MT_object
