@@ -172,8 +172,11 @@ def scene_with_camera(size=48):
     scene.world = world
     world.use_nodes = True
     world.node_tree.nodes["Background"].inputs[1].default_value = 1.0
+    scene.view_settings.view_transform = "Standard"  # the same colours in 3.x (Filmic) and 4.x+ (AgX)
     scene.render.engine = "CYCLES"
-    scene.cycles.samples = 4
+    # Enough samples that a colour change of 0.01 stands above the sampling noise (at 4,
+    # Cycles 3.4's sparkles alone passed a 0.02 bar, and 4.x samples differently).
+    scene.cycles.samples = 32
     scene.cycles.use_denoising = False
     scene.render.resolution_x = scene.render.resolution_y = size
     scene.render.resolution_percentage = 100
@@ -270,10 +273,10 @@ def test_region_keys_carry_texture_masked_like_the_shape_and_rebuild_the_face(tm
     keys["face: Face2 [eyes]"].value = 1.0
     np.testing.assert_allclose(evaluated_world_vertices(comp, 1), rest_shape, atol=1e-5)  # pinned: colour alone
     eyes_colour = np.abs(render_pixels(scene, str(tmp_path / "eyes_colour.png")) - zero)[..., :3].max(axis=2)
-    assert (eyes_colour > 0.02).sum() > 20  # the eyes take the face's colour
-    assert (eyes_colour > 0.02).sum() < 0.5 * (face_colour > 0.02).sum()  # the rest does not
+    assert (eyes_colour > 0.01).sum() > 20  # the eyes take the face's colour
+    assert (eyes_colour > 0.01).sum() < 0.5 * (face_colour > 0.01).sum()  # the rest does not
     # no colour where the face has none to give (but for a pixel or two of sampling noise)
-    assert (face_colour[eyes_colour > 0.02] > 0.005).mean() > 0.98
+    assert (face_colour[eyes_colour > 0.01] > 0.0025).mean() > 0.98
 
 
 def test_differences_past_the_live_texture_budget_are_reported(monkeypatch):
