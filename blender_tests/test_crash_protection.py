@@ -7,10 +7,11 @@ import subprocess
 
 import bpy
 
+import coremorph
 from coremorph.blender import recovery
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ADDON = os.path.join(os.path.dirname(HERE), "addon")
+ADDON = os.path.dirname(os.path.dirname(os.path.abspath(coremorph.__file__)))  # the copy under test
 
 # A child Blender builds a scene, then runs Growth Morph with the native call replaced by one
 # that raises SIGSEGV inside _native, as a native defect would.

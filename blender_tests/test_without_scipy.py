@@ -5,15 +5,16 @@ is first imported."""
 
 import os
 import subprocess
-import sys
 
 import bpy
+
+import coremorph
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def test_the_three_operations_run_with_scipy_unimportable():
-    addon_dir = os.path.dirname(os.path.dirname(os.path.abspath(sys.modules["coremorph"].__file__)))
+    addon_dir = os.path.dirname(os.path.dirname(os.path.abspath(coremorph.__file__)))  # the copy under test
     run = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
                           "--python", os.path.join(ROOT, "scripts", "smoke_blender.py"), "--", "--addon-dir", addon_dir],
                          capture_output=True, text=True, timeout=600)
