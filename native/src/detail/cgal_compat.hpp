@@ -5,8 +5,12 @@
 #include <CGAL/version.h>
 
 #if CGAL_VERSION_NR >= 1060000000
+#include <CGAL/AABB_traits_3.h>
+#include <CGAL/AABB_triangle_primitive_3.h>
 #include <optional>
 #else
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <boost/optional.hpp>
 #endif
 
@@ -20,6 +24,20 @@ using CgalOptional = std::optional<T>;
 #else
 template <class T>
 using CgalOptional = boost::optional<T>;
+#endif
+
+/// AABB tree traits and triangle primitives: CGAL 6 names them with _3 and deprecates the
+/// old headers.
+#if CGAL_VERSION_NR >= 1060000000
+template <class K, class Primitive>
+using AabbTraits = CGAL::AABB_traits_3<K, Primitive>;
+template <class K, class Iterator>
+using AabbTrianglePrimitive = CGAL::AABB_triangle_primitive_3<K, Iterator>;
+#else
+template <class K, class Primitive>
+using AabbTraits = CGAL::AABB_traits<K, Primitive>;
+template <class K, class Iterator>
+using AabbTrianglePrimitive = CGAL::AABB_triangle_primitive<K, Iterator>;
 #endif
 
 }  // namespace coremorph::detail

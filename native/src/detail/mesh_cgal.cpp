@@ -29,8 +29,6 @@
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/box_intersection_d.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -159,7 +157,7 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
   // Every edge of a coplanar overlap is an intersection edge, so only faces whose three
   // vertices lie on chains need that test, and the distance tree is built on first need.
   using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
-  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  using Tree = CGAL::AABB_tree<AabbTraits<K, Primitive>>;
   std::unique_ptr<Tree> tree;
   std::vector<char> on_chain(mesh.number_of_vertices(), 0);
   for (auto e : mesh.edges())
@@ -348,8 +346,8 @@ std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>&
     if (!t.is_degenerate()) tris.push_back(t);
   }
   if (tris.empty()) throw InputError("mesh has no non-degenerate faces to measure against");
-  using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<K::Triangle_3>::const_iterator>;
-  CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(tris.cbegin(), tris.cend());
+  using Primitive = AabbTrianglePrimitive<K, std::vector<K::Triangle_3>::const_iterator>;
+  CGAL::AABB_tree<AabbTraits<K, Primitive>> tree(tris.cbegin(), tris.cend());
   tree.accelerate_distance_queries();
   std::vector<Vec3> out;
   out.reserve(queries.size());
@@ -362,7 +360,7 @@ std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>&
 
 struct SurfaceLocator::Impl {
   using Iterator = std::vector<K::Triangle_3>::const_iterator;
-  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, Iterator>>>;
+  using Tree = CGAL::AABB_tree<AabbTraits<K, AabbTrianglePrimitive<K, Iterator>>>;
   std::vector<K::Triangle_3> tris;
   std::vector<int> index;
   Tree tree;
