@@ -22,10 +22,11 @@ import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
-if __name__ == "__main__":  # run as Blender's script: the directory that holds the package
+if __name__ != "__main__":  # imported with the package, whatever its name (bl_ext.….coremorph as an extension)
+    from ..stimuli import VIEWS  # the views' one owner, importable without bpy
+else:  # run as Blender's script: the directory that holds the package
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-
-from coremorph.stimuli import VIEWS  # noqa: E402 (the views' one owner, importable without bpy)
+    from coremorph.stimuli import VIEWS
 
 BACKGROUND = (0.5, 0.5, 0.5)
 LIGHTS = [  # (name, energy, elevation°, azimuth° from the front)
