@@ -7,6 +7,10 @@
 #   scripts/test.sh --sanitize  ASan + UBSan only: ctest, then pytest with the sanitizer
 #                               runtime preloaded and a sanitized _native module
 #   scripts/test.sh --fast      without the sanitizer stage
+# Then (not with --sanitize) the newer-Blender stage, scripts/newer_blenders.sh: the Blender
+# suite in Debian 13's Blender 4.3 and sid's 5.2 (chroots cached in /var/cache/coremorph), the
+# extension package, and its install and run in a bare chroot. COREMORPH_NEWER_BLENDERS=0 skips
+# it. Its chroots are made or updated in the background while the stages here compile.
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -46,6 +50,13 @@ if [ "$mode" = "--sanitize" ]; then
   exit $status
 fi
 
+newer=${COREMORPH_NEWER_BLENDERS:-1}
+if [ "$newer" != 0 ]; then
+  mkdir -p "$root/build-chroots"
+  scripts/newer_blenders.sh --prepare >"$root/build-chroots/prepare.log" 2>&1 &
+  prepare_pid=$!
+fi
+
 if [ "$mode" != "--fast" ]; then
   sanitized_build OFF || status=1
   [ $status -eq 0 ] && sanitized_ctest
@@ -58,4 +69,9 @@ echo "== pytest (Python API and CLI)"
 /usr/bin/python3 -m pytest -q -p no:cacheprovider tests || status=1
 echo "== pytest inside Blender (add-on)"
 blender -b --factory-startup --python-exit-code 1 --python blender_tests/run.py -- -q || status=1
+if [ "$newer" != 0 ]; then
+  echo "== newer Blenders (Debian 13 and sid chroots, extension package)"
+  wait "$prepare_pid" || { status=1; tail -n 20 "$root/build-chroots/prepare.log"; }
+  scripts/newer_blenders.sh || status=1
+fi
 exit $status
