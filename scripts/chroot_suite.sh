@@ -12,8 +12,11 @@ build=/build
 status=0
 tests=OFF target=_native
 if [ "$mode" = "--full" ]; then tests=ON target=; fi
+# No link-time optimisation: ccache cannot keep an LTO link, so every run would redo it, and
+# the module's own code is only the thin bindings.
 COREMORPH_BUILD_DIR=$build COREMORPH_TARGET=$target CCACHE_BASEDIR=/src \
-  scripts/build.sh -DCOREMORPH_TESTS=$tests -DCOREMORPH_MODULE_DIR=$build/addon/coremorph || exit 1
+  scripts/build.sh -DCOREMORPH_TESTS=$tests -DCOREMORPH_MODULE_DIR=$build/addon/coremorph \
+  -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF || exit 1
 [ "$mode" = "--build-only" ] && exit 0
 pkg=$build/addon/coremorph
 for f in /src/addon/coremorph/*; do

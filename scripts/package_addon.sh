@@ -31,7 +31,8 @@ fi
 
 echo "== package: _native for CPython 3.11 (Debian 12)"
 COREMORPH_BUILD_DIR=$root/build-cp311 COREMORPH_TARGET=_native scripts/build.sh -DCOREMORPH_TESTS=OFF \
-  -DCOREMORPH_MODULE_DIR="$root/build-cp311/module" -Dpybind11_DIR="$pybind/lib/cmake/pybind11"
+  -DCOREMORPH_MODULE_DIR="$root/build-cp311/module" -Dpybind11_DIR="$pybind/lib/cmake/pybind11" \
+  -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF  # as in the chroots (scripts/chroot_suite.sh)
 echo "== package: _native for CPython 3.13 (Debian 13 chroot)"
 scripts/chroot.sh trixie run scripts/chroot_suite.sh --build-only
 
