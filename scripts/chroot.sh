@@ -29,6 +29,8 @@ mirror=${COREMORPH_MIRROR:-$(sed -n 's/^URIs: *\(http[^ ]*debian\)\/*$/\1/p; s/^
   /etc/apt/sources.list.d/*.sources /etc/apt/sources.list 2>/dev/null | grep -v security | head -n1 || true)}
 mirror=${mirror:-http://deb.debian.org/debian}
 
+[ "$(id -u)" -eq 0 ] || { echo "chroot: needs root (debootstrap, mount, chroot)" >&2; exit 1; }
+
 mounted=()
 cleanup() {
   local i
