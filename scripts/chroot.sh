@@ -10,8 +10,8 @@
 # ever gets Blender). The chroots, their apt downloads and one ccache directory per chroot live
 # under $COREMORPH_CACHE (default /var/cache/coremorph), outside the checkout, so that a warm CI
 # run reuses them; a chroot is made once and only gains packages afterwards. Inside, the
-# checkout is bind-mounted at /src, its ccache at /ccache; /proc and /dev are bound from the
-# host and unmounted on exit.
+# checkout is bind-mounted at /src, the shared folder beside it at /shared, its ccache at
+# /ccache; /proc and /dev are bound from the host and unmounted on exit.
 #
 # Sid's Release file is often past its Valid-Until date (the archive re-signs it only when sid
 # changes), and apt then refuses it; the chroots are therefore configured with
@@ -93,6 +93,8 @@ run() {
   bind /proc /proc
   bind /dev /dev
   bind "$root" /src
+  # The project's shared test data, where the tests look for it (beside the checkout).
+  if [ -d "$root/../shared" ]; then bind "$root/../shared" /shared; fi
   mkdir -p "$cache/ccache/$name"
   bind "$cache/ccache/$name" /ccache
   chroot "$dir" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LANG=C.UTF-8 \

@@ -41,7 +41,7 @@ done
 for i in 0 1; do
   name=$([ $i -eq 0 ] && echo trixie || echo sid)
   wait "${pids[$i]}" || { status=1; echo "newer Blenders: $name failed"; }
-  grep -v '^\[ *[0-9]*%\]\|^-- \|^$' "$log/suite-$name.log" | tail -n 25
+  grep -E '^(== |FAILED|ERROR|[0-9]+ (passed|failed))' "$log/suite-$name.log"
 done
 echo "newer Blenders: the chroot suites took ${SECONDS}s"
 
@@ -50,7 +50,7 @@ scripts/package_addon.sh >"$log/package.log" 2>&1 || { tail -n 30 "$log/package.
 grep "bundle_libs\|^wrote" "$log/package.log"
 zip=$(sed -n 's/^wrote \(dist\/[^ ]*\.zip\).*/\1/p' "$log/package.log")
 echo "== blender --command extension validate (Blender 5.2, sid)"
-scripts/chroot.sh sid run blender --command extension validate "/src/$zip" 2>&1 | grep -v '^$' | tail -n 5
+scripts/chroot.sh sid run blender --command extension validate "/src/$zip" 2>&1 | grep 'TOML\|FATAL'
 [ "${PIPESTATUS[0]}" -eq 0 ] || status=1
 scripts/bare_chroot_test.sh "$zip" || status=1
 exit $status
