@@ -132,7 +132,7 @@ def test_the_cli_composites_ibug68_faces_with_pts_sidecars(tmp_path):
         write_pts(str(tmp_path / f"face{k}.pts"), np.array([f["landmarks"][n] for n in IBUG68_TEMPLATE.landmarks]))
         paths.append(str(path))
     out = tmp_path / "out"
-    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "addon"))
+    env = dict(os.environ, PYTHONPATH=os.environ.get("COREMORPH_ADDON_DIR", os.path.join(ROOT, "addon")))
     r = subprocess.run([sys.executable, "-m", "coremorph", "composite", *paths, "--template", "ibug68", "--out", str(out)],
                        capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr

@@ -107,7 +107,7 @@ def test_the_cli_composites_photographs_with_pts_files(tmp_path, photos):
         pts.append(str(tmp_path / f"face{k}.pts"))
         write_pts(pts[-1], marks)
     out = tmp_path / "out"
-    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "addon"))
+    env = dict(os.environ, PYTHONPATH=os.environ.get("COREMORPH_ADDON_DIR", os.path.join(ROOT, "addon")))
     r = subprocess.run([sys.executable, "-m", "coremorph", "composite2d", *paths, "--landmarks", *pts, "--out", str(out)],
                        capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr

@@ -183,7 +183,7 @@ def test_the_cli_averages_closed_heads(tmp_path):
         paths.append(str(tmp_path / f"head{k}.obj"))
         write_face_file(paths[-1], synthetic.head(k, subdivisions=3))
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    env = dict(os.environ, PYTHONPATH=os.path.join(root, "addon"))
+    env = dict(os.environ, PYTHONPATH=os.environ.get("COREMORPH_ADDON_DIR", os.path.join(root, "addon")))
     r = subprocess.run([sys.executable, "-m", "coremorph", "composite", *paths, "--out", str(tmp_path / "out")],
                        capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr
