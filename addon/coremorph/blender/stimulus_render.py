@@ -44,6 +44,7 @@ def built_in_composite():
     coremorph.register()
     faces = [face_objects.create_face_object(f"Face{k}", synthetic.face(k, strength=1.5, subdivisions=3, texture_size=512),
                                              bpy.context.scene.collection) for k in range(6)]
+    bpy.context.view_layer.update()  # newly linked objects join the view layer on an update
     for o in bpy.context.view_layer.objects:
         o.select_set(o in faces)
     bpy.context.view_layer.objects.active = faces[0]
