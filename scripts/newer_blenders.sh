@@ -28,6 +28,7 @@ if [ "${1:-}" = "--prepare" ]; then
   prepare
   exit
 fi
+stage_start=$(date +%s)
 prepare || exit 1
 status=0
 # Both chroots build at once, one compile job each, so that neither starves the other; each
@@ -53,4 +54,5 @@ echo "== blender --command extension validate (Blender 5.2, sid)"
 scripts/chroot.sh sid run blender --command extension validate "/src/$zip" 2>&1 | grep 'TOML\|FATAL'
 [ "${PIPESTATUS[0]}" -eq 0 ] || status=1
 scripts/bare_chroot_test.sh "$zip" || status=1
+echo "newer Blenders: the stage took $(($(date +%s) - stage_start))s"
 exit $status

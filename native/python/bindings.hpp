@@ -93,7 +93,7 @@ class RecordBinder {
           return py::isinstance<T>(b) && to_dict(a).equal(to_dict(b));
         })
         .def("__repr__", [to_dict](const py::object& self) {
-          std::string out = std::string(py::str(self.get_type().attr("__name__"))) + "(";
+          std::string out = std::string(py::str(py::type::handle_of(self).attr("__name__"))) + "(";
           bool first = true;
           for (auto item : to_dict(self)) {
             out += (first ? "" : ", ") + std::string(py::str(item.first)) + "=" + std::string(py::repr(item.second));
