@@ -16,9 +16,17 @@ find_package(CGAL 5.5 REQUIRED)
 # Mesh_3 meshes in parallel with TBB (a dependency of libcgal-dev, so always there with CGAL).
 find_package(TBB REQUIRED)
 include(CGAL_TBB_support)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# No version in the call: Eigen 5's config accepts only requests for major version 5, and a
+# range 3.4...5 is refused by Eigen 3.4's same-major check.
+find_package(Eigen3 REQUIRED NO_MODULE)
+if(Eigen3_VERSION VERSION_LESS 3.4)
+  message(FATAL_ERROR "coremorph needs Eigen 3.4 or newer, found ${Eigen3_VERSION}")
+endif()
 find_package(Threads REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs photo)
+# Only the modules the code uses (image files go through stb, header-only): imgcodecs alone
+# would bring some 170 shared libraries into the add-on's package.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc photo)
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)  # Debian: libstb-dev
 
 # The library: every source is listed by hand (no GLOB), CGAL stays inside native/src.
 add_library(coremorph_core STATIC
@@ -47,14 +55,18 @@ add_library(coremorph_core STATIC
   native/src/detail/face_inputs.cpp
   native/src/closed_composite.cpp
   native/src/image_warp.cpp
+  native/src/image_io.cpp
   native/src/silhouette.cpp
   native/src/face_space.cpp
   native/src/sphere_domain.cpp
+  native/src/point_queries.cpp
+  native/src/detail/point_search.cpp
 )
 target_include_directories(coremorph_core
   PUBLIC native/include
   PRIVATE native/src)
 target_include_directories(coremorph_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_include_directories(coremorph_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} PRIVATE CGAL::CGAL CGAL::TBB_support)
 target_compile_options(coremorph_core PRIVATE -Wall -Wextra)
 # CGAL's interval filters (Mesh_3's above all) need the rounding mode honoured, and template
@@ -67,7 +79,9 @@ set_source_files_properties(native/src/detail/solid_mesh.cpp PROPERTIES COMPILE_
 
 if(COREMORPH_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
-  find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
+  # Any CPython from 3.11 (Blender 4.2-5.0, Debian 12) to 3.14 (sid); the module's ABI is
+  # that of the interpreter found (the preset names /usr/bin/python3).
+  find_package(Python 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_native
     native/python/module.cpp
@@ -76,7 +90,8 @@ if(COREMORPH_PYTHON)
     native/python/bind_region_morph.cpp
     native/python/bind_mesh_morph.cpp
     native/python/bind_face_composite.cpp
-    native/python/bind_face_space.cpp)
+    native/python/bind_face_space.cpp
+    native/python/bind_point_queries.cpp)
   target_link_libraries(_native PRIVATE coremorph_core)
   # The sanitizer build puts its module elsewhere, so that it never replaces the add-on's.
   set(COREMORPH_MODULE_DIR ${CMAKE_SOURCE_DIR}/addon/coremorph CACHE PATH "Where _native is written")

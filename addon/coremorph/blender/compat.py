@@ -1,6 +1,6 @@
 """The few calls that differ between Blender versions, kept in one place.
 
-Tested on Debian's Blender 3.4.1. Blender 4.4 introduced slotted actions (F-curves live in
+Tested on Debian's Blender 3.4.1 (Debian 12), 4.3.2 (Debian 13) and 5.2 (sid). Blender 4.4 introduced slotted actions (F-curves live in
 channel bags, reached through `fcurve_ensure_for_datablock`), and 5.0 removed
 `Action.fcurves`; the helpers below pick whichever API the running Blender has.
 """
@@ -35,10 +35,36 @@ def find_fcurve(action, id_data, data_path: str, index: int = 0):
     return bag.fcurves.find(data_path, index=index) if bag is not None else None
 
 
+def action_fcurves(action) -> list:
+    """Every F-curve of `action`, whichever slots they animate."""
+    layers = getattr(action, "layers", None)
+    if layers:  # a layered action (Blender 4.4+; the only kind from 5.0)
+        return [fc for layer in layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
+    return list(getattr(action, "fcurves", ()))
+
+
+def new_shape_key(obj, name: str):
+    """A new shape key on obj, from the basis (not the mix), at value 0. Blender 5 gives new
+    keys the value 1; coremorph's keys start off, so that the mix shows the basis."""
+    kb = obj.shape_key_add(name=name, from_mix=False)
+    kb.value = 0.0
+    return kb
+
+
 def set_property_range(id_data, name: str, low: float, high: float, description: str) -> None:
     """The slider range and tooltip of custom property id_data[name] (Blender 3.0+ API)."""
     ui = id_data.id_properties_ui(name)
     ui.update(min=low, max=high, soft_min=low, soft_max=high, description=description)
+
+
+def gltf_one_animation() -> dict:
+    """glTF export options that put every assigned action (shape key weights and the pieces'
+    scales) into one animation: Blender 3.6 replaced the switch export_nla_strips (now
+    ignored) by export_animation_mode."""
+    props = bpy.ops.export_scene.gltf.get_rna_type().properties
+    if "export_animation_mode" in props:
+        return {"export_animation_mode": "ACTIVE_ACTIONS"}
+    return {"export_nla_strips": False}
 
 
 def object_menu():

@@ -22,10 +22,11 @@ import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
-if __name__ == "__main__":  # run as Blender's script: the directory that holds the package
+if __name__ != "__main__":  # imported with the package, whatever its name (bl_ext.….coremorph as an extension)
+    from ..stimuli import VIEWS  # the views' one owner, importable without bpy
+else:  # run as Blender's script: the directory that holds the package
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-
-from coremorph.stimuli import VIEWS  # noqa: E402 (the views' one owner, importable without bpy)
+    from coremorph.stimuli import VIEWS
 
 BACKGROUND = (0.5, 0.5, 0.5)
 LIGHTS = [  # (name, energy, elevation°, azimuth° from the front)
@@ -43,6 +44,7 @@ def built_in_composite():
     coremorph.register()
     faces = [face_objects.create_face_object(f"Face{k}", synthetic.face(k, strength=1.5, subdivisions=3, texture_size=512),
                                              bpy.context.scene.collection) for k in range(6)]
+    bpy.context.view_layer.update()  # newly linked objects join the view layer on an update
     for o in bpy.context.view_layer.objects:
         o.select_set(o in faces)
     bpy.context.view_layer.objects.active = faces[0]
