@@ -12,13 +12,17 @@ PACKAGES=(
   libcgal-demo python3-skimage
   "$@"
 )
+# The landmark detector: Node.js and npm (unless a Node is there already) and OpenCV's cascades.
+command -v node >/dev/null || PACKAGES+=(nodejs)
+command -v npm >/dev/null || PACKAGES+=(npm)
+PACKAGES+=(opencv-data)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} Debian packages are installed"
-  exit 0
+  exec "$(dirname "$0")/setup_npm.sh"
 fi
 sudo=()
 if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
@@ -26,3 +30,4 @@ echo "setup: installing ${missing[*]}"
 "${sudo[@]}" apt-get update -qq
 DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 echo "setup: done"
+exec "$(dirname "$0")/setup_npm.sh"

@@ -233,12 +233,13 @@ def _composite2d(args) -> int:
     import os
 
     from . import _native, photo_composite
-    from .io.landmarks import sidecar_path, write_pts
+    from .io.landmarks import write_pts
+    from .landmark_detect import landmarks_for_photos
 
-    paths = args.landmarks or [sidecar_path(p) for p in args.images]
-    if None in paths:
-        missing = args.images[paths.index(None)]
-        raise ValueError(f"{missing}: no landmarks (give --landmarks, or put IMAGE.pts beside each image)")
+    paths, detected = landmarks_for_photos(args.images, args.landmarks, os.path.join(args.out, "detected"))
+    if detected:
+        print(f"detected landmarks (written to {os.path.join(args.out, 'detected')}) for: "
+              + ", ".join(f"{n} ({c:.2f})" for n, c in detected), file=sys.stderr)
     names = [os.path.splitext(os.path.basename(p))[0] for p in args.images]
     result = photo_composite.composite_images(args.images, paths, weights=_weights(args), reference=args.reference,
                                               template=args.template, warp=args.warp, names=names)
@@ -370,11 +371,13 @@ def build_parser() -> argparse.ArgumentParser:
     c2 = sub.add_parser("composite2d", help="average face of photographs",
                         description="Average of face photographs (report Fig. 7.9): their landmarks are "
                         "aligned, each image is warped onto the mean landmarks, and the warped images are "
-                        "averaged. Landmarks come from --landmarks or IMAGE.pts beside each image. Writes "
+                        "averaged. Landmarks come from --landmarks or IMAGE.pts beside each image; an image with "
+                        "neither gets detected ones (as `landmarks` does; DIR/detected/STEM.pts). Writes "
                         "DIR/composite.png, DIR/composite.pts and DIR/warped_XX.png.")
     c2.add_argument("images", nargs="+", metavar="IMAGE")
     c2.add_argument("--out", required=True, help="output directory")
-    c2.add_argument("--landmarks", nargs="+", default=None, help="one landmark file (.pts, JSON or .pp) per image")
+    c2.add_argument("--landmarks", nargs="+", default=None,
+                    help="one landmark file (.pts, JSON or .pp) per image, or 'auto': detect them for every image")
     c2.add_argument("--reference", type=int, default=0, help="the image whose size and frame the composite keeps")
     c2.add_argument("--weights", default=None, help="comma-separated weights, one per image")
     c2.add_argument("--template", default=None, help='"default", "ibug68" (the default for 68 points) or a JSON file')
@@ -401,6 +404,9 @@ def build_parser() -> argparse.ArgumentParser:
     fs.add_argument("--face", type=int, default=None, help="symmetrize: one input instead of the composite")
     _add_stream_options(fs)
     fs.set_defaults(run=_facespace)
+    from .cli_landmarks import add_parser as add_landmarks_parser
+
+    add_landmarks_parser(sub)
     return parser
 
 

@@ -6,8 +6,9 @@ raw model this module adds
 - a second landmark pass on a square crop re-centred on the first estimate;
 - fallbacks for faces that fill the frame: the detector on the image padded with grey,
   OpenCV's Haar cascade (Debian: opencv-data), and last a box from the image itself;
-- one confidence per face: the detector's score for a face in a crop re-centred on the
-  landmarks, twice the face's size. A fallback box that is no face scores low and is dropped.
+- one confidence per face: the face detector's score for it; for a box from a fallback, the
+  detector's score for a face in a crop re-centred on its landmarks, twice the face's size,
+  so that a fallback box that shows no face scores low and is dropped.
 
 Needs Node.js (Debian: nodejs) and the npm packages pinned in tools/landmarks
 (scripts/setup.sh installs both); without them every call raises DetectorUnavailable, a
@@ -26,6 +27,8 @@ from typing import List, Optional, Sequence
 
 import numpy as np
 
+from .io.landmarks import sidecar_path, write_pts
+
 SERVER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "landmark_server.js")
 # The lockfile's folder in a checkout; the add-on is linked into Blender from there.
 PACKAGE_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__)))),
@@ -33,8 +36,7 @@ PACKAGE_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.pa
 MODULES_ENV, NODE_ENV = "COREMORPH_NODE_MODULES", "COREMORPH_NODE"
 HAAR_CASCADE = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml"
 
-MIN_CONFIDENCE = 0.5  # faces scoring below this in the re-centred crop are dropped
-DETECTION_THRESHOLD = 0.3  # the first detector pass keeps candidates from this score up
+MIN_CONFIDENCE = 0.5  # faces scoring below this are dropped
 PAD_FOR_FULL_FRAME = 0.5  # each side, × the longer side: a face that fills the image becomes smaller
 SCORE_CONTEXT = 2.0  # the confidence crop is this many times the face's box
 # The re-centred box: its side is this many times the landmarks' extent, its centre their
@@ -134,7 +136,7 @@ class Detector:
         rgb = np.ascontiguousarray(checked_image(image)[..., :3])
         self._ask({"op": "image", "width": rgb.shape[1], "height": rgb.shape[0]}, rgb.tobytes())
 
-    def boxes(self, pad: float = 0.0, min_confidence: float = DETECTION_THRESHOLD):
+    def boxes(self, pad: float = 0.0, min_confidence: float = MIN_CONFIDENCE):
         """The detector's faces in the current image: [(x, y, w, h), score]."""
         found = self._ask({"op": "faces", "pad": pad, "min_confidence": min_confidence})["faces"]
         return [(tuple(f["box"]), float(f["score"])) for f in found]
@@ -157,31 +159,36 @@ class Detector:
         """Every face found in image ((H, W, 3|4) uint8), the largest first."""
         self.set_image(image)
         h, w = image.shape[:2]
-        for source, candidates in self._candidates(w, h, gray_of(image)):
+        for source, candidates in self._candidates(w, h, gray_of(image), min_confidence):
             faces = self._faces_from(candidates, source, min_confidence, refine)
             if faces:
                 faces.sort(key=lambda f: -f.size)
                 return faces if all_faces else faces[:1]
         return []
 
-    def _candidates(self, width, height, gray):
-        """(source, square boxes) from each way of finding a face, tried in turn."""
-        yield "detector", [_square(b) for b, _ in self.boxes()]
-        yield "padded", [_square(b) for b, _ in self.boxes(pad=PAD_FOR_FULL_FRAME)]
-        yield "haar", [_square(b) for b in self._haar(gray)]
+    def _candidates(self, width, height, gray, min_confidence):
+        """(source, [(square box, detector score or None)]) from each way of finding a face,
+        tried in turn."""
+        yield "detector", [(_square(b), s) for b, s in self.boxes(0.0, min_confidence)]
+        yield "padded", [(_square(b), s) for b, s in self.boxes(PAD_FOR_FULL_FRAME, min_confidence)]
+        yield "haar", [(_square(b), None) for b in self._haar(gray)]
         side = min(width, height)
-        yield "frame", [(width / 2, height / 2, side)]
+        yield "frame", [((width / 2, height / 2, side), None)]
 
-    def _faces_from(self, squares, source, min_confidence, refine) -> List[DetectedFace]:
-        if not squares:
+    def _faces_from(self, candidates, source, min_confidence, refine) -> List[DetectedFace]:
+        if not candidates:
             return []
-        points = self.landmarks(squares)
+        points = self.landmarks([c for c, _ in candidates])
         if refine:
-            squares = [recentred_box(p) for p in points]
-            points = self.landmarks(squares)
+            points = self.landmarks([recentred_box(p) for p in points])
         final = [recentred_box(p) for p in points]
-        faces = [DetectedFace(p, c, tuple(float(x) for x in b), source)
-                 for p, b, c in zip(points, final, self.scores(final)) if c >= min_confidence]
+        # A box the detector did not propose is scored in a crop re-centred on its landmarks.
+        unscored = [k for k, (_, s) in enumerate(candidates) if s is None]
+        confidence = [s for _, s in candidates]
+        for k, s in zip(unscored, self.scores([final[k] for k in unscored])):
+            confidence[k] = s
+        faces = [DetectedFace(p, float(c), tuple(float(x) for x in b), source)
+                 for p, b, c in zip(points, final, confidence) if c >= min_confidence]
         return _distinct(faces)
 
     def _haar(self, gray):
@@ -258,3 +265,34 @@ def read_photo(image) -> np.ndarray:
             raise ValueError(f"{image}: no such image file")
         image = _native.read_image(str(image))
     return np.ascontiguousarray(checked_image(image)[..., :3])
+
+
+AUTO = "auto"  # a landmark source that asks for detection
+
+
+def landmarks_for_photos(images: Sequence[str], given: Optional[Sequence[str]], out_dir: Optional[str] = None):
+    """One landmark source per image for a photo composite: `given` files (one per image), or
+    the file beside each image; the detector for images that have none (all of them for
+    given == ["auto"]). Detected points are returned as arrays, never written beside an image
+    (out_dir/STEM.pts, when given). Returns (landmarks, names of the detected images with
+    their confidences). Raises ValueError naming images with no face."""
+    force = list(given or []) == [AUTO]
+    if given and not force and len(given) != len(images):
+        raise ValueError(f"--landmarks: give one file per image ({len(images)}), got {len(given)}, or 'auto'")
+    marks: List = list(given) if given and not force else [None if force else sidecar_path(p) for p in images]
+    todo = [i for i, m in enumerate(marks) if m is None]
+    detected = []
+    if todo:
+        faces = detect_landmarks([images[i] for i in todo])
+        missed = [images[i] for i, f in zip(todo, faces) if not f]
+        if missed:
+            raise ValueError(f"no face found in {', '.join(os.path.basename(m) for m in missed)} "
+                             f"(put landmarks beside it as IMAGE.pts)")
+        for i, found in zip(todo, faces):
+            marks[i] = found[0].points
+            detected.append((os.path.basename(images[i]), found[0].confidence))
+            if out_dir:
+                os.makedirs(out_dir, exist_ok=True)
+                write_pts(os.path.join(out_dir, os.path.splitext(os.path.basename(images[i]))[0] + ".pts"),
+                          found[0].points)
+    return marks, detected
