@@ -1,4 +1,5 @@
-"""The Photo Composite operator: face photographs with landmark files in, a textured plane out."""
+"""The Photo Composite operator: face photographs (with landmark files, or detected landmarks) in, a
+textured plane out."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import numpy as np
 import bpy
 from bpy.props import CollectionProperty, EnumProperty, StringProperty
 
-from .. import photo_composite
+from .. import landmark_detect, photo_composite
 from ..io.landmarks import SIDECAR_ENDINGS, sidecar_path
 from . import bake, face_objects
 from .mesh_data import new_mesh
@@ -26,7 +27,7 @@ def landmark_file(image_path: str) -> str:
 
 
 class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):
-    """Average face photographs (each with its landmark file beside it, such as IMAGE.pts) into a textured plane"""
+    """Average face photographs into a textured plane (landmarks: the file beside each image, such as IMAGE.pts, else detected)"""
 
     bl_idname = "coremorph.composite_photos"
     bl_label = "Photo Composite"
@@ -37,6 +38,10 @@ class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):
     filter_image: bpy.props.BoolProperty(default=True, options={"HIDDEN"})
     filter_folder: bpy.props.BoolProperty(default=True, options={"HIDDEN"})
     template: EnumProperty(name="Template", items=[("AUTO", "Auto", "iBUG 68 for 68 points, else the default")] + BUILT_IN_TEMPLATES)
+    landmarks: EnumProperty(name="Landmarks", default="BESIDE", items=[
+        ("BESIDE", "Beside, Else Detected", "Each image's landmark file (IMAGE.pts …); detected ones where there is none"),
+        ("FILES", "Files Only", "Each image's landmark file; an image without one is an error"),
+        ("DETECT", "Detect All", "Detected landmarks for every image (files beside them are not touched)")])
     warp: EnumProperty(name="Warp", items=[
         ("triangles", "Triangles", "Piecewise affine on the landmarks' triangulation (sharper, fast)"),
         ("beier_neely", "Beier–Neely", "The report's field warp on the template's segments")],
@@ -50,7 +55,12 @@ class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):
         paths = [os.path.join(bpy.path.abspath(self.directory), f.name) for f in self.files if f.name]
         if not paths:
             raise ValueError("choose at least one photograph")
-        marks = [landmark_file(p) for p in paths]
+        if self.landmarks == "FILES":
+            marks, detected = [landmark_file(p) for p in paths], []
+        else:
+            marks, detected = landmark_detect.landmarks_for_photos(
+                paths, [landmark_detect.AUTO] if self.landmarks == "DETECT" else None)
+        wm.progress_update(40)
         names = [os.path.splitext(os.path.basename(p))[0] for p in paths]
         result = photo_composite.composite_images(paths, marks, template=None if self.template == "AUTO" else self.template,
                                                   warp=self.warp, names=names)
@@ -61,6 +71,8 @@ class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):
             o.select_set(False)
         obj.select_set(True)
         context.view_layer.objects.active = obj
+        if detected:
+            self.report({"INFO"}, "detected landmarks for: " + ", ".join(f"{n} ({c:.2f})" for n, c in detected))
         self.report({"INFO"}, f"{obj.name}: average of {len(paths)} photographs, "
                               f"{result.image.shape[1]}×{result.image.shape[0]} ({self.warp} warp)")
         return {"FINISHED"}

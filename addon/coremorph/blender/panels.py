@@ -69,6 +69,7 @@ class COREMORPH_PT_faces(SidebarPanel, bpy.types.Panel):
         col = self.layout.column()
         col.label(text="Landmarks: child empties")
         col.operator("coremorph.add_landmarks", icon="EMPTY_AXIS")
+        col.operator("coremorph.detect_landmarks", icon="VIEWZOOM")
         col.label(text="Active face = reference")
         col.operator("coremorph.composite", icon="USER")
         col.operator("coremorph.composite_photos", icon="IMAGE_DATA")

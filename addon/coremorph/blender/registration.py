@@ -2,9 +2,10 @@
 
 import bpy
 
-from . import compat, operators_faces, operators_grow, operators_photos, operators_similar, panels, properties
+from . import (compat, operators_detect, operators_faces, operators_grow, operators_photos, operators_similar, panels,
+               properties)
 
-MODULES = (properties, operators_grow, operators_faces, operators_photos, operators_similar, panels)
+MODULES = (properties, operators_grow, operators_faces, operators_photos, operators_detect, operators_similar, panels)
 
 
 def register():
