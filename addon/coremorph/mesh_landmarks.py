@@ -76,24 +76,36 @@ def detect_mesh_landmarks(vertices, triangles, uvs, image, facing="auto", size: 
     own = detector is None
     detector = detector or landmark_detect.Detector()
     try:
-        best = None
+        best, inside = None, []
         for name in names:
             picture, view = front_render(v, tris, uvs, np.asarray(image)[..., :3], facing_rotation(name), size)
             faces = detector.detect(picture, all_faces=False)
-            if faces and (best is None or faces[0].confidence > best[0].confidence):
-                best = (faces[0], name, picture, view)
+            if not faces or (best is not None and faces[0].confidence <= best[0].confidence):
+                continue
+            points, missed = lift(v, tris, view, faces[0].points)
+            if not nose_in_front(view, points):
+                inside.append(str(name))  # an open surface seen from behind shows a mirrored face
+                continue
+            best = (faces[0], name, picture, view, points, missed)
     finally:
         if own:
             detector.close()
     if best is None:
         tried = ", ".join(str(n) for n in names)
-        raise ValueError(f"no face found on the mesh seen from {tried} (is its texture a face, and its front one "
-                         f"of these?)")
-    face, name, picture, view = best
-    points, missed = lift(v, tris, view, face.points)
+        seen = f"; from {', '.join(inside)} it showed its inside" if inside else ""
+        raise ValueError(f"no face found on the mesh seen from {tried}{seen} (is its texture a face, and its front "
+                         f"one of these?)")
+    face, name, picture, view, points, missed = best
     landmarks = dict(zip(IBUG68_TEMPLATE.landmarks, points))
     return MeshLandmarks(landmarks, [IBUG68_TEMPLATE.landmarks[k] for k in missed], face.confidence,
                          str(name), picture, face.points, view)
+
+
+def nose_in_front(view: face_render.View, points: np.ndarray) -> bool:
+    """Whether the lifted nose tip (p30) is nearer the camera than the inner eye corners (p39,
+    p42), as on a face seen from the front; seen from behind, it is farther."""
+    depth = view.project(points[[30, 39, 42]])[:, 2]
+    return bool(depth[0] > 0.5 * (depth[1] + depth[2]))
 
 
 def lift(vertices, triangles, view: face_render.View, pixels: np.ndarray):
