@@ -90,3 +90,12 @@ def file_digest():
             elif isinstance(idb, bpy.types.Collection):
                 h.update(",".join(sorted(o.name for o in idb.objects)).encode())
     return h.hexdigest()
+
+
+def select_faces(objs, active):
+    """Only objs selected, active the active object."""
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    for o in objs:
+        o.select_set(True)
+    bpy.context.view_layer.objects.active = active

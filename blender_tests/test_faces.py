@@ -7,7 +7,7 @@ import pytest
 from coremorph import faces, synthetic
 from coremorph.blender import face_objects
 
-from helpers import evaluated_world_vertices, file_digest
+from helpers import evaluated_world_vertices, file_digest, select_faces
 
 
 def face_objects_in_scene(count=3):
@@ -15,14 +15,6 @@ def face_objects_in_scene(count=3):
     data = [synthetic.face(seed) for seed in range(count)]
     objs = [face_objects.create_face_object(f"Face{k}", d, coll) for k, d in enumerate(data)]
     return objs, data
-
-
-def select_faces(objs, active):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
-    for o in objs:
-        o.select_set(True)
-    bpy.context.view_layer.objects.active = active
 
 
 def test_composite_object_has_the_average_at_zero_keys_and_each_face_at_one():

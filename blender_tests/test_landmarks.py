@@ -13,6 +13,8 @@ from coremorph import face_composite, mesh_landmarks, rendered_faces, synthetic
 from coremorph.blender import face_objects
 from coremorph.io.landmarks import write_pts
 
+from helpers import select_faces
+
 
 def painted_scan(seed, holes=0):
     """A painted built-in face with scanner holes (eyes excepted: the detector needs them)."""
@@ -36,25 +38,17 @@ def world(obj, points):
     return {k: m[:3, :3] @ np.asarray(v) + m[:3, 3] for k, v in points.items()}
 
 
-def select(objs, active):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
-    for o in objs:
-        o.select_set(True)
-    bpy.context.view_layer.objects.active = active
-
-
 def test_scans_without_landmarks_get_detected_ones_and_composite_end_to_end():
     data = [painted_scan(seed, holes=seed) for seed in range(3)]
     objs = [scan_object(f"Scan{k}", d) for k, d in enumerate(data)]
     for obj, face in zip(objs, data):
-        select([obj], obj)
+        select_faces([obj], obj)
         assert bpy.ops.coremorph.detect_landmarks() == {"FINISHED"}
         got = {n: np.array(e.matrix_world.translation) for n, e in face_objects.landmark_empties(obj).items()}
         assert sorted(got) == [f"p{k:02d}" for k in range(68)]
         error = mesh_landmarks.landmark_error(got, world(obj, face["landmarks"]))
         assert np.median(error) < 0.12, f"{obj.name}: median error {np.median(error):.3f} of the eye distance"
-    select(objs, objs[0])
+    select_faces(objs, objs[0])
     assert bpy.ops.coremorph.composite(template="ibug68", face_space=False) == {"FINISHED"}
     comp = bpy.data.objects["Composite"]
     assert [k.name for k in comp.data.shape_keys.key_blocks] == ["Basis", "face: Scan0", "face: Scan1", "face: Scan2"]
@@ -81,7 +75,7 @@ def test_detect_landmarks_keeps_hand_placed_empties_unless_told():
     bpy.context.scene.collection.objects.link(hand)
     hand.parent = obj
     hand.matrix_world.translation = (0.0, -50.0, 0.0)
-    select([obj], obj)
+    select_faces([obj], obj)
     assert bpy.ops.coremorph.detect_landmarks() == {"FINISHED"}
     np.testing.assert_allclose(hand.matrix_world.translation, (0.0, -50.0, 0.0), atol=1e-4)
     assert len(face_objects.landmark_empties(obj)) == 68
@@ -92,7 +86,7 @@ def test_detect_landmarks_keeps_hand_placed_empties_unless_told():
 def test_detect_landmarks_without_node_packages_reports_and_changes_nothing(monkeypatch, tmp_path):
     obj = scan_object("Scan", painted_scan(0))
     monkeypatch.setenv("COREMORPH_NODE_MODULES", str(tmp_path))
-    select([obj], obj)
+    select_faces([obj], obj)
     before = len(bpy.data.objects)
     with pytest.raises(RuntimeError, match="need the npm packages of tools/landmarks"):
         bpy.ops.coremorph.detect_landmarks()
@@ -103,7 +97,7 @@ def test_a_mesh_that_shows_no_face_is_refused():
     face = painted_scan(0)
     face["image"] = np.full_like(face["image"], 150)
     obj = scan_object("Blank", face)
-    select([obj], obj)
+    select_faces([obj], obj)
     with pytest.raises(RuntimeError, match="no face found on the mesh seen from -y"):
         bpy.ops.coremorph.detect_landmarks(facing="-y")
     assert not face_objects.landmark_empties(obj)

@@ -3,7 +3,8 @@
 The detector is face-api (SSD MobileNet v1 for faces, a 68-point net for landmarks), run in
 Node.js by landmark_server.js: one Node process serves every image of a call. Around the
 raw model this module adds
-- a second landmark pass on a square crop re-centred on the first estimate;
+- a second landmark pass on a square crop re-centred on the first estimate, averaged with
+  the pass on that crop's mirror image;
 - fallbacks for faces that fill the frame: the detector on the image padded with grey,
   OpenCV's Haar cascade (Debian: opencv-data), and last a box from the image itself;
 - one confidence per face: the face detector's score for it; for a box from a fallback, the
@@ -43,6 +44,20 @@ SCORE_CONTEXT = 2.0  # the confidence crop is this many times the face's box
 # bounding box's shifted down by BOX_SHIFT × the extent. Calibrated so that the box matches
 # the detector's own boxes on photographs (jaw to brows, the forehead above the brows).
 BOX_SCALE, BOX_SHIFT = 1.16, -0.08
+
+
+def _mirror_order() -> np.ndarray:
+    """For each iBUG 68 point, the index of its mirror image (itself on the midline)."""
+    from .face_templates import IBUG68_TEMPLATE
+
+    index = {n: i for i, n in enumerate(IBUG68_TEMPLATE.landmarks)}
+    order = np.arange(len(index))
+    for a, b in IBUG68_TEMPLATE.mirror_pairs:
+        order[index[a]], order[index[b]] = index[b], index[a]
+    return order
+
+
+MIRROR = _mirror_order()
 
 
 class DetectorUnavailable(ValueError):
@@ -141,12 +156,18 @@ class Detector:
         found = self._ask({"op": "faces", "pad": pad, "min_confidence": min_confidence})["faces"]
         return [(tuple(f["box"]), float(f["score"])) for f in found]
 
-    def landmarks(self, squares) -> List[np.ndarray]:
-        """68 points for each square crop [cx, cy, side] of the current image."""
+    def landmarks(self, squares, mirrored: bool = False) -> List[np.ndarray]:
+        """68 points for each square crop [cx, cy, side] of the current image; mirrored: the
+        mean of the crop's points and of its mirror image's (renumbered), which cancels much of
+        the net's left-right bias."""
         if not len(squares):
             return []
-        out = self._ask({"op": "landmarks", "boxes": [list(map(float, s)) for s in squares]})["landmarks"]
-        return [np.asarray(p, float) for p in out]
+        boxes = [list(map(float, s)) for s in squares]
+        out = [np.asarray(p, float) for p in self._ask({"op": "landmarks", "boxes": boxes})["landmarks"]]
+        if mirrored:
+            flipped = self._ask({"op": "landmarks", "boxes": boxes, "flip": True})["landmarks"]
+            out = [(p + np.asarray(f, float)[MIRROR]) / 2 for p, f in zip(out, flipped)]
+        return out
 
     def scores(self, squares) -> List[float]:
         if not len(squares):
@@ -180,7 +201,7 @@ class Detector:
             return []
         points = self.landmarks([c for c, _ in candidates])
         if refine:
-            points = self.landmarks([recentred_box(p) for p in points])
+            points = self.landmarks([recentred_box(p) for p in points], mirrored=True)
         final = [recentred_box(p) for p in points]
         # A box the detector did not propose is scored in a crop re-centred on its landmarks.
         unscored = [k for k, (_, s) in enumerate(candidates) if s is None]

@@ -8,7 +8,8 @@
 //   {"op":"image","width":W,"height":H}         -> {"ok":true}
 //   {"op":"faces","pad":P,"min_confidence":C}   -> {"faces":[{"box":[x,y,w,h],"score":s}]}
 //        (the image padded by P * its longer side on every side, for faces that fill it)
-//   {"op":"landmarks","boxes":[[cx,cy,size]]}   -> {"landmarks":[[[x,y] x68]]}
+//   {"op":"landmarks","boxes":[[cx,cy,size]],"flip":F} -> {"landmarks":[[[x,y] x68]]}
+//        (flip: of the crop mirrored left to right, its points mirrored back but not renumbered)
 //   {"op":"score","boxes":[[cx,cy,size]],"context":K} -> {"scores":[s]}
 //        (the detector's score for a face of that box in a crop K times its size)
 //   {"op":"quit"}
@@ -69,7 +70,10 @@ async function faces(req) {
 
 async function landmarks(req) {
   if (!req.boxes.length) return { landmarks: [] };
-  const batch = crops(req.boxes, LANDMARK_INPUT);
+  const cropped = crops(req.boxes, LANDMARK_INPUT);
+  // flip: the crops mirrored left to right (the caller renumbers the points)
+  const batch = req.flip ? tf.reverse(cropped, 2) : cropped;
+  if (req.flip) cropped.dispose();
   const out = [];
   try {
     for (let b = 0; b < req.boxes.length; b += 1) {
@@ -78,7 +82,8 @@ async function landmarks(req) {
       one.dispose();
       const [cx, cy, s] = req.boxes[b];
       // relative positions in the crop back to the image's pixels (x right, y down)
-      out.push(marks.relativePositions.map((p) => [cx - s / 2 + p.x * s, cy - s / 2 + p.y * s]));
+      const x = (p) => (req.flip ? 1 - p.x : p.x);
+      out.push(marks.relativePositions.map((p) => [cx - s / 2 + x(p) * s, cy - s / 2 + p.y * s]));
     }
   } finally {
     batch.dispose();

@@ -173,3 +173,24 @@ def test_photos(count: int, size: int = 384, first_seed: int = 0):
         out.append(test_photo(first_seed + k, size, yaw, pitch, roll, fill=rng.uniform(0.45, 0.7), light=light,
                               ambient=rng.uniform(0.3, 0.6)))
     return out
+
+
+def point_errors(points: np.ndarray, truth: np.ndarray) -> np.ndarray:
+    """Per-point distances of 68 points from the truth, in % of the truth's pupil distance (the
+    distance between the centres of the two eyes' six points)."""
+    t = np.asarray(truth, float)
+    pupils = np.linalg.norm(t[36:42].mean(axis=0) - t[42:48].mean(axis=0))
+    return 100.0 * np.linalg.norm(np.asarray(points, float) - t, axis=1) / pupils
+
+
+def hull_sharpness(image: np.ndarray, points: np.ndarray) -> float:
+    """The mean gradient magnitude (grey levels per pixel) inside the convex hull of points:
+    how sharp a composite is where the face is."""
+    from scipy.spatial import ConvexHull  # Debian: python3-scipy (tests and benchmarks only)
+
+    pts = np.asarray(points, float)
+    hull = pts[ConvexHull(pts).vertices]
+    grey = np.asarray(image, float)[..., :3].mean(axis=2)
+    gy, gx = np.gradient(grey)
+    inside = _fill(grey.shape, hull)
+    return float(np.hypot(gx, gy)[inside].mean())
