@@ -65,7 +65,7 @@ def sharpness(d, photos):
     s_true, s_auto = rf.hull_sharpness(true.image, true.landmarks), rf.hull_sharpness(auto.image, auto.landmarks)
     print(f"composite of {len(images)}: sharpness from true landmarks {s_true:.3f}, from detected {s_auto:.3f}, "
           f"ratio {s_auto / s_true:.3f}")
-    return auto
+    return auto, true
 
 
 def photographs(d):
@@ -77,8 +77,9 @@ def photographs(d):
               f"{', '.join(f'{f.confidence:.2f}' for f in faces)}, {time.perf_counter() - t:.1f} s")
 
 
-def picture(path, d, photos, auto):
-    """Detected (red) and true (green) points on four rendered faces, and the composite."""
+def picture(path, d, photos, composites):
+    """Detected (red) and true (green) points on four rendered faces, and the composites from
+    detected (top) and true (bottom) landmarks."""
     import cv2  # Debian: python3-opencv (drawing only)
 
     tiles = []
@@ -88,8 +89,9 @@ def picture(path, d, photos, auto):
             cv2.circle(im, (int(2 * x), int(2 * y)), 3, (60, 220, 60), -1)
             cv2.circle(im, (int(2 * a), int(2 * b)), 3, (40, 40, 230), -1)
         tiles.append(im)
-    comp = cv2.resize(np.ascontiguousarray(auto.image[..., ::-1]), None, fx=2, fy=2, interpolation=cv2.INTER_CUBIC)
-    cv2.imwrite(path, np.hstack([np.vstack(tiles[:2]), np.vstack(tiles[2:]), np.vstack([comp, np.zeros_like(comp)])]))
+    comps = [cv2.resize(np.ascontiguousarray(c.image[..., ::-1]), None, fx=2, fy=2, interpolation=cv2.INTER_CUBIC)
+             for c in composites]
+    cv2.imwrite(path, np.hstack([np.vstack(tiles[:2]), np.vstack(tiles[2:]), np.vstack(comps)]))
 
 
 def main():
@@ -103,10 +105,10 @@ def main():
         print("|---|---|---|---|")
         rendered(d, photos)
         tight(d, photos[:15])
-        auto = sharpness(d, photos[:15])
+        composites = sharpness(d, photos[:15])
         photographs(d)
         if args.picture:
-            picture(args.picture, d, photos, auto)
+            picture(args.picture, d, photos, composites)
 
 
 if __name__ == "__main__":

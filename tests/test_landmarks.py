@@ -144,3 +144,9 @@ def test_lift_hits_the_surface_and_reports_rays_that_miss():
     np.testing.assert_allclose(points[0], [0.25, -0.5, 0.5], atol=1e-9)
     assert missed == [1]
     np.testing.assert_allclose(points[1][:1], [1.0])
+
+
+def test_a_node_that_is_not_there_is_a_clear_error(tmp_path, monkeypatch):
+    monkeypatch.setenv("COREMORPH_NODE", str(tmp_path / "no-node"))
+    with pytest.raises(landmark_detect.DetectorUnavailable, match="need Node.js"):
+        landmark_detect.Detector()

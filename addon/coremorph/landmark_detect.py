@@ -98,7 +98,10 @@ def availability() -> Optional[str]:
 
 
 def _node() -> Optional[str]:
-    return os.environ.get(NODE_ENV) or shutil.which("node") or shutil.which("nodejs")
+    named = os.environ.get(NODE_ENV)
+    if named:
+        return named if os.path.isfile(named) and os.access(named, os.X_OK) else None
+    return shutil.which("node") or shutil.which("nodejs")
 
 
 class Detector:
@@ -109,8 +112,12 @@ class Detector:
         if missing:
             raise DetectorUnavailable(missing)
         self._log = tempfile.TemporaryFile()
-        self._proc = subprocess.Popen([_node(), SERVER, node_modules()], stdin=subprocess.PIPE,
-                                      stdout=subprocess.PIPE, stderr=self._log)
+        try:
+            self._proc = subprocess.Popen([_node(), SERVER, node_modules()], stdin=subprocess.PIPE,
+                                          stdout=subprocess.PIPE, stderr=self._log)
+        except OSError as exc:
+            self._log.close()
+            raise DetectorUnavailable(f"could not start Node.js ({_node()}): {exc}") from None
         self.info = self._answer("start")
         self._cascade = None
 
