@@ -170,7 +170,6 @@ async function serve() {
         run(req, new Uint8Array(take(n)));
         continue;
       }
-      if (chunk.indexOf(10) < 0 && !(chunks.length === 1)) return; // no complete line yet
       const all = chunks.length === 1 ? chunks[0] : Buffer.concat(chunks, length);
       chunks = [all];
       const nl = all.indexOf(10);
