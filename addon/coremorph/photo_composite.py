@@ -129,6 +129,24 @@ def _warp(image, source, target, width, height, warp, template, constants, trian
     return _native.warp_image_triangles(image, src, dst, triangles, int(width), int(height))
 
 
+def source_points(source: np.ndarray, target: np.ndarray, width: int, height: int, points) -> np.ndarray:
+    """Where points of the triangle warp's output (the frame of the target landmarks, width ×
+    height) come from in an image whose landmarks are source: the warp's own mapping, for
+    points inside the frame."""
+    from scipy.spatial import Delaunay  # Debian: python3-scipy
+
+    frame = _frame(width, height)
+    mesh = Delaunay(np.vstack([target, frame]))  # the same triangles as _frame_triangulation's
+    src = np.vstack([source, apply_2d(similarity_2d(target, source), frame)])
+    pts = np.asarray(points, float)
+    simplex = mesh.find_simplex(pts)
+    if np.any(simplex < 0):
+        raise ValueError(f"a point lies outside the {width}×{height} frame of the warp")
+    affine = mesh.transform[simplex]
+    b = np.einsum("nij,nj->ni", affine[:, :2], pts - affine[:, 2])
+    return np.einsum("ni,nij->nj", np.c_[b, 1 - b.sum(axis=1)], src[mesh.simplices[simplex]])
+
+
 def _average(images, weights) -> np.ndarray:
     w = np.asarray(weights, float)
     acc = np.zeros(images[0].shape, np.float64)
