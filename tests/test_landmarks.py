@@ -42,10 +42,15 @@ def test_rendered_faces_are_found_with_a_small_point_error(photos, detected):
 def test_a_composite_from_detected_landmarks_is_as_sharp_as_from_true_ones(photos, detected):
     images = [p.image for p in photos]
     true = photo_composite.composite_images(images, [p.points for p in photos])
-    auto = photo_composite.composite_images(images, [d[0].points for d in detected])
-    ratio = rendered_faces.hull_sharpness(auto.image, auto.landmarks) / rendered_faces.hull_sharpness(true.image, true.landmarks)
-    # 0.90 is measured on these faces (docs/landmarks.md); the 0.95 asked for is not reached yet
-    assert ratio >= 0.85, f"sharpness ratio {ratio:.3f}"
+    # as composite2d does: the detected points registered to the composite of the others
+    marks = landmark_detect.registered(images, [d[0].points for d in detected], range(len(images)))
+    auto = photo_composite.composite_images(images, marks)
+    sharpness = rendered_faces.hull_sharpness
+    assert sharpness(auto.image, auto.landmarks) >= 0.95 * sharpness(true.image, true.landmarks)
+    # and inside the true composite's hull too, so that a smaller hull cannot pass for sharpness
+    assert sharpness(auto.image, true.landmarks) >= 0.92 * sharpness(true.image, true.landmarks)
+    errors = np.concatenate([rendered_faces.point_errors(m, p.points) for m, p in zip(marks, photos)])
+    assert np.median(errors) <= 9.0
 
 
 def test_faces_that_fill_the_frame_are_found_by_the_fallbacks(photos):

@@ -3,8 +3,8 @@
 The detector is face-api (SSD MobileNet v1 for faces, a 68-point net for landmarks), run in
 Node.js by landmark_server.js: one Node process serves every image of a call. Around the
 raw model this module adds
-- a second landmark pass on a square crop re-centred on the first estimate, averaged with
-  the pass on that crop's mirror image;
+- a second landmark pass on a square crop re-centred on the first estimate, at three crop
+  sizes, each averaged with the pass on its mirror image;
 - fallbacks for faces that fill the frame: the detector on the image padded with grey,
   OpenCV's Haar cascade (Debian: opencv-data), and last a box from the image itself;
 - one confidence per face: the face detector's score for it; for a box from a fallback, the
@@ -23,6 +23,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import warnings
 from dataclasses import dataclass
 from typing import List, Optional, Sequence
 
@@ -44,6 +45,7 @@ SCORE_CONTEXT = 2.0  # the confidence crop is this many times the face's box
 # bounding box's shifted down by BOX_SHIFT × the extent. Calibrated so that the box matches
 # the detector's own boxes on photographs (jaw to brows, the forehead above the brows).
 BOX_SCALE, BOX_SHIFT = 1.16, -0.08
+SECOND_PASS_SCALES = (0.92, 1.0, 1.08)  # the re-centred crop's sides for the second pass
 
 
 def _mirror_order() -> np.ndarray:
@@ -176,6 +178,15 @@ class Detector:
             out = [(p + np.asarray(f, float)[MIRROR]) / 2 for p, f in zip(out, flipped)]
         return out
 
+    def landmarks_at_scales(self, squares) -> List[np.ndarray]:
+        """The mean of the mirrored passes on each crop scaled by each of SECOND_PASS_SCALES:
+        the net's points move with the crop's framing, and the mean over framings scatters
+        less from face to face."""
+        k = len(SECOND_PASS_SCALES)
+        scaled = [(cx, cy, side * f) for cx, cy, side in squares for f in SECOND_PASS_SCALES]
+        found = self.landmarks(scaled, mirrored=True)
+        return [np.mean(found[i * k:(i + 1) * k], axis=0) for i in range(len(squares))]
+
     def scores(self, squares) -> List[float]:
         if not len(squares):
             return []
@@ -208,7 +219,7 @@ class Detector:
             return []
         points = self.landmarks([c for c, _ in candidates])
         if refine:
-            points = self.landmarks([recentred_box(p) for p in points], mirrored=True)
+            points = self.landmarks_at_scales([recentred_box(p) for p in points])
         final = [recentred_box(p) for p in points]
         # A box the detector did not propose is scored in a crop re-centred on its landmarks.
         unscored = [k for k, (_, s) in enumerate(candidates) if s is None]
@@ -319,8 +330,42 @@ def landmarks_for_photos(images: Sequence[str], given: Optional[Sequence[str]], 
         for i, found in zip(todo, faces):
             marks[i] = found[0].points
             detected.append((os.path.basename(images[i]), found[0].confidence))
-            if out_dir:
-                os.makedirs(out_dir, exist_ok=True)
-                write_pts(os.path.join(out_dir, os.path.splitext(os.path.basename(images[i]))[0] + ".pts"),
-                          found[0].points)
+        marks = registered(images, marks, todo)
+        for i in todo if out_dir else ():
+            os.makedirs(out_dir, exist_ok=True)
+            write_pts(os.path.join(out_dir, os.path.splitext(os.path.basename(images[i]))[0] + ".pts"), marks[i])
     return marks, detected
+
+
+def registered(images: Sequence, marks: Sequence, detected: Sequence[int]) -> list:
+    """marks with the detected ones (at indices `detected`) registered to the composite of the
+    group (landmark_register); hand-made ones that read as iBUG 68 points join the group but do
+    not move. Without OpenCV's Python module the detected points stay as found, with a warning."""
+    from . import landmark_register
+
+    if not landmark_register.available():
+        warnings.warn("detected landmarks are not registered to the other faces: OpenCV's Python module "
+                      "is missing (Debian: python3-opencv)")
+        return list(marks)
+    moving = set(detected)
+    group = [(i, marks[i] if i in moving else _ibug68(marks[i])) for i in range(len(marks))]
+    group = [(i, p) for i, p in group if p is not None]
+    moved = landmark_register.register_to_group([images[i] for i, _ in group], [p for _, p in group],
+                                                [i in moving for i, _ in group])
+    out = list(marks)
+    for (i, _), p in zip(group, moved):
+        if i in moving:
+            out[i] = p
+    return out
+
+
+def _ibug68(mark) -> Optional[np.ndarray]:
+    """(68, 2) points from a landmark file in the iBUG 68 layout, else None."""
+    from .face_templates import IBUG68_TEMPLATE
+    from .io.landmarks import read_landmarks
+
+    try:
+        named = read_landmarks(str(mark))
+        return np.array([np.asarray(named[n], float)[:2] for n in IBUG68_TEMPLATE.landmarks])
+    except (ValueError, KeyError, OSError):
+        return None
