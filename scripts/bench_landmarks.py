@@ -1,14 +1,15 @@
 """Figures of the automatic landmarks (docs/landmarks.md): on rendered built-in faces whose
 true iBUG 68 points are known, the share of faces found, the median point error (% of the
 pupil distance) and the time per image, raw model against coremorph's passes; faces that fill
-the frame; the sharpness of a 15-face composite from detected against true landmarks; and the
-faces found in the photographs that ship with face-api.
+the frame; the sharpness of a 15-face composite from detected (and registered) against true
+landmarks; and on photographs that ship with packages here (face-api's samples, scikit-image's
+astronaut and camera), the faces found and the sharpness of their composite before and after
+registration.
 
     PYTHONPATH=addon /usr/bin/python3 scripts/bench_landmarks.py [--picture docs/landmarks.png]
 """
 
 import argparse
-import glob
 import os
 import sys
 import time
@@ -61,20 +62,58 @@ def tight(d, photos):
 def sharpness(d, photos):
     images = [p.image for p in photos]
     true = photo_composite.composite_images(images, [p.points for p in photos])
-    auto = photo_composite.composite_images(images, [d.detect(im)[0].points for im in images])
-    s_true, s_auto = rf.hull_sharpness(true.image, true.landmarks), rf.hull_sharpness(auto.image, auto.landmarks)
-    print(f"composite of {len(images)}: sharpness from true landmarks {s_true:.3f}, from detected {s_auto:.3f}, "
-          f"ratio {s_auto / s_true:.3f}")
+    found = [d.detect(im)[0].points for im in images]
+    t = time.perf_counter()
+    registered = ld.registered(images, found, range(len(images)))
+    seconds = (time.perf_counter() - t) / len(images)
+    s_true = rf.hull_sharpness(true.image, true.landmarks)
+    for name, marks in (("detected", found), ("registered", registered)):
+        auto = photo_composite.composite_images(images, marks)
+        own, fixed = (rf.hull_sharpness(auto.image, hull) / s_true for hull in (auto.landmarks, true.landmarks))
+        e = np.median([rf.point_errors(m, p.points) for m, p in zip(marks, photos)])
+        print(f"composite of {len(images)}, {name}: sharpness ratio {own:.3f} in its hull, {fixed:.3f} in the true "
+              f"composite's hull, median point error {e:.1f} %")
+    print(f"registration: {seconds:.3f} s per face")
     return auto, true
+
+
+# Photographs shipped by packages here, with the faces in each counted by eye.
+PHOTOGRAPHS = {f"sample{k}.jpg": n for k, n in zip(range(1, 7), (3, 3, 3, 4, 5, 4))}
+SKIMAGE = "/usr/lib/python3/dist-packages/skimage/data"  # Debian: python3-skimage
+PHOTOGRAPHS.update({"astronaut.png": 1, "camera.png": 1})
 
 
 def photographs(d):
     demo = os.path.join(ld.node_modules(), "@vladmandic", "face-api", "demo")
-    for path in sorted(glob.glob(os.path.join(demo, "sample*.jpg"))):
+    faces, total, crops = 0, 0, []
+    for name, count in PHOTOGRAPHS.items():
+        path = os.path.join(demo if name.startswith("sample") else SKIMAGE, name)
+        image = ld.read_photo(path)
         t = time.perf_counter()
-        faces = d.detect(ld.read_photo(path))
-        print(f"{os.path.basename(path)}: {len(faces)} faces, confidences "
-              f"{', '.join(f'{f.confidence:.2f}' for f in faces)}, {time.perf_counter() - t:.1f} s")
+        found = d.detect(image)
+        print(f"{name} ({image.shape[1]}x{image.shape[0]}): {len(found)} of {count} faces, confidences "
+              f"{', '.join(f'{f.confidence:.2f}' for f in found)}, {time.perf_counter() - t:.2f} s")
+        faces, total = faces + min(len(found), count), total + count
+        crops += [face_crop(image, f.points) for f in found if name != "camera.png"]  # camera: a profile
+    print(f"photographs: {faces} of {total} faces found")
+    images, marks = [c for c, _ in crops], [m for _, m in crops]
+    registered = ld.registered(images, marks, range(len(images)))
+    before, after = (photo_composite.composite_images(images, m) for m in (marks, registered))
+    hull = before.landmarks
+    print(f"composite of the {len(images)} photographed faces: registered / detected sharpness "
+          f"{rf.hull_sharpness(after.image, hull) / rf.hull_sharpness(before.image, hull):.3f} (in the hull of the "
+          f"detected composite)")
+
+
+def face_crop(image, points, size=320):
+    """A square of 2.2 face boxes around a face, resized to size², and its points."""
+    import cv2  # Debian: python3-opencv
+
+    cx, cy, side = ld.recentred_box(points)
+    k = size / (2.2 * side)
+    matrix = np.array([[k, 0, size / 2 - k * cx], [0, k, size / 2 - k * cy]])
+    crop = cv2.warpAffine(image, matrix, (size, size), flags=cv2.INTER_AREA, borderMode=cv2.BORDER_REPLICATE)
+    return crop, points * k + matrix[:, 2]
 
 
 def picture(path, d, photos, composites):
