@@ -414,6 +414,10 @@ def test_photo_composite_makes_a_textured_plane_from_image_files(tmp_path):
     got = face_objects.image_to_array(face_objects.face_image(obj))[..., :3].astype(int)
     assert np.abs(got - expected.image.astype(int)).max() <= 1
     (tmp_path / "photo2.pts").unlink()
+    files = [{"name": n} for n in names]
+    # by default an image without a file goes to the detector, which finds no face in this one
+    with pytest.raises(RuntimeError, match="no face found in photo2.png"):
+        bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=files)
     with pytest.raises(RuntimeError, match="photo2.png: no landmarks beside it"):
-        bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=[{"name": n} for n in names])
+        bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=files, landmarks="FILES")
     assert len(bpy.data.objects) == before + 1  # a failure adds nothing
