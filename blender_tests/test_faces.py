@@ -7,7 +7,7 @@ import pytest
 from coremorph import faces, synthetic
 from coremorph.blender import face_objects
 
-from helpers import evaluated_world_vertices, file_digest
+from helpers import evaluated_world_vertices, file_digest, select_faces
 
 
 def face_objects_in_scene(count=3):
@@ -15,14 +15,6 @@ def face_objects_in_scene(count=3):
     data = [synthetic.face(seed) for seed in range(count)]
     objs = [face_objects.create_face_object(f"Face{k}", d, coll) for k, d in enumerate(data)]
     return objs, data
-
-
-def select_faces(objs, active):
-    for o in bpy.context.view_layer.objects:
-        o.select_set(False)
-    for o in objs:
-        o.select_set(True)
-    bpy.context.view_layer.objects.active = active
 
 
 def test_composite_object_has_the_average_at_zero_keys_and_each_face_at_one():
@@ -425,6 +417,10 @@ def test_photo_composite_makes_a_textured_plane_from_image_files(tmp_path):
     got = face_objects.image_to_array(face_objects.face_image(obj))[..., :3].astype(int)
     assert np.abs(got - expected.image.astype(int)).max() <= 1
     (tmp_path / "photo2.pts").unlink()
+    files = [{"name": n} for n in names]
+    # by default an image without a file goes to the detector, which finds no face in this one
+    with pytest.raises(RuntimeError, match="no face found in photo2.png"):
+        bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=files)
     with pytest.raises(RuntimeError, match="photo2.png: no landmarks beside it"):
-        bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=[{"name": n} for n in names])
+        bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=files, landmarks="FILES")
     assert len(bpy.data.objects) == before + 1  # a failure adds nothing
