@@ -133,3 +133,21 @@ def test_the_adaptive_beier_neely_field_matches_the_exact_one(photos):
     inside = np.all((exact[..., :2] > 1) & (exact[..., :2] < 254), axis=2)  # not clamped at the border
     error = np.hypot(*(adaptive - exact)[..., :2].transpose(2, 0, 1))[inside]
     assert error.max() <= 1.5 and error.mean() <= 0.1, (error.max(), error.mean())  # px, through 8-bit rounding
+
+
+def test_source_points_follow_the_triangle_warp_back_into_the_image(photos):
+    (_, source), (_, target) = photos[0], photos[1]
+    size = 256
+    source, target = source * size / 512, target * size / 512
+    ys, xs = np.mgrid[:size, :size]
+    ramp = np.dstack([xs, ys, np.zeros_like(xs)]).astype(np.uint8)  # each pixel holds its own (x, y)
+    warped = photo_composite._warp(ramp, source, target, size, size, "triangles", None, None)
+    points = np.random.default_rng(3).integers(0, size, size=(400, 2)).astype(float)
+    back = photo_composite.source_points(source, target, size, size, points)
+    inside = np.all((back >= 0) & (back <= size - 1), axis=1)  # the warp clamps beyond the image
+    assert inside.sum() > 300
+    seen = warped[points[:, 1].astype(int), points[:, 0].astype(int), :2].astype(float)
+    assert np.abs(seen - back)[inside].max() <= 0.75  # the ramp's rounding and nothing more
+    np.testing.assert_allclose(photo_composite.source_points(source, target, size, size, target), source, atol=1e-9)
+    with pytest.raises(ValueError, match="outside the 256×256 frame"):
+        photo_composite.source_points(source, target, size, size, [[-5.0, 3.0]])

@@ -131,18 +131,23 @@ def source_points(source: np.ndarray, target: np.ndarray, width: int, height: in
     """Where points of the triangle warp's output (the frame of the target landmarks, width ×
     height) come from in an image whose landmarks are source: the warp's own mapping, for
     points inside the frame."""
-    from scipy.spatial import Delaunay  # Debian: python3-scipy
-
     frame = _frame(width, height)
-    mesh = Delaunay(np.vstack([target, frame]))  # the same triangles as _frame_triangulation's
+    dst = np.vstack([target, frame])
     src = np.vstack([source, apply_2d(similarity_2d(target, source), frame)])
-    pts = np.asarray(points, float)
-    simplex = mesh.find_simplex(pts)
-    if np.any(simplex < 0):
+    triangles = _frame_triangulation(target, width, height)  # the warp's own triangles
+    pts = np.asarray(points, float).reshape(-1, 2)
+    # Point location by barycentric coordinates in numpy: scipy is not in official Blender.
+    a, b, c = (dst[triangles[:, k]] for k in range(3))
+    e1, e2, d = b - a, c - a, pts[:, None, :] - a[None]
+    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    u = (d[..., 0] * e2[:, 1] - d[..., 1] * e2[:, 0]) / det
+    v = (e1[:, 0] * d[..., 1] - e1[:, 1] * d[..., 0]) / det
+    bary = np.stack([1 - u - v, u, v], axis=-1)  # (points, triangles, 3)
+    best = bary.min(axis=-1).argmax(axis=1)  # the triangle a point lies deepest in
+    weights = bary[np.arange(len(pts)), best]
+    if np.any(weights.min(axis=1) < -1e-9):
         raise ValueError(f"a point lies outside the {width}×{height} frame of the warp")
-    affine = mesh.transform[simplex]
-    b = np.einsum("nij,nj->ni", affine[:, :2], pts - affine[:, 2])
-    return np.einsum("ni,nij->nj", np.c_[b, 1 - b.sum(axis=1)], src[mesh.simplices[simplex]])
+    return np.einsum("ni,nij->nj", weights, src[triangles[best]])
 
 
 def _average(images, weights) -> np.ndarray:
