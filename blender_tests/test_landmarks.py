@@ -122,3 +122,16 @@ def test_photo_composite_detects_landmarks_of_photographs_without_files(tmp_path
     with pytest.raises(RuntimeError, match="face1.png: no landmarks beside it"):
         bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=[{"name": f.name} for f in files],
                                            landmarks="FILES")
+
+
+def test_photo_composite_without_opencv_reports_that_detected_points_are_not_registered(tmp_path, capsys, monkeypatch):
+    from coremorph import _native, landmark_register
+
+    files = []
+    for k, photo in enumerate(rendered_faces.test_photos(3, size=256)):
+        files.append(tmp_path / f"face{k}.png")
+        _native.write_image(str(files[-1]), photo.image)
+    monkeypatch.setattr(landmark_register, "available", lambda: False)  # as in official Blender builds
+    result = bpy.ops.coremorph.composite_photos(directory=str(tmp_path), files=[{"name": f.name} for f in files])
+    assert result == {"FINISHED"}
+    assert "detected landmarks are not registered to the other faces" in capsys.readouterr().out

@@ -4,6 +4,7 @@ textured plane out."""
 from __future__ import annotations
 
 import os
+import warnings
 
 import numpy as np
 
@@ -56,10 +57,13 @@ class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):
         if not paths:
             raise ValueError("choose at least one photograph")
         if self.landmarks == "FILES":
-            marks, detected = [landmark_file(p) for p in paths], []
+            marks, detected, caught = [landmark_file(p) for p in paths], [], []
         else:
-            marks, detected = landmark_detect.landmarks_for_photos(
-                paths, [landmark_detect.AUTO] if self.landmarks == "DETECT" else None)
+            # A step this Blender cannot run (registration without OpenCV's Python module) warns.
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                marks, detected = landmark_detect.landmarks_for_photos(
+                    paths, [landmark_detect.AUTO] if self.landmarks == "DETECT" else None)
         wm.progress_update(40)
         names = [os.path.splitext(os.path.basename(p))[0] for p in paths]
         result = photo_composite.composite_images(paths, marks, template=None if self.template == "AUTO" else self.template,
@@ -73,6 +77,8 @@ class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):
         context.view_layer.objects.active = obj
         if detected:
             self.report({"INFO"}, "detected landmarks for: " + ", ".join(f"{n} ({c:.2f})" for n, c in detected))
+        for w in caught:
+            self.report({"WARNING"}, str(w.message))
         self.report({"INFO"}, f"{obj.name}: average of {len(paths)} photographs, "
                               f"{result.image.shape[1]}×{result.image.shape[0]} ({self.warp} warp)")
         return {"FINISHED"}
