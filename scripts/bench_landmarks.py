@@ -123,14 +123,14 @@ def picture(path, d, photos, composites):
 
     tiles = []
     for p in photos[:4]:
-        im = cv2.resize(np.ascontiguousarray(p.image[..., ::-1]), None, fx=2, fy=2, interpolation=cv2.INTER_CUBIC)
+        im = cv2.resize(np.ascontiguousarray(p.image[..., :3]), None, fx=2, fy=2, interpolation=cv2.INTER_CUBIC)
         for (x, y), (a, b) in zip(p.points, d.detect(p.image)[0].points):
             cv2.circle(im, (int(2 * x), int(2 * y)), 3, (60, 220, 60), -1)
-            cv2.circle(im, (int(2 * a), int(2 * b)), 3, (40, 40, 230), -1)
+            cv2.circle(im, (int(2 * a), int(2 * b)), 3, (230, 40, 40), -1)
         tiles.append(im)
-    comps = [cv2.resize(np.ascontiguousarray(c.image[..., ::-1]), None, fx=2, fy=2, interpolation=cv2.INTER_CUBIC)
+    comps = [cv2.resize(np.ascontiguousarray(c.image[..., :3]), None, fx=2, fy=2, interpolation=cv2.INTER_CUBIC)
              for c in composites]
-    cv2.imwrite(path, np.hstack([np.vstack(tiles[:2]), np.vstack(tiles[2:]), np.vstack(comps)]))
+    _native.write_image(path, np.ascontiguousarray(np.hstack([np.vstack(tiles[:2]), np.vstack(tiles[2:]), np.vstack(comps)])))
 
 
 def main():
