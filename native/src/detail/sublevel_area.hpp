@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -74,11 +75,26 @@ inline double level_at(double a, double b, double r) {
 /// The logit half-way in u between levels a and b.
 inline double level_between(double a, double b) { return level_at(a, b, 0.5); }
 
+/// A triangle's corner levels (ascending) with the reciprocals of their differences in u and in
+/// 1 − u, so that the share of it below a level is a few products.
+struct TriangleLevels {
+  TriangleLevels(const std::array<Level, 3>& c) : at(c) {
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3, lo = std::min(i, j), hi = std::max(i, j);
+      inv_u[std::size_t(i)] = 1.0 / (c[std::size_t(hi)].u - c[std::size_t(lo)].u);
+      inv_w[std::size_t(i)] = 1.0 / (c[std::size_t(lo)].w - c[std::size_t(hi)].w);
+    }
+  }
+  std::array<Level, 3> at;
+  std::array<double, 3> inv_u, inv_w;  // of pairs 01, 12, 02 (index i: corners i and i + 1 mod 3)
+};
+
 /// N = 3: areas of triangles; N = 4: volumes of tetrahedra.
 template <std::size_t N>
 class SublevelMeasure {
   static_assert(N == 3 || N == 4, "triangles or tetrahedra");
   static constexpr std::size_t kLast = N - 1;
+  using Corners = std::conditional_t<N == 3, TriangleLevels, std::array<Level, N>>;
 
   // The measure of {u ≤ y} for rising y: the simplices the level crosses are kept in a list,
   // those wholly below it summed once.
@@ -105,26 +121,33 @@ class SublevelMeasure {
         whole_ += areas_[t];
         if (state_[t] == 1) {  // swap-remove
           const std::size_t i = slot_[t];
-          active_[i] = active_.back(), slot_[active_[i]] = i, active_.pop_back();
+          active_[i] = active_.back(), slot_[active_[i].simplex] = i, active_.pop_back();
         }
         state_[t] = 2;
       }
       for (; next_start_ < n && below(corners_[by_start_[next_start_]][0]); ++next_start_) {
         const std::size_t t = by_start_[next_start_];
-        if (state_[t] == 0) state_[t] = 1, slot_[t] = active_.size(), active_.push_back(t);
+        if (state_[t] == 0) state_[t] = 1, slot_[t] = active_.size(), active_.push_back({t, areas_[t], at_[t]});
       }
     }
     double measure(double s) const {
       const Level level = level_of(s);
       double sum = whole_;
-      for (std::size_t t : active_) sum += areas_[t] * share_below(at_[t], level);
+      for (const Active& a : active_) sum += a.size * share_below(a.at, level);
       return sum;
     }
 
    private:
+    struct Active {  // a crossed simplex, copied so that a measure reads one array in order
+      Active(std::size_t t, double size_, const std::array<Level, N>& at_) : simplex(t), size(size_), at(at_) {}
+      std::size_t simplex;
+      double size;
+      Corners at;
+    };
     const std::vector<std::array<double, N>>& corners_;
     const std::vector<double>& areas_;
-    std::vector<std::size_t> by_start_, by_end_, active_, slot_;
+    std::vector<std::size_t> by_start_, by_end_, slot_;
+    std::vector<Active> active_;
     std::vector<char> state_;  // 0 not reached, 1 crossed by the level, 2 wholly below it
     std::vector<std::array<Level, N>> at_;
     std::size_t next_start_ = 0, next_end_ = 0;
@@ -136,6 +159,7 @@ class SublevelMeasure {
   /// max_knots > 0, at most that many of the corner values (evenly spread in rank, the first and
   /// last kept) are knots: the measure is exact at them and interpolated between, and the sweep
   /// costs that many passes over the simplices the level crosses instead of one per corner value.
+  SublevelMeasure() = default;  ///< of nothing
   SublevelMeasure(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas,
                   std::size_t max_knots = 0) {
     const std::size_t n = corners.size();
@@ -151,7 +175,8 @@ class SublevelMeasure {
       knots_ = std::move(kept);
     }
     // Evaluation points in order: knot 0, the points inside piece 0, knot 1, …; each knot's
-    // value is taken just below it (left limit) and at it.
+    // value is taken at it, and its left limit is that less the simplices flat at it (the only
+    // ones whose share jumps there).
     struct Task {
       double y;
       bool inclusive;
@@ -159,9 +184,8 @@ class SublevelMeasure {
     };
     values_.resize(knots_.size());
     std::vector<Task> tasks;
-    tasks.reserve(N * knots_.size());
+    tasks.reserve((N - 1) * knots_.size());
     for (std::size_t k = 0; k < knots_.size(); ++k) {
-      tasks.push_back({knots_[k], false, &values_[k][0]});
       tasks.push_back({knots_[k], true, &values_[k][1]});
       if (k + 1 < knots_.size())
         for (std::size_t i = 1; i + 1 < N; ++i)
@@ -177,6 +201,15 @@ class SublevelMeasure {
         *tasks[i].out = sweep.measure(tasks[i].y);
       }
     });
+    for (auto& v : values_) v[0] = v[1];
+    for (std::size_t t = 0; t < n; ++t)
+      if (corners[t][0] == corners[t][kLast]) {
+        const auto k = std::lower_bound(knots_.begin(), knots_.end(), corners[t][0]);
+        if (k != knots_.end() && *k == corners[t][0]) {
+          double& left = values_[std::size_t(k - knots_.begin())][0];
+          left = std::max(0.0, left - areas[t]);
+        }
+      }
     if (!knots_.empty())
       for (std::size_t i = 1; i + 1 < N; ++i) values_.back()[1 + i] = values_.back()[1];
   }
@@ -205,12 +238,7 @@ class SublevelMeasure {
       else lo = mid + 1;
     }
     if (lo == 0 || values_[lo][0] < want) return knots_[lo];  // reached by the jump at the knot
-    double a = knots_[lo - 1], b = knots_[lo];
-    for (int k = 0; k < 60 && b - a > 1e-15 * std::max(1.0, std::abs(b)); ++k) {
-      const double m = 0.5 * (a + b);
-      (piece(lo - 1, m) >= want ? b : a) = m;
-    }
-    return b;
+    return level_at(knots_[lo - 1], knots_[lo], fraction_for(lo - 1, want));
   }
 
  private:
@@ -218,6 +246,26 @@ class SublevelMeasure {
   // 01 and 02) up to λ1, the whole less the one at v2 above. A tetrahedron: the corner
   // tetrahedron at v0 up to λ1, the whole less the one at v3 from λ2, and between them the prism
   // v0 E02 E03 | v1 E12 E13 as three tetrahedra, whose volumes are products of fractions.
+  // The same for a triangle, from the reciprocals: the fraction from corner i towards j (i < j)
+  // and from j down towards i, each in u below ½ and in 1 − u above, as level_fraction.
+  static double share_below(const TriangleLevels& t, const Level& s) {
+    const auto& c = t.at;
+    if (s.l <= c[0].l) return 0.0;
+    if (s.l >= c[2].l) return 1.0;
+    auto pair = [](std::size_t i, std::size_t j) { return i + j == 1 ? 0 : i + j == 3 ? 1 : 2; };
+    auto up = [&](std::size_t i, std::size_t j) {
+      const std::size_t k = std::size_t(pair(i, j));
+      const double f = std::min({c[i].l, c[j].l, s.l}) >= 0 ? (c[i].w - s.w) * t.inv_w[k] : (s.u - c[i].u) * t.inv_u[k];
+      return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : (s.l >= c[j].l ? 1.0 : 0.0);
+    };
+    auto down = [&](std::size_t j, std::size_t i) {
+      const std::size_t k = std::size_t(pair(i, j));
+      const double f = std::min({c[i].l, c[j].l, s.l}) >= 0 ? (s.w - c[j].w) * t.inv_w[k] : (c[j].u - s.u) * t.inv_u[k];
+      return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : (s.l >= c[i].l ? 1.0 : 0.0);
+    };
+    const double v = s.l <= c[1].l ? (c[1].l > c[0].l ? up(0, 1) * up(0, 2) : 0.0) : 1.0 - down(2, 1) * down(2, 0);
+    return std::clamp(v, 0.0, 1.0);
+  }
   static double share_below(const std::array<Level, N>& c, const Level& s) {
     if (s.l <= c[0].l) return 0.0;
     if (s.l >= c[kLast].l) return 1.0;
@@ -238,9 +286,31 @@ class SublevelMeasure {
   }
   // The polynomial on [knot k, knot k+1) through its value at the knot, at the points inside
   // (equally spaced in u) and just below the next knot (Lagrange form in the fraction of u).
-  double piece(std::size_t k, double s) const {
-    const double x0 = knots_[k], x1 = knots_[k + 1];
-    const double r = level_fraction(x0, x1, s);
+  double piece(std::size_t k, double s) const { return piece_at(k, level_fraction(knots_[k], knots_[k + 1], s)); }
+  // The least fraction r in u of piece k where it reaches `want` (between its ends' values): the
+  // quadratic's root for triangles (by the stable form), bisection for the cubic of tetrahedra
+  // and where the root is not in the piece; no logits either way.
+  double fraction_for(std::size_t k, double want) const {
+    if constexpr (N == 3) {
+      const double f0 = values_[k][1], fm = values_[k][2], f1 = values_[k + 1][0];
+      const double qa = 2 * f0 - 4 * fm + 2 * f1, qb = -3 * f0 + 4 * fm - f1, qc = f0 - want;
+      double r = -qc / qb;
+      if (std::abs(qa) > 1e-12 * (std::abs(qb) + std::abs(qc))) {
+        const double q = -0.5 * (qb + std::copysign(std::sqrt(std::max(0.0, qb * qb - 4 * qa * qc)), qb));
+        const double r1 = q / qa, r2 = qc / q;
+        r = r1 >= 0 && r1 <= 1 ? (r2 >= 0 && r2 <= 1 ? std::min(r1, r2) : r1) : r2;
+      }
+      if (r >= 0 && r <= 1) return r;
+    }
+    double a = 0, b = 1;
+    for (int i = 0; i < 56 && b - a > 1e-16; ++i) {
+      const double m = 0.5 * (a + b);
+      (piece_at(k, m) >= want ? b : a) = m;
+    }
+    return b;
+  }
+  // The same at fraction r in u of the piece.
+  double piece_at(std::size_t k, double r) const {
     const double f0 = values_[k][1], f1 = values_[k + 1][0];
     double v;
     if constexpr (N == 3) {
