@@ -3,9 +3,9 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
-#include <functional>
-#include <queue>
 #include <utility>
+
+#include "detail/graph_distance.hpp"
 
 namespace coremorph::detail {
 
@@ -17,7 +17,7 @@ std::vector<double> harmonic_logits(const std::vector<double>& value, const std:
     if (std::isnan(value[i])) unknown[i] = n++;
   std::vector<double> out(count, 0.0);
   for (std::size_t i = 0; i < count; ++i)
-    if (unknown[i] < 0) out[i] = value[i] == 0.0 ? -kLogitBound : kLogitBound;
+    if (unknown[i] < 0) out[i] = value[i] <= 0.0 ? -kLogitBound : value[i] >= 1.0 ? kLogitBound : logit(value[i]);
   if (n == 0) return out;
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(4 * edges.size());
@@ -49,21 +49,9 @@ std::vector<double> harmonic_logits(const std::vector<double>& value, const std:
 
 int farthest_unvalued(const std::vector<double>& value, const std::vector<WeightedEdge>& lengths) {
   const std::size_t count = value.size();
-  std::vector<std::vector<std::pair<int, double>>> adj(count);
-  for (const WeightedEdge& e : lengths)
-    adj[std::size_t(e.a)].push_back({e.b, e.w}), adj[std::size_t(e.b)].push_back({e.a, e.w});
-  std::vector<double> dist(count, INFINITY);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (std::size_t i = 0; i < count; ++i)
-    if (!std::isnan(value[i])) dist[i] = 0, queue.push({0.0, int(i)});
-  while (!queue.empty()) {
-    auto [d, i] = queue.top();
-    queue.pop();
-    if (d > dist[std::size_t(i)]) continue;
-    for (auto [j, w] : adj[std::size_t(i)])
-      if (d + w < dist[std::size_t(j)]) dist[std::size_t(j)] = d + w, queue.push({d + w, j});
-  }
+  std::vector<char> valued(count);
+  for (std::size_t i = 0; i < count; ++i) valued[i] = !std::isnan(value[i]);
+  const std::vector<double> dist = graph_distances(count, lengths, valued);
   int best = -1;
   for (std::size_t i = 0; i < count; ++i)
     if (std::isnan(value[i]) && (best < 0 || dist[i] > dist[std::size_t(best)])) best = int(i);
