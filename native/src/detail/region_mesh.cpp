@@ -13,8 +13,8 @@
 #include <cmath>
 #include <map>
 #include <unordered_map>
+#include <unordered_set>
 
-#include "detail/contour_winding.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -122,15 +122,37 @@ struct RegionTriangulation::Impl {
 
 namespace {
 
+// Edges (unordered pairs of points, exactly) of a region's contours.
+struct EdgeKey {
+  Vec2 a, b;
+  bool operator==(const EdgeKey& o) const { return a.x == o.a.x && a.y == o.a.y && b.x == o.b.x && b.y == o.b.y; }
+};
+struct EdgeKeyHash {
+  std::size_t operator()(const EdgeKey& e) const {
+    const std::hash<double> h;
+    return h(e.a.x) ^ (h(e.a.y) * 3) ^ (h(e.b.x) * 5) ^ (h(e.b.y) * 7);
+  }
+};
+EdgeKey edge_key(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y) ? EdgeKey{a, b} : EdgeKey{b, a}; }
+
+std::unordered_set<EdgeKey, EdgeKeyHash> edges_of(const Region& r) {
+  std::unordered_set<EdgeKey, EdgeKeyHash> out;
+  for (const auto& c : r)
+    for (std::size_t i = 0, n = c.size(); i < n; ++i) out.insert(edge_key(c[i], c[(i + 1) % n]));
+  return out;
+}
+
 // The input points, every edge split into pieces no longer than h (corners stay exact), per
-// contour.
-Region split_edges(const Region& r, double h) {
+// contour; edges that the other region has too are left whole: they bound the core against the
+// outside, where no part needs points.
+Region split_edges(const Region& r, const std::unordered_set<EdgeKey, EdgeKeyHash>& shared, double h) {
   Region out;
   for (const auto& c : r) {
     std::vector<Vec2> p;
     for (std::size_t i = 0, n = c.size(); i < n; ++i) {
       const Vec2 a = c[i], b = c[(i + 1) % n];
-      const int pieces = int(std::min(1e6, std::max(1.0, std::ceil(distance(a, b) / h))));
+      const bool whole = shared.count(edge_key(a, b)) > 0;
+      const int pieces = whole ? 1 : int(std::min(1e6, std::max(1.0, std::ceil(distance(a, b) / h))));
       for (int k = 0; k < pieces; ++k) {
         Vec2 q = lerp(a, b, double(k) / pieces);
         if (a.x == b.x) q.x = a.x;  // (1-u)·a + u·a need not round to a: keep axis-parallel edges exact
@@ -143,47 +165,95 @@ Region split_edges(const Region& r, double h) {
   return out;
 }
 
-// Points of a hexagonal lattice of spacing h inside A∪B, none nearer than 0.45·h to a contour
-// (a uniform grid of cells of side h finds the contours near a point).
-std::vector<Vec2> lattice(const Region& A, const Region& B, const ContourWinding& wa, const ContourWinding& wb,
-                          FillRule fa, FillRule fb, double h) {
+// Where a row y = const crosses a region's contours: x and the winding's change across it
+// (upward edges +1), sorted by x. The crossing rule is ContourWinding's: (a.y > y) != (b.y > y).
+std::vector<std::pair<double, int>> row_crossings(const Region& r, double y) {
+  std::vector<std::pair<double, int>> out;
+  for (const auto& c : r)
+    for (std::size_t i = 0, n = c.size(); i < n; ++i) {
+      const Vec2 a = c[i], b = c[(i + 1) % n];
+      if ((a.y > y) == (b.y > y)) continue;
+      out.push_back({a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), b.y > a.y ? 1 : -1});
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Segments bucketed in a uniform grid of cells of side h, to find the contours near a point.
+class SegmentCells {
+ public:
+  SegmentCells(const Region& A, const Region& B, Vec2 lo, int cx, int cy, double h) : lo_(lo), cx_(cx), cy_(cy), h_(h) {
+    std::vector<int> count(std::size_t(cx) * std::size_t(cy) + 1, 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const Region* r : {&A, &B})
+        for (const auto& c : *r)
+          for (std::size_t i = 0, n = c.size(); i < n; ++i) {
+            const Vec2 a = c[i], b = c[(i + 1) % n];
+            for (int y = cell(std::min(a.y, b.y), lo.y, cy); y <= cell(std::max(a.y, b.y), lo.y, cy); ++y)
+              for (int x = cell(std::min(a.x, b.x), lo.x, cx); x <= cell(std::max(a.x, b.x), lo.x, cx); ++x) {
+                const std::size_t k = std::size_t(y) * std::size_t(cx) + std::size_t(x);
+                if (pass == 0) ++count[k + 1];
+                else items_[std::size_t(count[k]++)] = {a, b};
+              }
+          }
+      if (pass == 0) {
+        for (std::size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
+        start_ = count;
+        items_.resize(std::size_t(count.back()));
+      }
+    }
+  }
+  // Whether a segment passes within r (≤ h) of p.
+  bool near(Vec2 p, double r) const {
+    const int x0 = cell(p.x, lo_.x, cx_), y0 = cell(p.y, lo_.y, cy_);
+    for (int y = std::max(0, y0 - 1); y <= std::min(cy_ - 1, y0 + 1); ++y)
+      for (int x = std::max(0, x0 - 1); x <= std::min(cx_ - 1, x0 + 1); ++x) {
+        const std::size_t k = std::size_t(y) * std::size_t(cx_) + std::size_t(x);
+        for (int i = start_[k]; i < start_[k + 1]; ++i) {
+          const auto& [a, b] = items_[std::size_t(i)];
+          const Vec2 d = b - a;
+          const double len2 = dot(d, d);
+          const double u = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+          if (distance(p, lerp(a, b, u)) < r) return true;
+        }
+      }
+    return false;
+  }
+
+ private:
+  int cell(double v, double lo, int n) const { return std::clamp(int((v - lo) / h_), 0, n - 1); }
+  Vec2 lo_;
+  int cx_, cy_;
+  double h_;
+  std::vector<int> start_;
+  std::vector<std::pair<Vec2, Vec2>> items_;
+};
+
+// Points of a hexagonal lattice of spacing h inside the parts (in A or in B, not both: the core
+// needs no points, its triangles never move), none nearer than 0.45·h to a contour. Each row is
+// classified by walking its crossings with the contours.
+std::vector<Vec2> lattice(const Region& A, const Region& B, FillRule fa, FillRule fb, double h) {
   double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
   for (const Region* r : {&A, &B})
     for (const auto& c : *r)
       for (Vec2 p : c) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
   const double nx = std::ceil((hi_x - lo_x) / h) + 1, ny = std::ceil((hi_y - lo_y) / h) + 1;
   if (!(nx * ny < 4e7)) return {};  // an edge bound far below the size: boundary points only
-  const int cx = int(nx), cy = int(ny);
-  std::vector<std::vector<std::pair<Vec2, Vec2>>> cells(std::size_t(cx) * std::size_t(cy));
-  auto cell = [&](double v, double lo, int n) { return std::clamp(int((v - lo) / h), 0, n - 1); };
-  for (const Region* r : {&A, &B})
-    for (const auto& c : *r)
-      for (std::size_t i = 0, n = c.size(); i < n; ++i) {
-        const Vec2 a = c[i], b = c[(i + 1) % n];
-        for (int y = cell(std::min(a.y, b.y), lo_y, cy); y <= cell(std::max(a.y, b.y), lo_y, cy); ++y)
-          for (int x = cell(std::min(a.x, b.x), lo_x, cx); x <= cell(std::max(a.x, b.x), lo_x, cx); ++x)
-            cells[std::size_t(y) * std::size_t(cx) + std::size_t(x)].push_back({a, b});
-      }
-  auto near_contour = [&](Vec2 p, double r) {
-    const int x0 = cell(p.x, lo_x, cx), y0 = cell(p.y, lo_y, cy);
-    for (int y = std::max(0, y0 - 1); y <= std::min(cy - 1, y0 + 1); ++y)
-      for (int x = std::max(0, x0 - 1); x <= std::min(cx - 1, x0 + 1); ++x)
-        for (const auto& [a, b] : cells[std::size_t(y) * std::size_t(cx) + std::size_t(x)]) {
-          const Vec2 d = b - a;
-          const double len2 = dot(d, d);
-          const double u = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
-          if (distance(p, lerp(a, b, u)) < r) return true;
-        }
-    return false;
-  };
+  const SegmentCells cells(A, B, {lo_x, lo_y}, int(nx), int(ny), h);
   std::vector<Vec2> out;
   const double row = h * std::sqrt(3.0) / 2;
-  for (int j = 0; lo_y + (j + 0.5) * row < hi_y; ++j)
+  for (int j = 0; lo_y + (j + 0.5) * row < hi_y; ++j) {
+    const double y = lo_y + (j + 0.5) * row;
+    const auto ca = row_crossings(A, y), cb = row_crossings(B, y);
+    std::size_t ia = 0, ib = 0;
+    int wa = 0, wb = 0;  // the windings left of the point: minus the changes passed
     for (int i = 0; lo_x + (i + 0.25 + 0.5 * (j % 2)) * h < hi_x; ++i) {
-      const Vec2 p{lo_x + (i + 0.25 + 0.5 * (j % 2)) * h, lo_y + (j + 0.5) * row};
-      if ((inside_by(wa.at(p), fa) || inside_by(wb.at(p), fb)) && !near_contour(p, 0.45 * h))
-        out.push_back(p);
+      const Vec2 p{lo_x + (i + 0.25 + 0.5 * (j % 2)) * h, y};
+      for (; ia < ca.size() && ca[ia].first < p.x; ++ia) wa -= ca[ia].second;
+      for (; ib < cb.size() && cb[ib].first < p.x; ++ib) wb -= cb[ib].second;
+      if (inside_by(wa, fa) != inside_by(wb, fb) && !cells.near(p, 0.45 * h)) out.push_back(p);
     }
+  }
   return out;
 }
 
@@ -196,12 +266,12 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
   // No Delaunay refinement: between near-identical outlines it puts points without end into the
   // slivers. Edges split to the bound and a lattice inside give the field its resolution, and
   // negative cotangent weights are clamped by the solver.
-  const Region A = split_edges(A_in, max_edge), B = split_edges(B_in, max_edge);
+  const Region A = split_edges(A_in, edges_of(B_in), max_edge), B = split_edges(B_in, edges_of(A_in), max_edge);
   std::vector<K::Point_2> points;
   for (const Region* r : {&A, &B})
     for (const auto& c : *r)
       for (Vec2 p : c) points.push_back(point(p));
-  for (Vec2 p : lattice(A_in, B_in, ContourWinding(A_in), ContourWinding(B_in), fill_a, fill_b, max_edge))
+  for (Vec2 p : lattice(A_in, B_in, fill_a, fill_b, max_edge))
     points.push_back(point(p));
   cdt.insert(points.begin(), points.end());
   for (int side = 0; side < 2; ++side)
