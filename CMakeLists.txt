@@ -25,6 +25,9 @@ add_library(coremorph_core STATIC
   native/src/polygon_morph.cpp
   native/src/region_morph.cpp
   native/src/detail/region_mesh.cpp
+  native/src/detail/region_parts.cpp
+  native/src/detail/region_tracks.cpp
+  native/src/detail/marching_distance.cpp
   native/src/detail/polygon_core.cpp
   native/src/detail/segment_grid.cpp
   native/src/detail/part_tracks.cpp

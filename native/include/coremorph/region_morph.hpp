@@ -3,13 +3,22 @@
 // rule (a contour inside another is a hole, one inside that hole an island), with any number
 // of core components, parts and topology changes.
 //
-// Design. A∪B is triangulated once, with every contour of A and of B as constraints, and
-// refined to a quality mesh. Each triangle is core (in A and B), absorbed (A only) or grown
-// (B only); the triangles of each class fall into parts (edge-connected components). Each part
-// has a harmonic field u (cotangent weights): u = 0 where it touches the core, u = 1 on the rest
-// of its boundary. A part that touches no core (an island of one side only) gets u = 0 at a
-// seed, the interior vertex farthest from its boundary; one bounded only by core (a hole that
-// closes or opens) gets u = 1 there.
+// Design. A∪B is triangulated once, with every contour of A and of B as constraints and a
+// lattice of points inside the parts (the core, whose triangles never move, gets none). Each
+// triangle is core (in A and B), absorbed (A only) or grown (B only); the triangles of each
+// class fall into parts (edge-connected components). Each part has a harmonic field u
+// (cotangent weights): u = 0 where it touches the core, and on the rest of its boundary C_out
+// the part's distance from the core (through the part, by fast marching), raised along C_out to
+// its running maximum from the nearest core contact and divided by the part's largest. So a
+// frame shows B's own outline wherever the growth has reached it (and A's wherever the
+// absorption has not yet left it), and only the moving front is new: a long part grows from its
+// base to its tip, an absorbed one retracts towards the core, and a sliver beside the core
+// (near-identical outlines) is swept across evenly. u is nearly linear across a stroke, so its
+// level lines are nearly straight on the mesh; its values never dip along C_out, so every piece
+// of a frame still starts at the core. A part that touches no core (an island of one side only)
+// gets u = 1 on its boundary and u = 0 at a seed, the interior vertex farthest from its
+// boundary; one bounded only by core (a hole that closes or opens) gets u = 1 there; boundary
+// loops of a part that never meet the core keep u = 1.
 //
 // The frame at t shows the core and, in each part, the sublevel set {u ≤ s}: s = s_grown(t)
 // for grown parts and s_absorbed(1 − t) for absorbed ones, where the timing maps a share of

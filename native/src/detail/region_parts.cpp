@@ -1,0 +1,142 @@
+// The parts of a region mesh and their boundary values (the design is in region_morph.hpp).
+#include "detail/region_parts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "detail/graph_distance.hpp"
+#include "detail/marching_distance.hpp"
+#include "detail/union_find.hpp"
+
+namespace coremorph::detail {
+namespace {
+
+// Components of the absorbed and of the grown triangles, and of the core.
+void label_parts(const RegionMesh& m, RegionParts& P) {
+  const std::size_t nt = m.triangles.size();
+  UnionFind uf(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int n = m.neighbours[t][std::size_t(k)];
+      if (n >= 0 && m.kind[std::size_t(n)] == m.kind[t]) uf.join(int(t), n);
+    }
+  P.of.assign(nt, -1);
+  std::unordered_map<int, int> part_of_root, core_roots;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const int root = uf.find(int(t));
+    if (m.kind[t] == RegionPiece::Core) {
+      core_roots.emplace(root, 0);
+      continue;
+    }
+    auto [it, fresh] = part_of_root.emplace(root, P.count);
+    if (fresh) ++P.count, P.absorbed.push_back(m.kind[t] == RegionPiece::Absorbed);
+    P.of[t] = it->second;
+  }
+  P.core_components = int(core_roots.size());
+}
+
+}  // namespace
+
+// C_out's values: the distance from the core through the part, raised along the boundary to its
+// running maximum from the core (a bottleneck path: the least over boundary paths from the core
+// of the largest distance on them), over the part's largest (region_morph.hpp says why).
+void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
+  const auto& vs = P.vertices[std::size_t(p)];
+  auto& value = P.value[std::size_t(p)];
+  std::vector<char> core(vs.size());
+  bool outer = false;
+  for (std::size_t i = 0; i < vs.size(); ++i) core[i] = value[i] == 0.0, outer = outer || value[i] > 0.0;
+  if (!outer || std::find(core.begin(), core.end(), 1) == core.end()) return;
+  std::vector<Vec2> points;
+  for (int v : vs) points.push_back(m.vertices[std::size_t(v)]);
+  std::vector<WeightedEdge> rim;  // the part's boundary edges
+  const auto& tris = P.triangles[std::size_t(p)];
+  for (std::size_t k = 0; k < tris.size(); ++k) {
+    const auto& c = P.corners[std::size_t(p)][k];
+    for (int e = 0; e < 3; ++e) {
+      const int n = m.neighbours[std::size_t(tris[k])][std::size_t(e)];
+      const int a = c[std::size_t((e + 1) % 3)], b = c[std::size_t((e + 2) % 3)];
+      if (n < 0 || P.of[std::size_t(n)] != p) rim.push_back({a, b, 0.0});
+    }
+  }
+  const std::vector<double> depth = marching_distances(points, P.corners[std::size_t(p)], core);
+  const std::vector<double> raised =
+      graph_distances(vs.size(), rim, core, [&](double key, double, int to) { return std::max(key, depth[std::size_t(to)]); });
+  double top = 0;
+  for (std::size_t i = 0; i < vs.size(); ++i)
+    if (value[i] > 0.0 && std::isfinite(raised[i])) top = std::max(top, raised[i]);
+  for (std::size_t i = 0; i < vs.size(); ++i)
+    if (value[i] > 0.0) value[i] = std::isfinite(raised[i]) && top > 0 ? std::clamp(raised[i] / top, 1e-12, 1.0) : 1.0;
+}
+
+RegionParts find_parts(const RegionMesh& m) {
+  const std::size_t nt = m.triangles.size(), nv = m.vertices.size();
+  RegionParts P;
+  label_parts(m, P);
+  // Per vertex: touches core, lies on the outside of A∪B; per (part, vertex): incident count.
+  std::vector<char> core(nv, 0), outside(nv, 0);
+  std::vector<int> degree(nv, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int v = m.triangles[t][std::size_t(k)];
+      ++degree[std::size_t(v)];
+      if (m.kind[t] == RegionPiece::Core) core[std::size_t(v)] = 1;
+      if (m.neighbours[t][std::size_t(k)] < 0)  // the edge opposite corner k
+        outside[std::size_t(m.triangles[t][std::size_t((k + 1) % 3)])] = 1,
+            outside[std::size_t(m.triangles[t][std::size_t((k + 2) % 3)])] = 1;
+    }
+  P.vertices.resize(std::size_t(P.count));
+  P.value.resize(std::size_t(P.count));
+  std::vector<int> local_degree(nv, 0), stamp(nv, -1), slot(nv, -1);
+  P.triangles.resize(std::size_t(P.count));
+  P.corners.resize(std::size_t(P.count));
+  for (std::size_t t = 0; t < nt; ++t)
+    if (P.of[t] >= 0) P.triangles[std::size_t(P.of[t])].push_back(int(t));
+  for (int p = 0; p < P.count; ++p) {
+    auto& vs = P.vertices[std::size_t(p)];
+    for (int t : P.triangles[std::size_t(p)]) {
+      std::array<int, 3> local;
+      for (int k = 0; k < 3; ++k) {
+        const int v = m.triangles[std::size_t(t)][std::size_t(k)];
+        if (stamp[std::size_t(v)] != p)
+          stamp[std::size_t(v)] = p, local_degree[std::size_t(v)] = 0, slot[std::size_t(v)] = int(vs.size()), vs.push_back(v);
+        ++local_degree[std::size_t(v)];
+        local[std::size_t(k)] = slot[std::size_t(v)];
+      }
+      P.corners[std::size_t(p)].push_back(local);
+    }
+    auto& val = P.value[std::size_t(p)];
+    for (int v : vs) {
+      const bool interior = local_degree[std::size_t(v)] == degree[std::size_t(v)] && !outside[std::size_t(v)];
+      val.push_back(interior ? NAN : core[std::size_t(v)] ? 0.0 : 1.0);
+    }
+  }
+  return P;
+}
+
+std::vector<Vec2> points_to_add(const RegionMesh& m, const RegionParts& P) {
+  std::vector<Vec2> out;
+  std::vector<double> value(m.vertices.size(), NAN);
+  for (int p = 0; p < P.count; ++p) {
+    const auto& vs = P.vertices[std::size_t(p)];
+    for (std::size_t i = 0; i < vs.size(); ++i) value[std::size_t(vs[i])] = P.value[std::size_t(p)][i];
+    for (int t : P.triangles[std::size_t(p)]) {
+      const auto& tri = m.triangles[std::size_t(t)];
+      const double a = value[std::size_t(tri[0])], b = value[std::size_t(tri[1])], c = value[std::size_t(tri[2])];
+      if (a == b && b == c) {  // NaN never compares equal: interior corners are never ears
+        out.push_back((1.0 / 3.0) * (m.vertices[std::size_t(tri[0])] + m.vertices[std::size_t(tri[1])] + m.vertices[std::size_t(tri[2])]));
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) {
+        const int n = m.neighbours[std::size_t(t)][std::size_t(k)];
+        const int u = tri[std::size_t((k + 1) % 3)], v = tri[std::size_t((k + 2) % 3)];
+        if (n > t && P.of[std::size_t(n)] == p && value[std::size_t(u)] == value[std::size_t(v)])
+          out.push_back(0.5 * (m.vertices[std::size_t(u)] + m.vertices[std::size_t(v)]));
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace coremorph::detail

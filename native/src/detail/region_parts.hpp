@@ -1,0 +1,45 @@
+#pragma once
+// The parts of a triangulation of A∪B (edge-connected components of the absorbed and of the grown
+// triangles) and the boundary values of their fields.
+#include <algorithm>
+#include <array>
+#include <vector>
+
+#include "coremorph/vec2.hpp"
+#include "detail/region_mesh.hpp"
+
+namespace coremorph::detail {
+
+struct RegionParts {
+  std::vector<int> of;         // per triangle: its part, -1 for core
+  std::vector<bool> absorbed;  // per part
+  int count = 0, core_components = 0;
+  // Per part: its triangles, its vertices (mesh indices) and their values: 0 where it touches
+  // the core, 1 on the rest of its boundary (in (0, 1] once graded), NaN inside (free); and its
+  // triangles' corners as indices into its vertices.
+  std::vector<std::vector<int>> triangles, vertices;
+  std::vector<std::vector<std::array<int, 3>>> corners;
+  std::vector<std::vector<double>> value;
+};
+
+/// Parts per block of a parallel loop over them: all on the calling thread unless they hold
+/// enough triangles for a thread to pay.
+inline std::size_t part_grain(const RegionParts& P) {
+  std::size_t triangles = 0;
+  for (const auto& t : P.triangles) triangles += t.size();
+  return triangles >= 20000 ? 1 : std::max<std::size_t>(1, std::size_t(P.count));
+}
+
+/// The parts of a mesh, with the values of their fields' boundaries: 0 and 1.
+RegionParts find_parts(const RegionMesh& m);
+
+/// Grades the values of part p's outer boundary C_out (its boundary away from the core) into
+/// (0, 1]: see region_morph.hpp.
+void grade_outer_values(const RegionMesh& m, RegionParts& P, int p);
+
+/// Points to add so that every part's field is non-constant on every triangle and edge inside
+/// it: the centroid of a triangle whose corners are all boundary with one value (an ear), and the
+/// midpoint of an inner edge whose ends are (a chord).
+std::vector<Vec2> points_to_add(const RegionMesh& m, const RegionParts& P);
+
+}  // namespace coremorph::detail
