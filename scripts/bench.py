@@ -2,8 +2,9 @@
 """Benchmarks. They print figures and ratios to their targets; tests never assert timings.
 
     scripts/bench.py grow2d     two ~10,000-vertex polygons: morph_polygons + 60 frames
-    scripts/bench.py regions    region growth: every ordered pair of [A-Za-z0-9] of DejaVu Sans with 60
-                                frames (median), a five-letter word pair, and the 10k + 10k pair
+    scripts/bench.py regions    region growth: single-contour pairs (traced silhouettes, glyphs) with 61
+                                frames (median) next to flubber (npm) in the same run, two word pairs,
+                                the 10k + 10k pair, and every ordered pair of [A-Za-z0-9] of DejaVu Sans
     scripts/bench.py fronts     the real-outline test pairs: one morph + 30 frames each (median),
                                 next to flubber (npm) on the same pairs when node has it
     scripts/bench.py grow3d     two ~100,000-triangle meshes: morph_meshes vs CGAL's Booleans,
@@ -78,43 +79,90 @@ def bench_grow2d(repeat):
                   f"{total * 1e3:>9.1f} {total * 1e3 / target_ms:>6.2f}x of {target_ms:.0f}")
 
 
-def bench_regions(repeat):
-    import string
-
-    from coremorph.io.glyphs import glyph_contours, text_contours
-
-    times = np.linspace(0, 1, 60)
-    chars = string.ascii_uppercase + string.ascii_lowercase + string.digits
-    glyphs = {c: glyph_contours(c) for c in chars}
-    pairs = [(glyphs[a], glyphs[b]) for a in chars for b in chars if a != b]
-    each = []
-    for a, b in pairs:
-        t0 = time.perf_counter()
-        coremorph.morph_regions(a, b).sample(times)
-        each.append((time.perf_counter() - t0) * 1e3)
-    print(f"regions: {len(pairs)} ordered glyph pairs of DejaVu Sans, morph_regions + 60 frames, once each")
-    print(f"glyph pair: median {np.median(each):.1f} ms (quartiles {np.percentile(each, 25):.1f} … "
-          f"{np.percentile(each, 75):.1f}, slowest {max(each):.0f}), {np.median(each) / 10:.2f}x of the 10 ms target")
-    a, b = text_contours("HELLO"), text_contours("WORLD")
-    word = best_of(lambda: coremorph.morph_regions(a, b).sample(times), repeat) * 1e3
-    m = coremorph.morph_regions(a, b)
-    print(f"HELLO→WORLD: {m.info.mesh_triangles} mesh triangles, {word:.1f} ms with 60 frames (best of {repeat}), "
-          f"{word / 50:.2f}x of the 50 ms target")
-    a = wavy_disk(10000, 1.0, 7, 0.15, (0, 0))
-    b = wavy_disk(10000, 1.0, 5, 0.2, (0.5, 0), phase=0.3, squash=0.8)
-    big = best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3
-    outline = best_of(lambda: coremorph.morph_polygons(a, b).sample(times), repeat) * 1e3
-    m = coremorph.morph_regions([a], [b])
-    print(f"10k + 10k: {m.info.mesh_triangles} mesh triangles, {big:.1f} ms with 60 frames (best of {repeat}), "
-          f"{big / 200:.2f}x of the 200 ms target; the outline morph takes {outline:.1f} ms on it")
-
-
-def bench_fronts(repeat):
+def _flubber_ms(pairs, repeat, options, frames):
+    """Per pair, flubber's best of `repeat` for one interpolator and `frames` frames (ms), and its
+    version; (None, None) without node and `npm install --prefix out/flubber flubber`."""
     import json
     import shutil
     import subprocess
     import tempfile
 
+    modules = os.path.join(ROOT, "out", "flubber", "node_modules")
+    if not (shutil.which("node") and os.path.isdir(os.path.join(modules, "flubber"))):
+        return None, None
+    env = {**os.environ, "NODE_PATH": modules}
+    version = subprocess.run(["node", "-e", "console.log(require('flubber/package.json').version)"],
+                             capture_output=True, text=True, env=env).stdout.strip()
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as fh:
+        json.dump([[np.asarray(a).tolist(), np.asarray(b).tolist()] for a, b in pairs], fh)
+    try:
+        run = subprocess.run(["node", os.path.join(ROOT, "scripts", "bench_js", "flubber_pairs.js"), fh.name, str(repeat),
+                              options, str(frames)], capture_output=True, text=True, env=env)
+    finally:
+        os.unlink(fh.name)
+    if run.returncode != 0:
+        print("flubber failed:", run.stderr[-2000:])
+        return None, version
+    return json.loads(run.stdout), version
+
+
+FLUBBER_ARRAYS = '{"string": false, "maxSegmentLength": 1e308}'  # arrays, no points added: like for like
+
+
+def bench_regions(repeat):
+    import string
+
+    from coremorph.io.glyphs import glyph_contours, text_contours
+
+    sys.path.insert(0, os.path.join(ROOT, "tests"))
+    from real_outlines import glyph_pairs, traced_pairs
+
+    times = np.linspace(0, 1, 61)
+    # One morph + 61 frames, best of `repeat`, on single-contour pairs: traced silhouettes and glyphs.
+    pairs = {**{n: p for n, p in traced_pairs().items() if n.startswith("traced")}, **glyph_pairs()}
+    ours, verts = [], []
+    for a, b in pairs.values():
+        ours.append(best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3)
+        verts.append(coremorph.morph_regions([a], [b]).vertex_count)
+    theirs, version = _flubber_ms(list(pairs.values()), repeat, FLUBBER_ARRAYS, 61)
+    print(f"regions: {len(pairs)} single-contour pairs (traced silhouettes and glyphs of tests/real_outlines.py), "
+          f"one morph + 61 frames, best of {repeat}")
+    print(f"region growth: median {np.median(ours):.2f} ms (quartiles {np.percentile(ours, 25):.2f} … "
+          f"{np.percentile(ours, 75):.2f}, slowest {max(ours):.1f}), {np.median(verts):.0f} vertices per morph (median), "
+          f"{np.median(ours) / 2:.2f}x of the 2 ms target")
+    if theirs is None:
+        print("flubber: not measured (needs node and `npm install --prefix out/flubber flubber`)")
+    else:
+        print(f"flubber {version}, arrays of points: median {np.median(theirs):.2f} ms in the same run; "
+              f"region growth takes {np.median(ours) / np.median(theirs):.2f}x flubber's time at the median")
+    for a, b in (("CAT", "DOG"), ("hello", "world")):
+        A, B = text_contours(a), text_contours(b)
+        word = best_of(lambda: coremorph.morph_regions(A, B).sample(times), repeat) * 1e3
+        m = coremorph.morph_regions(A, B)
+        print(f"{a}→{b} (DejaVu Sans): {word:.2f} ms with 61 frames (best of {repeat}), {m.vertex_count} vertices, "
+              f"{word / 6:.2f}x of the 6 ms target")
+    a = wavy_disk(10000, 1.0, 7, 0.15, (0, 0))
+    b = wavy_disk(10000, 1.0, 5, 0.2, (0.5, 0), phase=0.3, squash=0.8)
+    frames = np.linspace(0, 1, 60)
+    big = best_of(lambda: coremorph.morph_regions([a], [b]).sample(frames), repeat) * 1e3
+    m = coremorph.morph_regions([a], [b])
+    print(f"10k + 10k: {big:.1f} ms with 60 frames (best of {repeat}), {m.vertex_count} vertices, "
+          f"{m.info.mesh_triangles} mesh triangles, {big / 60:.2f}x of the 60 ms target")
+    chars = string.ascii_uppercase + string.ascii_lowercase + string.digits
+    glyphs = {c: glyph_contours(c) for c in chars}
+    each = []
+    for x in chars:
+        for y in chars:
+            if x != y:
+                t0 = time.perf_counter()
+                coremorph.morph_regions(glyphs[x], glyphs[y]).sample(frames)
+                each.append((time.perf_counter() - t0) * 1e3)
+    print(f"all {len(each)} ordered glyph pairs of [A-Za-z0-9] in DejaVu Sans, once each with 60 frames: median "
+          f"{np.median(each):.2f} ms (quartiles {np.percentile(each, 25):.2f} … {np.percentile(each, 75):.2f}, "
+          f"slowest {max(each):.0f})")
+
+
+def bench_fronts(repeat):
     sys.path.insert(0, os.path.join(ROOT, "tests"))
     from real_outlines import real_pairs
 
@@ -128,30 +176,16 @@ def bench_fronts(repeat):
     regions = [best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3 for a, b in pairs.values()]
     print(f"region growth (the 2D default of grow2d and Blender): median {np.median(regions):.1f} ms, quartiles "
           f"{np.percentile(regions, 25):.1f} … {np.percentile(regions, 75):.1f} ms, slowest {max(regions):.0f} ms")
-    # flubber: `npm install --prefix out/flubber flubber` puts it where this finds it.
-    modules = os.path.join(ROOT, "out", "flubber", "node_modules")
-    if not (shutil.which("node") and os.path.isdir(os.path.join(modules, "flubber"))):
-        print("flubber: not measured (needs node and `npm install --prefix out/flubber flubber`)")
-        return
-    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as fh:
-        json.dump([[a.tolist(), b.tolist()] for a, b in pairs.values()], fh)
-    env = {**os.environ, "NODE_PATH": modules}
-    version = subprocess.run(["node", "-e", "console.log(require('flubber/package.json').version)"],
-                             capture_output=True, text=True, env=env).stdout.strip()
     # Arrays without added points is like for like with our output; the defaults (SVG path
     # strings, points added along segments longer than 10) are how flubber's README calls it.
-    for label, options in (("arrays of points, no points added", '{"string": false, "maxSegmentLength": 1e308}'),
-                           ("its defaults: SVG path strings", "{}")):
-        run = subprocess.run(["node", os.path.join(ROOT, "scripts", "bench_js", "flubber_pairs.js"), fh.name, str(repeat),
-                              options], capture_output=True, text=True, env=env)
-        if run.returncode != 0:
-            print("flubber failed:", run.stderr[-2000:])
+    for label, options in (("arrays of points, no points added", FLUBBER_ARRAYS), ("its defaults: SVG path strings", "{}")):
+        theirs, version = _flubber_ms(list(pairs.values()), repeat, options, 30)
+        if theirs is None:
+            print("flubber: not measured (needs node and `npm install --prefix out/flubber flubber`)")
             break
-        theirs = json.loads(run.stdout)
         print(f"flubber {version}, {label}: median {np.median(theirs):.1f} ms; at the median the outline morph takes "
               f"{np.median(ours) / np.median(theirs):.2f}x and region growth {np.median(regions) / np.median(theirs):.2f}x "
               f"flubber's time")
-    os.unlink(fh.name)
 
 
 def bench_grow3d(repeat):
