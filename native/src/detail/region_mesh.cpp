@@ -5,13 +5,17 @@
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/intersections.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -31,8 +35,27 @@ struct FaceInfo {
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using CDT = CGAL::Constrained_triangulation_plus_2<
+using CDT_plus = CGAL::Constrained_triangulation_plus_2<
     CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>>;
+
+// CGAL's polyline constraint takes points and locates each again, although every contour point
+// is already a vertex: this one takes the vertices (the hierarchy and sub-constraint insertion
+// are CGAL's own protected members).
+class CDT : public CDT_plus {
+ public:
+  /// The closed polyline through vertices v0, v1, …, back to v0 (consecutive repeats skipped).
+  Constraint_id insert_ring(const std::vector<Vertex_handle>& ring) {
+    std::vector<Vertex_handle> v;
+    for (Vertex_handle h : ring)
+      if (v.empty() || v.back() != h) v.push_back(h);
+    if (v.size() > 1 && v.front() != v.back()) v.push_back(v.front());
+    if (v.size() < 2) return nullptr;
+    const Constraint_id id = hierarchy.insert_constraint(v[0], v[1]);
+    insert_subconstraint(v[0], v[1]);
+    for (std::size_t j = 1; j + 1 < v.size(); ++j) hierarchy.append_constraint(id, v[j], v[j + 1]), insert_subconstraint(v[j], v[j + 1]);
+    return id;
+  }
+};
 
 K::Point_2 point(Vec2 p) { return K::Point_2(p.x, p.y); }
 
@@ -271,14 +294,28 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
   for (const Region* r : {&A, &B})
     for (const auto& c : *r)
       for (Vec2 p : c) points.push_back(point(p));
+  const std::size_t on_contours = points.size();
   for (Vec2 p : lattice(A_in, B_in, fill_a, fill_b, max_edge))
     points.push_back(point(p));
-  cdt.insert(points.begin(), points.end());
+  // All points in spatial order (as CGAL's range insertion does), keeping each one's vertex.
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  CGAL::spatial_sort(order.begin(), order.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>(
+                         CGAL::make_property_map(points)));
+  std::vector<CDT::Vertex_handle> vertex(on_contours);
+  CDT::Face_handle hint;
+  for (std::size_t i : order) {
+    const CDT::Vertex_handle v = cdt.insert(points[i], hint);
+    hint = v->face();
+    if (i < on_contours) vertex[i] = v;
+  }
+  std::size_t next = 0;
   for (int side = 0; side < 2; ++side)
     for (const auto& c : side == 0 ? A : B) {
-      std::vector<K::Point_2> ring;
-      for (Vec2 p : c) ring.push_back(point(p));
-      impl_->region_of.emplace(cdt.insert_constraint(ring.begin(), ring.end(), true), side);
+      const std::vector<CDT::Vertex_handle> ring(vertex.begin() + std::ptrdiff_t(next), vertex.begin() + std::ptrdiff_t(next + c.size()));
+      next += c.size();
+      impl_->region_of.emplace(cdt.insert_ring(ring), side);
     }
 }
 

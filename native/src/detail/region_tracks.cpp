@@ -9,32 +9,30 @@ namespace coremorph {
 
 void RegionTracks::evaluate(double t, double* out) const {
   t = std::clamp(t, 0.0, 1.0);
-  auto put = [&](std::size_t i, Vec2 v) { out[2 * i] = v.x, out[2 * i + 1] = v.y; };
-  // The point at level s on the edge a → b; equal values: at a until s reaches them, then at b.
-  auto along = [&](std::int32_t a, std::int32_t b, const detail::Level& la, const detail::Level& lb, const detail::Level& s) {
-    if (s.l <= la.l && la.l < lb.l) return fixed[std::size_t(a)];
-    if (s.l >= lb.l) return fixed[std::size_t(b)];
-    if (!(lb.l > la.l)) return fixed[std::size_t(a)];
+  // The point at level s between ends at levels la ≤ lb (at pa, pb); equal values: at a until
+  // s reaches them, then at b.
+  auto along = [](Vec2 pa, Vec2 pb, const detail::Level& la, const detail::Level& lb, const detail::Level& s) {
+    if (s.l <= la.l && la.l < lb.l) return pa;
+    if (s.l >= lb.l) return pb;
+    if (!(lb.l > la.l)) return pa;
     const detail::EdgeFraction f = detail::level_fractions(la, lb, s);
-    const Vec2 &p = fixed[std::size_t(a)], &q = fixed[std::size_t(b)];
-    return Vec2{f.at(p.x, q.x), f.at(p.y, q.y)};
+    return Vec2{f.at(pa.x, pb.x), f.at(pa.y, pb.y)};
   };
-  for (std::size_t i = 0; i < emitted.size(); ++i) put(i, fixed[std::size_t(emitted[i])]);
-  const std::size_t c0 = emitted.size(), e0 = c0 + corners.size();
+  std::copy(emitted_xy.begin(), emitted_xy.end(), out);
+  double* const corner_out = out + 2 * emitted.size();
+  double* const edge_out = corner_out + 2 * corners.size();
   for (std::size_t p = 0; p < clocks.size(); ++p) {
     const detail::Level s = detail::level_of(clocks[p].level(t));
     for (std::size_t i = std::size_t(edge_start[p]); i < std::size_t(edge_start[p + 1]); ++i) {
       const EdgePoint& e = edges[i];
-      put(e0 + i, along(e.a, e.b, e.la, e.lb, s));
+      const Vec2 q = along(e.pa, e.pb, e.la, e.lb, s);
+      edge_out[2 * i] = q.x, edge_out[2 * i + 1] = q.y;
     }
     for (std::size_t i = std::size_t(corner_start[p]); i < std::size_t(corner_start[p + 1]); ++i) {
       const Corner& c = corners[i];
-      if (s.l <= c.l1.l) {
-        const std::size_t j = e0 + std::size_t(c.edge01);
-        out[2 * (c0 + i)] = out[2 * j], out[2 * (c0 + i) + 1] = out[2 * j + 1];
-      } else {
-        put(c0 + i, along(c.v1, c.v2, c.l1, c.l2, s));
-      }
+      const Vec2 q = s.l <= c.l1.l ? Vec2{edge_out[2 * std::size_t(c.edge01)], edge_out[2 * std::size_t(c.edge01) + 1]}
+                                   : along(c.p1, c.p2, c.l1, c.l2, s);
+      corner_out[2 * i] = q.x, corner_out[2 * i + 1] = q.y;
     }
   }
 }
@@ -89,7 +87,7 @@ void add_part(const RegionMesh& m, const RegionParts& parts, const PartField& f,
       if (links[std::size_t(k)].upper == lb) return links[std::size_t(k)].index;
     links.push_back({lb, std::int32_t(tr.edges.size()), head[std::size_t(la)]});
     head[std::size_t(la)] = std::int32_t(links.size() - 1);
-    tr.edges.push_back({level[std::size_t(la)], level[std::size_t(lb)], a, b});
+    tr.edges.push_back({level[std::size_t(la)], level[std::size_t(lb)], m.vertices[std::size_t(a)], m.vertices[std::size_t(b)]});
     return links.back().index;
   };
   const RegionPiece piece = parts.absorbed[pp] ? RegionPiece::Absorbed : RegionPiece::Grown;
@@ -108,7 +106,8 @@ void add_part(const RegionMesh& m, const RegionParts& parts, const PartField& f,
               flipped = !flipped;
     const std::int32_t e01 = edge_point(v[0], v[1], local[0], local[1]), e02 = edge_point(v[0], v[2], local[0], local[2]);
     const std::int32_t corner = c0 + std::int32_t(tr.corners.size());
-    tr.corners.push_back({level[std::size_t(local[1])], level[std::size_t(local[2])], e01, v[1], v[2]});
+    tr.corners.push_back({level[std::size_t(local[1])], level[std::size_t(local[2])], m.vertices[std::size_t(v[1])],
+                          m.vertices[std::size_t(v[2])], e01});
     const std::int32_t p1 = e0 + e01, p3 = e0 + e02;
     const std::array<std::int32_t, 6> quad = flipped ? std::array<std::int32_t, 6>{v[0], corner, p1, v[0], p3, corner}
                                                      : std::array<std::int32_t, 6>{v[0], p1, corner, v[0], corner, p3};
@@ -126,7 +125,10 @@ void drop_unused_vertices(std::size_t mesh_vertices, RegionTracks& tr) {
     if (i < nv) used[std::size_t(i)] = 1;
   std::vector<std::int32_t> out_index(mesh_vertices, -1);
   for (std::int32_t v = 0; v < nv; ++v)
-    if (used[std::size_t(v)]) out_index[std::size_t(v)] = std::int32_t(tr.emitted.size()), tr.emitted.push_back(v);
+    if (used[std::size_t(v)]) {
+      out_index[std::size_t(v)] = std::int32_t(tr.emitted.size()), tr.emitted.push_back(v);
+      tr.emitted_xy.insert(tr.emitted_xy.end(), {tr.fixed[std::size_t(v)].x, tr.fixed[std::size_t(v)].y});
+    }
   const std::int32_t shift = nv - std::int32_t(tr.emitted.size());
   for (std::int32_t& i : tr.triangles) i = i < nv ? out_index[std::size_t(i)] : i - shift;
 }

@@ -21,16 +21,18 @@ class RegionTracks {
  public:
   struct EdgePoint {
     detail::Level la, lb;  // u(a) ≤ u(b) in the part's order
-    std::int32_t a, b;     // mesh vertices
+    Vec2 pa, pb;           // the ends a, b
   };
   struct Corner {  // P2 of a part triangle: on edge 01 (an edge point) up to u1, then on 12
     detail::Level l1, l2;
-    std::int32_t edge01, v1, v2;
+    Vec2 p1, p2;
+    std::int32_t edge01;
   };
   using Clock = detail::PartClock<detail::SublevelArea>;
 
   std::vector<Vec2> fixed;            // every mesh vertex
   std::vector<std::int32_t> emitted;  // the mesh vertices output, in output order
+  std::vector<double> emitted_xy;     // and their positions, V'×2
   std::vector<EdgePoint> edges;
   std::vector<Corner> corners;
   std::vector<std::int32_t> edge_start, corner_start;  // per part, and one past the last
