@@ -17,7 +17,6 @@
 #include <map>
 #include <numeric>
 #include <unordered_map>
-#include <unordered_set>
 
 
 namespace coremorph::detail {
@@ -145,36 +144,29 @@ struct RegionTriangulation::Impl {
 
 namespace {
 
-// Edges (unordered pairs of points, exactly) of a region's contours.
-struct EdgeKey {
-  Vec2 a, b;
-  bool operator==(const EdgeKey& o) const { return a.x == o.a.x && a.y == o.a.y && b.x == o.b.x && b.y == o.b.y; }
-};
-struct EdgeKeyHash {
-  std::size_t operator()(const EdgeKey& e) const {
-    const std::hash<double> h;
-    return h(e.a.x) ^ (h(e.a.y) * 3) ^ (h(e.b.x) * 5) ^ (h(e.b.y) * 7);
-  }
-};
-EdgeKey edge_key(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y) ? EdgeKey{a, b} : EdgeKey{b, a}; }
-
-std::unordered_set<EdgeKey, EdgeKeyHash> edges_of(const Region& r) {
-  std::unordered_set<EdgeKey, EdgeKeyHash> out;
+// Edges (unordered pairs of points, exactly) of a region's contours, sorted to be searched.
+using EdgeKey = std::array<double, 4>;
+EdgeKey edge_key(Vec2 a, Vec2 b) {
+  return a.x < b.x || (a.x == b.x && a.y < b.y) ? EdgeKey{a.x, a.y, b.x, b.y} : EdgeKey{b.x, b.y, a.x, a.y};
+}
+std::vector<EdgeKey> edges_of(const Region& r) {
+  std::vector<EdgeKey> out;
   for (const auto& c : r)
-    for (std::size_t i = 0, n = c.size(); i < n; ++i) out.insert(edge_key(c[i], c[(i + 1) % n]));
+    for (std::size_t i = 0, n = c.size(); i < n; ++i) out.push_back(edge_key(c[i], c[(i + 1) % n]));
+  std::sort(out.begin(), out.end());
   return out;
 }
 
 // The input points, every edge split into pieces no longer than h (corners stay exact), per
 // contour; edges that the other region has too are left whole: they bound the core against the
 // outside, where no part needs points.
-Region split_edges(const Region& r, const std::unordered_set<EdgeKey, EdgeKeyHash>& shared, double h) {
+Region split_edges(const Region& r, const std::vector<EdgeKey>& shared, double h) {
   Region out;
   for (const auto& c : r) {
     std::vector<Vec2> p;
     for (std::size_t i = 0, n = c.size(); i < n; ++i) {
       const Vec2 a = c[i], b = c[(i + 1) % n];
-      const bool whole = shared.count(edge_key(a, b)) > 0;
+      const bool whole = std::binary_search(shared.begin(), shared.end(), edge_key(a, b));
       const int pieces = whole ? 1 : int(std::min(1e6, std::max(1.0, std::ceil(distance(a, b) / h))));
       for (int k = 0; k < pieces; ++k) {
         Vec2 q = lerp(a, b, double(k) / pieces);
@@ -188,19 +180,39 @@ Region split_edges(const Region& r, const std::unordered_set<EdgeKey, EdgeKeyHas
   return out;
 }
 
-// Where a row y = const crosses a region's contours: x and the winding's change across it
-// (upward edges +1), sorted by x. The crossing rule is ContourWinding's: (a.y > y) != (b.y > y).
-std::vector<std::pair<double, int>> row_crossings(const Region& r, double y) {
-  std::vector<std::pair<double, int>> out;
-  for (const auto& c : r)
-    for (std::size_t i = 0, n = c.size(); i < n; ++i) {
-      const Vec2 a = c[i], b = c[(i + 1) % n];
+// Where rows y = const, asked in increasing order, cross a region's contours: x and the
+// winding's change across it (upward edges +1), sorted by x. The crossing rule is
+// ContourWinding's: (a.y > y) != (b.y > y). Edges enter a working list by their lower end.
+class RowCrossings {
+ public:
+  explicit RowCrossings(const Region& r) {
+    for (const auto& c : r)
+      for (std::size_t i = 0, n = c.size(); i < n; ++i)
+        if (c[i].y != c[(i + 1) % n].y) edges_.push_back({c[i], c[(i + 1) % n]});
+    std::sort(edges_.begin(), edges_.end(),
+              [](const auto& e, const auto& f) { return std::min(e.first.y, e.second.y) < std::min(f.first.y, f.second.y); });
+  }
+  const std::vector<std::pair<double, int>>& at(double y) {
+    for (; next_ < edges_.size() && std::min(edges_[next_].first.y, edges_[next_].second.y) <= y; ++next_) open_.push_back(next_);
+    open_.erase(std::remove_if(open_.begin(), open_.end(),
+                               [&](std::size_t e) { return std::max(edges_[e].first.y, edges_[e].second.y) <= y; }),
+                open_.end());
+    crossings_.clear();
+    for (std::size_t e : open_) {
+      const Vec2 a = edges_[e].first, b = edges_[e].second;
       if ((a.y > y) == (b.y > y)) continue;
-      out.push_back({a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), b.y > a.y ? 1 : -1});
+      crossings_.push_back({a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), b.y > a.y ? 1 : -1});
     }
-  std::sort(out.begin(), out.end());
-  return out;
-}
+    std::sort(crossings_.begin(), crossings_.end());
+    return crossings_;
+  }
+
+ private:
+  std::vector<std::pair<Vec2, Vec2>> edges_;
+  std::vector<std::size_t> open_;
+  std::size_t next_ = 0;
+  std::vector<std::pair<double, int>> crossings_;
+};
 
 // Segments bucketed in a uniform grid of cells of side h, to find the contours near a point.
 class SegmentCells {
@@ -265,9 +277,10 @@ std::vector<Vec2> lattice(const Region& A, const Region& B, FillRule fa, FillRul
   const SegmentCells cells(A, B, {lo_x, lo_y}, int(nx), int(ny), h);
   std::vector<Vec2> out;
   const double row = h * std::sqrt(3.0) / 2;
+  RowCrossings rows_a(A), rows_b(B);
   for (int j = 0; lo_y + (j + 0.5) * row < hi_y; ++j) {
     const double y = lo_y + (j + 0.5) * row;
-    const auto ca = row_crossings(A, y), cb = row_crossings(B, y);
+    const auto &ca = rows_a.at(y), &cb = rows_b.at(y);
     std::size_t ia = 0, ib = 0;
     int wa = 0, wb = 0;  // the windings left of the point: minus the changes passed
     for (int i = 0; lo_x + (i + 0.25 + 0.5 * (j % 2)) * h < hi_x; ++i) {
