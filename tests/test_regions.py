@@ -11,6 +11,7 @@ import pytest
 import coremorph
 from coremorph.io.glyphs import glyph_contours, text_contours
 from region_metrics import RegionRaster
+from region_pairs import traced_region
 
 CHARS = string.ascii_uppercase + string.ascii_lowercase + string.digits
 MID = np.linspace(0.1, 0.9, 9)
@@ -205,23 +206,6 @@ def test_the_raster_measure_sees_broken_frames():
     far = f.copy()
     far[m.triangles[m.pieces == 0][:, 0]] += 0.3
     assert R.measures(far, m.triangles)["outside"] > 0.01
-
-
-def traced_region(contours, res=400, noise_px=1.0, seed=0, box=None):
-    """A region rasterised (even-odd), made jagged by scanner-like noise, and traced back with
-    OpenCV: every contour, outer ones and holes (RETR_CCOMP)."""
-    import cv2
-
-    R = RegionRaster(contours, contours if box is None else box, res)
-    img = R.fill(contours).astype(np.float32) * 255
-    rng = np.random.default_rng(seed)
-    field = cv2.GaussianBlur(img, (0, 0), noise_px) + rng.normal(0, 40 * noise_px, img.shape).astype(np.float32)
-    binary = cv2.medianBlur((field > 127).astype(np.uint8) * 255, 3)
-    found, _ = cv2.findContours(binary, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE)
-    step = (R.hi - R.lo) / res
-    out = [R.lo + (c[:, 0, :].astype(float) + 0.5) * step for c in found if len(c) >= 8]
-    assert out
-    return out
 
 
 @pytest.mark.parametrize("a,b,font", [("B", "8", "DejaVuSans"), ("a", "g", "LiberationSans-Regular"),
