@@ -284,3 +284,35 @@ def test_crossing_contours_are_filled_by_the_nonzero_rule_and_reported():
     assert "target contours 0 and 1 cross or touch" in m.repairs[0]
     area = triangle_areas(m.at(1.0), m.triangles).sum()
     assert abs(area - 1.75) < 1e-12  # the union, not the even-odd 1.5
+
+
+DIGEST = """
+import hashlib, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import coremorph
+from coremorph.io.glyphs import text_contours
+th = np.linspace(0, 2 * np.pi, 10000, endpoint=False)
+wavy = lambda r, w, a, dx, ph: np.c_[r * (1 + a * np.sin(w * th + ph)) * np.cos(th) + dx, r * (1 + a * np.sin(w * th + ph)) * np.sin(th)]
+h = hashlib.sha256()
+for A, B in (([wavy(1.0, 7, 0.15, 0.0, 0.0)], [wavy(1.0, 5, 0.2, 0.5, 0.3)]), (text_contours("grow"), text_contours("glow"))):
+    m = coremorph.morph_regions(A, B)
+    h.update(m.triangles.tobytes()); h.update(m.sample(np.linspace(0, 1, 33)).tobytes())
+print(h.hexdigest())
+"""
+
+
+def test_frames_are_the_same_bytes_in_any_process_and_thread_count():
+    """Large parts are solved and timed on several threads, and their frames written in blocks
+    on several threads: the bytes do not depend on how many."""
+    import os
+    import subprocess
+    import sys
+
+    addon = os.path.dirname(os.path.dirname(coremorph.__file__))
+    digests = set()
+    for threads in ("1", "2", "3", "2"):
+        run = subprocess.run([sys.executable, "-c", DIGEST, addon], capture_output=True, text=True, check=True,
+                             env={**os.environ, "COREMORPH_THREADS": threads})
+        digests.add(run.stdout.strip())
+    assert len(digests) == 1, digests
