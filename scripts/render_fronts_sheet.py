@@ -55,11 +55,25 @@ def sheet(pairs, times, res=220, **options):
     rows = []
     for name, (a, b) in pairs.items():
         morph = coremorph.morph_polygons(a, b, **options)
-        row = np.hstack([cell(morph, a, b, t, res) for t in times])
-        label = np.full((18, row.shape[1], 3), 255, np.uint8)
-        cv2.putText(label, name.replace("→", "->"), (4, 13), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
-        rows.append(np.vstack([label, row]))
+        rows.append(labelled(name, np.hstack([cell(morph, a, b, t, res) for t in times])))
     return np.vstack(rows)
+
+
+def labelled(name, row):
+    """A row of cells under a line with the pair's name."""
+    import cv2
+
+    label = np.full((18, row.shape[1], 3), 255, np.uint8)
+    cv2.putText(label, name.replace("→", "->"), (4, 13), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
+    return np.vstack([label, row])
+
+
+def chosen(names, everything):
+    """The named pairs of `everything`; exits naming the unknown ones."""
+    unknown = [n for n in names if n not in everything]
+    if unknown:
+        raise SystemExit(f"unknown pairs {unknown}; known: {sorted(everything)}")
+    return {n: everything[n] for n in names}
 
 
 def main():
@@ -74,14 +88,10 @@ def main():
     parser.add_argument("--method", default="harmonic")
     parser.add_argument("--timing", default="area", help="harmonic timing: area or level")
     args = parser.parse_args()
-    everything = real_pairs()
-    unknown = [n for n in args.pairs if n not in everything]
-    if unknown:
-        raise SystemExit(f"unknown pairs {unknown}; known: {sorted(everything)}")
     options = {"method": args.method}
     if args.method == "harmonic":
         options["timing"] = args.timing
-    img = sheet({n: everything[n] for n in args.pairs}, args.times, args.res, **options)
+    img = sheet(chosen(args.pairs, real_pairs()), args.times, args.res, **options)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     cv2.imwrite(args.out, img)
     print(args.out)

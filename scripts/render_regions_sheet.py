@@ -18,9 +18,11 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "addon"))
 sys.path.insert(0, os.path.join(ROOT, "tests"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import coremorph  # noqa: E402
 from region_metrics import RegionRaster  # noqa: E402
+from render_fronts_sheet import chosen, labelled  # noqa: E402
 
 DEFAULT_PAIRS = ("C→G (DejaVuSerif)", "U→V (FreeSans)", "hello→world (DejaVuSans)", "traced noisy: disk→hand")
 
@@ -61,16 +63,11 @@ def cell(morph, A, B, t, res, lo, hi):
 
 
 def sheet(pairs, times, res=300, zoom=None):
-    import cv2
-
     rows = []
     for name, (A, B) in pairs.items():
         morph = coremorph.morph_regions(A, B)
         lo, hi = window(A, B, zoom)
-        row = np.hstack([cell(morph, A, B, t, res, lo, hi) for t in times])
-        label = np.full((18, row.shape[1], 3), 255, np.uint8)
-        cv2.putText(label, name.replace("→", "->"), (4, 13), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
-        rows.append(np.vstack([label, row]))
+        rows.append(labelled(name, np.hstack([cell(morph, A, B, t, res, lo, hi) for t in times])))
     return np.vstack(rows)
 
 
@@ -85,12 +82,8 @@ def main():
     parser.add_argument("--res", type=int, default=300)
     parser.add_argument("--zoom", help="x0,y0,x1,y1: fractions of each pair's box, y up")
     args = parser.parse_args()
-    everything = look_pairs()
-    unknown = [n for n in args.pairs if n not in everything]
-    if unknown:
-        raise SystemExit(f"unknown pairs {unknown}; known: {sorted(everything)}")
     zoom = [float(v) for v in args.zoom.split(",")] if args.zoom else None
-    img = sheet({n: everything[n] for n in args.pairs}, args.times, args.res, zoom)
+    img = sheet(chosen(args.pairs, look_pairs()), args.times, args.res, zoom)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     cv2.imwrite(args.out, img)
     print(f"wrote {args.out}")
