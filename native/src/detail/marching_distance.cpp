@@ -64,7 +64,8 @@ std::vector<double> marching_distances(const std::vector<Vec2>& points, const st
       for (int v : tri) {
         if (v == i || done[std::size_t(v)]) continue;
         const Vec2 p = points[std::size_t(v)];
-        offer(v, dist + distance(p, points[std::size_t(i)]));
+        const Vec2 e = p - points[std::size_t(i)];
+        offer(v, dist + std::sqrt(dot(e, e)));  // not hypot: this loop is hot, and no coordinate overflows
         for (int w : tri)
           if (w != i && w != v && done[std::size_t(w)])
             offer(v, through_edge(p, points[std::size_t(i)], dist, points[std::size_t(w)], d[std::size_t(w)]));

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <unordered_map>
@@ -119,6 +120,22 @@ struct RegionTriangulation::Impl {
   // an edge on a contour running a→b has the face it bounds counter-clockwise on its left, where
   // that contour winds once more than on its right.
   void find_windings() {
+    // How many times the contours of each side run along each constrained edge, per direction,
+    // from the constraints' vertex lists (which hold the crossings CGAL made), once: asking the
+    // hierarchy per edge (its contexts) searched trees at every step of the walk below.
+    int id = 0;
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = id++;
+    auto key = [](int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
+    std::unordered_map<std::uint64_t, std::array<int, 2>> runs;
+    for (const auto& [constraint, side] : region_of) {
+      auto v = cdt.vertices_in_constraint_begin(constraint);
+      const auto end = cdt.vertices_in_constraint_end(constraint);
+      for (auto prev = v++; v != end; prev = v++) runs[key((*prev)->info(), (*v)->info())][std::size_t(side)] += 1;
+    }
+    auto along = [&](int a, int b, std::size_t side) {
+      const auto it = runs.find(key(a, b));
+      return it == runs.end() ? 0 : it->second[side];
+    };
     std::vector<CDT::Face_handle> stack;
     for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
       f->info() = FaceInfo{};
@@ -131,10 +148,9 @@ struct RegionTriangulation::Impl {
         const CDT::Face_handle g = f->neighbor(i);
         if (g->info().seen) continue;
         std::array<int, 2> there = f->info().winding;
-        if (cdt.is_constrained(CDT::Edge(f, i))) {
-          const CDT::Vertex_handle a = f->vertex(CDT::ccw(i)), b = f->vertex(CDT::cw(i));
-          for (auto c = cdt.contexts_begin(a, b); c != cdt.contexts_end(a, b); ++c)
-            there[std::size_t(region_of.at(c->id()))] += *c->current() == a ? -1 : 1;
+        if (cdt.is_constrained(CDT::Edge(f, i))) {  // a contour running a → b has f on its left
+          const int a = f->vertex(CDT::ccw(i))->info(), b = f->vertex(CDT::cw(i))->info();
+          for (std::size_t side = 0; side < 2; ++side) there[side] += along(b, a, side) - along(a, b, side);
         }
         g->info().winding = there, g->info().seen = true, stack.push_back(g);
       }
@@ -249,7 +265,8 @@ class SegmentCells {
           const Vec2 d = b - a;
           const double len2 = dot(d, d);
           const double u = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
-          if (distance(p, lerp(a, b, u)) < r) return true;
+          const Vec2 e = p - lerp(a, b, u);
+          if (dot(e, e) < r * r) return true;
         }
       }
     return false;

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "detail/graph_distance.hpp"
 #include "detail/marching_distance.hpp"
@@ -22,18 +21,16 @@ void label_parts(const RegionMesh& m, RegionParts& P) {
       if (n >= 0 && m.kind[std::size_t(n)] == m.kind[t]) uf.join(int(t), n);
     }
   P.of.assign(nt, -1);
-  std::unordered_map<int, int> part_of_root, core_roots;
+  std::vector<int> part_of_root(nt, -1);  // a part, or -2 for a core component already counted
   for (std::size_t t = 0; t < nt; ++t) {
-    const int root = uf.find(int(t));
+    int& part = part_of_root[std::size_t(uf.find(int(t)))];
     if (m.kind[t] == RegionPiece::Core) {
-      core_roots.emplace(root, 0);
+      if (part == -1) part = -2, ++P.core_components;
       continue;
     }
-    auto [it, fresh] = part_of_root.emplace(root, P.count);
-    if (fresh) ++P.count, P.absorbed.push_back(m.kind[t] == RegionPiece::Absorbed);
-    P.of[t] = it->second;
+    if (part < 0) part = P.count++, P.absorbed.push_back(m.kind[t] == RegionPiece::Absorbed);
+    P.of[t] = part;
   }
-  P.core_components = int(core_roots.size());
 }
 
 }  // namespace
