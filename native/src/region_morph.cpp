@@ -179,15 +179,8 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
 
   RegionMesh mesh = triangulation.mesh();
   detail::RegionParts parts = detail::find_parts(mesh);
-  int added = 0;
-  for (int round = 0; round < 8; ++round) {
-    const std::vector<Vec2> extra = detail::points_to_add(mesh, parts);
-    if (extra.empty()) break;
-    triangulation.insert(extra);
-    added += int(extra.size());
-    mesh = triangulation.mesh();
-    parts = detail::find_parts(mesh);
-  }
+  const int added = detail::split_flat_pieces(mesh, parts);
+  if (added > 0) parts = detail::find_parts(mesh);
   const double t_mesh = timer.lap();
   double area_a = 0, area_b = 0;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {

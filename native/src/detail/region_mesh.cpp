@@ -351,12 +351,6 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
 
 RegionTriangulation::~RegionTriangulation() = default;
 
-void RegionTriangulation::insert(const std::vector<Vec2>& points) {
-  std::vector<K::Point_2> p;
-  for (Vec2 v : points) p.push_back(point(v));
-  impl_->cdt.insert(p.begin(), p.end());
-}
-
 RegionMesh RegionTriangulation::mesh() {
   CDT& cdt = impl_->cdt;
   RegionMesh out;

@@ -36,8 +36,6 @@ class RegionTriangulation {
   RegionTriangulation(const RegionTriangulation&) = delete;
   RegionTriangulation& operator=(const RegionTriangulation&) = delete;
 
-  /// Adds points (inside A∪B) as vertices; the triangulation stays constrained Delaunay.
-  void insert(const std::vector<Vec2>& points);
   RegionMesh mesh();
 
  private:

@@ -112,28 +112,120 @@ RegionParts find_parts(const RegionMesh& m) {
   return P;
 }
 
-std::vector<Vec2> points_to_add(const RegionMesh& m, const RegionParts& P) {
-  std::vector<Vec2> out;
+namespace {
+
+// The triangles a split made from one, chained: a split of triangle t puts the triangle it adds
+// at the head of t's chain. The triangle holding an edge of t's is t or one of its chain.
+struct SplitChains {
+  std::vector<int> next;
+  // The triangle among t and its chain that holds the directed edge a → b, and its corner
+  // opposite it; (-1, -1) if none does.
+  std::pair<int, int> find(const RegionMesh& m, int t, int a, int b) const {
+    for (int c = t; c >= 0; c = next[std::size_t(c)])
+      for (int k = 0; k < 3; ++k) {
+        const auto& v = m.triangles[std::size_t(c)];
+        if (v[std::size_t((k + 1) % 3)] == a && v[std::size_t((k + 2) % 3)] == b) return {c, k};
+      }
+    return {-1, -1};
+  }
+  void split(int t, int added) {
+    next.resize(std::max(next.size(), std::size_t(added) + 1), -1);
+    next[std::size_t(added)] = next[std::size_t(t)], next[std::size_t(t)] = added;
+  }
+};
+
+// Triangle t's neighbour across the edge opposite its corner k, told that its triangle there is
+// now u.
+void repoint(RegionMesh& m, int t, int k, int u) {
+  const int n = m.neighbours[std::size_t(t)][std::size_t(k)];
+  if (n < 0) return;
+  for (int& back : m.neighbours[std::size_t(n)])
+    if (back == t) back = u;
+}
+
+int add_triangle(RegionMesh& m, std::array<int, 3> v, RegionPiece kind) {
+  m.triangles.push_back(v), m.kind.push_back(kind), m.neighbours.push_back({-1, -1, -1});
+  return int(m.triangles.size()) - 1;
+}
+
+// The edge of triangle t opposite corner k split at its midpoint, with the triangle across it.
+void split_edge(RegionMesh& m, SplitChains& chains, int t, int k) {
+  const std::array<int, 3> a = m.triangles[std::size_t(t)];
+  const int x = a[std::size_t(k)], u = a[std::size_t((k + 1) % 3)], v = a[std::size_t((k + 2) % 3)];
+  const int n = m.neighbours[std::size_t(t)][std::size_t(k)];
+  if (n < 0) return;
+  const auto [n_check, kn] = chains.find(m, n, v, u);
+  if (n_check != n) return;
+  const int y = m.triangles[std::size_t(n)][std::size_t(kn)];
+  const int mid = int(m.vertices.size());
+  m.vertices.push_back(0.5 * (m.vertices[std::size_t(u)] + m.vertices[std::size_t(v)]));
+  const auto tn = m.neighbours[std::size_t(t)], nn = m.neighbours[std::size_t(n)];
+  const int t1 = add_triangle(m, {x, mid, v}, m.kind[std::size_t(t)]), n1 = add_triangle(m, {y, mid, u}, m.kind[std::size_t(n)]);
+  repoint(m, t, (k + 1) % 3, t1);  // across v → x, and for n across u → y
+  repoint(m, n, (kn + 1) % 3, n1);
+  m.triangles[std::size_t(t)] = {x, u, mid}, m.triangles[std::size_t(n)] = {y, v, mid};
+  m.neighbours[std::size_t(t)] = {n1, t1, tn[std::size_t((k + 2) % 3)]};
+  m.neighbours[std::size_t(t1)] = {n, tn[std::size_t((k + 1) % 3)], t};
+  m.neighbours[std::size_t(n)] = {t1, n1, nn[std::size_t((kn + 2) % 3)]};
+  m.neighbours[std::size_t(n1)] = {t, nn[std::size_t((kn + 1) % 3)], n};
+  chains.split(t, t1), chains.split(n, n1);
+}
+
+// Triangle t split at its centroid into three.
+void split_triangle(RegionMesh& m, int t) {
+  const std::array<int, 3> v = m.triangles[std::size_t(t)];
+  const auto old = m.neighbours[std::size_t(t)];
+  const int c = int(m.vertices.size());
+  m.vertices.push_back((1.0 / 3.0) * (m.vertices[std::size_t(v[0])] + m.vertices[std::size_t(v[1])] + m.vertices[std::size_t(v[2])]));
+  const int t1 = add_triangle(m, {v[1], v[2], c}, m.kind[std::size_t(t)]), t2 = add_triangle(m, {v[2], v[0], c}, m.kind[std::size_t(t)]);
+  repoint(m, t, 0, t1), repoint(m, t, 1, t2);
+  m.triangles[std::size_t(t)] = {v[0], v[1], c};
+  m.neighbours[std::size_t(t)] = {t1, t2, old[2]};
+  m.neighbours[std::size_t(t1)] = {t2, t, old[0]};
+  m.neighbours[std::size_t(t2)] = {t, t1, old[1]};
+}
+
+}  // namespace
+
+int split_flat_pieces(RegionMesh& m, const RegionParts& P) {
   std::vector<double> value(m.vertices.size(), NAN);
+  std::vector<std::array<int, 3>> chords;  // (t, u, v): the edge u → v, held by t when found
+  std::vector<int> ears;
   for (int p = 0; p < P.count; ++p) {
     const auto& vs = P.vertices[std::size_t(p)];
     for (std::size_t i = 0; i < vs.size(); ++i) value[std::size_t(vs[i])] = P.value[std::size_t(p)][i];
     for (int t : P.triangles[std::size_t(p)]) {
       const auto& tri = m.triangles[std::size_t(t)];
       const double a = value[std::size_t(tri[0])], b = value[std::size_t(tri[1])], c = value[std::size_t(tri[2])];
-      if (a == b && b == c) {  // NaN never compares equal: interior corners are never ears
-        out.push_back((1.0 / 3.0) * (m.vertices[std::size_t(tri[0])] + m.vertices[std::size_t(tri[1])] + m.vertices[std::size_t(tri[2])]));
-        continue;
-      }
+      if (a == b && b == c) ears.push_back(t);  // NaN never compares equal: interior corners are never ears
       for (int k = 0; k < 3; ++k) {
         const int n = m.neighbours[std::size_t(t)][std::size_t(k)];
         const int u = tri[std::size_t((k + 1) % 3)], v = tri[std::size_t((k + 2) % 3)];
-        if (n > t && P.of[std::size_t(n)] == p && value[std::size_t(u)] == value[std::size_t(v)])
-          out.push_back(0.5 * (m.vertices[std::size_t(u)] + m.vertices[std::size_t(v)]));
+        if (n > t && P.of[std::size_t(n)] == p && value[std::size_t(u)] == value[std::size_t(v)]) chords.push_back({t, u, v});
       }
     }
   }
-  return out;
+  if (chords.empty() && ears.empty()) return 0;
+  const std::size_t before = m.vertices.size(), triangles = m.triangles.size();
+  SplitChains chains{std::vector<int>(triangles, -1)};
+  std::vector<char> touched(triangles, 0);
+  for (const auto& [first, u, v] : chords) {
+    const auto [t, k] = chains.find(m, first, u, v);
+    if (t < 0) continue;
+    touched[std::size_t(first)] = 1;
+    const int n = m.neighbours[std::size_t(t)][std::size_t(k)];
+    if (n >= 0 && std::size_t(n) < triangles) touched[std::size_t(n)] = 1;
+    split_edge(m, chains, t, k);
+  }
+  for (int t : ears) {
+    // A sliver (three points of one straight run of the outline) would split into triangles of
+    // no area; its flat field shows nothing anyone sees.
+    const auto& v = m.triangles[std::size_t(t)];
+    const Vec2 a = m.vertices[std::size_t(v[0])], b = m.vertices[std::size_t(v[1])], c = m.vertices[std::size_t(v[2])];
+    const double longest = std::max({dot(b - a, b - a), dot(c - b, c - b), dot(a - c, a - c)});
+    if (!touched[std::size_t(t)] && cross(b - a, c - a) > 1e-3 * longest) split_triangle(m, t);
+  }
+  return int(m.vertices.size() - before);
 }
 
 }  // namespace coremorph::detail

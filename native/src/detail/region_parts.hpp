@@ -37,9 +37,10 @@ RegionParts find_parts(const RegionMesh& m);
 /// (0, 1]: see region_morph.hpp.
 void grade_outer_values(const RegionMesh& m, RegionParts& P, int p);
 
-/// Points to add so that every part's field is non-constant on every triangle and edge inside
-/// it: the centroid of a triangle whose corners are all boundary with one value (an ear), and the
-/// midpoint of an inner edge whose ends are (a chord).
-std::vector<Vec2> points_to_add(const RegionMesh& m, const RegionParts& P);
+/// Splits m so that every part's field is non-constant on every triangle and edge inside it: an
+/// inner edge whose ends are boundary with one value (a chord) at its midpoint, a triangle whose
+/// corners all are (an ear) at its centroid, in place (a point inside a part moves nothing else).
+/// Returns the number of points added; P is then to be found again.
+int split_flat_pieces(RegionMesh& m, const RegionParts& P);
 
 }  // namespace coremorph::detail
