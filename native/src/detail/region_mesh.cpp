@@ -327,19 +327,24 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
   const std::size_t on_contours = points.size();
   for (Vec2 p : lattice(A_in, B_in, fill_a, fill_b, max_edge))
     points.push_back(point(p));
-  // All points in spatial order (as CGAL's range insertion does), keeping each one's vertex.
-  std::vector<std::size_t> order(points.size());
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  CGAL::spatial_sort(order.begin(), order.end(),
-                     CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>(
-                         CGAL::make_property_map(points)));
+  // The contours' points first (in spatial order, keeping each one's vertex) and their
+  // constraints, then the lattice: its points then never fall in a constraint's way, which
+  // would have to be triangulated again round them.
+  auto insert_sorted = [&](std::size_t begin, std::size_t end, std::vector<CDT::Vertex_handle>* kept) {
+    std::vector<std::size_t> order(end - begin);
+    std::iota(order.begin(), order.end(), begin);
+    CGAL::spatial_sort(order.begin(), order.end(),
+                       CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>(
+                           CGAL::make_property_map(points)));
+    CDT::Face_handle hint;
+    for (std::size_t i : order) {
+      const CDT::Vertex_handle v = cdt.insert(points[i], hint);
+      hint = v->face();
+      if (kept) (*kept)[i] = v;
+    }
+  };
   std::vector<CDT::Vertex_handle> vertex(on_contours);
-  CDT::Face_handle hint;
-  for (std::size_t i : order) {
-    const CDT::Vertex_handle v = cdt.insert(points[i], hint);
-    hint = v->face();
-    if (i < on_contours) vertex[i] = v;
-  }
+  insert_sorted(0, on_contours, &vertex);
   std::size_t next = 0;
   for (int side = 0; side < 2; ++side)
     for (const auto& c : side == 0 ? A : B) {
@@ -347,6 +352,7 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
       next += c.size();
       impl_->region_of.emplace(cdt.insert_ring(ring), side);
     }
+  insert_sorted(on_contours, points.size(), nullptr);
 }
 
 RegionTriangulation::~RegionTriangulation() = default;
