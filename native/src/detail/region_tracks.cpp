@@ -11,10 +11,10 @@ void RegionTracks::evaluate(double t, double* out) const {
   t = std::clamp(t, 0.0, 1.0);
   // The point at level s between ends at levels la ≤ lb (at pa, pb); equal values: at a until
   // s reaches them, then at b.
+  // (s ≤ a with a < b: at a; s ≥ b: at b; a = b below it: at a, in the order of the cases.)
   auto along = [](Vec2 pa, Vec2 pb, const detail::Level& la, const detail::Level& lb, const detail::Level& s) {
-    if (s.l <= la.l && la.l < lb.l) return pa;
     if (s.l >= lb.l) return pb;
-    if (!(lb.l > la.l)) return pa;
+    if (s.l <= la.l || !(lb.l > la.l)) return pa;
     const detail::EdgeFraction f = detail::level_fractions(la, lb, s);
     return Vec2{f.at(pa.x, pb.x), f.at(pa.y, pb.y)};
   };
