@@ -38,7 +38,8 @@ def test_operator_is_registered_in_the_object_menu():
 
 def shown_area(obj, frame, points=()):
     """The evaluated object's area at a frame (world space), and whether each world point (P,3)
-    lies in one of its non-degenerate triangles."""
+    lies in one of its non-degenerate triangles, edges included (a point on the edge between two
+    shown triangles is shown)."""
     co = evaluated_world_vertices(obj, frame)
     tri = np.array([p.vertices[:] for p in obj.data.polygons])
     a, b, c = co[tri[:, 0]], co[tri[:, 1]], co[tri[:, 2]]
@@ -49,7 +50,7 @@ def shown_area(obj, frame, points=()):
     inside = []
     for p in np.asarray(points, float).reshape(-1, 3):
         sides = [np.einsum("ij,ij->i", np.cross(q1 - p, q2 - p), normal) for q1, q2 in ((a, b), (b, c), (c, a))]
-        inside.append(bool(np.any((sides[0] > 0) & (sides[1] > 0) & (sides[2] > 0))))
+        inside.append(bool(np.any((sides[0] >= 0) & (sides[1] >= 0) & (sides[2] >= 0))))
     return float(area.sum()), inside
 
 
