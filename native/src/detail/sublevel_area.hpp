@@ -169,7 +169,11 @@ class SublevelMeasure {
     }
     std::sort(knots_.begin(), knots_.end());
     knots_.erase(std::unique(knots_.begin(), knots_.end()), knots_.end());
-    if (max_knots >= 2 && knots_.size() > max_knots) thin_knots(corners, areas, max_knots);
+    if (max_knots >= 2 && knots_.size() > max_knots) {
+      std::vector<double> kept;
+      for (std::size_t i = 0; i < max_knots; ++i) kept.push_back(knots_[i * (knots_.size() - 1) / (max_knots - 1)]);
+      knots_ = std::move(kept);
+    }
     // Evaluation points in order: knot 0, the points inside piece 0, knot 1, …; each knot's
     // value is taken at it, and its left limit is that less the simplices flat at it (the only
     // ones whose share jumps there).
@@ -211,29 +215,6 @@ class SublevelMeasure {
   }
 
   double total() const { return total_; }
-
- private:
-  // Keeps max_knots of the corner values: half evenly spread in rank (where the values crowd),
-  // half evenly spread in the size of the simplices at them (where the measure rises fastest: a
-  // field that levels off packs much area into few values), the first and last among them.
-  void thin_knots(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas, std::size_t max_knots) {
-    const std::size_t by_rank = max_knots / 2, by_size = max_knots - by_rank;
-    std::vector<double> weight(knots_.size(), 0.0);
-    for (std::size_t t = 0; t < corners.size(); ++t)
-      for (double u : corners[t])
-        weight[std::size_t(std::lower_bound(knots_.begin(), knots_.end(), u) - knots_.begin())] += areas[t];
-    std::vector<double> kept;
-    for (std::size_t i = 0; i < by_rank; ++i) kept.push_back(knots_[i * (knots_.size() - 1) / (by_rank - 1)]);
-    double sum = 0, whole = 0;
-    for (double w : weight) whole += w;
-    for (std::size_t k = 0, next = 1; k < knots_.size() && next < by_size; ++k)
-      if ((sum += weight[k]) >= whole * double(next) / double(by_size)) kept.push_back(knots_[k]), ++next;
-    std::sort(kept.begin(), kept.end());
-    kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
-    knots_ = std::move(kept);
-  }
-
- public:
 
   /// Size of {u ≤ s} (s a logit).
   double at(double s) const {
