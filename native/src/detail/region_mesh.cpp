@@ -196,38 +196,44 @@ Region split_edges(const Region& r, const std::vector<EdgeKey>& shared, double h
   return out;
 }
 
-// Where rows y = const, asked in increasing order, cross a region's contours: x and the
-// winding's change across it (upward edges +1), sorted by x. The crossing rule is
-// ContourWinding's: (a.y > y) != (b.y > y). Edges enter a working list by their lower end.
+// Where the rows y_j = y0 + j·dy (j < rows) cross a region's contours: x and the winding's
+// change across it (upward edges +1), sorted by x, per row. The crossing rule is
+// ContourWinding's: (a.y > y) != (b.y > y). Each edge is put in the rows it spans.
 class RowCrossings {
  public:
-  explicit RowCrossings(const Region& r) {
-    for (const auto& c : r)
-      for (std::size_t i = 0, n = c.size(); i < n; ++i)
-        if (c[i].y != c[(i + 1) % n].y) edges_.push_back({c[i], c[(i + 1) % n]});
-    std::sort(edges_.begin(), edges_.end(),
-              [](const auto& e, const auto& f) { return std::min(e.first.y, e.second.y) < std::min(f.first.y, f.second.y); });
-  }
-  const std::vector<std::pair<double, int>>& at(double y) {
-    for (; next_ < edges_.size() && std::min(edges_[next_].first.y, edges_[next_].second.y) <= y; ++next_) open_.push_back(next_);
-    open_.erase(std::remove_if(open_.begin(), open_.end(),
-                               [&](std::size_t e) { return std::max(edges_[e].first.y, edges_[e].second.y) <= y; }),
-                open_.end());
-    crossings_.clear();
-    for (std::size_t e : open_) {
-      const Vec2 a = edges_[e].first, b = edges_[e].second;
-      if ((a.y > y) == (b.y > y)) continue;
-      crossings_.push_back({a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), b.y > a.y ? 1 : -1});
+  RowCrossings(const Region& r, double y0, double dy, int rows) : start_(std::size_t(rows) + 1, 0) {
+    auto span = [&](Vec2 a, Vec2 b) {  // the rows j with min ≤ y_j < max
+      const double lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
+      const int first = std::max(0, int(std::ceil((lo - y0) / dy)) - 1), last = std::min(rows, int(std::ceil((hi - y0) / dy)) + 1);
+      return std::pair{first, last};
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const auto& c : r)
+        for (std::size_t i = 0, n = c.size(); i < n; ++i) {
+          const Vec2 a = c[i], b = c[(i + 1) % n];
+          if (a.y == b.y) continue;
+          const auto [first, last] = span(a, b);
+          for (int j = first; j < last; ++j) {
+            const double y = y0 + j * dy;
+            if ((a.y > y) == (b.y > y)) continue;
+            if (pass == 0) ++start_[std::size_t(j) + 1];
+            else items_[std::size_t(fill_[std::size_t(j)]++)] = {a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), b.y > a.y ? 1 : -1};
+          }
+        }
+      if (pass == 0) {
+        for (std::size_t j = 1; j < start_.size(); ++j) start_[j] += start_[j - 1];
+        items_.resize(std::size_t(start_.back()));
+        fill_.assign(start_.begin(), start_.end() - 1);
+      }
     }
-    std::sort(crossings_.begin(), crossings_.end());
-    return crossings_;
+    for (int j = 0; j < rows; ++j) std::sort(items_.begin() + start_[std::size_t(j)], items_.begin() + start_[std::size_t(j) + 1]);
   }
+  const std::pair<double, int>* begin(int j) const { return items_.data() + start_[std::size_t(j)]; }
+  const std::pair<double, int>* end(int j) const { return items_.data() + start_[std::size_t(j) + 1]; }
 
  private:
-  std::vector<std::pair<Vec2, Vec2>> edges_;
-  std::vector<std::size_t> open_;
-  std::size_t next_ = 0;
-  std::vector<std::pair<double, int>> crossings_;
+  std::vector<std::ptrdiff_t> start_, fill_;
+  std::vector<std::pair<double, int>> items_;
 };
 
 // Segments bucketed in a uniform grid of cells of side h, to find the contours near a point.
@@ -293,17 +299,17 @@ std::vector<Vec2> lattice(const Region& A, const Region& B, FillRule fa, FillRul
   if (!(nx * ny < 4e7)) return {};  // an edge bound far below the size: boundary points only
   const SegmentCells cells(A, B, {lo_x, lo_y}, int(nx), int(ny), h);
   std::vector<Vec2> out;
-  const double row = h * std::sqrt(3.0) / 2;
-  RowCrossings rows_a(A), rows_b(B);
-  for (int j = 0; lo_y + (j + 0.5) * row < hi_y; ++j) {
-    const double y = lo_y + (j + 0.5) * row;
-    const auto &ca = rows_a.at(y), &cb = rows_b.at(y);
-    std::size_t ia = 0, ib = 0;
+  const double row = h * std::sqrt(3.0) / 2, y0 = lo_y + 0.5 * row;
+  const int rows = std::max(0, int(std::ceil((hi_y - y0) / row)));
+  const RowCrossings rows_a(A, y0, row, rows), rows_b(B, y0, row, rows);
+  for (int j = 0; j < rows; ++j) {
+    const double y = y0 + j * row;
+    const auto *ca = rows_a.begin(j), *cb = rows_b.begin(j);
     int wa = 0, wb = 0;  // the windings left of the point: minus the changes passed
     for (int i = 0; lo_x + (i + 0.25 + 0.5 * (j % 2)) * h < hi_x; ++i) {
       const Vec2 p{lo_x + (i + 0.25 + 0.5 * (j % 2)) * h, y};
-      for (; ia < ca.size() && ca[ia].first < p.x; ++ia) wa -= ca[ia].second;
-      for (; ib < cb.size() && cb[ib].first < p.x; ++ib) wb -= cb[ib].second;
+      for (; ca != rows_a.end(j) && ca->first < p.x; ++ca) wa -= ca->second;
+      for (; cb != rows_b.end(j) && cb->first < p.x; ++cb) wb -= cb->second;
       if (inside_by(wa, fa) != inside_by(wb, fb) && !cells.near(p, 0.45 * h)) out.push_back(p);
     }
   }
@@ -327,24 +333,20 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
   const std::size_t on_contours = points.size();
   for (Vec2 p : lattice(A_in, B_in, fill_a, fill_b, max_edge))
     points.push_back(point(p));
-  // The contours' points first (in spatial order, keeping each one's vertex) and their
-  // constraints, then the lattice: its points then never fall in a constraint's way, which
-  // would have to be triangulated again round them.
-  auto insert_sorted = [&](std::size_t begin, std::size_t end, std::vector<CDT::Vertex_handle>* kept) {
-    std::vector<std::size_t> order(end - begin);
-    std::iota(order.begin(), order.end(), begin);
-    CGAL::spatial_sort(order.begin(), order.end(),
-                       CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>(
-                           CGAL::make_property_map(points)));
-    CDT::Face_handle hint;
-    for (std::size_t i : order) {
-      const CDT::Vertex_handle v = cdt.insert(points[i], hint);
-      hint = v->face();
-      if (kept) (*kept)[i] = v;
-    }
-  };
+  // All points in spatial order (as CGAL's range insertion does), keeping each contour point's
+  // vertex, then the contours constrained through those vertices.
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  CGAL::spatial_sort(order.begin(), order.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>(
+                         CGAL::make_property_map(points)));
   std::vector<CDT::Vertex_handle> vertex(on_contours);
-  insert_sorted(0, on_contours, &vertex);
+  CDT::Face_handle hint;
+  for (std::size_t i : order) {
+    const CDT::Vertex_handle v = cdt.insert(points[i], hint);
+    hint = v->face();
+    if (i < on_contours) vertex[i] = v;
+  }
   std::size_t next = 0;
   for (int side = 0; side < 2; ++side)
     for (const auto& c : side == 0 ? A : B) {
@@ -352,7 +354,6 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
       next += c.size();
       impl_->region_of.emplace(cdt.insert_ring(ring), side);
     }
-  insert_sorted(on_contours, points.size(), nullptr);
 }
 
 RegionTriangulation::~RegionTriangulation() = default;
