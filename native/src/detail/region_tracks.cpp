@@ -66,12 +66,20 @@ SublevelArea area_table(const RegionMesh& m, const RegionParts& parts, const Par
   return SublevelArea(corners, areas, corners.size() <= kExactTriangles ? 0 : kAreaKnots);
 }
 
-// Part p's edge points and corners, and its output triangles: each part triangle's quad v0, P1,
-// P2, P3 as two triangles, counter-clockwise, with mesh vertices for the fixed corner and
-// c0 + corner, e0 + edge point for the moving ones.
-void add_part(const RegionMesh& m, const RegionParts& parts, const PartField& f, int p, std::int32_t c0, std::int32_t e0,
-              RegionTracks& tr) {
-  const std::size_t pp = std::size_t(p);
+// One part's edge points and corners, and per part triangle its quad v0, P1, P2, P3: the mesh
+// vertex v0, its corner P2, and its edge points P1 (on 01) and P3 (on 02), numbered in the part.
+struct PartTracks {
+  std::vector<RegionTracks::EdgePoint> edges;
+  std::vector<RegionTracks::Corner> corners;
+  struct Quad {
+    std::int32_t v0, e01, e02;
+    bool flipped;  // its corners sorted by the part's order are clockwise
+  };
+  std::vector<Quad> quads;
+};
+
+PartTracks part_tracks(const RegionMesh& m, const RegionParts& parts, const PartField& f, std::size_t p) {
+  PartTracks out;
   std::vector<Level> level(f.u.size());
   for (std::size_t i = 0; i < f.u.size(); ++i) level[i] = level_of(f.u[i]);
   // The part's edge points so far, listed from their lower end: (upper end, index), chained.
@@ -81,18 +89,19 @@ void add_part(const RegionMesh& m, const RegionParts& parts, const PartField& f,
   };
   std::vector<std::int32_t> head(f.u.size(), -1);
   std::vector<Link> links;
-  links.reserve(2 * parts.triangles[pp].size());
+  links.reserve(2 * parts.triangles[p].size());
   auto edge_point = [&](int a, int b, int la, int lb) {  // mesh vertices a lower than b; local la, lb
     for (std::int32_t k = head[std::size_t(la)]; k >= 0; k = links[std::size_t(k)].next)
       if (links[std::size_t(k)].upper == lb) return links[std::size_t(k)].index;
-    links.push_back({lb, std::int32_t(tr.edges.size()), head[std::size_t(la)]});
+    links.push_back({lb, std::int32_t(out.edges.size()), head[std::size_t(la)]});
     head[std::size_t(la)] = std::int32_t(links.size() - 1);
-    tr.edges.push_back({level[std::size_t(la)], level[std::size_t(lb)], m.vertices[std::size_t(a)], m.vertices[std::size_t(b)]});
+    out.edges.push_back({level[std::size_t(la)], level[std::size_t(lb)], m.vertices[std::size_t(a)], m.vertices[std::size_t(b)]});
     return links.back().index;
   };
-  const RegionPiece piece = parts.absorbed[pp] ? RegionPiece::Absorbed : RegionPiece::Grown;
-  for (std::size_t k = 0; k < parts.triangles[pp].size(); ++k) {
-    std::array<int, 3> v = m.triangles[std::size_t(parts.triangles[pp][k])], local = parts.corners[pp][k];
+  out.corners.reserve(parts.triangles[p].size());
+  out.quads.reserve(parts.triangles[p].size());
+  for (std::size_t k = 0; k < parts.triangles[p].size(); ++k) {
+    std::array<int, 3> v = m.triangles[std::size_t(parts.triangles[p][k])], local = parts.corners[p][k];
     auto lower = [&](int i, int j) {  // the part's order: by u, ties by mesh index
       const double ui = f.u[std::size_t(local[std::size_t(i)])], uj = f.u[std::size_t(local[std::size_t(j)])];
       return ui < uj || (ui == uj && v[std::size_t(i)] < v[std::size_t(j)]);
@@ -105,12 +114,26 @@ void add_part(const RegionMesh& m, const RegionParts& parts, const PartField& f,
           std::swap(v[std::size_t(j)], v[std::size_t(j + 1)]), std::swap(local[std::size_t(j)], local[std::size_t(j + 1)]),
               flipped = !flipped;
     const std::int32_t e01 = edge_point(v[0], v[1], local[0], local[1]), e02 = edge_point(v[0], v[2], local[0], local[2]);
-    const std::int32_t corner = c0 + std::int32_t(tr.corners.size());
-    tr.corners.push_back({level[std::size_t(local[1])], level[std::size_t(local[2])], m.vertices[std::size_t(v[1])],
-                          m.vertices[std::size_t(v[2])], e01});
-    const std::int32_t p1 = e0 + e01, p3 = e0 + e02;
-    const std::array<std::int32_t, 6> quad = flipped ? std::array<std::int32_t, 6>{v[0], corner, p1, v[0], p3, corner}
-                                                     : std::array<std::int32_t, 6>{v[0], p1, corner, v[0], corner, p3};
+    out.corners.push_back({level[std::size_t(local[1])], level[std::size_t(local[2])], m.vertices[std::size_t(v[1])],
+                           m.vertices[std::size_t(v[2])], e01});
+    out.quads.push_back({v[0], e01, e02, flipped});
+  }
+  return out;
+}
+
+// Appends part p's tracks, and its quads as two triangles each, counter-clockwise, with mesh
+// vertices for the fixed corner and c0 + corner, e0 + edge point for the moving ones.
+void append_part(PartTracks&& part, std::int32_t p, RegionPiece piece, std::int32_t c0, std::int32_t e0, RegionTracks& tr) {
+  const std::int32_t first_edge = std::int32_t(tr.edges.size()), first_corner = std::int32_t(tr.corners.size());
+  tr.edge_start.push_back(first_edge);
+  tr.corner_start.push_back(first_corner);
+  tr.edges.insert(tr.edges.end(), part.edges.begin(), part.edges.end());
+  for (RegionTracks::Corner& c : part.corners) c.edge01 += first_edge, tr.corners.push_back(c);
+  for (std::size_t k = 0; k < part.quads.size(); ++k) {
+    const PartTracks::Quad& q = part.quads[k];
+    const std::int32_t corner = c0 + first_corner + std::int32_t(k), p1 = e0 + first_edge + q.e01, p3 = e0 + first_edge + q.e02;
+    const std::array<std::int32_t, 6> quad = q.flipped ? std::array<std::int32_t, 6>{q.v0, corner, p1, q.v0, p3, corner}
+                                                       : std::array<std::int32_t, 6>{q.v0, p1, corner, q.v0, corner, p3};
     tr.triangles.insert(tr.triangles.end(), quad.begin(), quad.end());
     tr.part_of.insert(tr.part_of.end(), 2, p);
     tr.pieces.insert(tr.pieces.end(), 2, piece);
@@ -141,7 +164,11 @@ RegionTracks build_tracks(const RegionMesh& mesh, const RegionParts& parts, cons
   tr.fixed = mesh.vertices;
   const std::size_t count = std::size_t(parts.count);
   std::vector<SublevelArea> tables(count);
-  parallel_for(count, part_grain(parts), [&](std::size_t p) { tables[p] = area_table(mesh, parts, fields[p], p); });
+  std::vector<PartTracks> tracks(count);
+  parallel_for(count, part_grain(parts), [&](std::size_t p) {
+    tables[p] = area_table(mesh, parts, fields[p], p);
+    tracks[p] = part_tracks(mesh, parts, fields[p], p);
+  });
   double total = 0;  // area(A) + area(B)
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     total += std::abs(area_of(mesh, mesh.triangles[t])) * (mesh.kind[t] == RegionPiece::Core ? 2 : 1);
@@ -156,9 +183,7 @@ RegionTracks build_tracks(const RegionMesh& mesh, const RegionParts& parts, cons
     // Slivers of rounding (where outlines coincide) are parts too, but not counted as such.
     if (tables[p].total() > 1e-12 * total) (parts.absorbed[p] ? info.absorbed_parts : info.grown_parts) += 1;
     tr.clocks.push_back({bool(parts.absorbed[p]), timing, std::move(tables[p])});
-    tr.edge_start.push_back(std::int32_t(tr.edges.size()));
-    tr.corner_start.push_back(std::int32_t(tr.corners.size()));
-    add_part(mesh, parts, fields[p], int(p), c0, e0, tr);
+    append_part(std::move(tracks[p]), std::int32_t(p), parts.absorbed[p] ? RegionPiece::Absorbed : RegionPiece::Grown, c0, e0, tr);
   }
   tr.edge_start.push_back(std::int32_t(tr.edges.size()));
   tr.corner_start.push_back(std::int32_t(tr.corners.size()));
