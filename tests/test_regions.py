@@ -11,6 +11,7 @@ import pytest
 import coremorph
 from coremorph.io.glyphs import glyph_contours, text_contours
 from region_metrics import RegionRaster
+from region_pairs import traced_region
 
 CHARS = string.ascii_uppercase + string.ascii_lowercase + string.digits
 MID = np.linspace(0.1, 0.9, 9)
@@ -207,23 +208,6 @@ def test_the_raster_measure_sees_broken_frames():
     assert R.measures(far, m.triangles)["outside"] > 0.01
 
 
-def traced_region(contours, res=400, noise_px=1.0, seed=0, box=None):
-    """A region rasterised (even-odd), made jagged by scanner-like noise, and traced back with
-    OpenCV: every contour, outer ones and holes (RETR_CCOMP)."""
-    import cv2
-
-    R = RegionRaster(contours, contours if box is None else box, res)
-    img = R.fill(contours).astype(np.float32) * 255
-    rng = np.random.default_rng(seed)
-    field = cv2.GaussianBlur(img, (0, 0), noise_px) + rng.normal(0, 40 * noise_px, img.shape).astype(np.float32)
-    binary = cv2.medianBlur((field > 127).astype(np.uint8) * 255, 3)
-    found, _ = cv2.findContours(binary, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_NONE)
-    step = (R.hi - R.lo) / res
-    out = [R.lo + (c[:, 0, :].astype(float) + 0.5) * step for c in found if len(c) >= 8]
-    assert out
-    return out
-
-
 @pytest.mark.parametrize("a,b,font", [("B", "8", "DejaVuSans"), ("a", "g", "LiberationSans-Regular"),
                                       ("Q", "O", "FreeSerif"), ("R", "A", "FreeSans")])
 def test_traced_noisy_glyphs_with_holes(a, b, font):
@@ -300,3 +284,35 @@ def test_crossing_contours_are_filled_by_the_nonzero_rule_and_reported():
     assert "target contours 0 and 1 cross or touch" in m.repairs[0]
     area = triangle_areas(m.at(1.0), m.triangles).sum()
     assert abs(area - 1.75) < 1e-12  # the union, not the even-odd 1.5
+
+
+DIGEST = """
+import hashlib, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import coremorph
+from coremorph.io.glyphs import text_contours
+th = np.linspace(0, 2 * np.pi, 10000, endpoint=False)
+wavy = lambda r, w, a, dx, ph: np.c_[r * (1 + a * np.sin(w * th + ph)) * np.cos(th) + dx, r * (1 + a * np.sin(w * th + ph)) * np.sin(th)]
+h = hashlib.sha256()
+for A, B in (([wavy(1.0, 7, 0.15, 0.0, 0.0)], [wavy(1.0, 5, 0.2, 0.5, 0.3)]), (text_contours("grow"), text_contours("glow"))):
+    m = coremorph.morph_regions(A, B)
+    h.update(m.triangles.tobytes()); h.update(m.sample(np.linspace(0, 1, 33)).tobytes())
+print(h.hexdigest())
+"""
+
+
+def test_frames_are_the_same_bytes_in_any_process_and_thread_count():
+    """Large parts are solved and timed on several threads, and their frames written in blocks
+    on several threads: the bytes do not depend on how many."""
+    import os
+    import subprocess
+    import sys
+
+    addon = os.path.dirname(os.path.dirname(coremorph.__file__))
+    digests = set()
+    for threads in ("1", "2", "3", "2"):
+        run = subprocess.run([sys.executable, "-c", DIGEST, addon], capture_output=True, text=True, check=True,
+                             env={**os.environ, "COREMORPH_THREADS": threads})
+        digests.add(run.stdout.strip())
+    assert len(digests) == 1, digests

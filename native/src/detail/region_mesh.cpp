@@ -5,16 +5,20 @@
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Constrained_triangulation_plus_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/intersections.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 
-#include "detail/contour_winding.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -31,8 +35,27 @@ struct FaceInfo {
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using CDT = CGAL::Constrained_triangulation_plus_2<
+using CDT_plus = CGAL::Constrained_triangulation_plus_2<
     CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>>;
+
+// CGAL's polyline constraint takes points and locates each again, although every contour point
+// is already a vertex: this one takes the vertices (the hierarchy and sub-constraint insertion
+// are CGAL's own protected members).
+class CDT : public CDT_plus {
+ public:
+  /// The closed polyline through vertices v0, v1, …, back to v0 (consecutive repeats skipped).
+  Constraint_id insert_ring(const std::vector<Vertex_handle>& ring) {
+    std::vector<Vertex_handle> v;
+    for (Vertex_handle h : ring)
+      if (v.empty() || v.back() != h) v.push_back(h);
+    if (v.size() > 1 && v.front() != v.back()) v.push_back(v.front());
+    if (v.size() < 2) return nullptr;
+    const Constraint_id id = hierarchy.insert_constraint(v[0], v[1]);
+    insert_subconstraint(v[0], v[1]);
+    for (std::size_t j = 1; j + 1 < v.size(); ++j) hierarchy.append_constraint(id, v[j], v[j + 1]), insert_subconstraint(v[j], v[j + 1]);
+    return id;
+  }
+};
 
 K::Point_2 point(Vec2 p) { return K::Point_2(p.x, p.y); }
 
@@ -97,6 +120,22 @@ struct RegionTriangulation::Impl {
   // an edge on a contour running a→b has the face it bounds counter-clockwise on its left, where
   // that contour winds once more than on its right.
   void find_windings() {
+    // How many times the contours of each side run along each constrained edge, per direction,
+    // from the constraints' vertex lists (which hold the crossings CGAL made), once: asking the
+    // hierarchy per edge (its contexts) searched trees at every step of the walk below.
+    int id = 0;
+    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = id++;
+    auto key = [](int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
+    std::unordered_map<std::uint64_t, std::array<int, 2>> runs;
+    for (const auto& [constraint, side] : region_of) {
+      auto v = cdt.vertices_in_constraint_begin(constraint);
+      const auto end = cdt.vertices_in_constraint_end(constraint);
+      for (auto prev = v++; v != end; prev = v++) runs[key((*prev)->info(), (*v)->info())][std::size_t(side)] += 1;
+    }
+    auto along = [&](int a, int b, std::size_t side) {
+      const auto it = runs.find(key(a, b));
+      return it == runs.end() ? 0 : it->second[side];
+    };
     std::vector<CDT::Face_handle> stack;
     for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
       f->info() = FaceInfo{};
@@ -109,10 +148,9 @@ struct RegionTriangulation::Impl {
         const CDT::Face_handle g = f->neighbor(i);
         if (g->info().seen) continue;
         std::array<int, 2> there = f->info().winding;
-        if (cdt.is_constrained(CDT::Edge(f, i))) {
-          const CDT::Vertex_handle a = f->vertex(CDT::ccw(i)), b = f->vertex(CDT::cw(i));
-          for (auto c = cdt.contexts_begin(a, b); c != cdt.contexts_end(a, b); ++c)
-            there[std::size_t(region_of.at(c->id()))] += *c->current() == a ? -1 : 1;
+        if (cdt.is_constrained(CDT::Edge(f, i))) {  // a contour running a → b has f on its left
+          const int a = f->vertex(CDT::ccw(i))->info(), b = f->vertex(CDT::cw(i))->info();
+          for (std::size_t side = 0; side < 2; ++side) there[side] += along(b, a, side) - along(a, b, side);
         }
         g->info().winding = there, g->info().seen = true, stack.push_back(g);
       }
@@ -122,15 +160,30 @@ struct RegionTriangulation::Impl {
 
 namespace {
 
+// Edges (unordered pairs of points, exactly) of a region's contours, sorted to be searched.
+using EdgeKey = std::array<double, 4>;
+EdgeKey edge_key(Vec2 a, Vec2 b) {
+  return a.x < b.x || (a.x == b.x && a.y < b.y) ? EdgeKey{a.x, a.y, b.x, b.y} : EdgeKey{b.x, b.y, a.x, a.y};
+}
+std::vector<EdgeKey> edges_of(const Region& r) {
+  std::vector<EdgeKey> out;
+  for (const auto& c : r)
+    for (std::size_t i = 0, n = c.size(); i < n; ++i) out.push_back(edge_key(c[i], c[(i + 1) % n]));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 // The input points, every edge split into pieces no longer than h (corners stay exact), per
-// contour.
-Region split_edges(const Region& r, double h) {
+// contour; edges that the other region has too are left whole: they bound the core against the
+// outside, where no part needs points.
+Region split_edges(const Region& r, const std::vector<EdgeKey>& shared, double h) {
   Region out;
   for (const auto& c : r) {
     std::vector<Vec2> p;
     for (std::size_t i = 0, n = c.size(); i < n; ++i) {
       const Vec2 a = c[i], b = c[(i + 1) % n];
-      const int pieces = int(std::min(1e6, std::max(1.0, std::ceil(distance(a, b) / h))));
+      const bool whole = std::binary_search(shared.begin(), shared.end(), edge_key(a, b));
+      const int pieces = whole ? 1 : int(std::min(1e6, std::max(1.0, std::ceil(distance(a, b) / h))));
       for (int k = 0; k < pieces; ++k) {
         Vec2 q = lerp(a, b, double(k) / pieces);
         if (a.x == b.x) q.x = a.x;  // (1-u)·a + u·a need not round to a: keep axis-parallel edges exact
@@ -143,47 +196,123 @@ Region split_edges(const Region& r, double h) {
   return out;
 }
 
-// Points of a hexagonal lattice of spacing h inside A∪B, none nearer than 0.45·h to a contour
-// (a uniform grid of cells of side h finds the contours near a point).
-std::vector<Vec2> lattice(const Region& A, const Region& B, const ContourWinding& wa, const ContourWinding& wb,
-                          FillRule fa, FillRule fb, double h) {
+// Where the rows y_j = y0 + j·dy (j < rows) cross a region's contours: x and the winding's
+// change across it (upward edges +1), sorted by x, per row. The crossing rule is
+// ContourWinding's: (a.y > y) != (b.y > y). Each edge is put in the rows it spans.
+class RowCrossings {
+ public:
+  RowCrossings(const Region& r, double y0, double dy, int rows) : start_(std::size_t(rows) + 1, 0) {
+    auto span = [&](Vec2 a, Vec2 b) {  // the rows j with min ≤ y_j < max
+      const double lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
+      const int first = std::max(0, int(std::ceil((lo - y0) / dy)) - 1), last = std::min(rows, int(std::ceil((hi - y0) / dy)) + 1);
+      return std::pair{first, last};
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const auto& c : r)
+        for (std::size_t i = 0, n = c.size(); i < n; ++i) {
+          const Vec2 a = c[i], b = c[(i + 1) % n];
+          if (a.y == b.y) continue;
+          const auto [first, last] = span(a, b);
+          for (int j = first; j < last; ++j) {
+            const double y = y0 + j * dy;
+            if ((a.y > y) == (b.y > y)) continue;
+            if (pass == 0) ++start_[std::size_t(j) + 1];
+            else items_[std::size_t(fill_[std::size_t(j)]++)] = {a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y), b.y > a.y ? 1 : -1};
+          }
+        }
+      if (pass == 0) {
+        for (std::size_t j = 1; j < start_.size(); ++j) start_[j] += start_[j - 1];
+        items_.resize(std::size_t(start_.back()));
+        fill_.assign(start_.begin(), start_.end() - 1);
+      }
+    }
+    for (int j = 0; j < rows; ++j) std::sort(items_.begin() + start_[std::size_t(j)], items_.begin() + start_[std::size_t(j) + 1]);
+  }
+  const std::pair<double, int>* begin(int j) const { return items_.data() + start_[std::size_t(j)]; }
+  const std::pair<double, int>* end(int j) const { return items_.data() + start_[std::size_t(j) + 1]; }
+
+ private:
+  std::vector<std::ptrdiff_t> start_, fill_;
+  std::vector<std::pair<double, int>> items_;
+};
+
+// Segments bucketed in a uniform grid of cells of side h, to find the contours near a point.
+class SegmentCells {
+ public:
+  SegmentCells(const Region& A, const Region& B, Vec2 lo, int cx, int cy, double h) : lo_(lo), cx_(cx), cy_(cy), h_(h) {
+    std::vector<int> count(std::size_t(cx) * std::size_t(cy) + 1, 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const Region* r : {&A, &B})
+        for (const auto& c : *r)
+          for (std::size_t i = 0, n = c.size(); i < n; ++i) {
+            const Vec2 a = c[i], b = c[(i + 1) % n];
+            for (int y = cell(std::min(a.y, b.y), lo.y, cy); y <= cell(std::max(a.y, b.y), lo.y, cy); ++y)
+              for (int x = cell(std::min(a.x, b.x), lo.x, cx); x <= cell(std::max(a.x, b.x), lo.x, cx); ++x) {
+                const std::size_t k = std::size_t(y) * std::size_t(cx) + std::size_t(x);
+                if (pass == 0) ++count[k + 1];
+                else items_[std::size_t(count[k]++)] = {a, b};
+              }
+          }
+      if (pass == 0) {
+        for (std::size_t k = 1; k < count.size(); ++k) count[k] += count[k - 1];
+        start_ = count;
+        items_.resize(std::size_t(count.back()));
+      }
+    }
+  }
+  // Whether a segment passes within r (≤ h) of p.
+  bool near(Vec2 p, double r) const {
+    const int x0 = cell(p.x, lo_.x, cx_), y0 = cell(p.y, lo_.y, cy_);
+    for (int y = std::max(0, y0 - 1); y <= std::min(cy_ - 1, y0 + 1); ++y)
+      for (int x = std::max(0, x0 - 1); x <= std::min(cx_ - 1, x0 + 1); ++x) {
+        const std::size_t k = std::size_t(y) * std::size_t(cx_) + std::size_t(x);
+        for (int i = start_[k]; i < start_[k + 1]; ++i) {
+          const auto& [a, b] = items_[std::size_t(i)];
+          const Vec2 d = b - a;
+          const double len2 = dot(d, d);
+          const double u = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+          const Vec2 e = p - lerp(a, b, u);
+          if (dot(e, e) < r * r) return true;
+        }
+      }
+    return false;
+  }
+
+ private:
+  int cell(double v, double lo, int n) const { return std::clamp(int((v - lo) / h_), 0, n - 1); }
+  Vec2 lo_;
+  int cx_, cy_;
+  double h_;
+  std::vector<int> start_;
+  std::vector<std::pair<Vec2, Vec2>> items_;
+};
+
+// Points of a hexagonal lattice of spacing h inside the parts (in A or in B, not both: the core
+// needs no points, its triangles never move), none nearer than 0.45·h to a contour. Each row is
+// classified by walking its crossings with the contours.
+std::vector<Vec2> lattice(const Region& A, const Region& B, FillRule fa, FillRule fb, double h) {
   double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
   for (const Region* r : {&A, &B})
     for (const auto& c : *r)
       for (Vec2 p : c) lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
   const double nx = std::ceil((hi_x - lo_x) / h) + 1, ny = std::ceil((hi_y - lo_y) / h) + 1;
   if (!(nx * ny < 4e7)) return {};  // an edge bound far below the size: boundary points only
-  const int cx = int(nx), cy = int(ny);
-  std::vector<std::vector<std::pair<Vec2, Vec2>>> cells(std::size_t(cx) * std::size_t(cy));
-  auto cell = [&](double v, double lo, int n) { return std::clamp(int((v - lo) / h), 0, n - 1); };
-  for (const Region* r : {&A, &B})
-    for (const auto& c : *r)
-      for (std::size_t i = 0, n = c.size(); i < n; ++i) {
-        const Vec2 a = c[i], b = c[(i + 1) % n];
-        for (int y = cell(std::min(a.y, b.y), lo_y, cy); y <= cell(std::max(a.y, b.y), lo_y, cy); ++y)
-          for (int x = cell(std::min(a.x, b.x), lo_x, cx); x <= cell(std::max(a.x, b.x), lo_x, cx); ++x)
-            cells[std::size_t(y) * std::size_t(cx) + std::size_t(x)].push_back({a, b});
-      }
-  auto near_contour = [&](Vec2 p, double r) {
-    const int x0 = cell(p.x, lo_x, cx), y0 = cell(p.y, lo_y, cy);
-    for (int y = std::max(0, y0 - 1); y <= std::min(cy - 1, y0 + 1); ++y)
-      for (int x = std::max(0, x0 - 1); x <= std::min(cx - 1, x0 + 1); ++x)
-        for (const auto& [a, b] : cells[std::size_t(y) * std::size_t(cx) + std::size_t(x)]) {
-          const Vec2 d = b - a;
-          const double len2 = dot(d, d);
-          const double u = len2 > 0 ? std::clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
-          if (distance(p, lerp(a, b, u)) < r) return true;
-        }
-    return false;
-  };
+  const SegmentCells cells(A, B, {lo_x, lo_y}, int(nx), int(ny), h);
   std::vector<Vec2> out;
-  const double row = h * std::sqrt(3.0) / 2;
-  for (int j = 0; lo_y + (j + 0.5) * row < hi_y; ++j)
+  const double row = h * std::sqrt(3.0) / 2, y0 = lo_y + 0.5 * row;
+  const int rows = std::max(0, int(std::ceil((hi_y - y0) / row)));
+  const RowCrossings rows_a(A, y0, row, rows), rows_b(B, y0, row, rows);
+  for (int j = 0; j < rows; ++j) {
+    const double y = y0 + j * row;
+    const auto *ca = rows_a.begin(j), *cb = rows_b.begin(j);
+    int wa = 0, wb = 0;  // the windings left of the point: minus the changes passed
     for (int i = 0; lo_x + (i + 0.25 + 0.5 * (j % 2)) * h < hi_x; ++i) {
-      const Vec2 p{lo_x + (i + 0.25 + 0.5 * (j % 2)) * h, lo_y + (j + 0.5) * row};
-      if ((inside_by(wa.at(p), fa) || inside_by(wb.at(p), fb)) && !near_contour(p, 0.45 * h))
-        out.push_back(p);
+      const Vec2 p{lo_x + (i + 0.25 + 0.5 * (j % 2)) * h, y};
+      for (; ca != rows_a.end(j) && ca->first < p.x; ++ca) wa -= ca->second;
+      for (; cb != rows_b.end(j) && cb->first < p.x; ++cb) wb -= cb->second;
+      if (inside_by(wa, fa) != inside_by(wb, fb) && !cells.near(p, 0.45 * h)) out.push_back(p);
     }
+  }
   return out;
 }
 
@@ -196,29 +325,38 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
   // No Delaunay refinement: between near-identical outlines it puts points without end into the
   // slivers. Edges split to the bound and a lattice inside give the field its resolution, and
   // negative cotangent weights are clamped by the solver.
-  const Region A = split_edges(A_in, max_edge), B = split_edges(B_in, max_edge);
+  const Region A = split_edges(A_in, edges_of(B_in), max_edge), B = split_edges(B_in, edges_of(A_in), max_edge);
   std::vector<K::Point_2> points;
   for (const Region* r : {&A, &B})
     for (const auto& c : *r)
       for (Vec2 p : c) points.push_back(point(p));
-  for (Vec2 p : lattice(A_in, B_in, ContourWinding(A_in), ContourWinding(B_in), fill_a, fill_b, max_edge))
+  const std::size_t on_contours = points.size();
+  for (Vec2 p : lattice(A_in, B_in, fill_a, fill_b, max_edge))
     points.push_back(point(p));
-  cdt.insert(points.begin(), points.end());
+  // All points in spatial order (as CGAL's range insertion does), keeping each contour point's
+  // vertex, then the contours constrained through those vertices.
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  CGAL::spatial_sort(order.begin(), order.end(),
+                     CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>(
+                         CGAL::make_property_map(points)));
+  std::vector<CDT::Vertex_handle> vertex(on_contours);
+  CDT::Face_handle hint;
+  for (std::size_t i : order) {
+    const CDT::Vertex_handle v = cdt.insert(points[i], hint);
+    hint = v->face();
+    if (i < on_contours) vertex[i] = v;
+  }
+  std::size_t next = 0;
   for (int side = 0; side < 2; ++side)
     for (const auto& c : side == 0 ? A : B) {
-      std::vector<K::Point_2> ring;
-      for (Vec2 p : c) ring.push_back(point(p));
-      impl_->region_of.emplace(cdt.insert_constraint(ring.begin(), ring.end(), true), side);
+      const std::vector<CDT::Vertex_handle> ring(vertex.begin() + std::ptrdiff_t(next), vertex.begin() + std::ptrdiff_t(next + c.size()));
+      next += c.size();
+      impl_->region_of.emplace(cdt.insert_ring(ring), side);
     }
 }
 
 RegionTriangulation::~RegionTriangulation() = default;
-
-void RegionTriangulation::insert(const std::vector<Vec2>& points) {
-  std::vector<K::Point_2> p;
-  for (Vec2 v : points) p.push_back(point(v));
-  impl_->cdt.insert(p.begin(), p.end());
-}
 
 RegionMesh RegionTriangulation::mesh() {
   CDT& cdt = impl_->cdt;
