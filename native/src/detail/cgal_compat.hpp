@@ -40,4 +40,18 @@ template <class K, class Iterator>
 using AabbTrianglePrimitive = CGAL::AABB_triangle_primitive<K, Iterator>;
 #endif
 
+/// A Constrained_triangulation_plus_2 `Base` that lets a derived class reach its constraint
+/// hierarchy (protected): a data member up to CGAL 6.0, a member function from 6.1.
+template <class Base>
+class CtpWithHierarchy : public Base {
+ protected:
+  auto& constraint_hierarchy() {
+#if CGAL_VERSION_NR >= 1060100000
+    return this->hierarchy();
+#else
+    return this->hierarchy;
+#endif
+  }
+};
+
 }  // namespace coremorph::detail

@@ -19,6 +19,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "detail/cgal_compat.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -41,7 +42,7 @@ using CDT_plus = CGAL::Constrained_triangulation_plus_2<
 // CGAL's polyline constraint takes points and locates each again, although every contour point
 // is already a vertex: this one takes the vertices (the hierarchy and sub-constraint insertion
 // are CGAL's own protected members).
-class CDT : public CDT_plus {
+class CDT : public CtpWithHierarchy<CDT_plus> {
  public:
   /// The closed polyline through vertices v0, v1, …, back to v0 (consecutive repeats skipped).
   Constraint_id insert_ring(const std::vector<Vertex_handle>& ring) {
@@ -50,9 +51,9 @@ class CDT : public CDT_plus {
       if (v.empty() || v.back() != h) v.push_back(h);
     if (v.size() > 1 && v.front() != v.back()) v.push_back(v.front());
     if (v.size() < 2) return nullptr;
-    const Constraint_id id = hierarchy.insert_constraint(v[0], v[1]);
+    const Constraint_id id = constraint_hierarchy().insert_constraint(v[0], v[1]);
     insert_subconstraint(v[0], v[1]);
-    for (std::size_t j = 1; j + 1 < v.size(); ++j) hierarchy.append_constraint(id, v[j], v[j + 1]), insert_subconstraint(v[j], v[j + 1]);
+    for (std::size_t j = 1; j + 1 < v.size(); ++j) constraint_hierarchy().append_constraint(id, v[j], v[j + 1]), insert_subconstraint(v[j], v[j + 1]);
     return id;
   }
 };
