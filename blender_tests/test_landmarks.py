@@ -41,9 +41,10 @@ def world(obj, points):
 def test_scans_without_landmarks_get_detected_ones_and_composite_end_to_end():
     data = [painted_scan(seed, holes=seed) for seed in range(3)]
     objs = [scan_object(f"Scan{k}", d) for k, d in enumerate(data)]
-    for obj, face in zip(objs, data):
+    for k, (obj, face) in enumerate(zip(objs, data)):
         select_faces([obj], obj)
-        assert bpy.ops.coremorph.detect_landmarks() == {"FINISHED"}
+        # The default facing (auto: a render and a detection per axis) once; the others are told.
+        assert bpy.ops.coremorph.detect_landmarks(**({} if k == 0 else {"facing": "-y"})) == {"FINISHED"}
         got = {n: np.array(e.matrix_world.translation) for n, e in face_objects.landmark_empties(obj).items()}
         assert sorted(got) == [f"p{k:02d}" for k in range(68)]
         error = mesh_landmarks.landmark_error(got, world(obj, face["landmarks"]))
@@ -76,10 +77,10 @@ def test_detect_landmarks_keeps_hand_placed_empties_unless_told():
     hand.parent = obj
     hand.matrix_world.translation = (0.0, -50.0, 0.0)
     select_faces([obj], obj)
-    assert bpy.ops.coremorph.detect_landmarks() == {"FINISHED"}
+    assert bpy.ops.coremorph.detect_landmarks(facing="-y") == {"FINISHED"}
     np.testing.assert_allclose(hand.matrix_world.translation, (0.0, -50.0, 0.0), atol=1e-4)
     assert len(face_objects.landmark_empties(obj)) == 68
-    assert bpy.ops.coremorph.detect_landmarks(replace=True) == {"FINISHED"}
+    assert bpy.ops.coremorph.detect_landmarks(facing="-y", replace=True) == {"FINISHED"}
     assert np.linalg.norm(np.array(hand.matrix_world.translation) - (0.0, -50.0, 0.0)) > 10
 
 
