@@ -3,7 +3,7 @@
 # summary; the exit status is non-zero if any suite failed.
 #
 #   scripts/test.sh             the C++ suite under ASan + UBSan (its own build tree), then
-#                               ctest, pytest (API and CLI) and pytest inside Blender
+#                               ctest, then pytest (API and CLI) beside pytest inside Blender
 #   scripts/test.sh --sanitize  ASan + UBSan only: ctest, then pytest with the sanitizer
 #                               runtime preloaded and a sanitized _native module
 #   scripts/test.sh --fast      without the sanitizer stage
@@ -65,10 +65,17 @@ fi
 scripts/build.sh || exit 1
 echo "== ctest (C++)"
 ctest --test-dir "$root/build" --output-on-failure -j"$jobs" || status=1
+# The Blender suite runs beside the Python suite (each is mostly one process on one core); its
+# output follows the Python suite's.
+mkdir -p "$root/build/test-logs"
+blender_log=$root/build/test-logs/blender.log
+blender -b --factory-startup --python-exit-code 1 --python blender_tests/run.py -- -q >"$blender_log" 2>&1 &
+blender_pid=$!
 echo "== pytest (Python API and CLI)"
 /usr/bin/python3 -m pytest -q -p no:cacheprovider tests || status=1
 echo "== pytest inside Blender (add-on)"
-blender -b --factory-startup --python-exit-code 1 --python blender_tests/run.py -- -q || status=1
+wait "$blender_pid" || status=1
+cat "$blender_log"
 if [ "$newer" != 0 ]; then
   echo "== newer Blenders (Debian 13 and sid chroots, extension package)"
   wait "$prepare_pid" || { status=1; tail -n 20 "$root/build-chroots/prepare.log"; }
