@@ -35,6 +35,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -176,24 +177,27 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
     }
     return tree->squared_distance(p) <= tol2;
   };
+  // Each patch is judged at its largest face: the centroid of a sliver along a chain lies on
+  // the other surface (or within rounding of it), whichever side the patch is on.
+  std::vector<face_descriptor> judge(ncc);
+  std::vector<double> judge_area(ncc, -1.0);
+  for (auto f : mesh.faces()) {
+    const double a = CGAL::to_double(PMP::face_area(f, mesh));
+    if (a > judge_area[fcc[f]]) judge_area[fcc[f]] = a, judge[fcc[f]] = f;
+  }
   std::vector<int> label(ncc, 2);
+  for (std::size_t c = 0; c < ncc; ++c) {
+    const face_descriptor f = judge[c];
+    auto h = mesh.halfedge(f);
+    const Point centroid = CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)), mesh.point(mesh.target(mesh.next(h))));
+    label[c] = on_other_surface(f, centroid) ? kShared : std::abs(winding_number(triangles, centroid)) > 0.5 ? kInside : kOutside;
+  }
   std::vector<FaceSide> out(mesh.number_of_faces());
   patch.assign(mesh.number_of_faces(), 0);
   std::size_t k = 0;
   for (auto f : mesh.faces()) {
-    std::size_t c = fcc[f];
-    if (label[c] == 2) {
-      auto h = mesh.halfedge(f);
-      Point centroid = CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
-                                      mesh.point(mesh.target(mesh.next(h))));
-      if (on_other_surface(f, centroid)) {
-        label[c] = kShared;
-      } else {
-        label[c] = std::abs(winding_number(triangles, centroid)) > 0.5 ? kInside : kOutside;
-      }
-    }
-    patch[k] = int(c);
-    out[k++] = FaceSide(label[c]);
+    patch[k] = int(fcc[f]);
+    out[k++] = FaceSide(label[fcc[f]]);
   }
   const_cast<Mesh&>(mesh).remove_property_map(fcc);
   return out;
