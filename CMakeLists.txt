@@ -13,9 +13,12 @@ option(COREMORPH_TESTS "Build the GoogleTest suite" ON)
 option(COREMORPH_FUZZ "Build the libFuzzer targets (needs clang; scripts/fuzz.sh)" OFF)
 
 find_package(CGAL 5.5 REQUIRED)
-# Mesh_3 meshes in parallel with TBB (a dependency of libcgal-dev, so always there with CGAL).
-find_package(TBB REQUIRED)
-include(CGAL_TBB_support)
+# TetGen (Debian: libtet*-dev) tetrahedralises the parts of 3D harmonic growth. It ships no
+# CMake config: header and library are found by name.
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+find_library(TETGEN_LIBRARY NAMES tet tetgen REQUIRED)
+add_library(TetGen::TetGen UNKNOWN IMPORTED)
+set_target_properties(TetGen::TetGen PROPERTIES IMPORTED_LOCATION ${TETGEN_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${TETGEN_INCLUDE_DIR})
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs photo)
@@ -39,7 +42,11 @@ add_library(coremorph_core STATIC
   native/src/detail/mesh_validation.cpp
   native/src/detail/piece_tracks.cpp
   native/src/solid_growth.cpp
-  native/src/detail/solid_mesh.cpp
+  native/src/detail/solid_parts.cpp
+  native/src/detail/skin_distance.cpp
+  native/src/detail/solid_field.cpp
+  native/src/detail/solid_tracks.cpp
+  native/src/detail/tet_mesher.cpp
   native/src/detail/logit_field.cpp
   native/src/face_composite.cpp
   native/src/detail/supermesh_remesh.cpp
@@ -55,15 +62,11 @@ target_include_directories(coremorph_core
   PUBLIC native/include
   PRIVATE native/src)
 target_include_directories(coremorph_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} PRIVATE CGAL::CGAL CGAL::TBB_support)
+target_link_libraries(coremorph_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} PRIVATE CGAL::CGAL TetGen::TetGen)
 target_compile_options(coremorph_core PRIVATE -Wall -Wextra)
-# CGAL's interval filters (Mesh_3's above all) need the rounding mode honoured, and template
+# CGAL's interval filters need the rounding mode honoured, and template
 # code that several translation units share is linked once: so every one gets the flag.
 target_compile_options(coremorph_core PRIVATE -frounding-math)
-# CGAL's parallel Mesh_3 copies refinement zones whose locate type is not set yet
-# (Triangulation_mesher_level_traits_3.h): UBSan's enum check would stop every 3D harmonic run
-# in the sanitizer build. The check stays on for every other unit.
-set_source_files_properties(native/src/detail/solid_mesh.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=enum")
 
 if(COREMORPH_PYTHON)
   set(PYBIND11_FINDPYTHON ON)

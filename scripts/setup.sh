@@ -5,7 +5,7 @@
 set -euo pipefail
 PACKAGES=(
   build-essential cmake ccache pkg-config
-  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libopencv-dev
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libopencv-dev libtet1.5-dev
   pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-fonttools python3-opencv python3-dask python3-distributed python3-psutil
   libgtest-dev googletest
   blender fonts-dejavu-core fonts-liberation2 fonts-freefont-ttf

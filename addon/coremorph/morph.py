@@ -16,6 +16,7 @@ INTERPOLATIONS = _native.INTERPOLATIONS
 DEFAULT_METHOD_2D = _native.DEFAULT_METHOD_2D
 DEFAULT_METHOD_3D = _native.DEFAULT_METHOD_3D
 DEFAULT_TIMING = _native.DEFAULT_TIMING
+DEFAULT_TIMING_3D = _native.DEFAULT_TIMING_3D
 DEFAULT_INTERPOLATION = _native.DEFAULT_INTERPOLATION
 
 
@@ -209,21 +210,24 @@ def morph_meshes(
     edge_length: Optional[float] = None,
     interpolation: str = DEFAULT_INTERPOLATION,
     progress: Optional[Callable[[float], None]] = None,
-    timing: str = DEFAULT_TIMING,
+    timing: str = DEFAULT_TIMING_3D,
     cell_size: Optional[float] = None,
 ) -> MeshMorph:
     """Growth morph from closed triangle mesh `source` to `target`, each a (V,3), (F,3) pair.
 
-    method: "harmonic" (the default: A∪B is tetrahedralised and each part of A∖B and B∖A
-        shrinks or grows by the level sets of a harmonic field, so every frame is a closed
-        surface between the core and A∪B; three pieces: A at t = 0, the growth, B at t = 1) |
-        "perimeter" (two pieces that swap at t=½; a fraction of harmonic's time) |
-        "projection" (two pieces, straight paths). Perimeter and Projection frames are not
-        closed surfaces in between (see README).
+    method: "harmonic" (the default: each part of A∖B and B∖A is tetrahedralised with the
+        inputs' own triangles as its boundary, and shrinks or grows by the level sets of a
+        harmonic field, so every frame is a closed surface between the core and A∪B that shows
+        the inputs' own skins wherever the growth has reached; three pieces: A at t = 0, the
+        growth, B at t = 1) | "perimeter" (two pieces that swap at t=½) | "projection" (two
+        pieces, straight paths). Perimeter and Projection frames are not closed surfaces in
+        between (see docs).
     edge_length: optional isotropic remeshing of both inputs first.
-    timing (harmonic): "area" — each part shows the share t of its volume (even growth);
-        "level" — the front is the level u = t.
-    cell_size (harmonic): the tetrahedral mesh's edge size; default a fortieth of the diagonal.
+    timing (harmonic): "speed" (the default) — each part's front moves at an even pace, so it
+        never jumps; "area" — each part shows the share t of its volume; "level" — the front
+        is the level u = t.
+    cell_size (harmonic): the largest tetrahedron edge inside the parts; by default sizes follow
+        the surfaces.
     progress: called with a fraction in [0, 1] while the native code runs (GIL released).
     Raises ValueError naming the problem for bad input; safe repairs are listed in .repairs.
     """

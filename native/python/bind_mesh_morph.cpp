@@ -39,7 +39,14 @@ void bind_mesh_morph(py::module_& m) {
       .def_property_readonly("faces", [](const MeshPiece& p) { return from_triangles(p.faces()); })
       .def_property_readonly("source_faces", [](const MeshPiece& p) {
         return py::array_t<std::int32_t>(py::ssize_t(p.source_faces().size()), p.source_faces().data());
-      }, "(F,) the input face each face lies in (A's for piece 0, B's for piece 1); -1 after remeshing.")
+      }, "(F,) the face of its input that each face lies in; -1 after remeshing, or on a growth front.")
+      .def_property_readonly("source_inputs", [](const MeshPiece& p) {
+        return py::array_t<std::int8_t>(py::ssize_t(p.source_inputs().size()),
+                                        reinterpret_cast<const std::int8_t*>(p.source_inputs().data()));
+      }, "(F,) each face's input, 0 (A) or 1 (B); empty for a piece of one input (A for piece 0, B for piece 1).")
+      .def_property_readonly("rest_positions", [](const MeshPiece& p) {
+        return p.rest_positions().empty() ? py::array_t<double>(std::vector<py::ssize_t>{0, 3}) : from_vec3(p.rest_positions());
+      }, "(K,3) where each vertex lies while its face is shown whole; (0,3) where that is the input's vertices.")
       .def_property_readonly("visible", [](const MeshPiece& p) { return py::make_tuple(p.visible_from(), p.visible_to()); })
       .def_property_readonly("vertex_count", &MeshPiece::vertex_count)
       .def_property_readonly("topological_distance", [](const MeshPiece& p) {
@@ -54,6 +61,7 @@ void bind_mesh_morph(py::module_& m) {
   for (GrowthMethod g : kMeshGrowthMethods) methods_3d.push_back(name(g));
   m.attr("GROWTH_METHODS_3D") = py::tuple(py::cast(methods_3d));
   m.attr("DEFAULT_METHOD_3D") = name(MeshMorphOptions{}.method);
+  m.attr("DEFAULT_TIMING_3D") = name(MeshMorphOptions{}.timing);
 
   RecordBinder<MeshMorphInfo>(m, "MeshMorphInfo", "What the 3D decomposition found.")
       .field("chain_vertices", &MeshMorphInfo::chain_vertices, "Vertices on intersection chains (A's copy).")

@@ -270,6 +270,13 @@ MeshPiece::MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_p
   if (source_faces_.empty()) source_faces_.assign(faces_.size(), -1);
 }
 
+MeshPiece::MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceMotion> motion,
+                     std::vector<int> source_faces, std::vector<signed char> source_inputs, std::vector<Vec3> rest)
+    : MeshPiece(std::move(faces), t0, t1, std::move(motion), std::move(source_faces)) {
+  source_inputs_ = std::move(source_inputs);
+  rest_ = std::move(rest);
+}
+
 std::size_t MeshPiece::vertex_count() const { return motion_->vertex_count(); }
 
 const std::vector<int>& MeshPiece::topological_distance() const { return motion_->topological_distance(); }
@@ -298,20 +305,9 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
   MeshMorph out;
   detail::StageTimer timer;
   auto lap = [&timer](const char* what) { timer.report("%-28s %7.3f s\n", what, timer.lap()); };
-  if (options.method == GrowthMethod::Harmonic) {
-    // The tetrahedral mesh labels A only, B only and both by itself: no corefinement.
-    const detail::PreparedPair pair = detail::prepare_pair(source, target, options.edge_length, out.repairs);
-    lap("validation");
-    if (!detail::bounding_box({&pair.A}).meets(detail::bounding_box({&pair.B})))
-      throw InputError("source and target do not overlap");
-    const double size = options.cell_size > 0 ? options.cell_size : detail::default_cell_size(pair);
-    progress(0.0, 1.0)(0.1);
-    out.pieces = detail::harmonic_growth(pair, options.timing, size, out.info, progress(0.1, 1.0));
-    lap("harmonic growth");
-    if (options.progress) options.progress(1.0);
-    return out;
-  }
-  CorefinedPair cp = detail::prepare_and_corefine(source, target, options.edge_length, out.repairs, progress(0.0, 0.8));
+  // Harmonic growth spends most of its time after corefinement, the others before.
+  const double split = options.method == GrowthMethod::Harmonic ? 0.3 : 0.8;
+  CorefinedPair cp = detail::prepare_and_corefine(source, target, options.edge_length, out.repairs, progress(0.0, split));
   lap("validation and corefinement");
 
   auto count = [](const std::vector<FaceSide>& side, FaceSide s) { return std::count(side.begin(), side.end(), s); };
@@ -323,6 +319,12 @@ MeshMorph morph_meshes(const TriangleMesh& source, const TriangleMesh& target, c
   if (a_in == 0 && b_in == 0)
     throw InputError(chains ? "source and target touch but do not overlap: their core has zero volume"
                             : "source and target do not overlap");
+  if (options.method == GrowthMethod::Harmonic) {
+    out.pieces = detail::harmonic_growth(cp, options.timing, options.cell_size, out.info, progress(split, 1.0));
+    lap("harmonic growth");
+    if (options.progress) options.progress(1.0);
+    return out;
+  }
   out.info.contained = !chains;
   out.info.chain_vertices = int(std::count(cp.chain_a.begin(), cp.chain_a.end(), 1));
   auto patches = [](const std::vector<FaceSide>& side, const std::vector<int>& patch) {

@@ -247,6 +247,7 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
                             const PolygonMorphOptions& options) {
   if (!(options.spacing >= 0) || !std::isfinite(options.spacing))
     throw InputError("spacing must be a finite number ≥ 0");
+  if (options.harmonic_timing == HarmonicTiming::Speed) throw InputError("speed timing is for 3D growth; 2D takes area or level");
   const std::vector<Vec2> A = prepared(source, options.spacing, "source");
   const std::vector<Vec2> B = prepared(target, options.spacing, "target");
 

@@ -345,6 +345,7 @@ Field solve_part(const RegionMesh& m, const std::vector<std::array<int, 3>>& tri
 RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMorphOptions& options) {
   RegionMorphInfo info;
   detail::StageTimer timer;
+  if (options.timing == HarmonicTiming::Speed) throw InputError("speed timing is for 3D growth; 2D takes area or level");
   const Region A = validated(A_in, "source"), B = validated(B_in, "target");
   const FillRule fill_a = fill_rule(A, options.source_fill, "source", info.repairs);
   const FillRule fill_b = fill_rule(B, options.target_fill, "target", info.repairs);

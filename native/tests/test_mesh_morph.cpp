@@ -95,7 +95,7 @@ TEST(MeshMorph, BadInputIsRefusedWithCounts) {
   open.faces.pop_back();
   expect_error(open, a, "not closed: 3 boundary edges");
   expect_error(a, box(5, 5, 5, 6, 6, 6), "do not overlap");
-  expect_error(a, box(2, 0, 0, 3, 2, 2), "no common volume");  // touching face to face
+  expect_error(a, box(2, 0, 0, 3, 2, 2), "zero volume");  // touching face to face
   expect_error(a, box(2, 0, 0, 3, 2, 2), "zero volume", GrowthMethod::Perimeter);
   expect_error(a, a, "same shape");
   expect_error(TriangleMesh{}, a, "source mesh is empty");

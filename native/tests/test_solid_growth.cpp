@@ -59,11 +59,12 @@ TEST(SublevelVolume, MatchesTheTetrahedronAndInverts) {
 TEST(HarmonicGrowth3D, FramesAreClosedNestedAndEndExactly) {
   MeshMorphOptions opt;
   opt.method = GrowthMethod::Harmonic;
-  opt.cell_size = 0.1;  // coarser than the default: the sanitizer build runs this too
+  opt.timing = HarmonicTiming::Area;
+  opt.cell_size = 0.1;
   const TriangleMesh A = box(0, 0, 0, 1, 1, 1), B = box(0.4, 0.3, 0.2, 1.6, 1.2, 1.4);
   const MeshMorph m = morph_meshes(A, B, opt);
   ASSERT_EQ(m.pieces.size(), 3u);
-  EXPECT_GT(m.info.tetrahedra, 500);
+  EXPECT_GT(m.info.tetrahedra, 100);
   const MeshPiece& growth = m.pieces[2];
   std::vector<double> xyz(3 * growth.vertex_count());
   double previous = 0;

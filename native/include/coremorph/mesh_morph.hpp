@@ -44,9 +44,10 @@ inline constexpr GrowthMethod kMeshGrowthMethods[] = {GrowthMethod::Perimeter, G
 struct MeshMorphOptions {
   GrowthMethod method = GrowthMethod::Harmonic;  ///< one of kMeshGrowthMethods
   double edge_length = 0.0;  ///< > 0: isotropic remeshing of both inputs to this edge length
-  /// Harmonic: how each part's shown volume follows t (Area: evenly by volume; Level: u = t).
-  HarmonicTiming timing = HarmonicTiming::Area;
-  /// Harmonic: the tetrahedral mesh's edge and facet size; 0 is a fortieth of the diagonal.
+  /// Harmonic: how each part's front follows t (Speed: at an even pace; Area: evenly by
+  /// volume; Level: u = t).
+  HarmonicTiming timing = HarmonicTiming::Speed;
+  /// Harmonic: the largest tetrahedron edge inside the parts; 0: sizes follow the surfaces.
   double cell_size = 0.0;
   std::function<void(double)> progress;  ///< called with a fraction in [0,1]; may be empty
 };
@@ -67,10 +68,19 @@ class MeshPiece {
  public:
   MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceMotion> motion,
             std::vector<int> source_faces = {});
+  /// A piece whose faces come from both inputs: per face its input (0: A, 1: B), and per
+  /// vertex its rest position, where it lies while its face is shown whole.
+  MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceMotion> motion,
+            std::vector<int> source_faces, std::vector<signed char> source_inputs, std::vector<Vec3> rest);
   const std::vector<Tri>& faces() const { return faces_; }
-  /// Per face, the face of the piece's input (A for piece 0, B for piece 1) that it lies in, so
-  /// that materials and UVs carry over; -1 where that is unknown (after remeshing).
+  /// Per face, the face of its input that it lies in, so that materials and UVs carry over; -1
+  /// where that is unknown (after remeshing) or none (a growth front).
   const std::vector<int>& source_faces() const { return source_faces_; }
+  /// Per face, its input: 0 for A, 1 for B. Empty for a piece of one input (A for piece 0 of
+  /// Perimeter and Projection and of Harmonic, B for piece 1).
+  const std::vector<signed char>& source_inputs() const { return source_inputs_; }
+  /// Per vertex, a rest position in its face's input (empty where the input's vertices are).
+  const std::vector<Vec3>& rest_positions() const { return rest_; }
   double visible_from() const { return t0_; }
   double visible_to() const { return t1_; }
   std::size_t vertex_count() const;
@@ -85,6 +95,8 @@ class MeshPiece {
  private:
   std::vector<Tri> faces_;
   std::vector<int> source_faces_;
+  std::vector<signed char> source_inputs_;
+  std::vector<Vec3> rest_;
   double t0_, t1_;
   std::shared_ptr<const PieceMotion> motion_;
 };

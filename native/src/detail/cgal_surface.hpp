@@ -1,6 +1,6 @@
 #pragma once
 // A triangle soup as a CGAL Surface_mesh, for the CGAL translation units (mesh_cgal.cpp,
-// solid_mesh.cpp). The soup must be a valid polygon mesh (validated, or built by CGAL).
+// solid_parts.cpp). The soup must be a valid polygon mesh (validated, or built by CGAL).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>

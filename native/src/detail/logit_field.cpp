@@ -17,7 +17,7 @@ std::vector<double> harmonic_logits(const std::vector<double>& value, const std:
     if (std::isnan(value[i])) unknown[i] = n++;
   std::vector<double> out(count, 0.0);
   for (std::size_t i = 0; i < count; ++i)
-    if (unknown[i] < 0) out[i] = value[i] == 0.0 ? -kLogitBound : kLogitBound;
+    if (unknown[i] < 0) out[i] = value[i] == 0.0 ? -kLogitBound : value[i] == 1.0 ? kLogitBound : logit(value[i]);
   if (n == 0) return out;
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(4 * edges.size());

@@ -16,9 +16,10 @@ struct WeightedEdge {
   double w;
 };
 
-/// The harmonic u with u = value[i] where that is 0 or 1 (NaN elsewhere), as logit(u): two
+/// The harmonic u with u = value[i] where that is in [0, 1] (NaN elsewhere), as logit(u): two
 /// solves, for u and for 1 − u, with one factorisation, so that u within 1e-12 of 0 or of 1
-/// keeps its digits. Boundary vertices get ∓kLogitBound; an unknown the solve cannot fix, 0.
+/// keeps its digits. Boundary vertices get their logit (∓kLogitBound at 0 and 1); an unknown
+/// the solve cannot fix, 0.
 std::vector<double> harmonic_logits(const std::vector<double>& value, const std::vector<WeightedEdge>& edges);
 
 /// The vertex without a value that is farthest (along edges, by their weights as lengths) from

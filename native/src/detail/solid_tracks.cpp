@@ -1,0 +1,166 @@
+// The growth surface of harmonic growth in 3D (design in solid_tracks.hpp).
+#include "detail/solid_tracks.hpp"
+
+#include <algorithm>
+#include <initializer_list>
+#include <unordered_map>
+
+#include "detail/tet_faces.hpp"
+
+namespace coremorph::detail {
+namespace {
+
+// What the growth surface is evaluated from. Output vertices: the mesh points that a face
+// polygon uses as its fixed corner, then one per path. A path is a chain of mesh points
+// ascending in its part's field; its point at level s lies on the first edge of the chain whose
+// upper end is above s (at the chain's ends below and above it).
+class SolidTracks : public PieceMotion {
+ public:
+  struct Path {
+    std::array<int, 4> v;
+    int n, part;
+  };
+
+  std::vector<Vec3> points;
+  std::vector<Level> level;
+  std::vector<int> emitted;
+  std::vector<Path> paths;
+  std::vector<SolidClock> clocks;
+
+  std::size_t vertex_count() const override { return emitted.size() + paths.size(); }
+
+  void evaluate(double t, Interpolation, double* out) const override {
+    t = std::clamp(t, 0.0, 1.0);
+    std::vector<Level> at(clocks.size());
+    for (std::size_t p = 0; p < clocks.size(); ++p) at[p] = level_of(clocks[p].level(t));
+    auto put = [&](std::size_t i, const Vec3& v) { out[3 * i] = v[0], out[3 * i + 1] = v[1], out[3 * i + 2] = v[2]; };
+    for (std::size_t i = 0; i < emitted.size(); ++i) put(i, points[std::size_t(emitted[i])]);
+    for (std::size_t i = 0; i < paths.size(); ++i) put(emitted.size() + i, along(paths[i], at[std::size_t(paths[i].part)]));
+  }
+
+  Vec3 along(const Path& path, const Level& s) const {
+    for (int i = 0; i + 1 < path.n; ++i)
+      if (s.l < level[std::size_t(path.v[std::size_t(i + 1)])].l || i + 2 == path.n)
+        return on_edge(path.v[std::size_t(i)], path.v[std::size_t(i + 1)], s);
+    return points[std::size_t(path.v[0])];
+  }
+
+ private:
+  // The point at level s on edge a → b (u(a) ≤ u(b)); equal values: at a until s reaches
+  // them, then at b.
+  Vec3 on_edge(int a, int b, const Level& s) const {
+    const Level &la = level[std::size_t(a)], &lb = level[std::size_t(b)];
+    if (s.l >= lb.l) return points[std::size_t(b)];
+    const EdgeFraction f = s.l <= la.l || !(lb.l > la.l) ? EdgeFraction{} : level_fractions(la, lb, s);
+    const Vec3 &p = points[std::size_t(a)], &q = points[std::size_t(b)];
+    return {f.at(p[0], q[0]), f.at(p[1], q[1]), f.at(p[2], q[2])};
+  }
+};
+
+// Sorts corners by level (ties by index); returns whether the permutation is odd.
+template <std::size_t N>
+bool sort_by_level(std::array<int, N>& v, const std::vector<double>& u) {
+  bool odd = false;
+  for (std::size_t i = 0; i + 1 < N; ++i)
+    for (std::size_t j = 0; j + 1 < N - i; ++j) {
+      const int a = v[j], b = v[j + 1];
+      if (u[std::size_t(b)] < u[std::size_t(a)] || (u[std::size_t(b)] == u[std::size_t(a)] && b < a))
+        std::swap(v[j], v[j + 1]), odd = !odd;
+    }
+  return odd;
+}
+
+// Builds the faces; paths are numbered −(k + 1) until the end, then after the fixed vertices.
+class SurfaceBuilder {
+ public:
+  SurfaceBuilder(const SolidMesh& mesh, SolidTracks& tracks, GrowthSurface& out)
+      : mesh_(mesh), tracks_(tracks), out_(out), index_(mesh.points.size(), -1) {}
+
+  int vertex(int v) {
+    if (index_[std::size_t(v)] < 0) index_[std::size_t(v)] = int(tracks_.emitted.size()), tracks_.emitted.push_back(v);
+    return index_[std::size_t(v)];
+  }
+
+  int path(std::initializer_list<int> chain, int part) {
+    const std::vector<int> c(chain);
+    if (c.size() == 2) {  // edge paths are shared by every face and tetrahedron round the edge
+      const std::uint64_t key = (std::uint64_t(std::uint32_t(c[0])) << 32) | std::uint32_t(c[1]);
+      auto [it, fresh] = edge_path_.emplace(key, int(tracks_.paths.size()));
+      if (!fresh && tracks_.paths[std::size_t(it->second)].part == part) return -(it->second + 1);
+      it->second = int(tracks_.paths.size());
+    }
+    tracks_.paths.push_back({{c[0], c[1], c.size() > 2 ? c[2] : c[1], c.size() > 3 ? c[3] : c[2 % c.size()]}, int(c.size()), part});
+    return -int(tracks_.paths.size());
+  }
+
+  void add(int a, int b, int c, bool flip, signed char input, int source) {
+    out_.faces.push_back(flip ? Tri{a, c, b} : Tri{a, b, c});
+    out_.source_input.push_back(input);
+    out_.source_face.push_back(source);
+  }
+
+  // The level surface of a part tetrahedron: corners A (edges 02, 23), B (03), C (01, 13),
+  // D (01, 12, 23) of the corners sorted by level; it faces up the field.
+  void level_quad(int t) {
+    std::array<int, 4> w = mesh_.tets[std::size_t(t)];
+    const int p = mesh_.part_of[std::size_t(t)];
+    const bool odd = sort_by_level(w, mesh_.logit);
+    const int A = path({w[0], w[2], w[3]}, p), B = path({w[0], w[3]}, p), C = path({w[0], w[1], w[3]}, p),
+              D = path({w[0], w[1], w[2], w[3]}, p);
+    add(A, B, C, odd, 1, -1);
+    add(A, C, D, odd, 1, -1);
+  }
+
+  // A skin face's sublevel polygon w0, P1, P2, P3.
+  void skin_polygon(const SolidMesh::SkinFace& s, signed char input) {
+    Tri f = outward_face(mesh_.tets[std::size_t(s.tet)], s.corner);
+    const int p = mesh_.part_of[std::size_t(s.tet)];
+    const bool odd = sort_by_level(f, mesh_.logit);
+    const int v0 = vertex(f[0]), P1 = path({f[0], f[1]}, p), P2 = path({f[0], f[1], f[2]}, p), P3 = path({f[0], f[2]}, p);
+    add(v0, P1, P2, odd, input, s.source);
+    add(v0, P2, P3, odd, input, s.source);
+  }
+
+  void finish() {
+    const int base = int(tracks_.emitted.size());
+    for (Tri& f : out_.faces)
+      for (int& v : f)
+        if (v < 0) v = base - v - 1;
+    for (int v : tracks_.emitted) out_.rest.push_back(mesh_.points[std::size_t(v)]);
+    for (const auto& q : tracks_.paths) {
+      // A path's rest: its last point for the skin (where it is once the face is whole), and
+      // half-way up the chain inside (caps take their looks from the nearest surface there).
+      const Level lo = tracks_.level[std::size_t(q.v[0])], hi = tracks_.level[std::size_t(q.v[std::size_t(q.n - 1)])];
+      out_.rest.push_back(tracks_.along(q, level_of(level_between(lo.l, hi.l))));
+    }
+  }
+
+ private:
+  const SolidMesh& mesh_;
+  SolidTracks& tracks_;
+  GrowthSurface& out_;
+  std::vector<int> index_;
+  std::unordered_map<std::uint64_t, int> edge_path_;  // (a, b) ascending → its latest path
+};
+
+}  // namespace
+
+GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std::vector<SolidClock> clocks) {
+  auto tracks = std::make_shared<SolidTracks>();
+  tracks->points = mesh.points;
+  for (double l : mesh.logit) tracks->level.push_back(level_of(l));
+  tracks->clocks = std::move(clocks);
+  GrowthSurface out;
+  SurfaceBuilder build(mesh, *tracks, out);
+  for (std::size_t i = 0; i < parts.fixed_faces.size(); ++i) {
+    const Tri& f = parts.fixed_faces[i];
+    build.add(build.vertex(f[0]), build.vertex(f[1]), build.vertex(f[2]), false, 0, parts.fixed_source[i]);
+  }
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) build.level_quad(int(t));
+  for (const auto& s : mesh.skin) build.skin_polygon(s, parts.parts[std::size_t(mesh.part_of[std::size_t(s.tet)])].absorbed ? 0 : 1);
+  build.finish();
+  out.motion = std::move(tracks);
+  return out;
+}
+
+}  // namespace coremorph::detail
