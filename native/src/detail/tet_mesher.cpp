@@ -12,12 +12,15 @@
 #include "detail/tet_mesher.hpp"
 
 #include <fcntl.h>
+#include <malloc.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdio_ext.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -63,6 +66,9 @@ bool write_all(int fd, const void* data, std::size_t size) {
   // Other threads' pipes stay open in a child, which would hold their readers until it ends.
   if (::dup2(fd, 3) == 3) fd = 3, ::close_range(4, ~0u, 0);
   if (int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 1), ::dup2(null, 2);
+  // TetGen's large blocks come from fresh pages, not from the parent's freed heap, whose every
+  // page written would be copied first (a fixed threshold ends glibc's sliding one).
+  ::mallopt(M_MMAP_THRESHOLD, 64 * 1024);
   // Another thread of the parent may have held stdio's locks when it forked: print unlocked.
   __fsetlocking(stdout, FSETLOCKING_BYCALLER);
   __fsetlocking(stderr, FSETLOCKING_BYCALLER);
@@ -103,6 +109,10 @@ bool write_all(int fd, const void* data, std::size_t size) {
   ::_exit(code);
 }
 
+// How long TetGen may run: far beyond what a surface of this size takes (about 50 µs a face),
+// so that only its rare endless loops on near-degenerate faces reach it.
+std::chrono::milliseconds time_limit(std::size_t size) { return std::chrono::milliseconds(60000 + 2 * std::int64_t(size)); }
+
 // Runs TetGen in a child; returns the raw result, or throws TetMeshFailed.
 std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vector<Tri>& faces, const std::vector<Vec3>& interior,
                                const std::string& switches) {
@@ -120,7 +130,18 @@ std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vecto
   ::close(fd[1]);
   std::vector<char> data;
   char buffer[1 << 16];
+  const auto deadline = std::chrono::steady_clock::now() + time_limit(faces.size() + interior.size());
+  bool late = false;
   for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd ready{fd[0], POLLIN, 0};
+    const int polled = left.count() > 0 ? ::poll(&ready, 1, int(left.count())) : 0;
+    if (polled < 0 && errno == EINTR) continue;
+    if (polled == 0) {
+      late = true;
+      ::kill(pid, SIGKILL);
+      break;
+    }
     const ssize_t n = ::read(fd[0], buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
@@ -130,6 +151,7 @@ std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vecto
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  if (late) throw TetMeshFailed("TetGen did not finish in time");
   if (WIFSIGNALED(status))
     throw TetMeshFailed(std::string("TetGen failed on the surface (") + ::strsignal(WTERMSIG(status)) + ")");
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 99;

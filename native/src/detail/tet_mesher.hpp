@@ -18,7 +18,7 @@ struct TetMesh {
 
 struct TetMeshOptions {
   /// Radius-edge ratio bound of the interior refinement (TetGen -q); 0: no refinement.
-  double radius_edge = 1.8;
+  double radius_edge = 0;
   /// Points to add inside the solid (those outside it are dropped). TetGen's refinement adds
   /// none where they would crowd a face it may not split, so a solid bounded by large faces
   /// would have no interior points at all without them.
