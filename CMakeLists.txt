@@ -44,6 +44,7 @@ add_library(coremorph_core STATIC
   native/src/solid_growth.cpp
   native/src/detail/solid_parts.cpp
   native/src/detail/skin_distance.cpp
+  native/src/detail/interior_lattice.cpp
   native/src/detail/solid_field.cpp
   native/src/detail/solid_tracks.cpp
   native/src/detail/tet_mesher.cpp

@@ -5,8 +5,9 @@
 // it is visible during a time interval. Frame(0) is A, frame(1) is B.
 //
 // Harmonic growing has three pieces: A at t = 0, B at t = 1 and between them the
-// boundary of core ∪ {u ≤ s} for a harmonic field u in each part, on a tetrahedral mesh of
-// A∪B (detail/solid_growth.hpp): closed and nested in every frame, with no swap.
+// boundary of core ∪ {u ≤ s} for a harmonic field u in each part, on the part's own
+// tetrahedral mesh (detail/solid_growth.hpp): closed and nested in every frame, with no swap,
+// showing the inputs' own triangles wherever the growth has reached.
 //
 // Perimeter growing has two pieces. One mesh cannot carry the connectivity change of
 // Fig. 4.12, so the swap happens between pieces:
@@ -47,7 +48,8 @@ struct MeshMorphOptions {
   /// Harmonic: how each part's front follows t (Speed: at an even pace; Area: evenly by
   /// volume; Level: u = t).
   HarmonicTiming timing = HarmonicTiming::Speed;
-  /// Harmonic: the largest tetrahedron edge inside the parts; 0: sizes follow the surfaces.
+  /// Harmonic: the spacing of the points that fill the parts' insides; 0: a fortieth of the
+  /// diagonal (near the surfaces, their own triangles' size rules).
   double cell_size = 0.0;
   std::function<void(double)> progress;  ///< called with a fraction in [0,1]; may be empty
 };
@@ -57,8 +59,9 @@ struct MeshMorphInfo {
   int absorbed_parts = 0;    ///< surface components of A outside B (Harmonic: solid parts of A∖B)
   int grown_parts = 0;       ///< surface components of B outside A (Harmonic: solid parts of B∖A)
   bool contained = false;    ///< one solid inside the other: the surfaces do not cross
-  int tetrahedra = 0;        ///< Harmonic: tetrahedra of the mesh of A∪B
+  int tetrahedra = 0;        ///< Harmonic: tetrahedra of the parts' meshes
   int seeded_parts = 0;      ///< Harmonic: parts that grow from or shrink to a seed (islands, cavities)
+  int fanned_parts = 0;      ///< Harmonic: slivers too thin to tetrahedralise, filled from their centroid
 };
 
 class PieceMotion;  // detail: how the piece's vertices move

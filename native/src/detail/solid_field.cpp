@@ -2,6 +2,8 @@
 #include "detail/solid_field.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +11,9 @@
 #include <limits>
 #include <unordered_map>
 
+#include "coremorph/errors.hpp"
 #include "detail/logit_field.hpp"
-#include "detail/mesh_cgal.hpp"
+#include "detail/interior_lattice.hpp"
 #include "detail/parallel.hpp"
 #include "detail/stage_timer.hpp"
 #include "detail/sublevel_area.hpp"
@@ -22,6 +25,24 @@ namespace {
 
 constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 
+// Parts thinner than this share of their extent (3·volume/area against their box's diagonal)
+// are filled by a fan instead of TetGen.
+constexpr double kSliver = 1e-3;
+
+// Whether a part is a sliver: its mean thickness against its extent.
+bool sliver(const std::vector<Vec3>& p, const std::vector<Tri>& faces, double volume) {
+  double area = 0;
+  Vec3 lo = p[0], hi = p[0];
+  for (const Vec3& v : p)
+    for (std::size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+  for (const Tri& f : faces) {
+    const Vec3 &a = p[std::size_t(f[0])], &b = p[std::size_t(f[1])], &c = p[std::size_t(f[2])];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    area += 0.5 * std::hypot(u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]);
+  }
+  return !(3 * volume > kSliver * area * std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]));
+}
+
 // One part's mesh, numbered locally: its boundary points first (in the order of `global`).
 struct PartMesh {
   std::vector<int> global;  // per boundary point: its index in SolidParts::points
@@ -31,7 +52,36 @@ struct PartMesh {
   std::vector<Tri> faces;     // the part's faces, local
   std::vector<double> logit;
   bool seeded = false;
+  bool fanned = false;  // filled by a fan from its centroid
 };
+
+// Whether every face is a face of one of the tetrahedra.
+bool covers(const std::vector<std::array<int, 4>>& tets, const std::vector<Tri>& faces) {
+  std::unordered_map<FaceKey, char, FaceKeyHash> of_tets;
+  for (const auto& t : tets)
+    for (int i = 0; i < 4; ++i) of_tets.emplace(sorted_key(outward_face(t, i)), 1);
+  return std::all_of(faces.begin(), faces.end(), [&](const Tri& f) { return of_tets.count(sorted_key(f)) != 0; });
+}
+
+// Tetrahedra from each face to the points' centroid, positively oriented.
+TetMesh fan(const std::vector<Vec3>& points, const std::vector<Tri>& faces) {
+  TetMesh m;
+  m.points = points;
+  Vec3 c{0, 0, 0};
+  for (const Vec3& p : points)
+    for (std::size_t d = 0; d < 3; ++d) c[d] += p[d] / double(points.size());
+  m.points.push_back(c);
+  const int mid = int(points.size());
+  for (const Tri& f : faces) {
+    std::array<int, 4> t{f[0], f[1], f[2], mid};
+    const Vec3 &a = m.points[std::size_t(t[0])], &b = m.points[std::size_t(t[1])], &q = m.points[std::size_t(t[2])];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {q[0] - a[0], q[1] - a[1], q[2] - a[2]},
+                 w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    if (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0]) < 0) std::swap(t[0], t[1]);
+    m.tets.push_back(t);
+  }
+  return m;
+}
 
 std::uint64_t edge_key(int a, int b) {
   if (a > b) std::swap(a, b);
@@ -66,6 +116,73 @@ std::vector<std::array<int, 4>> inside_tets(const std::vector<std::array<int, 4>
   for (std::size_t t = 0; t < tets.size(); ++t)
     if (keep[std::size_t(uf.find(int(t)))]) out.push_back(tets[t]);
   return out;
+}
+
+// An interior face whose three corners carry one boundary value (two on C_in and one on a chain,
+// next to an acute fold, all of whose edges lie on the surface) is part of the level set of that
+// value: a fin in the frames at the ends. Both its tetrahedra are split at its centroid.
+void split_flat_faces(PartMesh& m) {
+  std::unordered_map<FaceKey, char, FaceKeyHash> boundary;
+  for (const Tri& f : m.faces) boundary.emplace(sorted_key(f), 1);
+  std::unordered_map<FaceKey, std::vector<std::pair<int, int>>, FaceKeyHash> flat;  // face → (tet, opposite corner)
+  for (std::size_t t = 0; t < m.tets.size(); ++t)
+    for (int i = 0; i < 4; ++i) {
+      const Tri f = outward_face(m.tets[t], i);
+      const double v = m.value[std::size_t(f[0])];
+      if (std::isnan(v) || !(m.value[std::size_t(f[1])] == v) || !(m.value[std::size_t(f[2])] == v)) continue;
+      const FaceKey key = sorted_key(f);
+      if (!boundary.count(key)) flat[key].emplace_back(int(t), i);
+    }
+  std::vector<FaceKey> keys;
+  for (const auto& [key, sides] : flat) keys.push_back(key);
+  std::sort(keys.begin(), keys.end(), [](const FaceKey& x, const FaceKey& y) { return x.v < y.v; });
+  std::vector<char> taken(m.tets.size(), 0);
+  for (const FaceKey& key : keys) {
+    const auto& sides = flat[key];
+    if (std::any_of(sides.begin(), sides.end(), [&](const auto& s) { return taken[std::size_t(s.first)] != 0; })) continue;
+    const int mid = int(m.points.size());
+    Vec3 p{0, 0, 0};
+    for (int k : key.v)
+      for (std::size_t d = 0; d < 3; ++d) p[d] += m.points[std::size_t(k)][d] / 3;
+    m.points.push_back(p);
+    m.value.push_back(kNone);
+    for (const auto& [t, opposite] : sides) {
+      taken[std::size_t(t)] = 1;
+      const std::array<int, 4> c = m.tets[std::size_t(t)];
+      bool first = true;
+      for (std::size_t k = 0; k < 4; ++k) {  // each corner of the face in turn → the centroid
+        if (int(k) == opposite) continue;
+        std::array<int, 4> sub = c;
+        sub[k] = mid;
+        if (first) m.tets[std::size_t(t)] = sub, first = false;
+        else m.tets.push_back(sub), taken.push_back(1);
+      }
+    }
+  }
+}
+
+// A tetrahedron whose four corners carry one boundary value (four on C_in, where it folds, all of
+// whose edges lie on the surface) would join the solid all at once, and its faces on C_in would
+// not show at the end where they should: it is split at its centroid, whose value the field sets.
+void split_flat_tets(PartMesh& m) {
+  const std::size_t n = m.tets.size();
+  for (std::size_t t = 0; t < n; ++t) {
+    const std::array<int, 4> c = m.tets[t];
+    const double v = m.value[std::size_t(c[0])];
+    if (std::isnan(v) || std::any_of(c.begin() + 1, c.end(), [&](int k) { return !(m.value[std::size_t(k)] == v); })) continue;
+    const int mid = int(m.points.size());
+    Vec3 p{0, 0, 0};
+    for (int k : c)
+      for (std::size_t d = 0; d < 3; ++d) p[d] += 0.25 * m.points[std::size_t(k)][d];
+    m.points.push_back(p);
+    m.value.push_back(kNone);
+    for (std::size_t k = 0; k < 4; ++k) {  // corner k → centroid keeps the orientation
+      std::array<int, 4> sub = c;
+      sub[k] = mid;
+      if (k == 0) m.tets[t] = sub;
+      else m.tets.push_back(sub);
+    }
+  }
 }
 
 // Splits interior edges whose ends carry the same boundary value, at their midpoints (whose
@@ -131,6 +248,61 @@ std::array<double, 6> stiffness(const std::vector<Vec3>& p, const std::array<int
   return w;
 }
 
+// The harmonic u with u = value[i] where that is not NaN, as logits (logit_field.hpp): u and
+// 1 − u each by conjugate gradients with an incomplete Cholesky preconditioner. Why not the
+// direct solve that 2D uses: in 3D the factor fills in (a lattice part of 15k unknowns took a
+// second), while the iterations cost a few dozen sparse products; the skin's values spread over
+// (0, 1), so no interior value needs the digits that only a direct solve's 1 − u keeps.
+std::vector<double> solve_logits(const std::vector<double>& value, const std::vector<WeightedEdge>& edges) {
+  const std::size_t count = value.size();
+  std::vector<int> unknown(count, -1);
+  int n = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    if (std::isnan(value[i])) unknown[i] = n++;
+  std::vector<double> out(count, 0.0);
+  for (std::size_t i = 0; i < count; ++i)
+    if (unknown[i] < 0) out[i] = value[i] == 0.0 ? -kLogitBound : value[i] == 1.0 ? kLogitBound : logit(value[i]);
+  if (n == 0) return out;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(4 * edges.size());
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n), rhs_w = Eigen::VectorXd::Zero(n);
+  for (const WeightedEdge& e : edges)
+    for (auto [x, y] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
+      const int i = unknown[std::size_t(x)];
+      if (i < 0) continue;
+      entries.emplace_back(i, i, e.w);
+      const int j = unknown[std::size_t(y)];
+      if (j >= 0) entries.emplace_back(i, j, -e.w);
+      else rhs[i] += e.w * value[std::size_t(y)], rhs_w[i] += e.w * (1 - value[std::size_t(y)]);
+    }
+  Eigen::SparseMatrix<double> L(n, n);
+  L.setFromTriplets(entries.begin(), entries.end());
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
+  cg.setTolerance(1e-12);
+  cg.setMaxIterations(std::max(1000, 4 * int(std::cbrt(double(n)) * 10)));
+  cg.compute(L);
+  Eigen::VectorXd x, y;
+  if (cg.info() == Eigen::Success) x = cg.solve(rhs);
+  const bool ok = cg.info() == Eigen::Success;
+  if (ok) y = cg.solve(rhs_w);
+  if (!ok || cg.info() != Eigen::Success) {  // the direct solve
+    std::vector<double> direct = harmonic_logits(value, edges);
+    for (std::size_t i = 0; i < count; ++i)
+      if (unknown[i] >= 0) direct[i] = std::clamp(direct[i], 1 - kLogitBound, kLogitBound - 1);
+    return direct;
+  }
+  for (std::size_t i = 0; i < count; ++i)
+    if (unknown[i] >= 0) {
+      const double u = x[unknown[i]], w = y[unknown[i]];
+      // Strictly inside the boundary's values, so that the levels of u = 0 and 1 are the
+      // boundary's alone: the frames at the ends are then exactly A and B.
+      out[i] = std::isfinite(u) && std::isfinite(w)
+                   ? std::clamp(std::log(std::max(u, 1e-300)) - std::log(std::max(w, 1e-300)), 1 - kLogitBound, kLogitBound - 1)
+                   : 0.0;
+    }
+  return out;
+}
+
 void solve_field(PartMesh& m) {
   std::unordered_map<std::uint64_t, double> weight;
   for (const auto& t : m.tets) {
@@ -156,50 +328,12 @@ void solve_field(PartMesh& m) {
     const int seed = farthest_unvalued(value, lengths);
     if (seed >= 0) value[std::size_t(seed)] = has0 ? 1.0 : 0.0, m.seeded = true;
   }
-  m.logit = harmonic_logits(value, edges);
+  m.logit = solve_logits(value, edges);
 }
 
-// A number in [-1, 1) from lattice indices (splitmix64): the same for the same point in any run.
-double jitter(long i, long j, long k, int axis) {
-  std::uint64_t x = std::uint64_t(i) * 0x9E3779B97F4A7C15ull ^ std::uint64_t(j) * 0xC2B2AE3D27D4EB4Full ^
-                    std::uint64_t(k) * 0x165667B19E3779F9ull ^ std::uint64_t(axis + 1) * 0x27D4EB2F165667C5ull;
-  x ^= x >> 30, x *= 0xBF58476D1CE4E5B9ull, x ^= x >> 27, x *= 0x94D049BB133111EBull, x ^= x >> 31;
-  return double(x >> 11) * 0x1p-52 - 1.0;
-}
-
-// Points of a body-centred cubic lattice of spacing h (aligned to `origin`) in the part's box,
-// each moved by up to a tenth of h (a lattice's coplanar and cospherical points stop TetGen's
-// point insertion on an assertion), at least 0.3 h from its surface: TetGen keeps those inside.
-std::vector<Vec3> lattice_inside(const PartMesh& m, const Vec3& origin, double h) {
-  Vec3 lo = m.points[0], hi = m.points[0];
-  for (const Vec3& p : m.points)
-    for (std::size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  std::vector<Vec3> candidates;
-  std::array<long, 3> first{}, last{};
-  for (std::size_t k = 0; k < 3; ++k) first[k] = long(std::floor((lo[k] - origin[k]) / h)), last[k] = long(std::ceil((hi[k] - origin[k]) / h));
-  for (long i = first[0]; i <= last[0]; ++i)
-    for (long j = first[1]; j <= last[1]; ++j)
-      for (long k = first[2]; k <= last[2]; ++k)
-        for (int half = 0; half < 2; ++half) {
-          const long ii = 2 * i + half, jj = 2 * j + half, kk = 2 * k + half;  // one index per point
-          const Vec3 p{origin[0] + (0.5 * double(ii) + 0.1 * jitter(ii, jj, kk, 0)) * h,
-                       origin[1] + (0.5 * double(jj) + 0.1 * jitter(ii, jj, kk, 1)) * h,
-                       origin[2] + (0.5 * double(kk) + 0.1 * jitter(ii, jj, kk, 2)) * h};
-          if (p[0] > lo[0] && p[0] < hi[0] && p[1] > lo[1] && p[1] < hi[1] && p[2] > lo[2] && p[2] < hi[2]) candidates.push_back(p);
-        }
-  if (candidates.empty()) return candidates;
-  const SurfaceLocator surface(TriangleMesh{m.points, m.faces});
-  std::vector<Vec3> out;
-  for (const Vec3& p : candidates) {
-    const MeshPoint c = surface.closest(p);
-    const Tri& f = m.faces[std::size_t(c.tri)];
-    Vec3 q{0, 0, 0};
-    for (std::size_t k = 0; k < 3; ++k)
-      for (std::size_t d = 0; d < 3; ++d) q[d] += c.bary[k] * m.points[std::size_t(f[k])][d];
-    if (std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]) > 0.3 * h) out.push_back(p);
-  }
-  return out;
-}
+// How far inside the surface lattice points start, in lattice spacings: nearer ones only crowd
+// the faces, where the surface's own points serve.
+constexpr double kMargin = 0.3;
 
 PartMesh mesh_part(const SolidParts& parts, const SolidPart& part, const Vec3& origin, double spacing, TetMeshOptions options) {
   PartMesh m;
@@ -213,9 +347,25 @@ PartMesh mesh_part(const SolidParts& parts, const SolidPart& part, const Vec3& o
     }
     m.faces.push_back(g);
   }
-  if (spacing > 0) options.interior = lattice_inside(m, origin, spacing);
-  TetMesh tm = tetrahedralise_surface(m.points, m.faces, options);
-  m.tets = inside_tets(tm.tets, m.faces);
+  TetMesh tm;
+  if (sliver(m.points, m.faces, part.volume)) {
+    // A sliver where the surfaces nearly coincide (often a few ulps thick) is too thin for
+    // TetGen, which may loop for minutes on it: a fan of tetrahedra from its centroid fills it,
+    // all its own faces kept.
+    m.fanned = true;
+    tm = fan(m.points, m.faces);
+    m.tets = tm.tets;
+  } else {
+    if (spacing > 0) options.interior = interior_lattice(m.points, m.faces, origin, spacing, kMargin);
+    try {
+      tm = tetrahedralise_surface(m.points, m.faces, options);
+      m.tets = inside_tets(tm.tets, m.faces);
+      if (!covers(m.tets, m.faces)) throw TetMeshFailed("TetGen's tetrahedra miss faces of the surface");
+    } catch (const TetMeshFailed& e) {
+      throw InputError(std::string("harmonic growing cannot tetrahedralise a part of the ") + (part.absorbed ? "source" : "target") +
+                       " outside the other (" + e.what() + "); try Voxel Repair, or the perimeter method");
+    }
+  }
   // Interior points of the cavities' tetrahedra go with them (the surface's points stay first).
   std::vector<int> keep(tm.points.size(), -1);
   for (std::size_t i = 0; i < m.global.size(); ++i) keep[i] = int(i);
@@ -257,6 +407,8 @@ SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptio
     meshes[p] = mesh_part(parts, parts.parts[p], origin, spacing, options);
     const double meshed = timer.lap();
     split_flat_edges(meshes[p]);
+    split_flat_faces(meshes[p]);
+    split_flat_tets(meshes[p]);
     const double split = timer.lap();
     solve_field(meshes[p]);
     timer.report("    part %zu: %zu faces, TetGen %.3f s (%zu points, %zu tetrahedra), split %.3f s, field %.3f s\n", p,
@@ -297,6 +449,7 @@ SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptio
       out.skin.push_back({it->second.first, it->second.second, part.source[f]});
     }
     out.seeded.push_back(m.seeded);
+    out.fanned += m.fanned;
   }
   return out;
 }

@@ -31,6 +31,7 @@ struct SolidMesh {
   };
   std::vector<SkinFace> skin;
   std::vector<char> seeded;  ///< per part: grows from or shrinks to a seed
+  int fanned = 0;            ///< slivers TetGen could not mesh, filled by a fan from their centroid
 };
 
 /// ∇u in tetrahedron t (u, not its logit); zero for a flat tetrahedron.
@@ -38,7 +39,7 @@ Vec3 field_gradient(const SolidMesh& mesh, const std::array<int, 4>& t);
 
 /// Meshes every part, with interior points on a lattice of the given spacing (none if 0), and
 /// solves its field. Parts are meshed and solved side by side; the result does not depend on the
-/// thread count. Throws TetMeshFailed if a part cannot be meshed.
+/// thread count. Throws InputError if a part larger than a sliver cannot be meshed.
 SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptions& options = {});
 
 }  // namespace coremorph::detail
