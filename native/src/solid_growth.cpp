@@ -18,7 +18,7 @@ namespace {
 
 // The spacing of the parts' interior points by default, as a share of the pair's diagonal: the
 // fronts inside are that smooth (where the surfaces are finer, their own size rules).
-constexpr double kDefaultCells = 1.0 / 50;
+constexpr double kDefaultCells = 1.0 / 40;
 
 // Knots of a part's volume table: enough for timing within a fraction of a percent.
 constexpr std::size_t kVolumeKnots = 256;
@@ -113,6 +113,7 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
     info.seeded_parts += mesh.seeded[p];
   }
   info.contained = info.absorbed_parts == 0 || info.grown_parts == 0;
+  info.fanned_parts = mesh.fanned;
   info.chain_vertices = int(std::count(cp.chain_a.begin(), cp.chain_a.end(), 1));
 
   GrowthSurface surface = growth_surface(mesh, parts, part_clocks(mesh, parts, timing));

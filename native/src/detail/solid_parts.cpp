@@ -108,16 +108,77 @@ struct Boundary {  // the faces that bound one kind of part
   }
 };
 
+// Whether a face is flat to rounding: its area against its longest edge's square.
+bool collinear(const std::vector<Vec3>& P, const Tri& f, int& longest) {
+  double best = -1, e2[3];
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 &a = P[std::size_t(f[std::size_t(k)])], &b = P[std::size_t(f[std::size_t((k + 1) % 3)])];
+    e2[k] = (b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) + (b[2] - a[2]) * (b[2] - a[2]);
+    if (e2[k] > best) best = e2[k], longest = k;
+  }
+  const Vec3 &a = P[std::size_t(f[0])], &b = P[std::size_t(f[1])], &c = P[std::size_t(f[2])];
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double n2 = std::pow(u[1] * v[2] - u[2] * v[1], 2) + std::pow(u[2] * v[0] - u[0] * v[2], 2) + std::pow(u[0] * v[1] - u[1] * v[0], 2);
+  return n2 <= 1e-24 * best * best;
+}
+
+// Corefinement can leave a face whose corners are collinear after rounding (its third corner on
+// its longest edge), where shapes meet symmetrically; TetGen cannot mesh it. Each goes, and its
+// neighbour across that edge is split at the corner: the same surface, with the same sources.
+void drop_flat_faces(const std::vector<Vec3>& P, Boundary& b) {
+  for (int round = 0; round < 8; ++round) {
+    std::unordered_map<std::uint64_t, std::size_t> across;  // directed edge (a → b) → its face
+    for (std::size_t f = 0; f < b.faces.size(); ++f)
+      for (int k = 0; k < 3; ++k)
+        across[(std::uint64_t(std::uint32_t(b.faces[f][std::size_t(k)])) << 32) | std::uint32_t(b.faces[f][std::size_t((k + 1) % 3)])] = f;
+    std::vector<char> gone(b.faces.size(), 0);
+    std::vector<std::pair<std::size_t, Tri>> added;  // (the neighbour's index for its kind and source, face)
+    bool any = false;
+    for (std::size_t f = 0; f < b.faces.size(); ++f) {
+      int k = 0;
+      if (gone[f] || !collinear(P, b.faces[f], k)) continue;
+      const int x = b.faces[f][std::size_t(k)], y = b.faces[f][std::size_t((k + 1) % 3)], c = b.faces[f][std::size_t((k + 2) % 3)];
+      auto it = across.find((std::uint64_t(std::uint32_t(y)) << 32) | std::uint32_t(x));
+      if (it == across.end() || gone[it->second] || it->second == f) continue;
+      const Tri& n = b.faces[it->second];
+      const int d = n[0] + n[1] + n[2] - x - y;  // the neighbour (y, x, d), in some rotation
+      gone[f] = gone[it->second] = 1, any = true;
+      added.push_back({it->second, Tri{y, c, d}});
+      added.push_back({it->second, Tri{c, x, d}});
+    }
+    if (!any) return;
+    Boundary kept;
+    for (std::size_t f = 0; f < b.faces.size(); ++f)
+      if (!gone[f]) kept.faces.push_back(b.faces[f]), kept.kind.push_back(b.kind[f]), kept.source.push_back(b.source[f]);
+    for (const auto& [from, face] : added) kept.faces.push_back(face), kept.kind.push_back(b.kind[from]), kept.source.push_back(b.source[from]);
+    b = std::move(kept);
+  }
+}
+
+// Whether every edge of the faces is used once in each direction. Welding nearly coincident
+// surfaces leaves open debris (a face whose twin went to the faces that A and B share).
+bool closed(const std::vector<Tri>& faces) {
+  std::unordered_map<std::uint64_t, int> balance;
+  for (const Tri& f : faces)
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[std::size_t(k)], b = f[std::size_t((k + 1) % 3)];
+      balance[edge_key(a, b)] += a < b ? 1 : -1;
+    }
+  return std::all_of(balance.begin(), balance.end(), [](const auto& e) { return e.second == 0; });
+}
+
 // Shells of one kind's boundary, grouped into parts: each outer shell (positive volume) is a
 // part, and each cavity shell (negative) belongs to the smallest outer shell around it.
 std::vector<SolidPart> group_parts(const std::vector<Vec3>& points, Boundary all, bool absorbed, double tiny) {
   all.drop_twins();
+  drop_flat_faces(points, all);
   int shells = 0;
   const std::vector<int> shell_of = face_components(all.faces, shells);
   std::vector<std::vector<Tri>> shell_faces(static_cast<std::size_t>(shells));
   for (std::size_t f = 0; f < all.faces.size(); ++f) shell_faces[std::size_t(shell_of[f])].push_back(all.faces[f]);
   std::vector<double> volume(static_cast<std::size_t>(shells));
-  for (int s = 0; s < shells; ++s) volume[std::size_t(s)] = signed_volume(points, shell_faces[std::size_t(s)]);
+  for (int s = 0; s < shells; ++s)
+    volume[std::size_t(s)] = closed(shell_faces[std::size_t(s)]) ? signed_volume(points, shell_faces[std::size_t(s)]) : 0.0;
   std::vector<int> part_of(std::size_t(shells), -1);
   std::vector<SolidPart> parts;
   for (int s = 0; s < shells; ++s)
@@ -137,7 +198,7 @@ std::vector<SolidPart> group_parts(const std::vector<Vec3>& points, Boundary all
   }
   for (std::size_t f = 0; f < all.faces.size(); ++f) {
     const int p = part_of[std::size_t(shell_of[f])];
-    if (p < 0) continue;  // a shell of no volume: a sliver where the surfaces nearly coincide
+    if (p < 0) continue;  // a shell of no volume (a sliver where the surfaces nearly coincide), or open
     SolidPart& part = parts[std::size_t(p)];
     part.faces.push_back(all.faces[f]), part.kind.push_back(all.kind[f]), part.source.push_back(all.source[f]);
   }
@@ -263,6 +324,30 @@ std::vector<int> close_points(const std::vector<Vec3>& p, double eps) {
   return out;
 }
 
+// A skin face whose three corners lie on chains (a sliver that corefinement leaves between two
+// runs of a chain) would be revealed whole at the start, a flake of B's skin on A: it is split
+// at its centroid, a skin point whose distance the skin's measure gives.
+void split_chain_skin_faces(SolidParts& out) {
+  for (SolidPart& p : out.parts) {
+    const std::size_t n = p.faces.size();
+    for (std::size_t f = 0; f < n; ++f) {
+      const Tri t = p.faces[f];
+      if (p.kind[f] != PartFace::Skin || !(out.value[std::size_t(t[0])] == 0 && out.value[std::size_t(t[1])] == 0 &&
+                                           out.value[std::size_t(t[2])] == 0))
+        continue;
+      const int mid = int(out.points.size());
+      Vec3 c{0, 0, 0};
+      for (int v : t)
+        for (std::size_t d = 0; d < 3; ++d) c[d] += out.points[std::size_t(v)][d] / 3;
+      out.points.push_back(c);
+      out.value.push_back(std::numeric_limits<double>::quiet_NaN());
+      p.faces[f] = {t[0], t[1], mid};
+      for (const Tri& g : {Tri{t[1], t[2], mid}, Tri{t[2], t[0], mid}})
+        p.faces.push_back(g), p.kind.push_back(PartFace::Skin), p.source.push_back(p.source[f]);
+    }
+  }
+}
+
 }  // namespace
 
 SolidParts solid_parts(const CorefinedPair& cp) {
@@ -339,6 +424,7 @@ SolidParts solid_parts(const CorefinedPair& cp) {
     for (std::size_t f = 0; f < p.faces.size(); ++f)
       if (p.kind[f] != PartFace::Skin)
         for (int v : p.faces[f]) out.value[std::size_t(v)] = 0;
+  split_chain_skin_faces(out);
   for (const SolidPart& p : out.parts)
     for (std::size_t f = 0; f < p.faces.size(); ++f)
       if (p.kind[f] == PartFace::Skin)

@@ -25,6 +25,9 @@ namespace coremorph::detail {
 /// front's travelled share and its volume's: an even pace alone makes both kinds of part show
 /// most of their skin at once mid-way (a fat middle frame), even volume alone makes thin ends
 /// jump; the mean keeps each front's step within twice an even pace's.
+/// The Speed timing's weight of the front's pace (the rest is volume's).
+constexpr double kPaceWeight = 0.5;
+
 struct SolidClock {
   bool absorbed = false;
   HarmonicTiming timing = HarmonicTiming::Speed;
@@ -32,8 +35,9 @@ struct SolidClock {
   FrontTravel travel;                   ///< Speed timing's table (empty otherwise)
   double level(double t) const {
     const double share = absorbed ? 1.0 - t : t;
-    if (share <= 0) return -2 * kLogitBound;  // exact ends: nothing of the part, or all of it
-    if (share >= 1) return 2 * kLogitBound;
+    // The exact ends: C_in alone (the boundary's u = 0; interior values stay above it), or all.
+    if (share <= 0) return -kLogitBound;
+    if (share >= 1) return kLogitBound;
     switch (timing) {
       case HarmonicTiming::Level: return logit(share);
       case HarmonicTiming::Area: return volume ? volume->level_for(share) : logit(share);
@@ -49,7 +53,7 @@ struct SolidClock {
     double lo = -kLogitBound, hi = kLogitBound;
     for (int i = 0; i < 64; ++i) {
       const double mid = 0.5 * (lo + hi);
-      (0.5 * (travel.share_at(mid) + volume->at(mid) / volume->total()) < share ? lo : hi) = mid;
+      (kPaceWeight * travel.share_at(mid) + (1 - kPaceWeight) * volume->at(mid) / volume->total() < share ? lo : hi) = mid;
     }
     return 0.5 * (lo + hi);
   }
