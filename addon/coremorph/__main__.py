@@ -11,7 +11,7 @@ import sys
 import numpy as np
 
 from . import __version__
-from .morph import (DEFAULT_INTERPOLATION, DEFAULT_METHOD_2D, DEFAULT_METHOD_3D, DEFAULT_TIMING, INTERPOLATIONS,
+from .morph import (DEFAULT_INTERPOLATION, DEFAULT_METHOD_2D, DEFAULT_METHOD_3D, DEFAULT_TIMING, DEFAULT_TIMING_3D, INTERPOLATIONS,
                   METHODS_2D, METHODS_3D, TIMINGS, morph_meshes, morph_polygons, read_mesh)
 
 
@@ -91,7 +91,8 @@ def _grow3d(args) -> int:
     bar = _ProgressLine("grow3d")
     try:
         morph = morph_meshes(source, target, method=args.method, edge_length=args.edge_length,
-                             interpolation=args.interpolation, progress=bar)
+                             interpolation=args.interpolation, progress=bar, timing=args.timing,
+                             cell_size=args.cell_size)
     finally:
         bar.done()
     times = np.linspace(0.0, 1.0, args.frames)
@@ -348,6 +349,10 @@ def build_parser() -> argparse.ArgumentParser:
     g3.add_argument("--out", required=True, help="output directory")
     g3.add_argument("--edge-length", type=float, default=None, help="isotropic remeshing edge length")
     g3.add_argument("--interpolation", choices=INTERPOLATIONS, default=DEFAULT_INTERPOLATION)
+    g3.add_argument("--timing", choices=TIMINGS, default=DEFAULT_TIMING_3D,
+                    help="harmonic: speed (an even pace, the default), area (even volume) or level (u = t)")
+    g3.add_argument("--cell-size", type=float, default=None,
+                    help="harmonic: the spacing of the parts' interior points (default: a 40th of the diagonal)")
     g3.set_defaults(run=_grow3d)
 
     cp = sub.add_parser("composite", help="average face of textured face scans",

@@ -59,7 +59,9 @@ Mesh = Tuple[np.ndarray, np.ndarray]  # vertices (V,3) float64, triangles (F,3) 
 
 class MeshPiece:
     faces: np.ndarray  # (F,3) int32
-    source_faces: np.ndarray  # (F,) int32: the input face each lies in, -1 after remeshing
+    source_faces: np.ndarray  # (F,) int32: the input face each lies in, -1 after remeshing or on a front
+    source_inputs: np.ndarray  # (F,) int8: each face's input, 0 (A) or 1 (B); empty for a one-input piece
+    rest_positions: np.ndarray  # (K,3): where each vertex lies while its face is shown whole; (0,3) if the input's
     visible: Tuple[float, float]
     vertex_count: int
     topological_distance: np.ndarray  # (K,) int32
@@ -81,6 +83,8 @@ def morph_meshes(source: Mesh, target: Mesh, method: str = "perimeter", edge_len
                  progress: Optional[Callable[[float], None]] = None) -> MeshMorph: ...
 def read_mesh(path: str) -> Mesh: ...
 def closest_points(mesh: Mesh, queries: np.ndarray) -> np.ndarray: ...
+def closest_on_surface(mesh: Mesh, queries: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """(faces (Q,) int32, barycentric coordinates (Q,3))."""
 def points_inside(mesh: Mesh, queries: np.ndarray) -> np.ndarray: ...
 def self_intersecting_pairs(mesh: Mesh) -> int: ...
 

@@ -142,8 +142,12 @@ class MeshPiece:
     """One mesh of a 3D growth morph: fixed faces, vertices that move along vertex paths.
 
     visible: (t0, t1), the closed time interval in which the piece is shown.
-    source_faces: (F,) the face of the piece's input (A for piece 0, B for piece 1) that each
-        face lies in, so that materials and UVs carry over; -1 where unknown (after remeshing).
+    source_faces: (F,) the face of its input that each face lies in, so that materials and UVs
+        carry over; -1 where unknown (after remeshing) or none (a growth front).
+    source_inputs: (F,) each face's input, 0 (A) or 1 (B), for a piece made of both (harmonic
+        growth); None for a piece of one input (A for piece 0, B for piece 1).
+    rest_positions: (K,3) where each vertex lies while its face is shown whole (harmonic growth),
+        for carrying UVs over; None where that is the input's own vertices.
     """
 
     def __init__(self, native, interpolation: str):
@@ -151,6 +155,9 @@ class MeshPiece:
         self.interpolation = interpolation
         self.faces = native.faces  # (F,3) int32
         self.source_faces = native.source_faces  # (F,) int32
+        inputs, rest = native.source_inputs, native.rest_positions
+        self.source_inputs = inputs if len(inputs) else None
+        self.rest_positions = rest if len(rest) else None
         self.visible = tuple(native.visible)
 
     @property
@@ -226,8 +233,9 @@ def morph_meshes(
     timing (harmonic): "speed" (the default) — each part's front moves at an even pace, so it
         never jumps; "area" — each part shows the share t of its volume; "level" — the front
         is the level u = t.
-    cell_size (harmonic): the largest tetrahedron edge inside the parts; by default sizes follow
-        the surfaces.
+    cell_size (harmonic): the spacing of the points that fill the parts' insides (the fronts are
+        that smooth there; near the surfaces their own triangles' size rules); default a
+        fortieth of the diagonal.
     progress: called with a fraction in [0, 1] while the native code runs (GIL released).
     Raises ValueError naming the problem for bad input; safe repairs are listed in .repairs.
     """

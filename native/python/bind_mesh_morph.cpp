@@ -68,8 +68,9 @@ void bind_mesh_morph(py::module_& m) {
       .field("absorbed_parts", &MeshMorphInfo::absorbed_parts, "Surface components of A outside B.")
       .field("grown_parts", &MeshMorphInfo::grown_parts, "Surface components of B outside A.")
       .field("contained", &MeshMorphInfo::contained, "One mesh contains the other.")
-      .field("tetrahedra", &MeshMorphInfo::tetrahedra, "Harmonic: tetrahedra of the mesh of A∪B.")
+      .field("tetrahedra", &MeshMorphInfo::tetrahedra, "Harmonic: tetrahedra of the parts' meshes.")
       .field("seeded_parts", &MeshMorphInfo::seeded_parts, "Harmonic: parts grown from or shrunk to a seed.")
+      .field("fanned_parts", &MeshMorphInfo::fanned_parts, "Harmonic: slivers too thin to tetrahedralise, filled from their centroid.")
       .done();
 
   py::class_<MeshMorph>(m, "MeshMorph", "A 3D growth morph: pieces, repairs, info.")
@@ -107,6 +108,23 @@ void bind_mesh_morph(py::module_& m) {
     }
     return from_vec3(out);
   }, py::arg("mesh"), py::arg("queries"), "Closest points (Q,3) on a (V,F) surface.");
+
+  m.def("closest_on_surface", [](const py::tuple& mesh, const DoubleArray& queries) {
+    TriangleMesh tm = to_mesh(mesh, "mesh");
+    std::vector<Vec3> q = to_vec3(queries, "queries");
+    std::vector<MeshPoint> at;
+    {
+      py::gil_scoped_release release;
+      at = closest_on_surface(tm, q);
+    }
+    py::array_t<std::int32_t> faces(py::ssize_t(at.size()));
+    py::array_t<double> bary({py::ssize_t(at.size()), py::ssize_t(3)});
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      faces.mutable_data()[i] = at[i].tri;
+      for (std::size_t k = 0; k < 3; ++k) bary.mutable_data()[3 * i + k] = at[i].bary[k];
+    }
+    return py::make_tuple(faces, bary);
+  }, py::arg("mesh"), py::arg("queries"), "Closest points on a (V,F) surface as (faces (Q,), barycentric coordinates (Q,3)).");
 
   m.def("points_inside", [](const py::tuple& mesh, const DoubleArray& queries) {
     TriangleMesh tm = to_mesh(mesh, "mesh");

@@ -14,6 +14,10 @@ std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec
   return detail::closest_points(mesh, queries);
 }
 
+std::vector<MeshPoint> closest_on_surface(const TriangleMesh& mesh, const std::vector<Vec3>& queries) {
+  return detail::closest_on_triangles(mesh, queries);
+}
+
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh) { return detail::self_intersecting_pairs(mesh); }
 
 std::size_t soup_crossing_faces(const TriangleMesh& soup) { return detail::soup_crossing_faces(soup); }

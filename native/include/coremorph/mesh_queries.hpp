@@ -11,6 +11,10 @@ namespace coremorph {
 /// faces are skipped.
 std::vector<Vec3> closest_points(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
 
+/// Closest point on a triangle soup's surface for each query, as its face and barycentric
+/// coordinates (#Q each). Degenerate faces are skipped; throws InputError if every face is.
+std::vector<MeshPoint> closest_on_surface(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
+
 /// For each query point: strictly inside the closed mesh (Side_of_triangle_mesh). The mesh
 /// must be closed; throws InputError otherwise.
 std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
