@@ -73,8 +73,8 @@ bool sort_by_level(std::array<int, N>& v, const std::vector<double>& u) {
 // Builds the faces; paths are numbered −(k + 1) until the end, then after the fixed vertices.
 class SurfaceBuilder {
  public:
-  SurfaceBuilder(const SolidMesh& mesh, SolidTracks& tracks, GrowthSurface& out)
-      : mesh_(mesh), tracks_(tracks), out_(out), index_(mesh.points.size(), -1) {}
+  SurfaceBuilder(const SolidMesh& mesh, std::size_t surface_points, SolidTracks& tracks, GrowthSurface& out)
+      : mesh_(mesh), tracks_(tracks), out_(out), index_(mesh.points.size(), -1), surface_points_(surface_points) {}
 
   int vertex(int v) {
     if (index_[std::size_t(v)] < 0) index_[std::size_t(v)] = int(tracks_.emitted.size()), tracks_.emitted.push_back(v);
@@ -128,10 +128,13 @@ class SurfaceBuilder {
         if (v < 0) v = base - v - 1;
     for (int v : tracks_.emitted) out_.rest.push_back(mesh_.points[std::size_t(v)]);
     for (const auto& q : tracks_.paths) {
-      // A path's rest: its last point for the skin (where it is once the face is whole), and
-      // half-way up the chain inside (caps take their looks from the nearest surface there).
-      const Level lo = tracks_.level[std::size_t(q.v[0])], hi = tracks_.level[std::size_t(q.v[std::size_t(q.n - 1)])];
-      out_.rest.push_back(tracks_.along(q, level_of(level_between(lo.l, hi.l))));
+      // A path's rest: its last point if that lies on the surface (where a skin face's corner
+      // is once the face is whole, and where a cap meeting it ends: the two take the same
+      // looks there), else half-way up the chain (caps take the nearest surface's looks).
+      const int last = q.v[std::size_t(q.n - 1)];
+      const Level lo = tracks_.level[std::size_t(q.v[0])], hi = tracks_.level[std::size_t(last)];
+      out_.rest.push_back(std::size_t(last) < surface_points_ ? mesh_.points[std::size_t(last)]
+                                                              : tracks_.along(q, level_of(level_between(lo.l, hi.l))));
     }
   }
 
@@ -141,6 +144,7 @@ class SurfaceBuilder {
   GrowthSurface& out_;
   std::vector<int> index_;
   std::unordered_map<std::uint64_t, int> edge_path_;  // (a, b) ascending → its latest path
+  std::size_t surface_points_;                        // mesh points before this lie on the parts' surfaces
 };
 
 }  // namespace
@@ -151,7 +155,7 @@ GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std
   for (double l : mesh.logit) tracks->level.push_back(level_of(l));
   tracks->clocks = std::move(clocks);
   GrowthSurface out;
-  SurfaceBuilder build(mesh, *tracks, out);
+  SurfaceBuilder build(mesh, parts.points.size(), *tracks, out);
   for (std::size_t i = 0; i < parts.fixed_faces.size(); ++i) {
     const Tri& f = parts.fixed_faces[i];
     build.add(build.vertex(f[0]), build.vertex(f[1]), build.vertex(f[2]), false, 0, parts.fixed_source[i]);
