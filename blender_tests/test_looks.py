@@ -102,6 +102,24 @@ def solid_colour_material(name, rgb):
     return mat
 
 
+def small_cycles_view():
+    """A 48-px Cycles render on the CPU, transparent film, looking at the spheres from -y."""
+    scene = bpy.context.scene
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = 4
+    scene.cycles.use_denoising = False
+    scene.render.film_transparent = True
+    scene.render.resolution_x = scene.render.resolution_y = 48
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.image_settings.color_mode = "RGBA"
+    cam = bpy.data.objects.new("cam", bpy.data.cameras.new("cam"))
+    scene.collection.objects.link(cam)
+    cam.location = (0.45, -6, 0)
+    cam.rotation_euler = (np.pi / 2, 0, 0)
+    scene.camera = cam
+
+
 def mean_render_colour(frame, path):
     scene = bpy.context.scene
     scene.frame_set(frame)
@@ -120,22 +138,85 @@ def test_a_render_shows_a_texture_at_the_start_and_b_texture_at_the_end():
     a.data.materials.append(solid_colour_material("red", (0.8, 0.05, 0.05)))
     b.data.materials.append(solid_colour_material("blue", (0.05, 0.05, 0.8)))
     grown(a, b)
-    scene = bpy.context.scene
-    scene.render.engine = "CYCLES"
-    scene.cycles.device = "CPU"
-    scene.cycles.samples = 4
-    scene.cycles.use_denoising = False
-    scene.render.film_transparent = True
-    scene.render.resolution_x = scene.render.resolution_y = 48
-    scene.render.image_settings.file_format = "PNG"
-    scene.render.image_settings.color_mode = "RGBA"
-    cam = bpy.data.objects.new("cam", bpy.data.cameras.new("cam"))
-    scene.collection.objects.link(cam)
-    cam.location = (0.45, -6, 0)
-    cam.rotation_euler = (np.pi / 2, 0, 0)
-    scene.camera = cam
+    small_cycles_view()
     with tempfile.TemporaryDirectory() as tmp:
         start = mean_render_colour(START, os.path.join(tmp, "start.png"))
         end = mean_render_colour(END, os.path.join(tmp, "end.png"))
     assert start[0] > 3 * start[2], start  # A's red
     assert end[2] > 3 * end[0], end  # B's blue
+
+
+def grown_harmonic(a, b, cap_material=""):
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = START, END
+    select(a, b)
+    assert bpy.ops.coremorph.grow(method="harmonic", shape_keys=4, cap_material=cap_material) == {"FINISHED"}
+    pieces = sorted(bpy.context.active_object.children, key=lambda o: o.name)
+    assert len(pieces) == 3
+    return pieces[2]  # A, B, and the growth between them
+
+
+def test_harmonic_growth_keeps_b_materials_and_uvs_on_its_revealed_skin():
+    a = uv_sphere("A", (0, 0, 0), ["a"])
+    b = uv_sphere("B", (0.9, 0, 0.1), ["b low", "b high"])
+    table = corner_table(b)
+    growth = grown_harmonic(a, b)
+    assert [m.name for m in growth.data.materials] == ["a", "b low", "b high"]
+    # The growth rests as B: a face whose corners are all B's own vertices is B's skin, shown whole.
+    rest = growth.data.shape_keys.key_blocks["Basis"].data
+    uv = growth.data.uv_layers.active.data
+    whole = 0
+    for poly in growth.data.polygons:
+        keys = [tuple(np.round(np.array(rest[v].co), 6)) for v in poly.vertices]
+        if len(set(keys)) < 3 or not all(k in table for k in keys) or min(np.linalg.norm(np.array(k)) for k in keys) < 1.0:
+            continue  # a front or a face collapsed at the end, or B's skin inside A
+        whole += 1
+        centre_z = np.mean([k[2] for k in keys])
+        if abs(centre_z - 0.1) > 0.05:
+            assert growth.data.materials[poly.material_index].name == ("b high" if centre_z > 0.1 else "b low")
+        for key, loop in zip(keys, poly.loop_indices):
+            got = np.array(uv[loop].uv)
+            assert min(np.abs(got - np.array(c)).max() for c in table[key]) < 1e-5
+    assert whole > 0.25 * len(b.data.polygons), whole
+
+
+def test_harmonic_fronts_take_the_cap_material_and_uvs_without_tears():
+    a = uv_sphere("A", (0, 0, 0), ["a"])
+    b = uv_sphere("B", (0.9, 0, 0.1), ["b"])
+    cap = bpy.data.materials.new("cap")
+    growth = grown_harmonic(a, b, cap_material="cap")
+    names = [m.name for m in growth.data.materials]
+    assert names == ["a", "b", "cap"]
+    index = np.array([p.material_index for p in growth.data.polygons])
+    assert (index == 2).sum() > 0 and (index == 1).sum() > 0 and (index == 0).sum() > 0
+    # At a middle frame, where a front meets B's skin (one vertex once welded), the two
+    # faces' UVs agree there: the texture runs on without a tear.
+    bpy.context.scene.frame_set((START + END) // 2)
+    evaluated = growth.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    mesh = evaluated.to_mesh()
+    uv = mesh.uv_layers.active.data
+    seen = {1: {}, 2: {}}
+    for poly in mesh.polygons:
+        if poly.material_index in seen:
+            for v, loop in zip(poly.vertices, poly.loop_indices):
+                seen[poly.material_index].setdefault(v, []).append(np.array(uv[loop].uv))
+    # The sphere's seam (u = 0 and 1 at one place) is a tear of B's own map: leave it out.
+    gaps = [min(np.abs(c - k).max() for c in seen[2][v] for k in seen[1][v]) for v in seen[2]
+            if v in seen[1] and all(0.05 < k[0] < 0.95 for k in seen[1][v])]
+    evaluated.to_mesh_clear()
+    assert len(gaps) > 10
+    assert np.median(gaps) < 1e-4 and np.percentile(gaps, 95) < 1e-2, (np.median(gaps), max(gaps))
+
+
+def test_a_harmonic_growth_renders_in_its_inputs_colours_at_every_frame():
+    a = uv_sphere("A", (0, 0, 0), [])
+    b = uv_sphere("B", (0.9, 0, 0), [])
+    a.data.materials.append(solid_colour_material("red", (0.8, 0.05, 0.05)))
+    b.data.materials.append(solid_colour_material("blue", (0.05, 0.05, 0.8)))
+    grown_harmonic(a, b)
+    small_cycles_view()
+    with tempfile.TemporaryDirectory() as tmp:
+        for frame in range(START, END + 1, 2):
+            colour = mean_render_colour(frame, os.path.join(tmp, f"{frame}.png"))
+            # Only the two inputs' colours show: no face falls back to the default grey.
+            assert max(colour[0], colour[2]) > 3 * colour[1], (frame, colour)

@@ -61,10 +61,11 @@ def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame
 
 
 def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_end: int, collection,
-                    looks=(), progress=None):
+                    looks=(), progress=None, cap_material=None):
     """One object per piece of a 3D morph, with driven shape keys and visibility, parented to
     an empty named `name` that holds their growth. looks[i], if given, is the Looks of piece
-    i's input (A, then B): its materials and UVs carry over. Returns the pieces.
+    i's input (A, then B): its materials and UVs carry over; a piece of both inputs (harmonic
+    growth) takes both, and its fronts cap_material (else B's). Returns the pieces.
 
     Each piece's Basis is its rest shape, its input (A for piece 0, B for piece 1), so that
     generated texture coordinates come from the whole shape, not a collapsed frame."""
@@ -83,13 +84,18 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
             rests.append(rest)
             mesh = new_mesh(f"{name} {index}", rest, piece.faces)
             mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
-            if index < len(looks) and looks[index] is not None:
+            if piece.source_inputs is not None:
+                if len(looks) == 2 and None not in looks:
+                    looks_.apply_growth(mesh, looks[0], looks[1], piece, cap_material)
+                elif cap_material is not None:
+                    mesh.materials.append(cap_material)
+            elif index < len(looks) and looks[index] is not None:
                 looks_.apply(mesh, looks[index], piece.faces, piece.source_faces, rest)
             obj = bpy.data.objects.new(f"{name} {index}", mesh)
             objects.append(obj)
             obj.parent = holder  # both at the identity: the piece's world space is unchanged
             _animate(obj, frames3d, times, holder, rest=None if rest_first else rest)
-            if index == 2:
+            if piece.source_inputs is not None:
                 # Harmonic growth: its faces share positions, not vertices; welding each frame (after
                 # the shape keys) joins them, drops collapsed faces and lets it shade smooth.
                 weld = obj.modifiers.new("Weld", "WELD")

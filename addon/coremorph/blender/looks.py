@@ -3,6 +3,10 @@
 Each piece face lies in one face of its input (piece.source_faces, from corefinement). It takes
 that face's material index, and its corners take UVs interpolated in that face at their rest
 positions (A for piece 0, B for piece 1), so unsplit faces keep their UVs exactly.
+
+Harmonic growth's piece shows both inputs' skins and the fronts between: each skin face keeps
+its own input's material and UVs; a front takes the cap material if one is given, else B's,
+and UVs projected from the nearest point of B's surface, so textures run on across it.
 """
 
 from __future__ import annotations
@@ -79,6 +83,59 @@ def apply(mesh, looks: Looks, faces: np.ndarray, source_faces: np.ndarray, rest:
     uv = (weights[:, :, None] * looks.corner_uvs[owner]).sum(axis=1)
     uv[~np.repeat(known, 3)] = 0.0
     layer = mesh.uv_layers.new(name=looks.uv_name or "UVMap")
+    layer.data.foreach_set("uv", uv.reshape(-1))
+
+
+def _corner_uvs(looks: Looks, faces, rest, corners: np.ndarray) -> np.ndarray:
+    """(3F,2) UVs of the corners of faces (F,3) lying in the input faces `corners` (3F,)."""
+    points = rest[np.asarray(faces).reshape(-1)]
+    weights = barycentric(points, looks.vertices[looks.triangles[corners]])
+    return (weights[:, :, None] * looks.corner_uvs[corners]).sum(axis=1)
+
+
+def apply_growth(mesh, looks_a: Looks, looks_b: Looks, piece, cap_material=None) -> None:
+    """Gives harmonic growth's new mesh the materials and UVs of the inputs its faces come from
+    (piece.source_inputs, source_faces, rest_positions); fronts (source_faces −1) take
+    cap_material, or B's material and UVs at the nearest point of B's surface."""
+    from .. import _native
+
+    faces, rest = np.asarray(piece.faces), np.asarray(piece.rest_positions)
+    inputs, sources = np.asarray(piece.source_inputs), np.asarray(piece.source_faces)
+    cap = sources < 0
+    # Each front corner's nearest point on B: its face and barycentric coordinates there.
+    cap_corner_faces = np.zeros(0, np.int64)
+    cap_weights = np.zeros((0, 3))
+    if cap.any():
+        found, cap_weights = _native.closest_on_surface((looks_b.vertices, looks_b.triangles), rest[faces[cap].reshape(-1)])
+        cap_corner_faces = found.astype(np.int64)
+    slots = list(looks_a.materials) + list(looks_b.materials)
+    for material in slots:
+        mesh.materials.append(material)
+    if cap_material is not None:
+        mesh.materials.append(cap_material)
+    if slots or cap_material is not None:
+        index = np.zeros(len(faces), np.int32)
+        from_a, from_b = ~cap & (inputs == 0), ~cap & (inputs == 1)
+        if looks_a.materials:
+            index[from_a] = looks_a.material_index[sources[from_a]]
+        if looks_b.materials:
+            index[from_b] = len(looks_a.materials) + looks_b.material_index[sources[from_b]]
+            index[cap] = len(looks_a.materials) + looks_b.material_index[cap_corner_faces[0::3]]
+        if cap_material is not None:
+            index[cap] = len(slots)
+        mesh.polygons.foreach_set("material_index", index)
+    if looks_a.corner_uvs is None and looks_b.corner_uvs is None:
+        return
+    uv = np.zeros((len(faces), 3, 2))
+    for which, looks in ((0, looks_a), (1, looks_b)):
+        if looks.corner_uvs is None:
+            continue
+        mine = ~cap & (inputs == which)
+        if mine.any():
+            uv[mine] = _corner_uvs(looks, faces[mine], rest, np.repeat(sources[mine], 3)).reshape(-1, 3, 2)
+    if cap.any() and looks_b.corner_uvs is not None:
+        uv[cap] = (cap_weights[:, :, None] * looks_b.corner_uvs[cap_corner_faces]).sum(axis=1).reshape(-1, 3, 2)
+    layer = mesh.uv_layers.new(name=looks_b.uv_name or looks_a.uv_name or "UVMap")
     layer.data.foreach_set("uv", uv.reshape(-1))
 
 

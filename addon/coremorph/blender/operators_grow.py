@@ -75,7 +75,8 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
         wm.progress_update(20)
         with recovery_copy(self._warn):
-            result = morph.morph_polygons(a, b, method=method, interpolation=self.interpolation, timing=self.timing,
+            result = morph.morph_polygons(a, b, method=method, interpolation=self.interpolation,
+                                          timing=properties.resolved_timing(self.timing, 2),
                                        spacing=self.spacing if self.spacing > 0 else None)
             wm.progress_update(60)
             frames3d = plane.to_3d(result.sample(times))
@@ -98,7 +99,8 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         a, b, plane = shapes2d.common_plane_regions(source, target, depsgraph)
         wm.progress_update(20)
         with recovery_copy(self._warn):
-            result = regions.morph_regions(a, b, timing=self.timing, max_edge=self.spacing if self.spacing > 0 else None)
+            result = regions.morph_regions(a, b, timing=properties.resolved_timing(self.timing, 2),
+                                           max_edge=self.spacing if self.spacing > 0 else None)
             wm.progress_update(60)
             frames3d = plane.to_3d(result.sample(times))
         wm.progress_update(80)
@@ -210,8 +212,11 @@ class Grow3DJob:
         self.method, self.keys_setting = method, options.shape_keys
         self.frame_start, self.frame_end = frame_start, frame_end
         self.looks = looks.borrow_missing_materials([m.looks for m in meshes])
+        self.cap_material = options.cap_material
+        if self.cap_material and self.cap_material not in bpy.data.materials:
+            raise ValueError(f"no material named {self.cap_material!r} for the caps")
         self.job = NativeJob(morph.morph_meshes, meshes[0].mesh, meshes[1].mesh, method=method,
-                             interpolation=options.interpolation, timing=options.timing,
+                             interpolation=options.interpolation, timing=properties.resolved_timing(options.timing, 3),
                              edge_length=options.spacing if options.spacing > 0 else None)
 
     def finish(self, context, progress=None):
@@ -223,13 +228,10 @@ class Grow3DJob:
         # Piece 0 shows A, piece 1 shows B: each keeps its input's materials and UVs. Harmonic
         # growing adds piece 2, the growth between them.
         objects = bake.bake_mesh_morph(f"{self.source.name}→{target.name}", result, keys, self.frame_start,
-                                       self.frame_end, collection, looks=self.looks, progress=progress)
+                                       self.frame_end, collection, looks=self.looks, progress=progress,
+                                       cap_material=bpy.data.materials.get(self.cap_material) if self.cap_material else None)
         for obj in objects:
             obj["coremorph_method"] = self.method
-        if len(objects) == 3:  # harmonic: the growth between the inputs wears the target's material
-            material = target.active_material or self.source.active_material
-            if material is not None:
-                objects[2].data.materials.append(material)
         return objects, result
 
 

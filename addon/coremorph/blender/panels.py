@@ -26,6 +26,7 @@ class COREMORPH_PT_grow(SidebarPanel, bpy.types.Panel):
         col.prop(settings, "method")
         if settings.method in ("auto", "harmonic"):
             col.prop(settings, "timing")
+            col.prop_search(settings, "cap_material", bpy.data, "materials")
         col.prop(settings, "interpolation")
         col.prop(settings, "spacing")
         col.prop(settings, "repair_voxel_size")

@@ -1,7 +1,7 @@
 """Scene settings shown in the sidebar panel; the operator copies them as its defaults."""
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 
 from .. import morph
 
@@ -19,6 +19,8 @@ _LABELS = {
                              "(slower; fine detail is shown exactly only at the ends)"),
     "area": ("Even Area", "Harmonic: each front sweeps an equal share of its part (area, or volume in 3D) per frame"),
     "level": ("Level u = 1 − t", "Harmonic: the front at time t is the level curve u = 1 − t"),
+    "speed": ("Even Pace", "Harmonic 3D: each front moves at an even pace (half by the way it travels, half by "
+                           "volume), so nothing jumps"),
     "linear": ("Linear", "Piecewise linear along each vertex path"),
     "spline": ("Spline", "Centripetal Catmull–Rom through each vertex path"),
 }
@@ -32,7 +34,10 @@ def _items(names):
 AUTO_METHOD = {2: morph.DEFAULT_METHOD_2D, 3: morph.DEFAULT_METHOD_3D}
 METHOD_ITEMS = [("auto", "Auto", f"{_LABELS[AUTO_METHOD[2]][0]} for outlines (2D), "
                                  f"{_LABELS[AUTO_METHOD[3]][0]} for meshes (3D)")] + _items(morph.METHODS_2D)
-TIMING_ITEMS = _items(morph.TIMINGS)
+# What Auto means for timing: each dimension's default.
+AUTO_TIMING = {2: morph.DEFAULT_TIMING, 3: morph.DEFAULT_TIMING_3D}
+TIMING_ITEMS = [("auto", "Auto", f"{_LABELS[AUTO_TIMING[2]][0]} for outlines (2D), "
+                                 f"{_LABELS[AUTO_TIMING[3]][0]} for meshes (3D)")] + _items(morph.TIMINGS)
 INTERPOLATION_ITEMS = _items(morph.INTERPOLATIONS)
 
 
@@ -41,8 +46,13 @@ def resolved_method(method, dimension):
     return AUTO_METHOD[dimension] if method == "auto" else method
 
 
+def resolved_timing(timing, dimension):
+    """The timing the operator passes for `timing` (an item of TIMING_ITEMS) on 2D or 3D input."""
+    return AUTO_TIMING[dimension] if timing == "auto" else timing
+
+
 GROW_OPTIONS = ("method", "timing", "interpolation", "spacing", "use_scene_range", "frame_start", "frame_end",
-                "shape_keys", "hide_inputs", "repair_voxel_size")
+                "shape_keys", "hide_inputs", "repair_voxel_size", "cap_material")
 
 
 def copy_grow_options(source, target, only_unset=None):
@@ -56,7 +66,7 @@ def copy_grow_options(source, target, only_unset=None):
 def _grow_options(extra):
     return dict(
         method=EnumProperty(name="Method", items=METHOD_ITEMS, default="auto", **extra),
-        timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default=morph.DEFAULT_TIMING, **extra),
+        timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default="auto", **extra),
         interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default=morph.DEFAULT_INTERPOLATION,
                                    **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
@@ -74,6 +84,9 @@ def _grow_options(extra):
                                description="Number of shape keys (0: one per frame, up to 120)", **extra),
         hide_inputs=BoolProperty(name="Hide Inputs", default=True,
                                  description="Hide the source and target in the viewport and render", **extra),
+        cap_material=StringProperty(name="Cap Material", default="",
+                                    description="Harmonic 3D: the material of the growth fronts, where new surface "
+                                                "shows (empty: the target's, with its texture projected)", **extra),
     )
 
 
