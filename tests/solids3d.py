@@ -106,6 +106,10 @@ def cgal_pairs():
         "elephant → dino (CGAL samples)": (fitted(cgal_mesh("elephant.off"), 2.0), fitted(cgal_mesh("dino.off"), 2.0)),
         "bunny → armadillo (CGAL samples)": (fitted(cgal_mesh("bunny00.off"), 2.0),
                                              fitted(cgal_mesh("armadillo.off"), 2.0)),
+        "bear → bear_bis (CGAL samples)": (fitted(cgal_mesh("bear.off"), 2.0), fitted(cgal_mesh("bear_bis.off"), 2.0)),
+        "homer → bunny (CGAL samples)": (fitted(cgal_mesh("homer.off"), 2.0), fitted(cgal_mesh("bunny00.off"), 2.0)),
+        "triceratops → elephant (CGAL samples)": (fitted(cgal_mesh("triceratops.off"), 2.0),
+                                                  fitted(cgal_mesh("elephant.off"), 2.0)),
     }
 
 
@@ -171,6 +175,15 @@ def core_samples(a, b, count=600, seed=0):
         if sum(len(x) for x in found) >= count:
             break
     return np.vstack(found)[:count]
+
+
+def shown_surface(piece, t):
+    """A piece's surface at t without its collapsed faces and unused corners: (vertices, faces)."""
+    v = piece.at(t)
+    f = piece.faces.astype(np.int64)
+    f = f[_area(v, f) > 0]
+    used, f = np.unique(f, return_inverse=True)
+    return v[used], f.reshape(-1, 3)
 
 
 def shown_volume(v, f):

@@ -1,5 +1,5 @@
 """Harmonic growth in 3D: a closed surface between the core and A∪B in every frame, exact ends,
-even volume, on primitives, marching-cubes blobs and CGAL's sample meshes."""
+even volume (or pace), on primitives, marching-cubes blobs and CGAL's sample meshes."""
 
 import os
 
@@ -37,10 +37,10 @@ def test_every_frame_is_closed_and_between_core_and_union(grown):
     last = 1 - 1e-6 - 1e-9
     for t in [1e-6 + 1e-9, *TIMES, last]:
         fig = S.frame_figures(morph, a, b, t, core, diag)
-        # The core's facets on a surface A and B share are chords of it: core points within their
-        # sag stay outside the shown surface (2 of 300 on sphere → horn).
-        assert fig["uncovered core"] <= 0.007, (name, t, fig["uncovered core"])
-        assert fig["outside"] <= 0.01, (name, t, fig["outside"])
+        # The frames hold the core exactly (their faces are the inputs' own wherever they touch
+        # it): no sample may fall outside, where the closed-growth bar allowed 0.5 %.
+        assert fig["uncovered core"] == 0, (name, t, fig["uncovered core"])
+        assert fig["outside"] == 0, (name, t, fig["outside"])
         assert fig["crossing"] <= 0.001, (name, t, fig["crossing"])
         assert fig["open edges"] == 0, (name, t, fig["open edges"])
         v, f = fig["vertices"], fig["faces"]
@@ -57,15 +57,21 @@ def test_ends_are_the_inputs_and_the_growth_sits_between(grown):
     diag = measure.bbox_diagonal(a, b)
     assert measure.hausdorff(first, a, 3000) <= 1e-6 * diag
     assert measure.hausdorff(last, b, 3000) <= 1e-6 * diag
-    assert morph.info.tetrahedra > 1000
+    # The growth itself starts as A and ends as B, triangle for triangle: nothing pops when the
+    # exact inputs hand over.
+    growth = morph.pieces[2]
+    for t, mesh in ((0.0, a), (1.0, b)):
+        assert measure.hausdorff(S.shown_surface(growth, t), mesh, 3000) <= 1e-12 * diag, (name, t)
+    assert morph.info.tetrahedra > 100
 
 
 def test_even_volume_timing(grown):
-    """The shown volume moves evenly from vol(A) to vol(B): core + (1 − t)|A∖B| + t|B∖A|."""
-    name, a, b, morph = grown
+    """With area timing the shown volume moves evenly from vol(A) to vol(B): core + (1 − t)|A∖B| + t|B∖A|."""
+    name, a, b, _ = grown
+    morph = coremorph.morph_meshes(a, b, method="harmonic", timing="area")
     growth = morph.pieces[2]
     f = growth.faces.astype(np.int64)
-    start, end = S.shown_volume(growth.at(1e-6), f), S.shown_volume(growth.at(1 - 1e-6), f)
+    start, end = S.shown_volume(growth.at(0.0), f), S.shown_volume(growth.at(1.0), f)
     mid = [S.shown_volume(growth.at(t), f) for t in TIMES]
     # the parts' volumes |A∖B| + |B∖A|, by sampling the bounding box
     rng = np.random.default_rng(1)
@@ -76,9 +82,21 @@ def test_even_volume_timing(grown):
     parts = np.mean(in_a != in_b) * np.prod(hi - lo)
     for t, vol in zip(TIMES, mid):
         want = (1 - t) * start + t * end
-        assert abs(vol - want) <= 0.1 * parts, (name, t, vol, want, parts)
-    assert abs(start - S.shown_volume(*a)) <= 0.03 * S.shown_volume(*a)
-    assert abs(end - S.shown_volume(*b)) <= 0.03 * S.shown_volume(*b)
+        # The tables are exact at their knots and cubic between: well within a percent, against
+        # a Monte-Carlo estimate of the parts' volume (20,000 samples: a few percent).
+        assert abs(vol - want) <= 0.05 * parts, (name, t, vol, want, parts)
+    assert abs(start - S.shown_volume(*a)) <= 1e-9 * S.shown_volume(*a)
+    assert abs(end - S.shown_volume(*b)) <= 1e-9 * S.shown_volume(*b)
+
+
+def test_even_pace_timing_moves_no_front_far_in_a_step(grown):
+    """The default timing: no frame step of 1 % moves the surface by more than 2 % of the
+    diagonal (each part's front at no more than twice an even pace)."""
+    name, a, b, morph = grown
+    diag = measure.bbox_diagonal(a, b)
+    for t in (1e-6, 0.25, 0.5, 0.75, 0.99 - 1e-6):
+        step = measure.hausdorff(S.shown_surface(morph.pieces[2], t), S.shown_surface(morph.pieces[2], t + 0.01), 3000)
+        assert step <= 0.02 * diag, (name, t, step / diag)
 
 
 def test_level_timing_moves_the_front_with_t():
@@ -114,15 +132,15 @@ def test_bad_options_are_refused():
         coremorph.morph_meshes(a, (b[0] + 10.0, b[1]), method="harmonic")
 
 
-def test_overlap_and_parts_are_read_off_the_tetrahedral_mesh():
-    """Harmonic growth does not corefine: its own mesh says whether the solids share volume and
-    what grows; the very same mesh twice is refused."""
+def test_overlap_and_parts_are_read_off_the_corefined_pair():
+    """The corefined surfaces say whether the solids share volume and what grows; the very same
+    mesh twice is refused."""
     from coremorph import primitives as P
 
     ball = P.uv_sphere(0.5)
     with pytest.raises(ValueError, match="same shape"):
         coremorph.morph_meshes(ball, ball, method="harmonic")
-    with pytest.raises(ValueError, match="no common volume"):  # boxes overlap, the balls do not
+    with pytest.raises(ValueError, match="do not overlap"):  # boxes overlap, the balls do not
         coremorph.morph_meshes(ball, P.uv_sphere(0.5, center=(0.9, 0.9, 0)), method="harmonic")
     info = coremorph.morph_meshes(*_pairs()["nested spheres"], method="harmonic").info
     assert info.contained and (info.absorbed_parts, info.grown_parts) == (0, 1)
@@ -130,24 +148,21 @@ def test_overlap_and_parts_are_read_off_the_tetrahedral_mesh():
     assert not info.contained and info.absorbed_parts >= 1 and info.grown_parts >= 1
 
 
-def test_a_part_without_a_vertex_of_its_own_is_not_seeded():
-    """Where the surfaces of A and B cross, Mesh_3 may leave a sliver part whose every corner
-    touches the core. Its field is 0 throughout; seeding it at one of those corners set that
-    corner to 1 for the neighbouring part too, which then showed a hole. Mesh_3 runs in
-    parallel and its mesh differs between runs (such a sliver came in two runs of three on
-    box → torus), hence several runs."""
+def test_touching_edges_and_needles_of_corefinement_are_meshed():
+    """Box → torus: the torus runs through the box's vertical edges, where corefinement leaves
+    points within 1e-16 of each other and needle faces, which TetGen refuses (or crashed on)
+    until they are welded. Every frame is closed, and no part is seeded."""
     a, b = S.built_pairs()["box → torus"]
-    for run in range(4):
-        morph = coremorph.morph_meshes(a, b, method="harmonic")
-        assert morph.info.seeded_parts == 0, run
-        growth = morph.pieces[2]
-        for t in (0.1, 0.5, 0.9):
-            assert S.open_edges(growth.at(t), growth.faces) == 0, (run, t)
+    morph = coremorph.morph_meshes(a, b, method="harmonic")
+    assert morph.info.seeded_parts == 0
+    growth = morph.pieces[2]
+    for t in (0.1, 0.5, 0.9):
+        assert S.open_edges(growth.at(t), growth.faces) == 0, t
 
 
 def test_a_shell_apart_from_the_rest_is_grown_too():
     """A is two balls, one far from B: that one (an island of A∖B) shrinks to a seed and is in
-    every frame until it has gone; Mesh_3's random starting points alone missed it."""
+    every frame until it has gone."""
     from coremorph import primitives as P
 
     near, far = P.uv_sphere(0.5), P.uv_sphere(0.5, center=(3, 0, 0))
@@ -156,8 +171,8 @@ def test_a_shell_apart_from_the_rest_is_grown_too():
     morph = coremorph.morph_meshes(a, b, method="harmonic")
     growth = morph.pieces[2]
     f = growth.faces.astype(np.int64)
-    start = S.shown_volume(growth.at(1e-6), f)
-    assert abs(start - S.shown_volume(*a)) <= 0.03 * S.shown_volume(*a)
+    start = S.shown_volume(growth.at(0.0), f)
+    assert abs(start - S.shown_volume(*a)) <= 1e-9 * S.shown_volume(*a)
     assert morph.info.seeded_parts >= 1
     v = growth.at(0.5)
     shown = np.unique(f[S._area(v, f) > 0])
