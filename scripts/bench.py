@@ -6,8 +6,9 @@
                                 frames (median), a five-letter word pair, and the 10k + 10k pair
     scripts/bench.py fronts     the real-outline test pairs: one morph + 30 frames each (median),
                                 next to flubber (npm) on the same pairs when node has it
-    scripts/bench.py grow3d     two ~100,000-triangle meshes: morph_meshes vs CGAL's Booleans,
-                                and the time to write the result into Blender
+    scripts/bench.py grow3d     harmonic morph_meshes vs CGAL's Booleans on two ~100,000-triangle
+                                meshes and CGAL's sample creatures; perimeter and projection on
+                                the first; the time to write the result into Blender
     scripts/bench.py composite  15 faces of ~36k vertices with 2048² textures, whole and with holes
     scripts/bench.py heads      a pair of closed 50k-vertex heads through the sphere domain
     scripts/bench.py facespace  one frame of a 45k-vertex Composite with face, PC and region keys
@@ -154,18 +155,53 @@ def bench_fronts(repeat):
     os.unlink(fh.name)
 
 
-def bench_grow3d(repeat):
-    from coremorph import _native, primitives
+def grow3d_pairs():
+    """The benchmark's pair (a UV sphere and a torus of ~100k triangles each) and, where Debian's
+    libcgal-demo is installed, CGAL's sample creatures as tests/solids3d.py fits them."""
+    from coremorph import primitives
 
-    a = primitives.uv_sphere(1.0, rings=158, segments=316)
-    b = primitives.torus(0.9, 0.45, center=(0.5, 0.1, 0.2), rings=316, segments=158)
-    print(f"grow3d: source {len(a[1])} and target {len(b[1])} triangles, best of {repeat}")
+    sys.path.insert(0, os.path.join(ROOT, "tests"))
+    import solids3d
+
+    pairs = {"sphere + torus (the benchmark's pair)": (primitives.uv_sphere(1.0, rings=158, segments=316),
+                                                      primitives.torus(0.9, 0.45, center=(0.5, 0.1, 0.2), rings=316,
+                                                                       segments=158))}
+    cgal = solids3d.cgal_pairs()
+    for name in ("bunny → armadillo", "bear → bear_bis", "triceratops → elephant", "ball → hand"):
+        found = [k for k in cgal if k.startswith(name)]
+        if found:
+            pairs[name] = cgal[found[0]]
+    return pairs
+
+
+def bench_grow3d(repeat):
+    from coremorph import _native
+
+    pairs = grow3d_pairs()
+    print(f"grow3d: harmonic morph_meshes (the 3D default) against CGAL's corefine_and_compute_boolean_operations "
+          f"(4 outputs) on the same pair, alternating, best of {repeat}")
+    print("| pair | triangles | Booleans | harmonic | ratio | target |")
+    print("|---|---|---|---|---|---|")
+    for name, (a, b) in pairs.items():
+        booleans, harmonic = [], []
+        for _ in range(repeat):  # alternating, so that other load on the machine hits both alike
+            booleans.append(_native.testing.boolean_operations_seconds(a, b))
+            harmonic.append(best_of(lambda: coremorph.morph_meshes(a, b), 1))
+        base, ours = min(booleans), min(harmonic)
+        if name.startswith("sphere + torus") or name.startswith("bunny"):
+            target = f"≤ 4× ({'met' if ours <= 4 * base else 'missed'})"
+        elif base < 0.05:
+            target = f"≤ 1 s ({'met' if ours <= 1.0 else 'missed'})"
+        else:
+            target = ""
+        print(f"| {name} | {len(a[1]):,} + {len(b[1]):,} | {base * 1e3:,.0f} ms | {ours * 1e3:,.0f} ms | "
+              f"{ours / base:.1f}× | {target} |", flush=True)
+    a, b = next(iter(pairs.values()))
     baseline = min(_native.testing.boolean_operations_seconds(a, b) for _ in range(repeat))
-    print(f"CGAL corefine_and_compute_boolean_operations (4 outputs): {baseline * 1e3:.0f} ms")
-    for method in ("perimeter", "projection", "harmonic"):
+    for method in ("perimeter", "projection"):
         t = best_of(lambda: coremorph.morph_meshes(a, b, method=method), repeat)
-        target = "4x" if method == "harmonic" else "1.5x"
-        print(f"morph_meshes {method:<10}: {t * 1e3:.0f} ms = {t / baseline:.2f}x the Booleans (target <= {target})")
+        print(f"benchmark pair, morph_meshes {method:<10}: {t * 1e3:.0f} ms = {t / baseline:.2f}x the Booleans "
+              f"(target <= 1.5x)")
     pattern = r"BAKE method=(\w+) vertices=(\d+) keys_per_piece=(\[[^]]*\]) seconds=([\d.]+)"
     found = run_blender_bench("bench_bake_blender.py", pattern)
     if not found:
