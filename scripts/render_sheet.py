@@ -9,14 +9,17 @@ import bpy
 import numpy as np
 
 
-def script_args(frames=None, frames_help="frames in the contact sheet"):
-    """(args, out): the arguments after Blender's "--" (--out, and --frames when `frames` is
-    its default), and --out as an absolute folder that exists."""
+def script_args(frames=None, frames_help="frames in the contact sheet", **options):
+    """(args, out): the arguments after Blender's "--" (--out, --frames when `frames` is its
+    default, and --NAME for each NAME=default of `options`, of the default's type), and --out
+    as an absolute folder that exists."""
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     parser = argparse.ArgumentParser()
     parser.add_argument("--out", default="out")
     if frames is not None:
         parser.add_argument("--frames", type=int, default=frames, help=frames_help)
+    for name, default in options.items():
+        parser.add_argument(f"--{name.replace('_', '-')}", type=type(default), default=default)
     args = parser.parse_args(argv)
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
@@ -224,3 +227,18 @@ def sun_and_front_camera(scene, ortho_scale, location):
     cam.rotation_euler = (math.radians(90), 0, 0)
     scene.collection.objects.link(cam)
     scene.camera = cam
+
+
+def checker_material(name, light, dark, squares=8, size=64):
+    """A material of a size² checker image (squares × squares), sampled without blending."""
+    y, x = np.mgrid[:size, :size]
+    on = (((x * squares) // size + (y * squares) // size) % 2)[..., None].astype(bool)
+    pixels = np.where(on, np.array([*light, 1.0]), np.array([*dark, 1.0])).astype(np.float32)
+    image = bpy.data.images.new(name, size, size)
+    image.pixels.foreach_set(pixels.reshape(-1))
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    tex = mat.node_tree.nodes.new("ShaderNodeTexImage")
+    tex.image, tex.interpolation = image, "Closest"
+    mat.node_tree.links.new(tex.outputs["Color"], mat.node_tree.nodes["Principled BSDF"].inputs["Base Color"])
+    return mat

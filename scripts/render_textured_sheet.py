@@ -10,27 +10,12 @@ import os
 import sys
 
 import bpy
-import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
 sys.path.insert(0, HERE)
 
 import render_sheet  # noqa: E402
-
-
-def checker_material(name, light, dark, squares=8, size=64):
-    y, x = np.mgrid[:size, :size]
-    on = (((x * squares) // size + (y * squares) // size) % 2)[..., None].astype(bool)
-    pixels = np.where(on, np.array([*light, 1.0]), np.array([*dark, 1.0])).astype(np.float32)
-    image = bpy.data.images.new(name, size, size)
-    image.pixels.foreach_set(pixels.reshape(-1))
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    tex = mat.node_tree.nodes.new("ShaderNodeTexImage")
-    tex.image, tex.interpolation = image, "Closest"
-    mat.node_tree.links.new(tex.outputs["Color"], mat.node_tree.nodes["Principled BSDF"].inputs["Base Color"])
-    return mat
 
 
 def uv_sphere(name, location, material):
@@ -44,8 +29,8 @@ def uv_sphere(name, location, material):
 def main():
     _, out = render_sheet.script_args()
     scene = render_sheet.fresh_scene(1, 25)
-    a = uv_sphere("A", (0, 0, 0), checker_material("A checker", (0.8, 0.1, 0.1), (0.9, 0.9, 0.9)))
-    b = uv_sphere("B", (0.9, 0, 0.2), checker_material("B checker", (0.1, 0.1, 0.8), (0.9, 0.9, 0.2)))
+    a = uv_sphere("A", (0, 0, 0), render_sheet.checker_material("A checker", (0.8, 0.1, 0.1), (0.9, 0.9, 0.9)))
+    b = uv_sphere("B", (0.9, 0, 0.2), render_sheet.checker_material("B checker", (0.1, 0.1, 0.8), (0.9, 0.9, 0.2)))
     render_sheet.grow(a, b, method="perimeter", shape_keys=12, hide_inputs=True)
     render_sheet.setup_cycles(scene, width=240, height=180, samples=8)
     scene.render.film_transparent = True
