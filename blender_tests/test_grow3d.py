@@ -128,7 +128,8 @@ def test_a_cancelled_morph_leaves_the_file_unchanged():
     a = mesh_object("A", primitives.uv_sphere(1.0, rings=120, segments=240))
     b = mesh_object("B", primitives.uv_sphere(1.0, center=(0.8, 0.1, 0.0), rings=120, segments=240))
     meshes = solids.solid_inputs(a, b, bpy.context.evaluated_depsgraph_get())
-    options = SimpleNamespace(method="perimeter", interpolation="linear", timing="area", spacing=0.0, shape_keys=4)
+    options = SimpleNamespace(method="perimeter", interpolation="linear", timing="area", spacing=0.0, shape_keys=4,
+                              cap_material="")
     before = file_digest()
     job = Grow3DJob(options, a, b, meshes, 1, 24)
     job.job.start()
