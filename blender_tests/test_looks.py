@@ -220,3 +220,34 @@ def test_a_harmonic_growth_renders_in_its_inputs_colours_at_every_frame():
             colour = mean_render_colour(frame, os.path.join(tmp, f"{frame}.png"))
             # Only the two inputs' colours show: no face falls back to the default grey.
             assert max(colour[0], colour[2]) > 3 * colour[1], (frame, colour)
+
+
+def test_harmonic_fronts_do_not_smear_textures_across_uv_islands():
+    a = uv_sphere("A", (0, 0, 0), ["a"])
+    b = uv_sphere("B", (0.9, 0, 0.1), ["b"])
+    # B's map in many islands, as Smart UV Project makes them for creatures.
+    select(b, b)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    bpy.ops.uv.smart_project(angle_limit=0.5)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    b.data.calc_loop_triangles()
+    corners = np.array([[b.data.vertices[v].co for v in t.vertices] for t in b.data.loop_triangles])
+    b_uv = np.array([[b.data.uv_layers.active.data[loop].uv for loop in t.loops] for t in b.data.loop_triangles])
+    scale = np.median(np.linalg.norm(b_uv - np.roll(b_uv, 1, 1), axis=2) / np.linalg.norm(corners - np.roll(corners, 1, 1), axis=2))
+    growth = grown_harmonic(a, b, cap_material="")
+    # At the middle frame, as rendered: a face whose corners took UVs from different islands
+    # spans the map, its UV edges far longer than B's own map would make them.
+    bpy.context.scene.frame_set((START + END) // 2)
+    evaluated = growth.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    mesh = evaluated.to_mesh()
+    mesh.calc_loop_triangles()
+    tris = mesh.loop_triangles
+    points = np.array([[mesh.vertices[v].co for v in t.vertices] for t in tris])
+    mesh_uv = np.array([[mesh.uv_layers.active.data[loop].uv for loop in t.loops] for t in tris])
+    evaluated.to_mesh_clear()
+    edges = np.linalg.norm(points - np.roll(points, 1, 1), axis=2)
+    uv_edges = np.linalg.norm(mesh_uv - np.roll(mesh_uv, 1, 1), axis=2)
+    area = 0.5 * np.linalg.norm(np.cross(points[:, 1] - points[:, 0], points[:, 2] - points[:, 0]), axis=1)
+    spanning = (uv_edges > 8 * scale * edges + 1e-3).any(axis=1)
+    assert area[spanning].sum() < 0.01 * area.sum(), area[spanning].sum() / area.sum()

@@ -93,6 +93,48 @@ def _corner_uvs(looks: Looks, faces, rest, corners: np.ndarray) -> np.ndarray:
     return (weights[:, :, None] * looks.corner_uvs[corners]).sum(axis=1)
 
 
+def _uv_scale(looks: Looks) -> float:
+    """The median ratio of UV edge length to edge length over the input's faces."""
+    corners = looks.vertices[looks.triangles]
+    lengths = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2)
+    uv_lengths = np.linalg.norm(looks.corner_uvs - np.roll(looks.corner_uvs, 1, axis=1), axis=2)
+    ratio = uv_lengths[lengths > 0] / lengths[lengths > 0]
+    return float(np.median(ratio)) if len(ratio) else 0.0
+
+
+def _cap_uvs(looks: Looks, corners: np.ndarray, nearest: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """(C,3,2) UVs of cap faces with corners (C,3,3), each corner's nearest face of the input
+    and its barycentric weights there (3C,). Corners near each other may lie nearest to faces
+    of different UV islands: such a face would smear the texture across the map, so it takes
+    the UVs of its centroid's nearest face instead, extended over the face linearly."""
+    from .. import _native
+
+    uv = (weights[:, :, None] * looks.corner_uvs[nearest]).sum(axis=1).reshape(-1, 3, 2)
+    lengths = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2)
+    uv_lengths = np.linalg.norm(uv - np.roll(uv, 1, axis=1), axis=2)
+    torn = (uv_lengths > 4.0 * _uv_scale(looks) * lengths + 1e-6).any(axis=1)
+    if torn.any():
+        centre, _ = _native.closest_on_surface((looks.vertices, looks.triangles), corners[torn].mean(axis=1))
+        face = np.repeat(centre.astype(np.int64), 3)
+        w = barycentric(corners[torn].reshape(-1, 3), looks.vertices[looks.triangles[face]])
+        uv[torn] = (w[:, :, None] * looks.corner_uvs[face]).sum(axis=1).reshape(-1, 3, 2)
+    return uv
+
+
+def _growth_material_indices(looks_a: Looks, looks_b: Looks, inputs, sources, cap, cap_nearest, cap_material):
+    """Per face of the growth: its slot among A's materials, then B's, then the cap material."""
+    index = np.zeros(len(sources), np.int32)
+    from_a, from_b = ~cap & (inputs == 0), ~cap & (inputs == 1)
+    if looks_a.materials:
+        index[from_a] = looks_a.material_index[sources[from_a]]
+    if looks_b.materials:
+        index[from_b] = len(looks_a.materials) + looks_b.material_index[sources[from_b]]
+        index[cap] = len(looks_a.materials) + looks_b.material_index[cap_nearest[0::3]]
+    if cap_material is not None:
+        index[cap] = len(looks_a.materials) + len(looks_b.materials)
+    return index
+
+
 def apply_growth(mesh, looks_a: Looks, looks_b: Looks, piece, cap_material=None) -> None:
     """Gives harmonic growth's new mesh the materials and UVs of the inputs its faces come from
     (piece.source_inputs, source_faces, rest_positions); fronts (source_faces −1) take
@@ -103,26 +145,14 @@ def apply_growth(mesh, looks_a: Looks, looks_b: Looks, piece, cap_material=None)
     inputs, sources = np.asarray(piece.source_inputs), np.asarray(piece.source_faces)
     cap = sources < 0
     # Each front corner's nearest point on B: its face and barycentric coordinates there.
-    cap_corner_faces = np.zeros(0, np.int64)
-    cap_weights = np.zeros((0, 3))
+    cap_nearest, cap_weights = np.zeros(0, np.int64), np.zeros((0, 3))
     if cap.any():
         found, cap_weights = _native.closest_on_surface((looks_b.vertices, looks_b.triangles), rest[faces[cap].reshape(-1)])
-        cap_corner_faces = found.astype(np.int64)
-    slots = list(looks_a.materials) + list(looks_b.materials)
-    for material in slots:
+        cap_nearest = found.astype(np.int64)
+    for material in list(looks_a.materials) + list(looks_b.materials) + ([cap_material] if cap_material else []):
         mesh.materials.append(material)
-    if cap_material is not None:
-        mesh.materials.append(cap_material)
-    if slots or cap_material is not None:
-        index = np.zeros(len(faces), np.int32)
-        from_a, from_b = ~cap & (inputs == 0), ~cap & (inputs == 1)
-        if looks_a.materials:
-            index[from_a] = looks_a.material_index[sources[from_a]]
-        if looks_b.materials:
-            index[from_b] = len(looks_a.materials) + looks_b.material_index[sources[from_b]]
-            index[cap] = len(looks_a.materials) + looks_b.material_index[cap_corner_faces[0::3]]
-        if cap_material is not None:
-            index[cap] = len(slots)
+    if len(mesh.materials):
+        index = _growth_material_indices(looks_a, looks_b, inputs, sources, cap, cap_nearest, cap_material)
         mesh.polygons.foreach_set("material_index", index)
     if looks_a.corner_uvs is None and looks_b.corner_uvs is None:
         return
@@ -134,7 +164,7 @@ def apply_growth(mesh, looks_a: Looks, looks_b: Looks, piece, cap_material=None)
         if mine.any():
             uv[mine] = _corner_uvs(looks, faces[mine], rest, np.repeat(sources[mine], 3)).reshape(-1, 3, 2)
     if cap.any() and looks_b.corner_uvs is not None:
-        uv[cap] = (cap_weights[:, :, None] * looks_b.corner_uvs[cap_corner_faces]).sum(axis=1).reshape(-1, 3, 2)
+        uv[cap] = _cap_uvs(looks_b, rest[faces[cap]], cap_nearest, cap_weights)
     layer = mesh.uv_layers.new(name=looks_b.uv_name or looks_a.uv_name or "UVMap")
     layer.data.foreach_set("uv", uv.reshape(-1))
 
