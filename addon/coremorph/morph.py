@@ -16,6 +16,7 @@ INTERPOLATIONS = _native.INTERPOLATIONS
 DEFAULT_METHOD_2D = _native.DEFAULT_METHOD_2D
 DEFAULT_METHOD_3D = _native.DEFAULT_METHOD_3D
 DEFAULT_TIMING = _native.DEFAULT_TIMING
+DEFAULT_TIMING_3D = _native.DEFAULT_TIMING_3D
 DEFAULT_INTERPOLATION = _native.DEFAULT_INTERPOLATION
 
 
@@ -141,8 +142,12 @@ class MeshPiece:
     """One mesh of a 3D growth morph: fixed faces, vertices that move along vertex paths.
 
     visible: (t0, t1), the closed time interval in which the piece is shown.
-    source_faces: (F,) the face of the piece's input (A for piece 0, B for piece 1) that each
-        face lies in, so that materials and UVs carry over; -1 where unknown (after remeshing).
+    source_faces: (F,) the face of its input that each face lies in, so that materials and UVs
+        carry over; -1 where unknown (after remeshing) or none (a growth front).
+    source_inputs: (F,) each face's input, 0 (A) or 1 (B), for a piece made of both (harmonic
+        growth); None for a piece of one input (A for piece 0, B for piece 1).
+    rest_positions: (K,3) where each vertex lies while its face is shown whole (harmonic growth),
+        for carrying UVs over; None where that is the input's own vertices.
     """
 
     def __init__(self, native, interpolation: str):
@@ -150,6 +155,9 @@ class MeshPiece:
         self.interpolation = interpolation
         self.faces = native.faces  # (F,3) int32
         self.source_faces = native.source_faces  # (F,) int32
+        inputs, rest = native.source_inputs, native.rest_positions
+        self.source_inputs = inputs if len(inputs) else None
+        self.rest_positions = rest if len(rest) else None
         self.visible = tuple(native.visible)
 
     @property
@@ -209,21 +217,25 @@ def morph_meshes(
     edge_length: Optional[float] = None,
     interpolation: str = DEFAULT_INTERPOLATION,
     progress: Optional[Callable[[float], None]] = None,
-    timing: str = DEFAULT_TIMING,
+    timing: str = DEFAULT_TIMING_3D,
     cell_size: Optional[float] = None,
 ) -> MeshMorph:
     """Growth morph from closed triangle mesh `source` to `target`, each a (V,3), (F,3) pair.
 
-    method: "harmonic" (the default: A∪B is tetrahedralised and each part of A∖B and B∖A
-        shrinks or grows by the level sets of a harmonic field, so every frame is a closed
-        surface between the core and A∪B; three pieces: A at t = 0, the growth, B at t = 1) |
-        "perimeter" (two pieces that swap at t=½; a fraction of harmonic's time) |
-        "projection" (two pieces, straight paths). Perimeter and Projection frames are not
-        closed surfaces in between (see README).
+    method: "harmonic" (the default: each part of A∖B and B∖A is tetrahedralised with the
+        inputs' own triangles as its boundary, and shrinks or grows by the level sets of a
+        harmonic field, so every frame is a closed surface between the core and A∪B that shows
+        the inputs' own skins wherever the growth has reached; three pieces: A at t = 0, the
+        growth, B at t = 1) | "perimeter" (two pieces that swap at t=½) | "projection" (two
+        pieces, straight paths). Perimeter and Projection frames are not closed surfaces in
+        between (see docs).
     edge_length: optional isotropic remeshing of both inputs first.
-    timing (harmonic): "area" — each part shows the share t of its volume (even growth);
-        "level" — the front is the level u = t.
-    cell_size (harmonic): the tetrahedral mesh's edge size; default a fortieth of the diagonal.
+    timing (harmonic): "speed" (the default) — each part's front moves at an even pace, so it
+        never jumps; "area" — each part shows the share t of its volume; "level" — the front
+        is the level u = t.
+    cell_size (harmonic): the spacing of the points that fill the parts' insides (the fronts are
+        that smooth there; near the surfaces their own triangles' size rules); default a
+        fortieth of the diagonal.
     progress: called with a fraction in [0, 1] while the native code runs (GIL released).
     Raises ValueError naming the problem for bad input; safe repairs are listed in .repairs.
     """

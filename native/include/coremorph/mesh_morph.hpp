@@ -5,8 +5,9 @@
 // it is visible during a time interval. Frame(0) is A, frame(1) is B.
 //
 // Harmonic growing has three pieces: A at t = 0, B at t = 1 and between them the
-// boundary of core ∪ {u ≤ s} for a harmonic field u in each part, on a tetrahedral mesh of
-// A∪B (detail/solid_growth.hpp): closed and nested in every frame, with no swap.
+// boundary of core ∪ {u ≤ s} for a harmonic field u in each part, on the part's own
+// tetrahedral mesh (detail/solid_growth.hpp): closed and nested in every frame, with no swap,
+// showing the inputs' own triangles wherever the growth has reached.
 //
 // Perimeter growing has two pieces. One mesh cannot carry the connectivity change of
 // Fig. 4.12, so the swap happens between pieces:
@@ -44,9 +45,11 @@ inline constexpr GrowthMethod kMeshGrowthMethods[] = {GrowthMethod::Perimeter, G
 struct MeshMorphOptions {
   GrowthMethod method = GrowthMethod::Harmonic;  ///< one of kMeshGrowthMethods
   double edge_length = 0.0;  ///< > 0: isotropic remeshing of both inputs to this edge length
-  /// Harmonic: how each part's shown volume follows t (Area: evenly by volume; Level: u = t).
-  HarmonicTiming timing = HarmonicTiming::Area;
-  /// Harmonic: the tetrahedral mesh's edge and facet size; 0 is a fortieth of the diagonal.
+  /// Harmonic: how each part's front follows t (Speed: at an even pace; Area: evenly by
+  /// volume; Level: u = t).
+  HarmonicTiming timing = HarmonicTiming::Speed;
+  /// Harmonic: the spacing of the points that fill the parts' insides; 0: a fortieth of the
+  /// diagonal (near the surfaces, their own triangles' size rules).
   double cell_size = 0.0;
   std::function<void(double)> progress;  ///< called with a fraction in [0,1]; may be empty
 };
@@ -56,8 +59,9 @@ struct MeshMorphInfo {
   int absorbed_parts = 0;    ///< surface components of A outside B (Harmonic: solid parts of A∖B)
   int grown_parts = 0;       ///< surface components of B outside A (Harmonic: solid parts of B∖A)
   bool contained = false;    ///< one solid inside the other: the surfaces do not cross
-  int tetrahedra = 0;        ///< Harmonic: tetrahedra of the mesh of A∪B
+  int tetrahedra = 0;        ///< Harmonic: tetrahedra of the parts' meshes
   int seeded_parts = 0;      ///< Harmonic: parts that grow from or shrink to a seed (islands, cavities)
+  int fanned_parts = 0;      ///< Harmonic: slivers too thin to tetrahedralise, filled from their centroid
 };
 
 class PieceMotion;  // detail: how the piece's vertices move
@@ -67,10 +71,19 @@ class MeshPiece {
  public:
   MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceMotion> motion,
             std::vector<int> source_faces = {});
+  /// A piece whose faces come from both inputs: per face its input (0: A, 1: B), and per
+  /// vertex its rest position, where it lies while its face is shown whole.
+  MeshPiece(std::vector<Tri> faces, double t0, double t1, std::shared_ptr<const PieceMotion> motion,
+            std::vector<int> source_faces, std::vector<signed char> source_inputs, std::vector<Vec3> rest);
   const std::vector<Tri>& faces() const { return faces_; }
-  /// Per face, the face of the piece's input (A for piece 0, B for piece 1) that it lies in, so
-  /// that materials and UVs carry over; -1 where that is unknown (after remeshing).
+  /// Per face, the face of its input that it lies in, so that materials and UVs carry over; -1
+  /// where that is unknown (after remeshing) or none (a growth front).
   const std::vector<int>& source_faces() const { return source_faces_; }
+  /// Per face, its input: 0 for A, 1 for B. Empty for a piece of one input (A for piece 0 of
+  /// Perimeter and Projection and of Harmonic, B for piece 1).
+  const std::vector<signed char>& source_inputs() const { return source_inputs_; }
+  /// Per vertex, a rest position in its face's input (empty where the input's vertices are).
+  const std::vector<Vec3>& rest_positions() const { return rest_; }
   double visible_from() const { return t0_; }
   double visible_to() const { return t1_; }
   std::size_t vertex_count() const;
@@ -85,6 +98,8 @@ class MeshPiece {
  private:
   std::vector<Tri> faces_;
   std::vector<int> source_faces_;
+  std::vector<signed char> source_inputs_;
+  std::vector<Vec3> rest_;
   double t0_, t1_;
   std::shared_ptr<const PieceMotion> motion_;
 };
