@@ -5,6 +5,8 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include "detail/cgal_box_ids.hpp"  // corefinement's boxes numbered in a fixed order
+
 #include <vector>
 
 #include "coremorph/types.hpp"
