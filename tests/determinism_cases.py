@@ -66,10 +66,9 @@ def _glyph_pair(a="C", b="G"):
     return glyph_polygon(a, FONT), glyph_polygon(b, FONT)
 
 
-def _region_arrays(frames) -> dict:
-    out = {"triangles": frames.triangles, "pieces": frames.pieces, "parts": frames.parts,
-           "frames": frames.sample(TIMES), "info": _info(frames)}
-    return out
+def _region_arrays(frames, times=TIMES) -> dict:
+    return {"triangles": frames.triangles, "pieces": frames.pieces, "parts": frames.parts,
+            "frames": frames.sample(times), "info": _info(frames)}
 
 
 def regions_glyphs(timing="area"):
@@ -92,6 +91,15 @@ def regions_traced():
 
     a, b = traced_pair(*_glyph_pair(), noise_px=1.0, seed=4)
     return _region_arrays(coremorph.morph_regions([a], [b]))
+
+
+def regions_fine():
+    """o → O on a fine mesh: one part of 49k triangles, whose area table is swept on threads."""
+    import coremorph
+    from coremorph.io.glyphs import glyph_contours
+
+    m = coremorph.morph_regions(glyph_contours("o", FONT), glyph_contours("O", FONT), max_edge=0.003)
+    return _region_arrays(m, np.linspace(0, 1, 21))
 
 
 def polygons(method, **options):
@@ -215,6 +223,7 @@ CASES = {
     "2D regions: glyphs (area timing)": lambda: regions_glyphs("area"),
     "2D regions: glyphs (level timing)": lambda: regions_glyphs("level"),
     "2D regions: traced noisy C→G": regions_traced,
+    "2D regions: o→O on a fine mesh": regions_fine,
     **{f"2D outline: C→G {m}": (lambda m=m: polygons(m)) for m in ("harmonic", "perimeter", "midpoint", "projection")},
     "2D outline: C→G harmonic (level timing)": lambda: polygons("harmonic", timing="level"),
     "2D outline: C→G perimeter (resampled)": lambda: polygons("perimeter", spacing=0.01),

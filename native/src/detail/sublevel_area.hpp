@@ -80,20 +80,29 @@ class SublevelMeasure {
   static_assert(N == 3 || N == 4, "triangles or tetrahedra");
   static constexpr std::size_t kLast = N - 1;
 
+  // What every sweep reads, made once: the simplices in order of their first and of their last
+  // corner, and their corners as levels.
+  struct Order {
+    std::vector<std::size_t> by_start, by_end;
+    std::vector<std::array<Level, N>> at;
+    explicit Order(const std::vector<std::array<double, N>>& corners)
+        : by_start(corners.size()), by_end(corners.size()), at(corners.size()) {
+      const std::size_t n = corners.size();
+      for (std::size_t t = 0; t < n; ++t) by_start[t] = by_end[t] = t;
+      std::sort(by_start.begin(), by_start.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
+      std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
+      for (std::size_t t = 0; t < n; ++t)
+        for (std::size_t k = 0; k < N; ++k) at[t][k] = level_of(corners[t][k]);
+    }
+  };
+
   // The measure of {u ≤ y} for rising y: the simplices the level crosses are kept in a list,
   // those wholly below it summed once.
   class Sweep {
    public:
-    Sweep(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas)
-        : corners_(corners), areas_(areas), by_start_(corners.size()), by_end_(corners.size()),
-          slot_(corners.size(), 0), state_(corners.size(), 0), at_(corners.size()) {
-      const std::size_t n = corners.size();
-      for (std::size_t t = 0; t < n; ++t) by_start_[t] = by_end_[t] = t;
-      std::sort(by_start_.begin(), by_start_.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
-      std::sort(by_end_.begin(), by_end_.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
-      for (std::size_t t = 0; t < n; ++t)
-        for (std::size_t k = 0; k < N; ++k) at_[t][k] = level_of(corners[t][k]);
-    }
+    Sweep(const Order& order, const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas)
+        : corners_(corners), areas_(areas), by_start_(order.by_start), by_end_(order.by_end), at_(order.at),
+          slot_(corners.size(), 0), state_(corners.size(), 0) {}
     // Moves the level up to y: simplices whose last corner is below y (or at it, inclusive) are
     // whole, those whose first is are crossed (a simplex between two evaluation points goes
     // straight to whole).
@@ -124,9 +133,10 @@ class SublevelMeasure {
    private:
     const std::vector<std::array<double, N>>& corners_;
     const std::vector<double>& areas_;
-    std::vector<std::size_t> by_start_, by_end_, active_, slot_;
+    const std::vector<std::size_t>&by_start_, &by_end_;
+    const std::vector<std::array<Level, N>>& at_;
+    std::vector<std::size_t> active_, slot_;
     std::vector<char> state_;  // 0 not reached, 1 crossed by the level, 2 wholly below it
-    std::vector<std::array<Level, N>> at_;
     std::size_t next_start_ = 0, next_end_ = 0;
     double whole_ = 0;  // size of the simplices wholly below the level
   };
@@ -168,10 +178,14 @@ class SublevelMeasure {
           tasks.push_back({level_at(knots_[k], knots_[k + 1], double(i) / double(N - 1)), true, &values_[k][1 + i]});
     }
     // Large tables are swept in contiguous runs of points on several threads, each run with
-    // its own sweep from the lowest level; small ones on the calling thread.
-    const std::size_t runs = n < 20000 ? 1 : std::min<std::size_t>(thread_count(), tasks.size());
+    // its own sweep from the lowest level; small ones on the calling thread. A run's sums
+    // depend on where it starts (the crossed simplices are added in the order its sweep left
+    // them), so the runs are fixed by the size alone, never by the thread count.
+    constexpr std::size_t kRuns = 16;
+    const std::size_t runs = n < 20000 ? 1 : std::min(kRuns, tasks.size());
+    const Order order(corners);
     parallel_for(runs, 1, [&](std::size_t r) {
-      Sweep sweep(corners, areas);
+      Sweep sweep(order, corners, areas);
       for (std::size_t i = r * tasks.size() / runs, end = (r + 1) * tasks.size() / runs; i < end; ++i) {
         sweep.advance(tasks[i].y, tasks[i].inclusive);
         *tasks[i].out = sweep.measure(tasks[i].y);
