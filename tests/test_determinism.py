@@ -55,3 +55,26 @@ def test_the_same_bytes_in_every_process_and_thread_count(digests, case):
                  for label, arrays in others}
     differing = {label: keys for label, keys in differing.items() if keys}
     assert not differing, f"{case}: bytes that differ from the run with {first_label}: {differing}"
+
+
+def test_a_cluster_composite_gives_the_same_bytes_on_any_cluster(tmp_path):
+    """A Dask composite merges its chunks' sums in a tree fixed by their order: one worker or
+    three, whichever chunk ends first, the bytes are the same."""
+    distributed = pytest.importorskip("distributed")
+    from coremorph import face_composite, synthetic
+    from coremorph.io.face_files import write_face_file
+
+    paths = []
+    for k in range(12):
+        paths.append(str(tmp_path / f"subject{k:02d}.obj"))
+        write_face_file(paths[-1], synthetic.face(k, strength=1.2))
+    runs = []
+    for workers in (1, 3):
+        with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=False,
+                                      dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+            r = face_composite.composite(paths, client=client, weights=np.linspace(1, 2, 12), chunk_size=2, pca=3,
+                                         groups={"even": list(range(0, 12, 2))})
+        arrays = {"vertices": r.vertices, "texture": r.texture, "coverage": r.coverage, "pca": r.shape_pca.components,
+                  "group vertices": r.groups["even"][0], "group texture": r.groups["even"][1]}
+        runs.append({name: digest(value) for name, value in arrays.items()})
+    assert runs[0] == runs[1], [name for name in runs[0] if runs[0][name] != runs[1][name]]

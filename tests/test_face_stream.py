@@ -97,8 +97,6 @@ def test_weights_and_groups_stream_in_one_pass(face_files):
 
 
 def test_partial_sums_merge_in_any_order(face_files):
-    from coremorph.face_stream import merge_sums
-
     _, faces = face_files
     ref = face_composite.composite(faces[:6], stream=True, pca=3, keep=["remeshed"])
     # The same six faces summed as ((0 1) (2 3)) (4 5) and as 5 (4 (3 (2 (1 0)))).
@@ -107,10 +105,10 @@ def test_partial_sums_merge_in_any_order(face_files):
     plan = face_stream.StreamPlan("t", faces[0], 0, face_composite.face_templates.resolve(None), None,
                                   face_composite.DEFAULT_WARP, None, True, (0, 0), frozenset(), (), 64)
     parts = [face_stream.run_faces(plan, [(i, faces[i], 1.0, f"face{i}")]) for i in range(6)]
-    tree = merge_sums(merge_sums(merge_sums(parts[0], parts[1]), merge_sums(parts[2], parts[3])), merge_sums(parts[4], parts[5]))
+    tree = parts[0].merge(parts[1]).merge(parts[2].merge(parts[3])).merge(parts[4].merge(parts[5]))
     chain = parts[0]
     for p in parts[1:]:
-        chain = merge_sums(p, chain)
+        chain = p.merge(chain)
     for s in (tree, chain):
         assert isinstance(s, FaceSums) and sorted(s.faces) == list(range(6))
         assert np.abs(s.vertices / s.weight - ref.vertices).max() < 1e-12 * _size(ref.vertices)

@@ -164,7 +164,8 @@ def composite(
     themselves and the sums are reduced as a tree. Streaming options: keep (any of "remeshed",
     "warped_textures"), groups ({label: faces}, equal-weight group composites in the same
     pass), pca (shape components from the same pass), pca_rank, strict (a face that fails
-    stops the run instead of being skipped and listed in result.failed), chunk_size.
+    stops the run instead of being skipped and listed in result.failed), chunk_size (faces per
+    cluster task; by default from the number of faces alone, so any cluster gives the same bytes).
     Raises ValueError naming the face and the problem.
     """
     if stream or client is not None:

@@ -2,7 +2,8 @@
 with weights, so that memory does not grow with the number of faces.
 
 The same per-face work runs in this process or on a Dask cluster, whose workers read the face
-files themselves. Partial sums merge in any order, so the cluster reduces them as a tree.
+files themselves. Partial sums merge in any order, so the cluster reduces them as a tree,
+one fixed by the chunks' order, so that any cluster gives the same bytes.
 """
 
 from __future__ import annotations
@@ -94,7 +95,8 @@ class FaceSums:
     """Weighted sums of remeshed faces and warped textures, with what each face left behind.
 
     merge() is associative and commutative up to rounding, so partial sums from any split of
-    the faces combine into the same composite.
+    the faces combine into the same composite; a MergeTree fixes the grouping, and with it the
+    rounding.
     """
 
     def __init__(self):
@@ -144,7 +146,7 @@ class FaceSums:
         out.texture = TexelSum.merged(self.texture, other.texture)
         for field in ("faces", "failed", "remeshed", "warped"):
             setattr(out, field, {**getattr(self, field), **getattr(other, field)})
-        for label in set(self.groups) | set(other.groups):
+        for label in list(self.groups) + [label for label in other.groups if label not in self.groups]:
             a, b = self.groups.get(label, [0, None, None]), other.groups.get(label, [0, None, None])
             out.groups[label] = [a[0] + b[0], _plus(a[1], b[1]), TexelSum.merged(a[2], b[2])]
         if self.sketch is None or other.sketch is None:
@@ -228,10 +230,6 @@ def _plus(a, b):
     return a + b
 
 
-def merge_sums(a: FaceSums, b: FaceSums) -> FaceSums:
-    return a.merge(b)
-
-
 def _failure(exc: BaseException) -> str:
     text = str(exc) or type(exc).__name__
     return text if isinstance(exc, (ValueError, OSError)) else f"{type(exc).__name__}: {text}"
@@ -253,14 +251,12 @@ def _share_cores_on_worker() -> None:
         os.environ["COREMORPH_THREADS"] = str(int(threads))
 
 
-def run_faces(plan: StreamPlan, items: Sequence[tuple], previous: Optional[FaceSums] = None,
-              progress: Optional[Callable[[int], None]] = None) -> FaceSums:
+def run_faces(plan: StreamPlan, items: Sequence[tuple], progress: Optional[Callable[[int], None]] = None) -> FaceSums:
     """Reads, aligns, remeshes and warps the faces of items [(index, spec, weight, name)], one
-    at a time, into running sums (starting from a copy of `previous`). A face that fails is
-    recorded by name and skipped."""
+    at a time, into running sums. A face that fails is recorded by name and skipped."""
     _share_cores_on_worker()
     space = space_of(plan)
-    sums = FaceSums() if previous is None else FaceSums().merge(previous)
+    sums = FaceSums()
     for index, spec, weight, name in items:
         face = None
         try:
@@ -277,64 +273,73 @@ def run_faces(plan: StreamPlan, items: Sequence[tuple], previous: Optional[FaceS
     return sums
 
 
-# Chunks a lane runs before its sums join the merge tree: what a lost worker costs to redo.
-LANE_CHUNKS = 8
+class MergeTree:
+    """Partial sums merged in a tree fixed by their chunk numbers, whatever order they come in:
+    chunk 2i with 2i + 1, then those pairs pairwise, and so on. Sums round differently when
+    grouped differently, so this makes the total the same to the bit on any schedule."""
+
+    def __init__(self):
+        self._nodes: Dict[Tuple[int, int], FaceSums] = {}  # (level, k) → the sums of chunks k·2^level …
+
+    def add(self, index: int, sums: FaceSums) -> None:
+        level = 0
+        while (level, index ^ 1) in self._nodes:
+            sibling = self._nodes.pop((level, index ^ 1))
+            sums = sibling.merge(sums) if index & 1 else sums.merge(sibling)
+            index, level = index // 2, level + 1
+        self._nodes[(level, index)] = sums
+
+    def total(self) -> FaceSums:
+        """Once every chunk is in: what is left (a node per set bit of the count), from the right."""
+        nodes = [sums for (level, index), sums in sorted(self._nodes.items(), key=lambda kv: kv[0][1] << kv[0][0])]
+        total = nodes.pop()
+        while nodes:
+            total = nodes.pop().merge(total)
+        return total
+
+
+def default_chunk_size(count: int) -> int:
+    """Faces per cluster task: from the number of faces alone, never the cluster's size, since
+    the chunks decide how the sums are grouped, and so their rounding."""
+    return max(1, min(16, math.ceil(count / 64)))
 
 
 def _run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Optional[int],
                     progress: Optional[Callable[[float], None]]) -> FaceSums:
-    """Lanes of chunk tasks, one lane per worker: each chunk starts from the sums of the one
-    before it, so a worker holds one face and its lane's running sums. Every LANE_CHUNKS chunks
-    a lane's sums join a tree of pairwise merges and the lane starts afresh, which bounds what
-    Dask reruns (from the tasks' lineage) when a worker is lost."""
+    """Chunks of faces as independent tasks, two per worker in flight. Their sums come back here
+    and merge in a MergeTree, so that the composite's bytes depend neither on the cluster nor
+    on which task ends first, and a lost worker costs only the chunks it was running (Dask
+    runs them again)."""
     from distributed import as_completed
 
     workers = max(1, len(client.scheduler_info().get("workers", {})))
-    size = chunk_size or max(1, min(16, math.ceil(len(items) / (4 * workers))))
+    size = chunk_size or default_chunk_size(len(items))
     chunks = deque(enumerate(items[k:k + size] for k in range(0, len(items), size)))
     in_flight = as_completed()
-    chunk_of: Dict[str, tuple] = {}  # key → (lane, face names)
-    lanes = [{"tail": None, "length": 0} for _ in range(workers)]
+    chunk_of: Dict[str, tuple] = {}  # key → (chunk number, face names)
 
-    def extend(lane: int) -> None:
+    def submit() -> None:
         if chunks:
             k, chunk = chunks.popleft()
-            state = lanes[lane]
-            fut = client.submit(run_faces, plan, chunk, state["tail"], key=f"coremorph-faces-{plan.token}-{k}")
-            state["tail"], state["length"] = fut, state["length"] + 1
-            chunk_of[fut.key] = (lane, [name for _, _, _, name in chunk])
+            fut = client.submit(run_faces, plan, chunk, key=f"coremorph-faces-{plan.token}-{k}")
+            chunk_of[fut.key] = (k, [name for _, _, _, name in chunk])
             in_flight.add(fut)
 
-    for lane in range(workers):  # two in flight per lane: the worker never waits for the client
-        extend(lane), extend(lane)
-    partial, done, merges = None, 0, 0
+    for _ in range(2 * workers):  # the worker never waits for the client
+        submit()
+    tree, done = MergeTree(), 0
     try:
         for fut in in_flight:
+            k, names = chunk_of.pop(fut.key)
             if fut.status == "error":
-                names = chunk_of.get(fut.key, (None, None))[1]
-                what = f"faces {', '.join(names)}" if names else "merging partial sums"
-                raise RuntimeError(f"the cluster failed on {what}: {_failure(fut.exception())}")
-            if fut.key in chunk_of:  # a chunk; else a merge, whose sums go on up the tree
-                lane, names = chunk_of.pop(fut.key)
-                done += len(names)
-                if progress is not None:
-                    progress(done / len(items))
-                state = lanes[lane]
-                if state["tail"].key != fut.key:  # the lane goes on from its newer chunk
-                    if state["length"] < LANE_CHUNKS:
-                        extend(lane)
-                    fut = None
-                    continue
-                state["tail"], state["length"] = None, 0  # the lane's last chunk: to the tree
-                extend(lane), extend(lane)
-            if partial is None:
-                partial = fut
-            else:
-                in_flight.add(client.submit(merge_sums, partial, fut, key=f"coremorph-merge-{plan.token}-{merges}"))
-                merges += 1
-                partial = None  # no reference is kept to a merged sum: the workers release it
-            fut = None
-        return partial.result()
+                raise RuntimeError(f"the cluster failed on faces {', '.join(names)}: {_failure(fut.exception())}")
+            tree.add(k, fut.result())
+            fut.release()  # the worker lets go of the chunk's sums
+            done += len(names)
+            if progress is not None:
+                progress(done / len(items))
+            submit()
+        return tree.total()
     finally:
         client.cancel(list(in_flight.futures))
 
