@@ -1,4 +1,9 @@
-"""Growth morphs, the plain-Python API (no bpy): 2D and 3D, thin facades over the native core."""
+"""Growth morphs, the plain-Python API (no bpy): 2D and 3D, thin facades over the native core.
+
+Determinism: the same inputs and options give the same output bytes (vertices, faces, frames,
+info) in every run and process and under any COREMORPH_THREADS, for every 2D and 3D method,
+as for regions and composites; see docs/architecture.md.
+"""
 
 from __future__ import annotations
 
