@@ -1,19 +1,18 @@
 """Streaming composites: faces go one at a time through a fixed CompositeSpace and are summed
 with weights, so that memory does not grow with the number of faces.
 
-The same per-face work runs in this process or on a Dask cluster, whose workers read the face
-files themselves. Partial sums merge in any order, so the cluster reduces them as a tree,
-one fixed by the chunks' order, so that any cluster gives the same bytes.
+The same per-face work runs in this process or on a Dask cluster (face_cluster), whose workers
+read the face files themselves. Partial sums merge in any order up to rounding; the cluster
+merges them in a tree fixed by the chunks' order, so that any cluster gives the same bytes.
 """
 
 from __future__ import annotations
 
-import math
 import os
 import uuid
-from collections import OrderedDict, deque
+from collections import OrderedDict
 from dataclasses import dataclass
-from typing import Callable, Dict, FrozenSet, List, Optional, Sequence, Tuple
+from typing import Callable, Dict, FrozenSet, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -95,7 +94,7 @@ class FaceSums:
     """Weighted sums of remeshed faces and warped textures, with what each face left behind.
 
     merge() is associative and commutative up to rounding, so partial sums from any split of
-    the faces combine into the same composite; a MergeTree fixes the grouping, and with it the
+    the faces combine into the same composite; face_cluster.MergeTree fixes the grouping, and with it the
     rounding.
     """
 
@@ -273,77 +272,6 @@ def run_faces(plan: StreamPlan, items: Sequence[tuple], progress: Optional[Calla
     return sums
 
 
-class MergeTree:
-    """Partial sums merged in a tree fixed by their chunk numbers, whatever order they come in:
-    chunk 2i with 2i + 1, then those pairs pairwise, and so on. Sums round differently when
-    grouped differently, so this makes the total the same to the bit on any schedule."""
-
-    def __init__(self):
-        self._nodes: Dict[Tuple[int, int], FaceSums] = {}  # (level, k) → the sums of chunks k·2^level …
-
-    def add(self, index: int, sums: FaceSums) -> None:
-        level = 0
-        while (level, index ^ 1) in self._nodes:
-            sibling = self._nodes.pop((level, index ^ 1))
-            sums = sibling.merge(sums) if index & 1 else sums.merge(sibling)
-            index, level = index // 2, level + 1
-        self._nodes[(level, index)] = sums
-
-    def total(self) -> FaceSums:
-        """Once every chunk is in: what is left (a node per set bit of the count), from the right."""
-        nodes = [sums for (level, index), sums in sorted(self._nodes.items(), key=lambda kv: kv[0][1] << kv[0][0])]
-        total = nodes.pop()
-        while nodes:
-            total = nodes.pop().merge(total)
-        return total
-
-
-def default_chunk_size(count: int) -> int:
-    """Faces per cluster task: from the number of faces alone, never the cluster's size, since
-    the chunks decide how the sums are grouped, and so their rounding."""
-    return max(1, min(16, math.ceil(count / 64)))
-
-
-def _run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Optional[int],
-                    progress: Optional[Callable[[float], None]]) -> FaceSums:
-    """Chunks of faces as independent tasks, two per worker in flight. Their sums come back here
-    and merge in a MergeTree, so that the composite's bytes depend neither on the cluster nor
-    on which task ends first, and a lost worker costs only the chunks it was running (Dask
-    runs them again)."""
-    from distributed import as_completed
-
-    workers = max(1, len(client.scheduler_info().get("workers", {})))
-    size = chunk_size or default_chunk_size(len(items))
-    chunks = deque(enumerate(items[k:k + size] for k in range(0, len(items), size)))
-    in_flight = as_completed()
-    chunk_of: Dict[str, tuple] = {}  # key → (chunk number, face names)
-
-    def submit() -> None:
-        if chunks:
-            k, chunk = chunks.popleft()
-            fut = client.submit(run_faces, plan, chunk, key=f"coremorph-faces-{plan.token}-{k}")
-            chunk_of[fut.key] = (k, [name for _, _, _, name in chunk])
-            in_flight.add(fut)
-
-    for _ in range(2 * workers):  # the worker never waits for the client
-        submit()
-    tree, done = MergeTree(), 0
-    try:
-        for fut in in_flight:
-            k, names = chunk_of.pop(fut.key)
-            if fut.status == "error":
-                raise RuntimeError(f"the cluster failed on faces {', '.join(names)}: {_failure(fut.exception())}")
-            tree.add(k, fut.result())
-            fut.release()  # the worker lets go of the chunk's sums
-            done += len(names)
-            if progress is not None:
-                progress(done / len(items))
-            submit()
-        return tree.total()
-    finally:
-        client.cancel(list(in_flight.futures))
-
-
 def composite_stream(
     faces: Sequence,
     reference: int = 0,
@@ -416,7 +344,9 @@ def composite_stream(
 
         sums = run_faces(plan, items, progress=step)
     else:
-        sums = _run_on_cluster(client, plan, items, chunk_size, progress)
+        from .face_cluster import run_on_cluster
+
+        sums = run_on_cluster(client, plan, items, chunk_size, progress)
     return _finish(plan, space, sums, labels, pca, strict)
 
 
