@@ -1,8 +1,8 @@
 """The determinism test's cases, and its driver: each case runs one public operation on a small
-real-shaped input and returns every array of its result by name. Run as a script, it prints a
-JSON {case: {array name: SHA-256 of dtype, shape and bytes}} for the cases named on its
-command line, so that runs in separate processes (and under other COREMORPH_THREADS) can be
-compared byte for byte.
+real-shaped input and returns every array of its result by name. Run as a script, it prints
+JSON for the cases named on its command line, {"cases": {case: {array name: SHA-256 of
+dtype, shape and bytes}}, "threads": …, "package": …}, so that runs in separate processes
+(and under other COREMORPH_THREADS) can be compared byte for byte.
 
     COREMORPH_ADDON_DIR=addon COREMORPH_THREADS=8 python3 tests/determinism_cases.py CASE ...
 """
@@ -254,4 +254,7 @@ def run(names) -> dict:
 
 
 if __name__ == "__main__":
-    json.dump(run(sys.argv[1:] or list(CASES)), sys.stdout)
+    import coremorph
+
+    json.dump({"cases": run(sys.argv[1:] or list(CASES)), "threads": os.environ.get("COREMORPH_THREADS"),
+               "package": os.path.dirname(os.path.abspath(coremorph.__file__))}, sys.stdout)

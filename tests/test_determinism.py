@@ -21,18 +21,20 @@ RUNS = (("1 thread", "1"), ("2 threads", "2"), ("8 threads", "8"), ("8 threads a
 @pytest.fixture(scope="module")
 def digests():
     """{run label: {case: {array: digest}}}, the runs in parallel processes."""
-    package_dir = os.path.dirname(os.path.dirname(os.path.abspath(coremorph.__file__)))
+    package = os.path.dirname(os.path.abspath(coremorph.__file__))
     script = os.path.abspath(determinism_cases.__file__)
     procs = {}
     for label, threads in RUNS:
-        env = {**os.environ, "COREMORPH_THREADS": threads, "COREMORPH_ADDON_DIR": package_dir}
+        env = {**os.environ, "COREMORPH_THREADS": threads, "COREMORPH_ADDON_DIR": os.path.dirname(package)}
         procs[label] = subprocess.Popen([sys.executable, script, *CASES], env=env, stdout=subprocess.PIPE,
                                         stderr=subprocess.PIPE, text=True)
     out = {}
     for label, proc in procs.items():
         stdout, stderr = proc.communicate(timeout=900)
         assert proc.returncode == 0, f"the run with {label} failed:\n{stderr}"
-        out[label] = json.loads(stdout)
+        result = json.loads(stdout)
+        assert (result["threads"], result["package"]) == (dict(RUNS)[label], package)
+        out[label] = result["cases"]
     return out
 
 
