@@ -27,6 +27,31 @@ bool inside_box(const Vec3& p, const TriangleMesh& b, double tol) {
   return true;
 }
 
+// A solid of revolution about z: rings of radius r[i] at height z[i] (r > 0), closed by a centre
+// vertex at each end (an apex when the last radius is 0).
+TriangleMesh lathe(const std::vector<double>& r, const std::vector<double>& z, int segments) {
+  TriangleMesh m;
+  const int rings = int(r.size()) - (r.back() == 0.0 ? 1 : 0);
+  m.vertices.push_back({0, 0, z.front()});
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = 2 * M_PI * j / segments;
+      m.vertices.push_back({r[i] * std::cos(th), r[i] * std::sin(th), z[i]});
+    }
+  m.vertices.push_back({0, 0, z.back()});
+  const int top = int(m.vertices.size()) - 1;
+  auto at = [&](int i, int j) { return 1 + i * segments + (j % segments); };
+  for (int j = 0; j < segments; ++j) {
+    m.faces.push_back({0, at(0, j + 1), at(0, j)});
+    for (int i = 0; i + 1 < rings; ++i) {
+      m.faces.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      m.faces.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+    }
+    m.faces.push_back({top, at(rings - 1, j), at(rings - 1, j + 1)});
+  }
+  return m;
+}
+
 void expect_error(const TriangleMesh& a, const TriangleMesh& b, const std::string& needle,
                   GrowthMethod method = MeshMorphOptions{}.method) {
   try {
@@ -66,6 +91,26 @@ TEST(MeshMorph, ProjectionPiecesMeetHalfwayWithExactEnds) {
   auto start = frame(m.pieces[0], 0.0), end = frame(m.pieces[1], 1.0);
   for (const Vec3& p : start) EXPECT_TRUE(inside_box(p, a, 1e-12));
   for (const Vec3& p : end) EXPECT_TRUE(inside_box(p, b, 1e-12));
+}
+
+TEST(MeshMorph, TheSameFacesInEveryCall) {
+  // A cylinder through a cone: faces of one and edges of the other start at equal coordinates,
+  // where corefinement broke ties by its boxes' heap addresses.
+  std::vector<double> rc(9, 0.4), zc(9), rk(9), zk(9);
+  for (int i = 0; i <= 8; ++i) zc[i] = -1.5 + 3.0 * i / 8, zk[i] = -1.0 + 2.0 * i / 8, rk[i] = 1.0 - i / 8.0;
+  const TriangleMesh a = lathe(rc, zc, 32), b = lathe(rk, zk, 32);
+  const MeshMorph first = morph_meshes(a, b, {GrowthMethod::Projection, 0.0, {}});
+  std::vector<std::vector<char>> heap;  // allocations between the calls move the heap
+  for (int k = 0; k < 8; ++k) {
+    for (int j = 0; j < 50; ++j) heap.emplace_back(std::size_t(64 + 997 * ((k * 50 + j) % 37)));
+    if (k % 2) heap.erase(heap.begin(), heap.begin() + long(heap.size() / 2));
+    const MeshMorph again = morph_meshes(a, b, {GrowthMethod::Projection, 0.0, {}});
+    ASSERT_EQ(again.pieces.size(), first.pieces.size());
+    for (std::size_t p = 0; p < first.pieces.size(); ++p) {
+      EXPECT_EQ(again.pieces[p].faces(), first.pieces[p].faces()) << "call " << k << ", piece " << p;
+      EXPECT_EQ(frame(again.pieces[p], 0.25), frame(first.pieces[p], 0.25)) << "call " << k << ", piece " << p;
+    }
+  }
 }
 
 TEST(MeshMorph, NestedBoxesMeetHalfway) {

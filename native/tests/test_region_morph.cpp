@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "coremorph/errors.hpp"
@@ -145,4 +150,34 @@ TEST(SublevelArea, EdgePointsNearAnEndLieOnIt) {
   EXPECT_NEAR(mid.from_a, 0.75, 1e-9);
   EXPECT_NEAR(mid.from_b, 0.25, 1e-9);
   EXPECT_NEAR(mid.at(0.0, 4.0), 3.0, 1e-9);
+}
+
+TEST(SublevelArea, TheSameBitsUnderAnyThreadCount) {
+  // 60k triangles: a table swept in runs. A run's sums depend on where it starts, so the
+  // runs must not follow the thread count.
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> level(0.0, 3.0), spread(0.0, 0.1);
+  std::uniform_real_distribution<double> size(0.1, 1.0);
+  std::vector<std::array<double, 3>> corners(60000);
+  std::vector<double> areas(corners.size());
+  for (std::size_t t = 0; t < corners.size(); ++t) {
+    const double u = level(rng);
+    corners[t] = {u, u + std::abs(spread(rng)), u + 2 * std::abs(spread(rng))};
+    std::sort(corners[t].begin(), corners[t].end());
+    areas[t] = size(rng);
+  }
+  auto levels = [&](const char* threads) {
+    setenv("COREMORPH_THREADS", threads, 1);
+    const detail::SublevelArea area(corners, areas, 2000);
+    std::vector<double> out;
+    for (int k = 1; k < 1000; ++k) out.push_back(area.level_for(k / 1000.0));
+    return out;
+  };
+  const char* before = std::getenv("COREMORPH_THREADS");
+  const std::string saved = before ? before : "";
+  const std::vector<double> one = levels("1");
+  EXPECT_EQ(levels("2"), one);
+  EXPECT_EQ(levels("8"), one);
+  if (before) setenv("COREMORPH_THREADS", saved.c_str(), 1);
+  else unsetenv("COREMORPH_THREADS");
 }
