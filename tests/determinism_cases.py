@@ -38,7 +38,9 @@ def _plain(value):
         return float(value).hex()
     if isinstance(value, (bool, int, str)) or value is None:
         return value
-    return _plain(np.asarray(value).tolist())
+    if isinstance(value, (np.ndarray, np.generic)):
+        return _plain(value.tolist())
+    raise TypeError(f"cannot digest a {type(value).__name__}")
 
 
 def digest(value) -> str:
@@ -54,8 +56,7 @@ def digest(value) -> str:
 
 
 def _info(obj):
-    info = obj.info
-    return info.as_dict() if hasattr(info, "as_dict") else info
+    return obj.info.as_dict()
 
 
 # --- 2D -------------------------------------------------------------------------------------
