@@ -9,19 +9,14 @@
 
 namespace coremorph::detail {
 
-std::vector<double> harmonic_logits(const std::vector<double>& value, const std::vector<WeightedEdge>& edges) {
-  const std::size_t count = value.size();
-  std::vector<int> unknown(count, -1);
+HarmonicSystem::HarmonicSystem(const std::vector<double>& value, const std::vector<WeightedEdge>& edges)
+    : unknown(value.size(), -1), value_(value) {
   int n = 0;
-  for (std::size_t i = 0; i < count; ++i)
+  for (std::size_t i = 0; i < value.size(); ++i)
     if (std::isnan(value[i])) unknown[i] = n++;
-  std::vector<double> out(count, 0.0);
-  for (std::size_t i = 0; i < count; ++i)
-    if (unknown[i] < 0) out[i] = value[i] <= 0.0 ? -kLogitBound : value[i] >= 1.0 ? kLogitBound : logit(value[i]);
-  if (n == 0) return out;
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(4 * edges.size());
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n), rhs_w = Eigen::VectorXd::Zero(n);
+  rhs_u = Eigen::VectorXd::Zero(n), rhs_w = Eigen::VectorXd::Zero(n);
   for (const WeightedEdge& e : edges)
     for (auto [x, y] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
       const int i = unknown[std::size_t(x)];
@@ -29,22 +24,36 @@ std::vector<double> harmonic_logits(const std::vector<double>& value, const std:
       entries.emplace_back(i, i, e.w);
       const int j = unknown[std::size_t(y)];
       if (j >= 0) entries.emplace_back(i, j, -e.w);
-      else rhs[i] += e.w * value[std::size_t(y)], rhs_w[i] += e.w * (1 - value[std::size_t(y)]);
+      else rhs_u[i] += e.w * value[std::size_t(y)], rhs_w[i] += e.w * (1 - value[std::size_t(y)]);
     }
-  Eigen::SparseMatrix<double> L(n, n);
-  L.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(L);
-  const bool ok = ldlt.info() == Eigen::Success;
-  const Eigen::VectorXd x = ok ? Eigen::VectorXd(ldlt.solve(rhs)) : Eigen::VectorXd::Constant(n, 0.5);
-  const Eigen::VectorXd y = ok ? Eigen::VectorXd(ldlt.solve(rhs_w)) : Eigen::VectorXd::Constant(n, 0.5);
-  for (std::size_t i = 0; i < count; ++i)
-    if (unknown[i] >= 0) {
-      const double u = x[unknown[i]], w = y[unknown[i]];
-      out[i] = std::isfinite(u) && std::isfinite(w)
-                   ? std::clamp(std::log(std::max(u, 1e-300)) - std::log(std::max(w, 1e-300)), -kLogitBound, kLogitBound)
-                   : 0.0;
+  laplacian.resize(n, n);
+  laplacian.setFromTriplets(entries.begin(), entries.end());
+}
+
+std::vector<double> HarmonicSystem::logits(const Eigen::VectorXd& u, const Eigen::VectorXd& w, double bound) const {
+  std::vector<double> out(value_.size(), 0.0);
+  for (std::size_t i = 0; i < value_.size(); ++i) {
+    const double v = value_[i];
+    if (unknown[i] < 0) {
+      out[i] = v <= 0.0 ? -kLogitBound : v >= 1.0 ? kLogitBound : logit(v);
+    } else {
+      const double a = u[unknown[i]], b = w[unknown[i]];
+      out[i] = std::isfinite(a) && std::isfinite(b) ? std::clamp(std::log(std::max(a, 1e-300)) - std::log(std::max(b, 1e-300)), -bound, bound)
+                                                    : 0.0;
     }
+  }
   return out;
+}
+
+std::vector<double> harmonic_logits(const std::vector<double>& value, const std::vector<WeightedEdge>& edges) {
+  const HarmonicSystem system(value, edges);
+  const int n = system.size();
+  if (n == 0) return system.logits({}, {}, kLogitBound);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(system.laplacian);
+  const bool ok = ldlt.info() == Eigen::Success;
+  const Eigen::VectorXd u = ok ? Eigen::VectorXd(ldlt.solve(system.rhs_u)) : Eigen::VectorXd::Constant(n, 0.5);
+  const Eigen::VectorXd w = ok ? Eigen::VectorXd(ldlt.solve(system.rhs_w)) : Eigen::VectorXd::Constant(n, 0.5);
+  return system.logits(u, w, kLogitBound);
 }
 
 int farthest_unvalued(const std::vector<double>& value, const std::vector<WeightedEdge>& lengths) {

@@ -254,53 +254,27 @@ std::array<double, 6> stiffness(const std::vector<Vec3>& p, const std::array<int
 // second), while the iterations cost a few dozen sparse products; the skin's values spread over
 // (0, 1), so no interior value needs the digits that only a direct solve's 1 − u keeps.
 std::vector<double> solve_logits(const std::vector<double>& value, const std::vector<WeightedEdge>& edges) {
-  const std::size_t count = value.size();
-  std::vector<int> unknown(count, -1);
-  int n = 0;
-  for (std::size_t i = 0; i < count; ++i)
-    if (std::isnan(value[i])) unknown[i] = n++;
-  std::vector<double> out(count, 0.0);
-  for (std::size_t i = 0; i < count; ++i)
-    if (unknown[i] < 0) out[i] = value[i] == 0.0 ? -kLogitBound : value[i] == 1.0 ? kLogitBound : logit(value[i]);
-  if (n == 0) return out;
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(4 * edges.size());
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n), rhs_w = Eigen::VectorXd::Zero(n);
-  for (const WeightedEdge& e : edges)
-    for (auto [x, y] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
-      const int i = unknown[std::size_t(x)];
-      if (i < 0) continue;
-      entries.emplace_back(i, i, e.w);
-      const int j = unknown[std::size_t(y)];
-      if (j >= 0) entries.emplace_back(i, j, -e.w);
-      else rhs[i] += e.w * value[std::size_t(y)], rhs_w[i] += e.w * (1 - value[std::size_t(y)]);
-    }
-  Eigen::SparseMatrix<double> L(n, n);
-  L.setFromTriplets(entries.begin(), entries.end());
+  const HarmonicSystem system(value, edges);
+  const int n = system.size();
+  // Strictly inside the boundary's values, so that the levels of u = 0 and 1 are the
+  // boundary's alone: the frames at the ends are then exactly A and B.
+  const double bound = kLogitBound - 1;
+  if (n == 0) return system.logits({}, {}, bound);
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
   cg.setTolerance(1e-12);
   cg.setMaxIterations(std::max(1000, 4 * int(std::cbrt(double(n)) * 10)));
-  cg.compute(L);
-  Eigen::VectorXd x, y;
-  if (cg.info() == Eigen::Success) x = cg.solve(rhs);
+  cg.compute(system.laplacian);
+  Eigen::VectorXd u, w;
+  if (cg.info() == Eigen::Success) u = cg.solve(system.rhs_u);
   const bool ok = cg.info() == Eigen::Success;
-  if (ok) y = cg.solve(rhs_w);
+  if (ok) w = cg.solve(system.rhs_w);
   if (!ok || cg.info() != Eigen::Success) {  // the direct solve
     std::vector<double> direct = harmonic_logits(value, edges);
-    for (std::size_t i = 0; i < count; ++i)
-      if (unknown[i] >= 0) direct[i] = std::clamp(direct[i], 1 - kLogitBound, kLogitBound - 1);
+    for (std::size_t i = 0; i < value.size(); ++i)
+      if (system.unknown[i] >= 0) direct[i] = std::clamp(direct[i], -bound, bound);
     return direct;
   }
-  for (std::size_t i = 0; i < count; ++i)
-    if (unknown[i] >= 0) {
-      const double u = x[unknown[i]], w = y[unknown[i]];
-      // Strictly inside the boundary's values, so that the levels of u = 0 and 1 are the
-      // boundary's alone: the frames at the ends are then exactly A and B.
-      out[i] = std::isfinite(u) && std::isfinite(w)
-                   ? std::clamp(std::log(std::max(u, 1e-300)) - std::log(std::max(w, 1e-300)), 1 - kLogitBound, kLogitBound - 1)
-                   : 0.0;
-    }
-  return out;
+  return system.logits(u, w, bound);
 }
 
 void solve_field(PartMesh& m) {
