@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <string>
 
 namespace coremorph::detail {
@@ -155,6 +156,7 @@ std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vecto
   if (WIFSIGNALED(status))
     throw TetMeshFailed(std::string("TetGen failed on the surface (") + ::strsignal(WTERMSIG(status)) + ")");
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 99;
+  if (code == 101) throw std::bad_alloc();  // TetGen's out of memory: the host's MemoryError, not bad input
   if (code >= 100) throw TetMeshFailed("TetGen could not tetrahedralise the surface: " + reason(code - 100));
   if (code != 0) throw TetMeshFailed("TetGen failed on the surface (exit " + std::to_string(code) + ")");
   return data;
