@@ -3,10 +3,13 @@ true iBUG 68 points are known, the share of faces found, the median point error 
 pupil distance) and the time per image, raw model against coremorph's passes; faces that fill
 the frame; the sharpness of a 15-face composite from detected (and registered) against true
 landmarks; and on photographs that ship with packages here (face-api's samples, scikit-image's
-astronaut and camera), the faces found and the sharpness of their composite before and after
-registration.
+astronaut and camera), the faces found, the sharpness of their composite before and after
+registration, and a consistency proxy for the point error (no reference points exist for them):
+how far the points found on transformed copies of a photograph, mapped back, lie from those
+found on the photograph itself.
 
     PYTHONPATH=addon /usr/bin/python3 scripts/bench_landmarks.py [--picture docs/landmarks.png]
+        [--sections rendered photographs consistency]
 """
 
 import argparse
@@ -83,12 +86,16 @@ SKIMAGE = "/usr/lib/python3/dist-packages/skimage/data"  # Debian: python3-skima
 PHOTOGRAPHS.update({"astronaut.png": 1, "camera.png": 1})
 
 
-def photographs(d):
+def photograph_images():
+    """(name, faces counted by eye, image) for each of PHOTOGRAPHS."""
     demo = os.path.join(ld.node_modules(), "@vladmandic", "face-api", "demo")
-    faces, total, crops = 0, 0, []
     for name, count in PHOTOGRAPHS.items():
-        path = os.path.join(demo if name.startswith("sample") else SKIMAGE, name)
-        image = ld.read_photo(path)
+        yield name, count, ld.read_photo(os.path.join(demo if name.startswith("sample") else SKIMAGE, name))
+
+
+def photographs(d):
+    faces, total, crops = 0, 0, []
+    for name, count, image in photograph_images():
         t = time.perf_counter()
         found = d.detect(image)
         print(f"{name} ({image.shape[1]}x{image.shape[0]}): {len(found)} of {count} faces, confidences "
@@ -103,6 +110,85 @@ def photographs(d):
     print(f"composite of the {len(images)} photographed faces: registered / detected sharpness "
           f"{rf.hull_sharpness(after.image, hull) / rf.hull_sharpness(before.image, hull):.3f} (in the hull of the "
           f"detected composite)")
+
+
+# The consistency proxy. Points are in face-api's continuous pixel coordinates (pixel i spans
+# [i, i + 1]); each copy comes with the map of its points back into the photograph's frame.
+ROTATION = 10  # degrees, each way
+SCALES = (0.7, 1.4)
+BLUR_SIGMA, NOISE_SIGMA, JPEG_QUALITY, NOISE_SEED = 1.0, 3.0, 60, 7
+MATCH_LIMIT = 100.0  # % of the pupil distance: a copy's face farther than this is another face or a miss
+
+
+def copies(image):
+    """[(name, copy, back)]: transformed copies of a photograph; back maps a copy's 68 points
+    to the photograph's frame (and renumbers them left for right after a mirror)."""
+    import cv2  # Debian: python3-opencv
+
+    h, w = image.shape[:2]
+    out = [("mirror (points renumbered left for right)", np.ascontiguousarray(image[:, ::-1]),
+            lambda p: np.c_[w - p[:, 0], p[:, 1]][ld.MIRROR])]
+    for k in SCALES:
+        size = (round(k * w), round(k * h))
+        scaled = cv2.resize(image, size, interpolation=cv2.INTER_AREA if k < 1 else cv2.INTER_CUBIC)
+        out.append((f"rescaled {k}×", scaled, lambda p, f=np.divide(size, (w, h)): p / f))
+    for degrees in (ROTATION, -ROTATION):
+        out.append((f"rotated {degrees:+d}°", *rotated(image, degrees)))
+    out.append((f"blur σ {BLUR_SIGMA:g} px, noise σ {NOISE_SIGMA:g}, JPEG quality {JPEG_QUALITY}", degraded(image),
+                lambda p: p))
+    return out
+
+
+def rotated(image, degrees):
+    """image rotated about its centre on a grey canvas that holds all of it, and the back map."""
+    import cv2  # Debian: python3-opencv
+
+    h, w = image.shape[:2]
+    c, s = np.cos(np.radians(degrees)), np.sin(np.radians(degrees))
+    a = np.array([[c, s], [-s, c]])
+    corners = np.array([[0, 0], [w, 0], [0, h], [w, h]]) @ a.T
+    shift = -corners.min(axis=0)
+    w2, h2 = np.ceil(corners.max(axis=0) + shift).astype(int)
+    # q = a p + shift, for OpenCV, whose pixel centres are at integers: offset shift + a ½ - ½.
+    matrix = np.hstack([a, (shift + a @ (0.5, 0.5) - 0.5)[:, None]])
+    copy = cv2.warpAffine(image, matrix, (int(w2), int(h2)), flags=cv2.INTER_LINEAR,
+                          borderMode=cv2.BORDER_CONSTANT, borderValue=(128, 128, 128))
+    inverse = np.linalg.inv(a)
+    return copy, lambda p: (p - shift) @ inverse.T
+
+
+def degraded(image):
+    """image blurred, with seeded Gaussian noise, through a JPEG round trip."""
+    import cv2  # Debian: python3-opencv
+
+    noise = np.random.default_rng(NOISE_SEED).normal(0.0, NOISE_SIGMA, image.shape)
+    noisy = np.clip(cv2.GaussianBlur(image, (0, 0), BLUR_SIGMA) + noise, 0, 255).astype(np.uint8)
+    _, jpeg = cv2.imencode(".jpg", np.ascontiguousarray(noisy[..., ::-1]), [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])
+    return np.ascontiguousarray(cv2.imdecode(jpeg, cv2.IMREAD_COLOR)[..., ::-1])
+
+
+def consistency(d):
+    """For each face found on a photograph, the mean distance of the points found on each copy
+    (mapped back) from the points found on the photograph, in % of that face's pupil distance
+    there. A proxy, not an error: it shows jitter and failures, not a bias the copies share."""
+    distances, faces = {}, 0
+    for name, _, image in photograph_images():
+        reference = [f.points for f in d.detect(image)]
+        faces += len(reference)
+        for copy_name, copy, back in copies(image):
+            found = [back(f.points) for f in d.detect(copy)]
+            for ref in reference:
+                near = min((rf.point_errors(p, ref).mean() for p in found), default=np.inf)
+                distances.setdefault(copy_name, []).append((near, name))
+    print(f"\nconsistency on the {faces} faces found on the photographs (no reference points: not an error)")
+    print("| copy of each photograph | faces found again | median over faces of the mean point distance "
+          "(% pupil distance) | 90th percentile | largest |")
+    print("|---|---|---|---|---|")
+    for copy_name, rows in list(distances.items()) + [("all copies", sum(distances.values(), []))]:
+        kept = sorted((near, name) for near, name in rows if near <= MATCH_LIMIT)
+        near = np.array([n for n, _ in kept])
+        print(f"| {copy_name} | {len(kept)}/{len(rows)} | {np.median(near):.1f} % | "
+              f"{np.percentile(near, 90):.1f} % | {near[-1]:.1f} % ({kept[-1][1]}) |")
 
 
 def face_crop(image, points, size=320):
@@ -133,21 +219,29 @@ def picture(path, d, photos, composites):
     _native.write_image(path, np.ascontiguousarray(np.hstack([np.vstack(tiles[:2]), np.vstack(tiles[2:]), np.vstack(comps)])))
 
 
+SECTIONS = ["rendered", "photographs", "consistency"]
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--count", type=int, default=40)
     parser.add_argument("--picture", default=None)
+    parser.add_argument("--sections", nargs="+", choices=SECTIONS, default=SECTIONS)
     args = parser.parse_args()
-    photos = rf.test_photos(args.count, size=320)
     with ld.Detector() as d:
-        print("| inputs | faces found | median point error (% pupil distance) | time per image |")
-        print("|---|---|---|---|")
-        rendered(d, photos)
-        tight(d, photos[:15])
-        composites = sharpness(d, photos[:15])
-        photographs(d)
-        if args.picture:
-            picture(args.picture, d, photos, composites)
+        if "rendered" in args.sections:
+            photos = rf.test_photos(args.count, size=320)
+            print("| inputs | faces found | median point error (% pupil distance) | time per image |")
+            print("|---|---|---|---|")
+            rendered(d, photos)
+            tight(d, photos[:15])
+            composites = sharpness(d, photos[:15])
+            if args.picture:
+                picture(args.picture, d, photos, composites)
+        if "photographs" in args.sections:
+            photographs(d)
+        if "consistency" in args.sections:
+            consistency(d)
 
 
 if __name__ == "__main__":
