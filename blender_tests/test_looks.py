@@ -103,8 +103,10 @@ def solid_colour_material(name, rgb):
 
 
 def small_cycles_view():
-    """A 48-px Cycles render on the CPU, transparent film, looking at the spheres from -y."""
+    """A 48-px Cycles render on the CPU, transparent film, looking at the spheres from -y.
+    Standard view transform: AgX, the default from Blender 4.0, desaturates the colours."""
     scene = bpy.context.scene
+    scene.view_settings.view_transform = "Standard"
     scene.render.engine = "CYCLES"
     scene.cycles.device = "CPU"
     scene.cycles.samples = 4
