@@ -273,8 +273,8 @@ def head(seed: int, subdivisions: int = 4, strength: float = 1.0, texture_size: 
     for name, (lx, ly) in _HEAD_LANDMARKS.items():
         target = np.array([lx, ly, np.sqrt(1 - lx * lx - ly * ly)])
         lm_index[name] = int(np.argmax(d @ target))
-    # Through math, not numpy: numpy's SIMD loops for arctan2 and arccos may round a last bit
-    # differently from call to call (by the arrays' alignment), and the heads must be the same.
+    # Through math, not numpy: numpy's arctan2 on strided arrays may round a last bit
+    # differently by the arrays' place in memory, and the heads must be the same every time.
     u = np.array([math.atan2(p, q) for p, q in zip(x, z)]) / (2 * np.pi) + 0.5  # the seam at the back (u = 0 | 1)
     vv = np.array([math.acos(min(max(-c, -1.0), 1.0)) for c in y]) / np.pi
     corner = np.stack([u[f], vv[f]], axis=-1)  # (F,3,2)
