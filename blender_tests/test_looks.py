@@ -134,11 +134,17 @@ def mean_render_colour(frame, path):
     return px[covered, :3].mean(axis=0)
 
 
-def test_a_render_shows_a_texture_at_the_start_and_b_texture_at_the_end():
+def red_and_blue_spheres():
+    """Two overlapping UV spheres whose image textures are one colour each: A red, B blue."""
     a = uv_sphere("A", (0, 0, 0), [])
     b = uv_sphere("B", (0.9, 0, 0), [])
     a.data.materials.append(solid_colour_material("red", (0.8, 0.05, 0.05)))
     b.data.materials.append(solid_colour_material("blue", (0.05, 0.05, 0.8)))
+    return a, b
+
+
+def test_a_render_shows_a_texture_at_the_start_and_b_texture_at_the_end():
+    a, b = red_and_blue_spheres()
     grown(a, b)
     small_cycles_view()
     with tempfile.TemporaryDirectory() as tmp:
@@ -211,10 +217,7 @@ def test_harmonic_fronts_take_the_cap_material_and_uvs_without_tears():
 
 
 def test_a_harmonic_growth_renders_in_its_inputs_colours_at_every_frame():
-    a = uv_sphere("A", (0, 0, 0), [])
-    b = uv_sphere("B", (0.9, 0, 0), [])
-    a.data.materials.append(solid_colour_material("red", (0.8, 0.05, 0.05)))
-    b.data.materials.append(solid_colour_material("blue", (0.05, 0.05, 0.8)))
+    a, b = red_and_blue_spheres()
     grown_harmonic(a, b)
     small_cycles_view()
     with tempfile.TemporaryDirectory() as tmp:
