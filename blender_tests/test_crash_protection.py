@@ -19,7 +19,7 @@ CHILD = """
 import sys
 sys.path[:0] = [{addon!r}, {here!r}]
 import bpy, coremorph
-from coremorph import _native, morph, regions
+from coremorph import _native
 from helpers import mesh_polygon, select
 coremorph.register()
 bpy.ops.wm.read_homefile(use_empty=True)
@@ -58,15 +58,15 @@ def crash_child(tmp_path, inputs, call, options=""):
 
 
 def test_a_native_crash_in_a_2d_morph_leaves_a_recoverable_file(tmp_path):
-    assert crash_child(tmp_path, FLAT, "regions.morph_regions") == {"Hours of work", "Square", "Bar"}
+    assert crash_child(tmp_path, FLAT, "_native.morph_regions") == {"Hours of work", "Square", "Bar"}
 
 
 def test_a_native_crash_in_a_2d_outline_morph_leaves_a_recoverable_file(tmp_path):
-    assert crash_child(tmp_path, FLAT, "morph.morph_polygons", "method='perimeter'") == {"Hours of work", "Square", "Bar"}
+    assert crash_child(tmp_path, FLAT, "_native.morph_polygons", "method='perimeter'") == {"Hours of work", "Square", "Bar"}
 
 
 def test_a_native_crash_in_a_3d_morph_leaves_a_recoverable_file(tmp_path):
-    assert crash_child(tmp_path, SOLID, "morph.morph_meshes") == {"Hours of work", "Sphere", "Cube"}
+    assert crash_child(tmp_path, SOLID, "_native.morph_meshes") == {"Hours of work", "Sphere", "Cube"}
 
 
 def test_the_copy_lasts_only_while_the_native_call_runs(tmp_path, monkeypatch):

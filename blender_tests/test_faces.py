@@ -4,7 +4,10 @@ import bpy
 import numpy as np
 import pytest
 
-from coremorph import faces, synthetic
+from coremorph import DEFAULT_TEMPLATE
+from coremorph.faces import composite as faces
+
+from coremorph.faces import synthetic
 from coremorph.blender import face_objects
 
 from helpers import evaluated_world_vertices, file_digest, select_faces
@@ -130,7 +133,7 @@ def test_add_landmarks_creates_the_missing_ones_on_the_surface():
     bpy.context.view_layer.objects.active = objs[0]
     assert bpy.ops.coremorph.add_landmarks() == {"FINISHED"}
     marks = face_objects.landmark_empties(objs[0])
-    assert len(marks) == len(faces.DEFAULT_TEMPLATE.landmarks)
+    assert len(marks) == len(DEFAULT_TEMPLATE.landmarks)
     true_tip = data[0]["landmarks"]["nose_tip"]
     assert np.linalg.norm(np.array(marks["nose_tip"].matrix_world.translation) - true_tip) < 1.5  # cm, an estimate
 
@@ -195,7 +198,7 @@ def test_face_space_keys_groups_traits_and_live_texture(tmp_path):
     explained = list(comp["coremorph_explained_variance"])
     assert explained == sorted(explained, reverse=True) and abs(sum(explained) - 1) < 1e-9
     # the trait slider: +1 is the high group, −1 the low group (Face3, Face1 / Face0, Face2)
-    from coremorph import facespace
+    from coremorph.faces import space as facespace
 
     high, low = facespace.trait_groups({"Face0": 1, "Face1": 5, "Face2": 2, "Face3": 7}, result.names, k=2)
     for value, group in ((1.0, high), (-1.0, low)):
@@ -323,7 +326,7 @@ def test_any_face_key_can_be_symmetrized_exactly_on_a_symmetric_supermesh():
     co = np.empty(len(comp.data.vertices) * 3)
     kb.data.foreach_get("co", co)
     sym = co.reshape(-1, 3)
-    from coremorph import facespace
+    from coremorph.faces import space as facespace
 
     idx, _, _ = facespace.mirror_map(result)
     marks = {n: sym[i] for n, i in comp["coremorph_landmark_vertices"].items()}
@@ -399,7 +402,8 @@ def test_all_region_keys_of_one_face_give_that_face():
 
 
 def test_photo_composite_makes_a_textured_plane_from_image_files(tmp_path):
-    from coremorph import _native, photo_composite
+    from coremorph import _native
+    from coremorph.faces import photos as photo_composite
     from coremorph.io.landmarks import write_pts
 
     names = []

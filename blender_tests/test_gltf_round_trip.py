@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from coremorph import primitives
+from coremorph.testing import primitives
 from coremorph.blender import compat
 
 from helpers import mesh_polygon, select

@@ -97,7 +97,7 @@ TILT = Matrix.Translation((1, 2, 3)) @ Matrix.Rotation(math.radians(35), 4, "X")
 def test_text_grows_into_text_in_a_tilted_plane(a, b):
     """Every letter, hole and island: the ends' areas are the texts' own, and the O's counter,
     a hole of both, is still a hole mid-way while the O's ring is shown."""
-    from coremorph import outline
+    from coremorph.growth import outline
 
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, 21

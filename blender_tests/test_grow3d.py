@@ -8,7 +8,7 @@ import pytest
 from mathutils import Matrix
 
 import coremorph
-from coremorph import primitives
+from coremorph.testing import primitives
 
 from helpers import evaluated_world_vertices, file_digest, select
 
@@ -56,7 +56,7 @@ def test_pieces_show_a_at_the_start_and_b_at_the_end_in_world_space(method):
     np.testing.assert_allclose(evaluated_world_vertices(pieces[0], 1), morph.pieces[0].at(0.0), atol=1e-5)
     np.testing.assert_allclose(evaluated_world_vertices(pieces[1], 21), morph.pieces[1].at(1.0), atol=1e-5)
     # the world-space end frames are the inputs' own surfaces
-    from coremorph.measure import closest_points
+    from coremorph.testing.measure import closest_points
 
     for pts, mesh in ((evaluated_world_vertices(pieces[0], 1), world(a_mesh, tf)),
                       (evaluated_world_vertices(pieces[1], 21), world(b_mesh, tf))):
@@ -211,7 +211,7 @@ def _metaball_blob():
 def test_harmonic_renders_a_closed_shape_at_the_middle_frame(make_source):
     """A closed mesh as Blender makes them grows into a ball: at the middle frame the one shown
     piece is the growth between, and it encloses the core."""
-    from coremorph import measure
+    from coremorph.testing import measure
 
     scene = bpy.context.scene
     scene.frame_start, scene.frame_end = 1, 21

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import coremorph
-from coremorph import primitives
+from coremorph.testing import primitives
 from coremorph.blender import compat, growth, solids
 
 from helpers import evaluated_world_vertices, mesh_polygon, select

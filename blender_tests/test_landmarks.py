@@ -9,7 +9,13 @@ import numpy as np
 import pytest
 from mathutils import Matrix
 
-from coremorph import face_composite, mesh_landmarks, rendered_faces, synthetic
+from coremorph.faces import composite as face_composite
+
+from coremorph.faces.landmarks import mesh as mesh_landmarks
+
+from coremorph.faces import rendered as rendered_faces
+
+from coremorph.faces import synthetic
 from coremorph.blender import face_objects
 from coremorph.io.landmarks import write_pts
 
@@ -126,7 +132,8 @@ def test_photo_composite_detects_landmarks_of_photographs_without_files(tmp_path
 
 
 def test_photo_composite_without_opencv_reports_that_detected_points_are_not_registered(tmp_path, capsys, monkeypatch):
-    from coremorph import _native, landmark_register
+    from coremorph import _native
+    from coremorph.faces.landmarks import register as landmark_register
 
     files = []
     for k, photo in enumerate(rendered_faces.test_photos(3, size=256)):

@@ -4,7 +4,9 @@ traceback, and the file stays as it was."""
 import bpy
 import pytest
 
-from coremorph import face_space, regions
+from coremorph.faces import space as face_space
+
+from coremorph.growth import regions
 
 from helpers import file_digest, mesh_polygon, select
 from test_faces import face_objects_in_scene, select_faces

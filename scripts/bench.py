@@ -192,7 +192,7 @@ def bench_fronts(repeat):
 def grow3d_pairs():
     """The benchmark's pair (a UV sphere and a torus of ~100k triangles each) and, where Debian's
     libcgal-demo is installed, CGAL's sample creatures as tests/solids3d.py fits them."""
-    from coremorph import primitives
+    from coremorph.testing import primitives
 
     sys.path.insert(0, os.path.join(ROOT, "tests"))
     import solids3d
@@ -247,7 +247,8 @@ def bench_grow3d(repeat):
 
 
 def bench_composite(repeat):
-    from coremorph import face_composite, synthetic
+    from coremorph.faces import composite as face_composite
+    from coremorph.faces import synthetic
 
     print("composite: building 15 faces of ~36k vertices with 2048x2048 textures ...")
     images = None
@@ -274,7 +275,9 @@ def bench_composite(repeat):
 
 
 def bench_heads(repeat):
-    from coremorph import face_composite, primitives, synthetic
+    from coremorph.faces import composite as face_composite
+    from coremorph.testing import primitives
+    from coremorph.faces import synthetic
 
     sphere = primitives.uv_sphere(1.0, rings=160, segments=320)
     pair = [synthetic.head(seed, sphere=sphere, texture_size=1024) for seed in range(2)]
@@ -291,7 +294,8 @@ def bench_heads(repeat):
 
 
 def bench_photos(repeat):
-    from coremorph import photo_composite, synthetic
+    from coremorph.faces import photos as photo_composite
+    from coremorph.faces import synthetic
 
     photos = [synthetic.photo(seed, 1024) for seed in range(15)]
     images, marks = zip(*photos)
@@ -322,7 +326,7 @@ def bench_large3d(repeat):
 import resource, sys, time
 sys.path.insert(0, {addon!r})
 import coremorph
-from coremorph.primitives import uv_sphere
+from coremorph.testing.primitives import uv_sphere
 rings, segments = {rings}, {segments}
 a = uv_sphere(1.0, rings=rings, segments=segments)
 b = uv_sphere(1.0, center=(0.8, 0.1, 0.05), rings=rings, segments=segments)
@@ -355,7 +359,9 @@ def bench_stream(repeat):
 
     import distributed
 
-    from coremorph import face_composite, synthetic
+    from coremorph.faces import composite as face_composite
+
+    from coremorph.faces import synthetic
     from coremorph.io.face_files import write_face_file
 
     pool_dir = tempfile.mkdtemp(prefix="coremorph-bench-stream-")
@@ -374,7 +380,7 @@ def bench_stream(repeat):
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0")
         with distributed.Client(cluster) as client:
             t0 = time.perf_counter()
-            result = face_composite.composite(paths, client=client, names=[f"f{k}" for k in range(n)])
+            result = coremorph.composite_stream(paths, client=client, names=[f"f{k}" for k in range(n)])
             dt = time.perf_counter() - t0
             rss = sorted(client.run(_peak_rss_mb).values())
         cluster.close()
@@ -385,7 +391,7 @@ def bench_stream(repeat):
     code = f"""
 import sys, time, resource
 sys.path.insert(0, {os.path.join(ROOT, 'addon')!r})
-from coremorph import face_composite
+from coremorph.faces import composite as face_composite
 from coremorph.io.face_files import read_face_file
 pool = {pool!r}
 faces = [read_face_file(pool[k % len(pool)]) for k in range(100)]

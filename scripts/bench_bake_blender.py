@@ -12,7 +12,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
 
 import coremorph  # noqa: E402
-from coremorph import primitives  # noqa: E402
+from coremorph.testing import primitives  # noqa: E402
 from coremorph.blender import bake  # noqa: E402
 
 bpy.ops.wm.read_homefile(use_empty=True)

@@ -21,7 +21,13 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "addon"))
 
-from coremorph import _native, landmark_detect as ld, photo_composite, rendered_faces as rf  # noqa: E402
+from coremorph import _native  # noqa: E402
+
+from coremorph.faces.landmarks import detect as ld
+
+from coremorph.faces import photos as photo_composite
+
+from coremorph.faces import rendered as rf
 
 
 def raw_model(d, image):

@@ -14,7 +14,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
 sys.path.insert(0, HERE)
 
 import render_sheet  # noqa: E402
-from coremorph import primitives  # noqa: E402
+from coremorph.testing import primitives  # noqa: E402
 
 
 mesh_object, principled = render_sheet.mesh_object, render_sheet.principled

@@ -25,7 +25,7 @@ sys.path[:0] = [os.path.join(ROOT, "addon"), os.path.join(ROOT, "tests")]
 import coremorph  # noqa: E402
 import solids3d  # noqa: E402
 import surface_looks as looks  # noqa: E402
-from coremorph import measure  # noqa: E402
+from coremorph.testing import measure  # noqa: E402
 
 TIMES = (0.25, 0.5, 0.75)
 POP_TIMES = (0.0, 0.25, 0.5, 0.75, 0.99)

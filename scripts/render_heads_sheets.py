@@ -20,7 +20,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
 sys.path.insert(0, HERE)
 
 import render_sheet  # noqa: E402
-from coremorph import synthetic  # noqa: E402
+from coremorph.faces import synthetic  # noqa: E402
 from coremorph.blender import face_objects  # noqa: E402
 
 

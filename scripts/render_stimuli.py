@@ -3,7 +3,7 @@
     blender -b --factory-startup --python scripts/render_stimuli.py -- --out DIR [options]
 
 Many stimuli at once, one background Blender per (face key, view) on a Dask cluster:
-coremorph.stimuli.render_stimuli_on_cluster.
+coremorph.faces.stimuli.render_stimuli_on_cluster.
 """
 
 import os

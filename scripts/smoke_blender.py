@@ -110,7 +110,8 @@ def grow_2d(scene):
 
 
 def grow_3d(pkg, scene):
-    a, b = pkg.primitives.uv_sphere(rings=12, segments=24), pkg.primitives.sphere_with_horn(rings=12, segments=24)
+    primitives = importlib.import_module(pkg.__name__ + ".testing.primitives")
+    a, b = primitives.uv_sphere(rings=12, segments=24), primitives.sphere_with_horn(rings=12, segments=24)
     head, horned = mesh_object("Head", *a), mesh_object("Horned", *b)
     select([head, horned], horned)
     check(bpy.ops.coremorph.grow() == {"FINISHED"}, "3D growth finished")
@@ -124,7 +125,7 @@ def grow_3d(pkg, scene):
 
 
 def composite(pkg):
-    faces_mod, synthetic = pkg.face_composite, pkg.synthetic
+    synthetic = importlib.import_module(pkg.__name__ + ".faces.synthetic")
     face_objects = importlib.import_module(pkg.__name__ + ".blender.face_objects")
     coll = bpy.context.scene.collection
     objs = [face_objects.create_face_object(f"Face{k}", synthetic.face(k), coll) for k in range(3)]
@@ -132,7 +133,7 @@ def composite(pkg):
     check(bpy.ops.coremorph.composite() == {"FINISHED"}, "composite finished (face space on)")
     comp = bpy.data.objects["Composite"]
     depsgraph = bpy.context.evaluated_depsgraph_get()
-    expected = faces_mod.composite([face_objects.face_data(o, depsgraph) for o in objs])
+    expected = pkg.composite([face_objects.face_data(o, depsgraph) for o in objs])
     keys = comp.data.shape_keys.key_blocks
     v, _ = evaluated(comp, bpy.context.scene.frame_current)
     gap = float(np.abs(v - expected.vertices).max())

@@ -117,7 +117,7 @@ def polygons(method, **options):
 # --- 3D -------------------------------------------------------------------------------------
 
 def _mesh_pair(name):
-    from coremorph import primitives as P
+    from coremorph.testing import primitives as P
     from solids3d import metaballs
 
     if name == "ball → hand":  # CGAL's hand.off, 2.4k triangles, with a ball in its palm
@@ -156,7 +156,7 @@ def meshes(method, pair="ball → blob", **options):
 
 def _faces():
     """Four built-in faces, two of them scans with holes and vertex noise."""
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
 
     return ([synthetic.face(s, subdivisions=2) for s in (0, 1)]
             + [synthetic.scan(s, noise=0.02, subdivisions=2) for s in (2, 3)])
@@ -173,17 +173,17 @@ def _composite_arrays(r) -> dict:
 
 
 def composite_faces():
-    from coremorph import face_composite
+    from coremorph.faces import composite as face_composite
 
     return _composite_arrays(face_composite.composite(_faces(), weights=[1.0, 2.0, 1.5, 0.5]))
 
 
 def composite_streamed():
     """The same faces streamed, with groups and a shape PCA from the one pass."""
-    from coremorph import face_composite
+    from coremorph.faces.stream import composite_stream
 
-    r = face_composite.composite(_faces(), weights=[1.0, 2.0, 1.5, 0.5], stream=True, keep=("remeshed",),
-                                 groups={"even": [0, 2], "odd": [1, 3]}, pca=2)
+    r = composite_stream(_faces(), weights=[1.0, 2.0, 1.5, 0.5], keep=("remeshed",),
+                         groups={"even": [0, 2], "odd": [1, 3]}, pca=2)
     out = _composite_arrays(r)
     for label, (vertices, texture) in sorted(r.groups.items()):
         out[f"group {label} vertices"], out[f"group {label} texture"] = vertices, texture
@@ -194,7 +194,8 @@ def composite_streamed():
 
 def composite_heads():
     """Closed heads, through the sphere domain."""
-    from coremorph import face_composite, synthetic
+    from coremorph.faces import composite as face_composite
+    from coremorph.faces import synthetic
 
     heads = [synthetic.head(s, subdivisions=4) for s in range(3)]
     return _composite_arrays(face_composite.composite(heads))
@@ -203,14 +204,15 @@ def composite_heads():
 def similar_heads():
     """The correspondence morph: one head remeshed onto another's connectivity."""
     import coremorph
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
 
     m = coremorph.morph_similar(synthetic.head(0, subdivisions=4), synthetic.head(1, subdivisions=4))
     return {"vertices": m.vertices, "flipped": m.flipped, "distortion": m.distortion, "by landmarks": m.by_landmarks}
 
 
 def photographs(warp):
-    from coremorph import photo_composite, synthetic
+    from coremorph.faces import photos as photo_composite
+    from coremorph.faces import synthetic
 
     photos = [synthetic.photo(s, 384) for s in range(4)]
     r = photo_composite.composite_images([p[0] for p in photos], [p[1] for p in photos], weights=[1, 2, 1, 3], warp=warp)

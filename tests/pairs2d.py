@@ -111,7 +111,7 @@ def silhouette_pairs(shared_data_dir):
     import os
 
     import coremorph
-    from coremorph.outline import silhouette
+    from coremorph.growth.outline import silhouette
 
     meshes = {}
     for name in ("head", "blobby", "eight"):

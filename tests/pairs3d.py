@@ -2,7 +2,7 @@
 
 import os
 
-from coremorph import primitives as P
+from coremorph.testing import primitives as P
 from coremorph import read_mesh
 
 

@@ -8,8 +8,8 @@ import tarfile
 
 import numpy as np
 
-from coremorph import measure
-from coremorph import primitives as P
+from coremorph.testing import measure
+from coremorph.testing import primitives as P
 from coremorph import read_mesh
 
 CGAL_DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"

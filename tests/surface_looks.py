@@ -3,7 +3,7 @@ it is, how its area compares with the inputs', and how far it moves between clos
 
 import numpy as np
 
-from coremorph import measure
+from coremorph.testing import measure
 
 
 def face_areas(v, f):

@@ -142,7 +142,7 @@ def test_help_lists_grow2d():
 
 
 def test_grow3d_writes_obj_frames_and_a_manifest(tmp_path):
-    from coremorph import primitives
+    from coremorph.testing import primitives
     from coremorph.io.meshes import write_obj
 
     a, b = primitives.uv_sphere(1.0, rings=10, segments=20), primitives.uv_sphere(0.8, center=(1.0, 0, 0), rings=10, segments=20)
@@ -177,7 +177,7 @@ def _write_face(tmp_path, name, f):
 
 
 def test_composite_writes_mesh_texture_and_remeshed_faces(tmp_path):
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
     from coremorph.io.textured_obj import read_textured_obj
 
     paths = [_write_face(tmp_path, f"face{k}", synthetic.face(k)) for k in range(3)]
@@ -191,7 +191,7 @@ def test_composite_writes_mesh_texture_and_remeshed_faces(tmp_path):
 
 
 def test_composite_bad_input_exits_2_with_one_line(tmp_path):
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
 
     good = _write_face(tmp_path, "good", synthetic.face(1))
     lonely = _write_face(tmp_path, "lonely", synthetic.face(2))
@@ -210,7 +210,7 @@ def test_composite_bad_input_exits_2_with_one_line(tmp_path):
 
 
 def test_facespace_pca_traits_and_symmetrize(tmp_path):
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
 
     paths = [_write_face(tmp_path, f"f{k}", synthetic.face(k)) for k in range(5)]
     out = tmp_path / "fs"
@@ -235,7 +235,7 @@ def test_facespace_pca_traits_and_symmetrize(tmp_path):
 
 
 def test_composite_streams_on_local_workers_and_skips_a_corrupt_face(tmp_path):
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
     from coremorph.io.textured_obj import read_textured_obj
 
     paths = [_write_face(tmp_path, f"face{k}", synthetic.face(k)) for k in range(4)]
@@ -258,7 +258,7 @@ def test_composite_streams_on_local_workers_and_skips_a_corrupt_face(tmp_path):
 
 
 def test_facespace_streams_pca_and_trait_groups_in_one_pass(tmp_path):
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
     from coremorph.io.textured_obj import read_textured_obj
 
     paths = [_write_face(tmp_path, f"f{k}", synthetic.face(k)) for k in range(5)]

@@ -6,9 +6,13 @@ import os
 import numpy as np
 import pytest
 
-from coremorph import _native, faces, synthetic
+from coremorph import DEFAULT_TEMPLATE, FaceTemplate, _native
 
-TEMPLATE = faces.DEFAULT_TEMPLATE
+from coremorph.faces import composite as faces
+
+from coremorph.faces import synthetic
+
+TEMPLATE = DEFAULT_TEMPLATE
 
 
 def size_of(v):
@@ -166,14 +170,14 @@ def test_too_few_faces_and_bad_weights():
 
 
 def test_templates_from_json_are_checked():
-    t = faces.FaceTemplate.from_dict({"landmarks": ["a", "b", "c"], "segments": [["a", "b"]]})
+    t = FaceTemplate.from_dict({"landmarks": ["a", "b", "c"], "segments": [["a", "b"]]})
     assert t.segment_indices() == [(0, 1)]
     with pytest.raises(ValueError, match="unknown landmark 'z'"):
-        faces.FaceTemplate.from_dict({"landmarks": ["a", "b"], "segments": [["a", "z"]]})
+        FaceTemplate.from_dict({"landmarks": ["a", "b"], "segments": [["a", "z"]]})
     with pytest.raises(ValueError, match="duplicate landmark name 'a'"):
-        faces.FaceTemplate.from_dict({"landmarks": ["a", "a"], "segments": [["a", "a"]]})
+        FaceTemplate.from_dict({"landmarks": ["a", "a"], "segments": [["a", "a"]]})
     with pytest.raises(ValueError, match="template must be"):
-        faces.FaceTemplate.from_dict({"points": []})
+        FaceTemplate.from_dict({"points": []})
 
 
 @pytest.mark.parametrize("source, target, message", [

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import coremorph
+from coremorph import composite_stream
 import determinism_cases
 from determinism_cases import CASES, digest
 
@@ -63,7 +64,8 @@ def test_a_cluster_composite_gives_the_same_bytes_on_any_cluster(tmp_path):
     """A Dask composite merges its chunks' sums in a tree fixed by their order: one worker or
     three, whichever chunk ends first, the bytes are the same."""
     distributed = pytest.importorskip("distributed")
-    from coremorph import face_composite, synthetic
+    from coremorph.faces import composite as face_composite
+    from coremorph.faces import synthetic
     from coremorph.io.face_files import write_face_file
 
     paths = []
@@ -74,7 +76,7 @@ def test_a_cluster_composite_gives_the_same_bytes_on_any_cluster(tmp_path):
     for workers in (1, 3):
         with distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=False,
                                       dashboard_address=None) as cluster, distributed.Client(cluster) as client:
-            r = face_composite.composite(paths, client=client, weights=np.linspace(1, 2, 12), chunk_size=2, pca=3,
+            r = composite_stream(paths, client=client, weights=np.linspace(1, 2, 12), chunk_size=2, pca=3,
                                          groups={"even": list(range(0, 12, 2))})
         arrays = {"vertices": r.vertices, "texture": r.texture, "coverage": r.coverage, "pca": r.shape_pca.components,
                   "group vertices": r.groups["even"][0], "group texture": r.groups["even"][1]}

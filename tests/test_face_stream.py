@@ -8,8 +8,13 @@ import signal
 import numpy as np
 import pytest
 
-from coremorph import face_composite, face_space, synthetic
-from coremorph.face_stream import FaceSums
+from coremorph.faces import composite as face_composite
+from coremorph.faces.stream import composite_stream
+
+from coremorph.faces import space as face_space
+
+from coremorph.faces import synthetic
+from coremorph.faces.sums import FaceSums
 from coremorph.io.face_files import write_face_file
 
 N_FACES = 60
@@ -64,7 +69,7 @@ def client():
 def test_streaming_in_process_matches_the_composite(face_files, in_process):
     paths, faces = face_files
     names = in_process.names
-    streamed = face_composite.composite(faces[:12], names=names[:12], stream=True, keep=["remeshed", "warped_textures"])
+    streamed = composite_stream(faces[:12], names=names[:12], keep=["remeshed", "warped_textures"])
     whole = face_composite.composite(faces[:12], names=names[:12])
     _same_composite(whole, streamed)
     assert np.abs(whole.remeshed - streamed.remeshed).max() == 0
@@ -73,7 +78,7 @@ def test_streaming_in_process_matches_the_composite(face_files, in_process):
 
 def test_a_stream_keeps_nothing_per_face_unless_asked(face_files):
     paths, _ = face_files
-    r = face_composite.composite(paths[:4], stream=True)
+    r = composite_stream(paths[:4])
     assert r.remeshed is None and r.warped_textures == []
     assert len(r.aligned_landmarks) == 4 and r.names == ["subject00", "subject01", "subject02", "subject03"]
     with pytest.raises(ValueError, match="kept no remeshed faces"):
@@ -86,7 +91,7 @@ def test_weights_and_groups_stream_in_one_pass(face_files):
     paths, faces = face_files
     w = np.linspace(0.5, 2.0, 10)
     whole = face_composite.composite(faces[:10], weights=w, names=[f"s{k}" for k in range(10)])
-    streamed = face_composite.composite(paths[:10], weights=w, names=[f"s{k}" for k in range(10)], stream=True,
+    streamed = composite_stream(paths[:10], weights=w, names=[f"s{k}" for k in range(10)],
                                         groups={"high": ["s1", "s4", "s7"], "low": [0, 2]})
     size = _size(whole.vertices)
     assert np.abs(whole.vertices - streamed.vertices).max() <= 1e-6 * size  # the files hold 9 digits
@@ -98,12 +103,14 @@ def test_weights_and_groups_stream_in_one_pass(face_files):
 
 def test_partial_sums_merge_in_any_order(face_files):
     _, faces = face_files
-    ref = face_composite.composite(faces[:6], stream=True, pca=3, keep=["remeshed"])
+    ref = composite_stream(faces[:6], pca=3, keep=["remeshed"])
     # The same six faces summed as ((0 1) (2 3)) (4 5) and as 5 (4 (3 (2 (1 0)))).
-    from coremorph import face_stream
+    from coremorph.faces import sums as face_stream
+    from coremorph.faces import templates
+    from coremorph.faces.inputs import DEFAULT_WARP
 
-    plan = face_stream.StreamPlan("t", faces[0], 0, face_composite.face_templates.resolve(None), None,
-                                  face_composite.DEFAULT_WARP, None, True, (0, 0), frozenset(), (), 64)
+    plan = face_stream.StreamPlan("t", faces[0], 0, templates.resolve(None), None,
+                                  DEFAULT_WARP, None, True, (0, 0), frozenset(), (), 64)
     parts = [face_stream.run_faces(plan, [(i, faces[i], 1.0, f"face{i}")]) for i in range(6)]
     tree = parts[0].merge(parts[1]).merge(parts[2].merge(parts[3])).merge(parts[4].merge(parts[5]))
     chain = parts[0]
@@ -133,7 +140,7 @@ def test_pca_sketch_beyond_its_rank_keeps_the_leading_components():
 def test_the_cluster_gives_the_in_process_answer(face_files, in_process, client):
     paths, _ = face_files
     seen = []
-    streamed = face_composite.composite(paths, client=client, pca=N_FACES - 1, progress=seen.append)
+    streamed = composite_stream(paths, client=client, pca=N_FACES - 1, progress=seen.append)
     _same_composite(in_process, streamed)
     exact = face_space.shape_space(in_process)
     got = streamed.shape_pca
@@ -163,7 +170,7 @@ def test_a_killed_worker_is_survived(face_files, in_process):
                 os.kill(pids[busy[0]], signal.SIGKILL)
                 killed.append(pids[busy[0]])
 
-        streamed = face_composite.composite(paths, client=c, chunk_size=2, progress=kill_a_busy_worker)
+        streamed = composite_stream(paths, client=c, chunk_size=2, progress=kill_a_busy_worker)
         after = set(c.run(os.getpid).values())
     cluster.close()
     assert killed and killed[0] in before and killed[0] not in after
@@ -176,24 +183,24 @@ def test_a_corrupt_face_fails_alone_by_name(face_files, client, tmp_path):
     bad.write_text("v 0 0 0\nv 1 0\nf 1 2 3\n")
     (tmp_path / "broken.landmarks.json").write_text('{"landmarks": {}}')
     some = paths[:5] + [str(bad)] + paths[5:8]
-    streamed = face_composite.composite(some, client=client)
+    streamed = composite_stream(some, client=client)
     assert [name for name, _ in streamed.failed] == ["broken"]
     assert "a vertex needs three coordinates (line 2)" in streamed.failed[0][1]
     rest = face_composite.composite(faces[:8], names=[f"subject{k:02d}" for k in range(8)])
     _same_composite(rest, streamed)
     with pytest.raises(ValueError, match="broken"):
-        face_composite.composite(some, client=client, strict=True)
+        composite_stream(some, client=client, strict=True)
 
 
 def test_stream_inputs_are_checked(face_files, client):
     paths, faces = face_files
     with pytest.raises(ValueError, match="on a cluster, faces are file paths"):
-        face_composite.composite(faces[:3], client=client)
+        composite_stream(faces[:3], client=client)
     with pytest.raises(ValueError, match="keep: unknown"):
-        face_composite.composite(paths[:3], stream=True, keep=["textures"])
-    with pytest.raises(ValueError, match="options of a streamed composite"):
+        composite_stream(paths[:3], keep=["textures"])
+    with pytest.raises(TypeError, match="pca"):  # the in-memory composite takes no streaming options
         face_composite.composite(faces[:3], pca=2)
     with pytest.raises(ValueError, match="group 'g': unknown face"):
-        face_composite.composite(paths[:3], stream=True, groups={"g": ["nobody", "subject00"]})
+        composite_stream(paths[:3], groups={"g": ["nobody", "subject00"]})
     with pytest.raises(ValueError, match="allow 1 to 2"):
-        face_composite.composite(paths[:3], stream=True, pca=3)
+        composite_stream(paths[:3], pca=3)

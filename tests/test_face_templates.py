@@ -9,8 +9,10 @@ import numpy as np
 import pytest
 
 import coremorph
-from coremorph import faces, facespace, synthetic
-from coremorph.face_templates import IBUG68_TEMPLATE, FaceTemplate, resolve
+from coremorph.faces import composite as faces
+from coremorph.faces import space as facespace
+from coremorph.faces import synthetic
+from coremorph.faces.templates import IBUG68_TEMPLATE, FaceTemplate, resolve
 from coremorph.io.landmarks import read_landmarks, read_pts, write_pts
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

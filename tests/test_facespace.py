@@ -3,7 +3,12 @@
 import numpy as np
 import pytest
 
-from coremorph import faces, facespace, synthetic
+from coremorph import DEFAULT_TEMPLATE
+from coremorph.faces import composite as faces
+
+from coremorph.faces import space as facespace
+
+from coremorph.faces import synthetic
 
 
 @pytest.fixture(scope="module")
@@ -115,7 +120,7 @@ def test_score_tables_and_groups_are_checked(tmp_path, result):
 def test_mirror_plane_needs_left_right_pairs():
     with pytest.raises(ValueError, match="cannot be estimated"):
         facespace.mirror_plane({"eye_l_outer": np.zeros(3), "eye_r_outer": np.zeros(3), "nose_tip": np.ones(3)},
-                               faces.DEFAULT_TEMPLATE.mirror_pairs)
+                               DEFAULT_TEMPLATE.mirror_pairs)
 
 
 def test_warped_textures_and_groups_live_in_the_composite_uv_space_with_a_supermesh():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import coremorph
-from coremorph.primitives import uv_sphere
+from coremorph.testing.primitives import uv_sphere
 
 
 def big_pair():
@@ -46,7 +46,7 @@ def test_cancel_stops_the_native_work_early_and_raises_cancelled(method):
 
 
 def test_a_progress_callback_that_raises_stops_the_composite_too():
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
 
     faces = [synthetic.face(s) for s in range(3)]
 

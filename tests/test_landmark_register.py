@@ -4,7 +4,9 @@ faces whose true landmarks are known (no detector needed)."""
 import numpy as np
 import pytest
 
-from coremorph import landmark_register, rendered_faces
+from coremorph.faces.landmarks import register as landmark_register
+
+from coremorph.faces import rendered as rendered_faces
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,16 @@ import sys
 import numpy as np
 import pytest
 
-from coremorph import _native, landmark_detect, mesh_landmarks, photo_composite, rendered_faces
+from coremorph import _native
+
+from coremorph.faces.landmarks import detect as landmark_detect
+from coremorph.faces.landmarks import photos as photo_landmarks
+
+from coremorph.faces.landmarks import mesh as mesh_landmarks
+
+from coremorph.faces import photos as photo_composite
+
+from coremorph.faces import rendered as rendered_faces
 from coremorph.io.landmarks import read_pts, write_pts
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -43,7 +52,7 @@ def test_a_composite_from_detected_landmarks_is_as_sharp_as_from_true_ones(photo
     images = [p.image for p in photos]
     true = photo_composite.composite_images(images, [p.points for p in photos])
     # as composite2d does: the detected points registered to the composite of the others
-    marks = landmark_detect.registered(images, [d[0].points for d in detected], range(len(images)))
+    marks = photo_landmarks.registered(images, [d[0].points for d in detected], range(len(images)))
     auto = photo_composite.composite_images(images, marks)
     sharpness = rendered_faces.hull_sharpness
     assert sharpness(auto.image, auto.landmarks) >= 0.95 * sharpness(true.image, true.landmarks)
@@ -134,7 +143,7 @@ def test_mesh_landmarks_are_lifted_onto_the_surface_whatever_the_facing():
 
 
 def test_lift_hits_the_surface_and_reports_rays_that_miss():
-    from coremorph import face_render
+    from coremorph.faces import render as face_render
 
     verts = np.array([[-1, -1, 0.5], [1, -1, 0.5], [1, 1, 0.5], [-1, 1, 0.5]], float)
     tris = np.array([[0, 1, 2], [0, 2, 3]])

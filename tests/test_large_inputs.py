@@ -12,7 +12,7 @@ import resource, sys
 resource.setrlimit(resource.RLIMIT_AS, ({limit}, {limit}))
 sys.path.insert(0, {addon!r})
 import coremorph
-from coremorph.primitives import uv_sphere
+from coremorph.testing.primitives import uv_sphere
 a = uv_sphere(1.0, rings=500, segments=1000)
 b = uv_sphere(1.0, center=(0.8, 0.1, 0.05), rings=500, segments=1000)
 try:

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import coremorph
-from coremorph import measure, primitives
+from coremorph.testing import measure
+from coremorph.testing import primitives
 from pairs3d import built_pairs, shared_pair
 
 METHODS = ("perimeter", "projection")

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import coremorph
-from coremorph import measure, primitives
+from coremorph.testing import measure
+from coremorph.testing import primitives
 
 
 def rotation(rng):

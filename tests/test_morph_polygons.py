@@ -31,7 +31,7 @@ def test_frames_at_0_and_1_are_source_and_target(name, method, interpolation):
 
 
 def _inside_or_on(points, poly, tol):
-    from coremorph.outline import point_in_polygon
+    from coremorph.growth.outline import point_in_polygon
 
     on = point_to_polygon_distance(points, poly) <= tol
     return np.array([o or point_in_polygon(p, poly) for p, o in zip(points, on)])
@@ -39,7 +39,7 @@ def _inside_or_on(points, poly, tol):
 
 def _crosses_interior(frame, region, tol):
     """True if some frame edge passes through the interior of `region` (sampled on edges)."""
-    from coremorph.outline import point_in_polygon
+    from coremorph.growth.outline import point_in_polygon
 
     a, b = frame, np.roll(frame, -1, axis=0)
     for u in np.linspace(0.05, 0.95, 19):
@@ -66,7 +66,7 @@ def test_convex_parts_keep_the_core_and_stay_inside_the_union(case, method):
     a, b, union, core = CONVEX_PART_CASES[case]
     morph = coremorph.morph_polygons(a, b, method=method)
     tol = 1e-9 * diag(a, b)
-    from coremorph.outline import point_in_polygon
+    from coremorph.growth.outline import point_in_polygon
 
     for t in np.linspace(0, 1, 41):
         frame = morph.at(t)

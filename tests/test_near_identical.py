@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 import coremorph
-from coremorph import api, measure, primitives
+from coremorph.growth import options as api
+from coremorph.testing import measure
+from coremorph.testing import primitives
 from conftest import SHARED_DATA
 from coremorph.io.glyphs import glyph_polygon
 from polygon_metrics import diag, hausdorff

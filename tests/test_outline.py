@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from coremorph import outline
+from coremorph.growth import outline
 
 
 def test_xy_plane_keeps_coordinates_exactly():

@@ -7,7 +7,11 @@ import sys
 import numpy as np
 import pytest
 
-from coremorph import measure, photo_composite, synthetic
+from coremorph.testing import measure
+
+from coremorph.faces import photos as photo_composite
+
+from coremorph.faces import synthetic
 from coremorph.io.landmarks import read_pts, write_pts
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -120,7 +124,7 @@ def test_the_adaptive_beier_neely_field_matches_the_exact_one(photos):
     """The default field is sampled where it bends; against one exact sample per pixel
     (field_step=1), on a picture whose colours are its own coordinates."""
     from coremorph import _native
-    from coremorph.face_templates import IBUG68_TEMPLATE
+    from coremorph.faces.templates import IBUG68_TEMPLATE
 
     segs = IBUG68_TEMPLATE.segment_indices()
     y, x = np.mgrid[:256, :256]

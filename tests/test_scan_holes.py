@@ -4,7 +4,10 @@ notch at the edge), with black texture where the surface is missing."""
 import numpy as np
 import pytest
 
-from coremorph import faces, synthetic
+from coremorph.faces import composite as faces
+from coremorph.faces.stream import composite_stream
+
+from coremorph.faces import synthetic
 
 SEEDS = range(7)  # face 0 clean (the reference), face k with the first k scan holes
 
@@ -77,7 +80,7 @@ def test_a_reference_with_holes_keeps_them_and_says_what_no_face_covers():
 
 def test_a_stream_of_scans_with_holes_gives_the_in_process_composite(pair):
     _, punched, holed = pair
-    streamed = faces.composite(holed, stream=True, keep=["remeshed", "warped_textures"], groups={"odd": [1, 3, 5]})
+    streamed = composite_stream(holed, keep=["remeshed", "warped_textures"], groups={"odd": [1, 3, 5]})
     np.testing.assert_allclose(streamed.vertices, punched.vertices, atol=1e-9 * size_of(punched.vertices))
     np.testing.assert_allclose(streamed.in_holes, punched.in_holes)
     np.testing.assert_allclose(streamed.coverage, punched.coverage, atol=1e-12)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import coremorph
-from coremorph import measure
+from coremorph.testing import measure
 
 import solids3d as S
 
@@ -135,7 +135,7 @@ def test_bad_options_are_refused():
 def test_overlap_and_parts_are_read_off_the_corefined_pair():
     """The corefined surfaces say whether the solids share volume and what grows; the very same
     mesh twice is refused."""
-    from coremorph import primitives as P
+    from coremorph.testing import primitives as P
 
     ball = P.uv_sphere(0.5)
     with pytest.raises(ValueError, match="same shape"):
@@ -163,7 +163,7 @@ def test_touching_edges_and_needles_of_corefinement_are_meshed():
 def test_a_shell_apart_from_the_rest_is_grown_too():
     """A is two balls, one far from B: that one (an island of A∖B) shrinks to a seed and is in
     every frame until it has gone."""
-    from coremorph import primitives as P
+    from coremorph.testing import primitives as P
 
     near, far = P.uv_sphere(0.5), P.uv_sphere(0.5, center=(3, 0, 0))
     a = (np.vstack([near[0], far[0]]), np.vstack([near[1], far[1] + len(near[0])]))

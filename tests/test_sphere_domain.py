@@ -6,7 +6,13 @@ import os
 import numpy as np
 import pytest
 
-from coremorph import _native, faces, primitives, synthetic
+from coremorph import _native, composite_stream
+
+from coremorph.faces import composite as faces
+
+from coremorph.testing import primitives
+
+from coremorph.faces import synthetic
 
 def shared_mesh(data_dir, name):
     return _native.read_mesh(os.path.join(data_dir, "meshes", name))
@@ -97,7 +103,7 @@ def test_blobby_and_its_deformations_average_smoothly(shared_data):
         w = v + d
         return {"vertices": w, "triangles": f, "landmarks": {k: w[i] for k, i in zip(names, picks)}}
 
-    from coremorph.face_templates import FaceTemplate
+    from coremorph.faces.templates import FaceTemplate
 
     template = FaceTemplate(tuple(names), (("m0", "m1"), ("m2", "m3"), ("m4", "m5")))
     inputs = [deformed(s) for s in range(3)]
@@ -121,7 +127,7 @@ def test_closed_and_open_faces_do_not_mix_and_closed_ones_do_not_stream():
     with pytest.raises(ValueError, match="open while the reference is closed"):
         faces.composite([head, face])
     with pytest.raises(ValueError, match="does not stream"):
-        faces.composite([head, synthetic.head(1)], stream=True)
+        composite_stream([head, synthetic.head(1)])
 
 
 def hausdorff(vertices, triangles, other_vertices, other_triangles):

@@ -9,7 +9,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from coremorph import stimuli
+from coremorph.faces import stimuli
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ADDON = os.environ.get("COREMORPH_ADDON_DIR", os.path.join(ROOT, "addon"))
@@ -18,7 +18,7 @@ MAKE_BLEND = """
 import sys
 sys.path.insert(0, {addon!r})
 import bpy, coremorph
-from coremorph import synthetic
+from coremorph.faces import synthetic
 from coremorph.blender import face_objects
 bpy.ops.wm.read_homefile(use_empty=True)
 coremorph.register()

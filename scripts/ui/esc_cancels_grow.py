@@ -9,7 +9,7 @@ import sys, time
 sys.path.insert(0, __import__("os").path.join(__import__("os").path.dirname(__import__("os").path.abspath(__file__)), "..", "..", "addon"))
 import bpy
 import coremorph
-from coremorph import primitives
+from coremorph.testing import primitives
 bpy.ops.wm.read_homefile(use_empty=True)
 coremorph.register()
 

@@ -100,11 +100,22 @@ def face_data(obj, depsgraph, need_image=True) -> dict:
             "image": image_to_array(image) if image is not None else None, "landmarks": marks}
 
 
-def create_face_object(name: str, face: dict, collection, landmark_size: float = 0.3):
-    """A textured face object from a face dict (as coremorph.face_composite takes), with landmark
-    empties."""
-    from .operators_faces import textured_material
+def textured_material(name, image):
+    """A material that shows `image` through the mesh's UVs."""
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    bsdf = nodes["Principled BSDF"]
+    bsdf.inputs["Roughness"].default_value = 0.6
+    tex = nodes.new("ShaderNodeTexImage")
+    tex.image = image
+    mat.node_tree.links.new(tex.outputs["Color"], bsdf.inputs["Base Color"])
+    return mat
 
+
+def create_face_object(name: str, face: dict, collection, landmark_size: float = 0.3):
+    """A textured face object from a face dict (as coremorph.faces.composite takes), with landmark
+    empties."""
     mesh = new_mesh(name, np.asarray(face["vertices"], float), face["triangles"])
     tris = np.asarray(face["triangles"], np.int64)
     uvs = np.asarray(face["uvs"], float)

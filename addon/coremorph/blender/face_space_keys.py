@@ -25,8 +25,8 @@ import numpy as np
 
 import bpy
 
-from .. import face_space
-from ..face_templates import DEFAULT_TEMPLATE
+from ..faces import space as face_space
+from ..faces.templates import DEFAULT_TEMPLATE
 from . import compat, drivers
 
 MAX_LIVE_TEXTURES = 32

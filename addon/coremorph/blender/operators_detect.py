@@ -9,8 +9,8 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, IntProperty
 from mathutils import Vector
 
-from .. import mesh_landmarks
-from ..face_templates import IBUG68_TEMPLATE
+from ..faces.landmarks import mesh as mesh_landmarks
+from ..faces.templates import IBUG68_TEMPLATE
 from . import face_objects
 from .operator_base import ReportingOperator, active_object
 

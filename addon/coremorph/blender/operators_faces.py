@@ -8,8 +8,11 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 from mathutils import Vector
 
-from .. import face_composite as facemod
-from .. import face_space, face_templates, synthetic
+from ..faces import space as face_space
+from ..faces import synthetic
+from ..faces import templates as face_templates
+from ..faces.composite import composite, similarity
+from ..faces.inputs import DEFAULT_WARP
 from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, compat, face_objects, face_space_keys
 from .mesh_data import new_mesh
@@ -50,7 +53,7 @@ class COREMORPH_OT_add_landmarks(bpy.types.Operator):
         if len(existing) >= 3:
             src = np.array([canon[n] for n in existing])
             dst = np.array([e.matrix_world.translation for e in existing.values()])
-            m = facemod.similarity(src, dst)
+            m = similarity(src, dst)
             place = lambda p: m[:, :3] @ p + m[:, 3]
         else:
             corners = np.array([world[:3, :3] @ np.array(c) + world[:3, 3] for c in obj.bound_box])
@@ -106,13 +109,13 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
     supermesh: StringProperty(name="Supermesh", default="",
                               description="A mesh object (with UVs and landmark empties) whose topology the Composite "
                                           "takes; empty: the reference face")
-    warp_a: FloatProperty(name="Warp a", default=facemod.DEFAULT_WARP[0], min=1e-6, max=1.0, precision=4,
+    warp_a: FloatProperty(name="Warp a", default=DEFAULT_WARP[0], min=1e-6, max=1.0, precision=4,
                           description="Beier–Neely a, relative to the landmarks' extent: small holds points to their segments")
-    warp_b: FloatProperty(name="Warp b", default=facemod.DEFAULT_WARP[1], min=0.0, max=4.0,
+    warp_b: FloatProperty(name="Warp b", default=DEFAULT_WARP[1], min=0.0, max=4.0,
                           description="Beier–Neely b: how fast a segment's pull falls off with distance")
     texture_size: IntProperty(name="Texture Size", default=0, min=0, max=8192,
                               description="Width and height of the composite texture (0: the reference's image size)")
-    warp_p: FloatProperty(name="Warp p", default=facemod.DEFAULT_WARP[2], min=0.0, max=2.0,
+    warp_p: FloatProperty(name="Warp p", default=DEFAULT_WARP[2], min=0.0, max=2.0,
                           description="Beier–Neely p: how much longer segments pull harder")
 
     @classmethod
@@ -135,7 +138,7 @@ class COREMORPH_OT_composite(ReportingOperator, bpy.types.Operator):
             supermesh = face_objects.face_data(holder, depsgraph, need_image=False)
         try:
             with recovery_copy(lambda m: self.report({"WARNING"}, m)):
-                result = facemod.composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f),
+                result = composite(data, reference=0, progress=lambda f: wm.progress_update(90 * f),
                                            names=[o.name for o in objs], template=template, supermesh=supermesh,
                                            warp=(self.warp_a, self.warp_b, self.warp_p),
                                            texture_size=self.texture_size or None)
@@ -188,7 +191,7 @@ def build_composite_object(name, result, face_names, collection):
         mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
         if result.texture is not None:
             images.append(face_objects.array_to_image(f"{name} texture", result.texture))
-            mesh.materials.append(textured_material(f"{name} material", images[-1]))
+            mesh.materials.append(face_objects.textured_material(f"{name} material", images[-1]))
         compat.new_shape_key(obj, "Basis")
         for face_name, co in zip(face_names, result.remeshed):
             kb = compat.new_shape_key(obj, f"face: {face_name}")
@@ -196,18 +199,6 @@ def build_composite_object(name, result, face_names, collection):
         obj["coremorph_faces"] = list(face_names)
         collection.objects.link(obj)
     return obj
-
-
-def textured_material(name, image):
-    mat = bpy.data.materials.new(name)
-    mat.use_nodes = True
-    nodes = mat.node_tree.nodes
-    bsdf = nodes["Principled BSDF"]
-    bsdf.inputs["Roughness"].default_value = 0.6
-    tex = nodes.new("ShaderNodeTexImage")
-    tex.image = image
-    mat.node_tree.links.new(tex.outputs["Color"], bsdf.inputs["Base Color"])
-    return mat
 
 
 def _face_keys(obj):

@@ -8,7 +8,9 @@ import numpy as np
 
 import bpy
 
-from .. import morph, regions
+from ..growth import planar
+from ..growth.meshes import morph_meshes
+from ..growth.options import METHODS_3D
 from ..jobs import Cancelled, NativeJob
 from .operator_base import ReportingOperator, active_object, missing_module, selected_objects
 from . import bake, growth, looks, properties, shapes2d, solids
@@ -70,14 +72,14 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         method = properties.resolved_method(self.method, 2)
         keys = self.shape_keys or min(frame_end - frame_start, AUTO_KEY_LIMIT)
         times = np.linspace(0.0, 1.0, keys + 1)
-        if method == "harmonic":
+        if planar.frame_form(method) == planar.REGIONS:
             return self._run_regions(context, wm, source, target, depsgraph, times, frame_start, frame_end)
         a, b, plane, warnings = shapes2d.common_plane_polygons(source, target, depsgraph)
         wm.progress_update(20)
         with recovery_copy(self._warn):
-            result = morph.morph_polygons(a, b, method=method, interpolation=self.interpolation,
-                                          timing=properties.resolved_timing(self.timing, 2),
-                                       spacing=self.spacing if self.spacing > 0 else None)
+            result = planar.grow_planar(a, b, method, outline=True, interpolation=self.interpolation,
+                                        timing=properties.resolved_timing(self.timing, 2),
+                                        spacing=self.spacing if self.spacing > 0 else None)
             wm.progress_update(60)
             frames3d = plane.to_3d(result.sample(times))
         wm.progress_update(80)
@@ -95,12 +97,12 @@ class COREMORPH_OT_grow(ReportingOperator, bpy.types.Operator):
         return {"FINISHED"}
 
     def _run_regions(self, context, wm, source, target, depsgraph, times, frame_start, frame_end):
-        """Harmonic growth of every outline: letters, holes and islands (one object, fixed triangles)."""
+        """Region growth of every outline: letters, holes and islands (one object, fixed triangles)."""
         a, b, plane = shapes2d.common_plane_regions(source, target, depsgraph)
         wm.progress_update(20)
         with recovery_copy(self._warn):
-            result = regions.morph_regions(a, b, timing=properties.resolved_timing(self.timing, 2),
-                                           max_edge=self.spacing if self.spacing > 0 else None)
+            result = planar.grow_planar(a, b, "harmonic", timing=properties.resolved_timing(self.timing, 2),
+                                        spacing=self.spacing if self.spacing > 0 else None)
             wm.progress_update(60)
             frames3d = plane.to_3d(result.sample(times))
         wm.progress_update(80)
@@ -212,8 +214,8 @@ class Grow3DJob:
 
     def __init__(self, options, source, target, meshes, frame_start, frame_end):
         method = properties.resolved_method(options.method, 3)
-        if method not in morph.METHODS_3D:
-            raise ValueError(f"{method} growing is 2D only; use {', '.join(morph.METHODS_3D)} for meshes")
+        if method not in METHODS_3D:
+            raise ValueError(f"{method} growing is 2D only; use {', '.join(METHODS_3D)} for meshes")
         self.source, self.target = source, target
         self.method, self.keys_setting = method, options.shape_keys
         self.frame_start, self.frame_end = frame_start, frame_end
@@ -221,7 +223,7 @@ class Grow3DJob:
         self.cap_material = options.cap_material
         if self.cap_material and self.cap_material not in bpy.data.materials:
             raise ValueError(f"no material named {self.cap_material!r} for the caps")
-        self.job = NativeJob(morph.morph_meshes, meshes[0].mesh, meshes[1].mesh, method=method,
+        self.job = NativeJob(morph_meshes, meshes[0].mesh, meshes[1].mesh, method=method,
                              interpolation=options.interpolation, timing=properties.resolved_timing(options.timing, 3),
                              edge_length=options.spacing if options.spacing > 0 else None)
 

@@ -11,12 +11,14 @@ import numpy as np
 import bpy
 from bpy.props import CollectionProperty, EnumProperty, StringProperty
 
-from .. import landmark_detect, photo_composite
+from ..faces import photos as photo_composite
+from ..faces.landmarks import photos as photo_landmarks
 from ..io.landmarks import SIDECAR_ENDINGS, sidecar_path
 from . import bake, face_objects
 from .mesh_data import new_mesh
 from .operator_base import ReportingOperator, selected_objects
-from .operators_faces import BUILT_IN_TEMPLATES, textured_material
+from .face_objects import textured_material
+from .operators_faces import BUILT_IN_TEMPLATES
 
 def landmark_file(image_path: str) -> str:
     """The landmark file beside an image (io.landmarks.sidecar_path); ValueError if none."""
@@ -62,8 +64,8 @@ class COREMORPH_OT_composite_photos(ReportingOperator, bpy.types.Operator):
             # A step this Blender cannot run (registration without OpenCV's Python module) warns.
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
-                marks, detected = landmark_detect.landmarks_for_photos(
-                    paths, [landmark_detect.AUTO] if self.landmarks == "DETECT" else None)
+                marks, detected = photo_landmarks.landmarks_for_photos(
+                    paths, [photo_landmarks.AUTO] if self.landmarks == "DETECT" else None)
         wm.progress_update(40)
         names = [os.path.splitext(os.path.basename(p))[0] for p in paths]
         result = photo_composite.composite_images(paths, marks, template=None if self.template == "AUTO" else self.template,

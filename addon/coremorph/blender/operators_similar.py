@@ -1,5 +1,5 @@
 """Correspondence Morph: the active closed mesh morphs into each other selected one, through
-the sphere domain (coremorph.correspondence). One shape key per target on a copy of the
+the sphere domain (coremorph.growth.similar). One shape key per target on a copy of the
 active mesh, its UVs and materials kept; with several targets the keys are a multimorph with
 live weights. Coordinates are each mesh's own (object space), as Blender's Join as Shapes."""
 
@@ -7,7 +7,7 @@ import bpy
 import numpy as np
 from bpy.props import BoolProperty
 
-from .. import correspondence
+from ..growth import similar
 from . import compat, face_objects
 from .operator_base import ReportingOperator, active_object, selected_objects
 
@@ -58,7 +58,7 @@ class COREMORPH_OT_morph_similar(ReportingOperator, bpy.types.Operator):
             marks_b = _landmarks(target) if self.use_landmarks else {}
             names = [n for n in marks_a if n in marks_b]
             pairs = (np.array([marks_a[n] for n in names]), np.array([marks_b[n] for n in names])) if len(names) >= 3 else False
-            m = correspondence.morph_similar((va, fa), (vb, fb), landmarks=pairs, names=(base.name, target.name))
+            m = similar.morph_similar((va, fa), (vb, fb), landmarks=pairs, names=(base.name, target.name))
             morphs.append(m)
             how.append(f"{target.name} by {len(names)} landmarks" if m.by_landmarks else f"{target.name} by principal axes")
             wm.progress_update(int(90 * (k + 1) / len(targets)))

@@ -3,10 +3,10 @@
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 
-from .. import morph
+from ..growth import options
 
 # Labels and tooltips are the UI's; the names, their order and the defaults are the native
-# module's (through morph.py), so a method added there shows up here or fails loudly.
+# module's (through growth/options.py), so a method added there shows up here or fails loudly.
 _LABELS = {
     "perimeter": ("Perimeter", "Vertices travel along the part's perimeter (report §4.2.1). 3D: the frames in "
                                "between are not closed surfaces (parts collapse onto the intersection curves)"),
@@ -31,14 +31,14 @@ def _items(names):
 
 
 # What Auto means: the default method of each dimension.
-AUTO_METHOD = {2: morph.DEFAULT_METHOD_2D, 3: morph.DEFAULT_METHOD_3D}
+AUTO_METHOD = {2: options.DEFAULT_METHOD_2D, 3: options.DEFAULT_METHOD_3D}
 METHOD_ITEMS = [("auto", "Auto", f"{_LABELS[AUTO_METHOD[2]][0]} for outlines (2D), "
-                                 f"{_LABELS[AUTO_METHOD[3]][0]} for meshes (3D)")] + _items(morph.METHODS_2D)
+                                 f"{_LABELS[AUTO_METHOD[3]][0]} for meshes (3D)")] + _items(options.METHODS_2D)
 # What Auto means for timing: each dimension's default.
-AUTO_TIMING = {2: morph.DEFAULT_TIMING, 3: morph.DEFAULT_TIMING_3D}
+AUTO_TIMING = {2: options.DEFAULT_TIMING, 3: options.DEFAULT_TIMING_3D}
 TIMING_ITEMS = [("auto", "Auto", f"{_LABELS[AUTO_TIMING[2]][0]} for outlines (2D), "
-                                 f"{_LABELS[AUTO_TIMING[3]][0]} for meshes (3D)")] + _items(morph.TIMINGS)
-INTERPOLATION_ITEMS = _items(morph.INTERPOLATIONS)
+                                 f"{_LABELS[AUTO_TIMING[3]][0]} for meshes (3D)")] + _items(options.TIMINGS)
+INTERPOLATION_ITEMS = _items(options.INTERPOLATIONS)
 
 
 def resolved_method(method, dimension):
@@ -67,7 +67,7 @@ def _grow_options(extra):
     return dict(
         method=EnumProperty(name="Method", items=METHOD_ITEMS, default="auto", **extra),
         timing=EnumProperty(name="Timing", items=TIMING_ITEMS, default="auto", **extra),
-        interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default=morph.DEFAULT_INTERPOLATION,
+        interpolation=EnumProperty(name="Interpolation", items=INTERPOLATION_ITEMS, default=options.DEFAULT_INTERPOLATION,
                                    **extra),
         spacing=FloatProperty(name="Spacing", default=0.0, min=0.0, unit="LENGTH",
                               description="Resample outlines to this vertex spacing; harmonic 2D: the longest "

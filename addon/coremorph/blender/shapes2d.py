@@ -6,7 +6,7 @@ from typing import List, Tuple
 
 import numpy as np
 
-from .. import outline
+from ..growth import outline
 
 SHAPE_TYPES = {"MESH", "CURVE", "FONT"}
 

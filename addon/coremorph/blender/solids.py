@@ -53,7 +53,7 @@ def world_triangles(obj, depsgraph):
 def solid_inputs(source, target, depsgraph):
     """Both inputs as Solids when both are meshes and one of them is a solid (not flat), else
     None: then they are flat shapes for the 2D morph. Closedness is checked natively."""
-    from .. import outline
+    from ..growth import outline
 
     meshes = [evaluated_solid(o, depsgraph) for o in (source, target)]
     if any(m is None for m in meshes):

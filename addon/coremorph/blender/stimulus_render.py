@@ -9,7 +9,7 @@ Without --blend it builds a composite from the built-in faces. Each view turns t
 about the face's up axis through its centre; the face's front is its mean surface normal.
 Writes DIR/LABEL_VIEW.png for each view (LABEL: the object's name by default) and a manifest
 with every parameter (DIR/manifest.json by default). This file runs as Blender's script
-itself, so that coremorph.stimuli can start one background Blender per stimulus.
+itself, so that coremorph.faces.stimuli can start one background Blender per stimulus.
 """
 
 import argparse
@@ -23,10 +23,10 @@ import numpy as np
 from mathutils import Matrix, Vector
 
 if __name__ != "__main__":  # imported with the package, whatever its name (bl_ext.….coremorph as an extension)
-    from ..stimuli import VIEWS  # the views' one owner, importable without bpy
+    from ..faces.stimuli import VIEWS  # the views' one owner, importable without bpy
 else:  # run as Blender's script: the directory that holds the package
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-    from coremorph.stimuli import VIEWS
+    from coremorph.faces.stimuli import VIEWS
 
 BACKGROUND = (0.5, 0.5, 0.5)
 LIGHTS = [  # (name, energy, elevation°, azimuth° from the front)
@@ -37,7 +37,7 @@ LIGHTS = [  # (name, energy, elevation°, azimuth° from the front)
 
 def built_in_composite():
     import coremorph
-    from coremorph import synthetic
+    from coremorph.faces import synthetic
     from coremorph.blender import face_objects
 
     bpy.ops.wm.read_homefile(use_empty=True)

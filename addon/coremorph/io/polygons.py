@@ -47,7 +47,7 @@ def _is_json(path: str, text: str) -> bool:
 def read_region(path: str):
     """A region from JSON ({"contours": [[[x,y],...],...], "fill_rule": "evenodd"|"nonzero"},
     or any polygon form), text (one contour) or SVG (every closed subpath, its fill-rule)."""
-    from ..regions import Region, as_region
+    from ..growth.regions import Region, as_region
 
     if os.path.splitext(path)[1].lower() == ".svg":
         if not os.path.isfile(path):
@@ -92,7 +92,7 @@ def write_region_frames_json(path: str, times, frames, triangles, info) -> None:
     """{"method": "harmonic", "format": "mesh", "times": [...], "info": {...}, "frames":
     [{"vertices": [[x,y],...], "triangles": [[i,j,k],...]}, ...]}: each frame's region is the union
     of its triangles (only the non-degenerate ones are listed; vertices keep one numbering)."""
-    from ..regions import shown_triangles
+    from ..growth.regions import shown_triangles
 
     out = [{"vertices": f.tolist(), "triangles": shown_triangles(f, triangles).tolist()} for f in np.asarray(frames)]
     doc = {"method": "harmonic", "format": "mesh", "times": [float(t) for t in times], "info": info, "frames": out}

@@ -212,7 +212,7 @@ def _element_points(tag: str, el) -> Optional[np.ndarray]:
 def write_region_filmstrip(path: str, frames: np.ndarray, triangles: np.ndarray, times, source=(), target=()) -> None:
     """An SVG strip of region frames (T,V,2) over fixed triangles (F,3): each frame's shown
     triangles filled, the source and target contours (lists of (N,2)) as grey outlines."""
-    from ..regions import shown_triangles
+    from ..growth.regions import shown_triangles
 
     frames = np.asarray(frames)
     pts = np.vstack([frames.reshape(-1, 2)] + [np.asarray(c) for c in list(source) + list(target)])

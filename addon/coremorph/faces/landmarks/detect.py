@@ -1,7 +1,7 @@
 """Automatic iBUG 68 landmarks for face photographs.
 
 The detector is face-api (SSD MobileNet v1 for faces, a 68-point net for landmarks), run in
-Node.js by landmark_server.js: one Node process serves every image of a call. Around the
+Node.js by server.js: one Node process serves every image of a call. Around the
 raw model this module adds
 - a second landmark pass on a square crop re-centred on the first estimate, at three crop
   sizes, each averaged with the pass on its mirror image;
@@ -23,18 +23,15 @@ import os
 import shutil
 import subprocess
 import tempfile
-import warnings
 from dataclasses import dataclass
 from typing import List, Optional, Sequence
 
 import numpy as np
 
-from .io.landmarks import sidecar_path, write_pts
 
-SERVER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "landmark_server.js")
+SERVER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "server.js")
 # The lockfile's folder in a checkout; the add-on is linked into Blender from there.
-PACKAGE_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__)))),
-                           "tools", "landmarks")
+PACKAGE_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), *[".."] * 4, "tools", "landmarks"))
 MODULES_ENV, NODE_ENV = "COREMORPH_NODE_MODULES", "COREMORPH_NODE"
 HAAR_CASCADE = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml"
 
@@ -50,7 +47,7 @@ SECOND_PASS_SCALES = (0.92, 1.0, 1.08)  # the re-centred crop's sides for the se
 
 def _mirror_order() -> np.ndarray:
     """For each iBUG 68 point, the index of its mirror image (itself on the midline)."""
-    from .face_templates import IBUG68_TEMPLATE
+    from ..templates import IBUG68_TEMPLATE
 
     index = {n: i for i, n in enumerate(IBUG68_TEMPLATE.landmarks)}
     order = np.arange(len(index))
@@ -298,74 +295,9 @@ def detect_landmarks(images: Sequence, all_faces: bool = False, min_confidence: 
 def read_photo(image) -> np.ndarray:
     """(H, W, 3) uint8 from an array or an image file (any format OpenCV reads)."""
     if isinstance(image, (str, os.PathLike)):
-        from . import _native
+        from ... import _native
 
         if not os.path.isfile(image):
             raise ValueError(f"{image}: no such image file")
         image = _native.read_image(str(image))
     return np.ascontiguousarray(checked_image(image)[..., :3])
-
-
-AUTO = "auto"  # a landmark source that asks for detection
-
-
-def landmarks_for_photos(images: Sequence[str], given: Optional[Sequence[str]], out_dir: Optional[str] = None):
-    """One landmark source per image for a photo composite: `given` files (one per image), or
-    the file beside each image; the detector for images that have none (all of them for
-    given == ["auto"]). Detected points are returned as arrays, never written beside an image
-    (out_dir/STEM.pts, when given). Returns (landmarks, names of the detected images with
-    their confidences). Raises ValueError naming images with no face."""
-    force = list(given or []) == [AUTO]
-    if given and not force and len(given) != len(images):
-        raise ValueError(f"--landmarks: give one file per image ({len(images)}), got {len(given)}, or 'auto'")
-    marks: List = list(given) if given and not force else [None if force else sidecar_path(p) for p in images]
-    todo = [i for i, m in enumerate(marks) if m is None]
-    detected = []
-    if todo:
-        faces = detect_landmarks([images[i] for i in todo])
-        missed = [images[i] for i, f in zip(todo, faces) if not f]
-        if missed:
-            raise ValueError(f"no face found in {', '.join(os.path.basename(m) for m in missed)} "
-                             f"(put landmarks beside it as IMAGE.pts)")
-        for i, found in zip(todo, faces):
-            marks[i] = found[0].points
-            detected.append((os.path.basename(images[i]), found[0].confidence))
-        marks = registered(images, marks, todo)
-        for i in todo if out_dir else ():
-            os.makedirs(out_dir, exist_ok=True)
-            write_pts(os.path.join(out_dir, os.path.splitext(os.path.basename(images[i]))[0] + ".pts"), marks[i])
-    return marks, detected
-
-
-def registered(images: Sequence, marks: Sequence, detected: Sequence[int]) -> list:
-    """marks with the detected ones (at indices `detected`) registered to the composite of the
-    group (landmark_register); hand-made ones that read as iBUG 68 points join the group but do
-    not move. Without OpenCV's Python module the detected points stay as found, with a warning."""
-    from . import landmark_register
-
-    if not landmark_register.available():
-        warnings.warn("detected landmarks are not registered to the other faces: OpenCV's Python module "
-                      "is missing (Debian: python3-opencv)")
-        return list(marks)
-    moving = set(detected)
-    group = [(i, marks[i] if i in moving else _ibug68(marks[i])) for i in range(len(marks))]
-    group = [(i, p) for i, p in group if p is not None]
-    moved = landmark_register.register_to_group([images[i] for i, _ in group], [p for _, p in group],
-                                                [i in moving for i, _ in group])
-    out = list(marks)
-    for (i, _), p in zip(group, moved):
-        if i in moving:
-            out[i] = p
-    return out
-
-
-def _ibug68(mark) -> Optional[np.ndarray]:
-    """(68, 2) points from a landmark file in the iBUG 68 layout, else None."""
-    from .face_templates import IBUG68_TEMPLATE
-    from .io.landmarks import read_landmarks
-
-    try:
-        named = read_landmarks(str(mark))
-        return np.array([np.asarray(named[n], float)[:2] for n in IBUG68_TEMPLATE.landmarks])
-    except (ValueError, KeyError, OSError):
-        return None

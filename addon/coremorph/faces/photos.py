@@ -13,9 +13,10 @@ from typing import List, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _native, face_templates
-from .face_composite import DEFAULT_WARP, checked_weights
-from .face_templates import FaceTemplate
+from .. import _native
+from . import templates
+from .inputs import DEFAULT_WARP, checked_weights
+from .templates import FaceTemplate
 
 WARPS = ("triangles", "beier_neely")
 DEFAULT_IMAGE_WARP = "triangles"
@@ -171,17 +172,17 @@ def _image(image, what: str) -> np.ndarray:
 
 def _template_for(template, landmarks) -> FaceTemplate:
     if template is not None:
-        return face_templates.resolve(template)
+        return templates.resolve(template)
     first = landmarks[0] if len(landmarks) else None
     if isinstance(first, (str, os.PathLike)) and str(first).lower().endswith(".pts"):
-        return face_templates.IBUG68_TEMPLATE
+        return templates.IBUG68_TEMPLATE
     count = len(first) if first is not None else 0
-    return face_templates.IBUG68_TEMPLATE if count == 68 else face_templates.DEFAULT_TEMPLATE
+    return templates.IBUG68_TEMPLATE if count == 68 else templates.DEFAULT_TEMPLATE
 
 
 def _landmarks(value, template: FaceTemplate, what: str, shape) -> np.ndarray:
     if isinstance(value, (str, os.PathLike)):
-        from .io.landmarks import read_landmarks
+        from ..io.landmarks import read_landmarks
 
         value = read_landmarks(str(value))
     if isinstance(value, dict):

@@ -8,7 +8,7 @@ import math
 from collections import deque
 from typing import Callable, Dict, List, Optional, Tuple
 
-from .face_stream import FaceSums, StreamPlan, _failure, run_faces
+from .sums import FaceSums, StreamPlan, failure_message, run_faces
 
 
 class MergeTree:
@@ -70,7 +70,7 @@ def run_on_cluster(client, plan: StreamPlan, items: List[tuple], chunk_size: Opt
         for fut in in_flight:
             k, names = chunk_of.pop(fut.key)
             if fut.status == "error":
-                raise RuntimeError(f"the cluster failed on faces {', '.join(names)}: {_failure(fut.exception())}")
+                raise RuntimeError(f"the cluster failed on faces {', '.join(names)}: {failure_message(fut.exception())}")
             tree.add(k, fut.result())
             fut.release()  # the worker lets go of the chunk's sums
             done += len(names)

@@ -6,9 +6,10 @@ from __future__ import annotations
 import json
 import os
 import sys
+from typing import Optional
 
-from . import landmark_detect
-from .io.landmarks import write_pts
+from ..faces.landmarks import detect as landmark_detect
+from ..io.landmarks import write_pts
 
 
 def add_parser(sub) -> None:

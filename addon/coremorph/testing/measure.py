@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _native
+from .. import _native
 
 
 def sample_surface(vertices, triangles, count: int, seed: int = 0) -> np.ndarray:

@@ -5,11 +5,9 @@ heads, two animals in the same pose, a base mesh and a sculpt), with A's UVs kep
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
-
 import numpy as np
 
-from . import _native
+from .. import _native
 
 
 @dataclass

@@ -10,7 +10,7 @@ from functools import lru_cache
 
 import numpy as np
 
-DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "canonical_face_model.obj")
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "canonical_face_model.obj")
 
 # Canonical-face vertex index of each default-template landmark.
 LANDMARK_VERTICES = {
@@ -34,7 +34,7 @@ TEMPLATE_VERTICES = {"default": LANDMARK_VERTICES, "ibug68": IBUG68_VERTICES}
 
 @lru_cache(maxsize=1)
 def _canonical():
-    from .io.textured_obj import read_textured_obj
+    from ..io.textured_obj import read_textured_obj
 
     d = read_textured_obj(DATA)
     # The model's UVs are per vertex (vt index == v index): recover them.
@@ -183,7 +183,7 @@ def punch_holes(face_data: dict, holes) -> dict:
     """A copy of a face with holes, as a scanner leaves them: every triangle whose centre lies,
     seen from the front, within a hole's radius of its centre (cm, from the nose tip) is gone,
     with its vertices, and the texture there is black. holes: ((x, y), radius) pairs."""
-    from . import _native
+    from .. import _native
 
     v, tri, uv = face_data["vertices"], face_data["triangles"], face_data["uvs"]
     centre = v[tri].mean(axis=1)[:, :2] - np.asarray(face_data["landmarks"]["nose_tip"])[:2]

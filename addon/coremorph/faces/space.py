@@ -9,8 +9,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import _native
-from .face_composite import CompositeResult
+from .. import _native
+from .result import CompositeResult
 
 # ----------------------------------------------------------------------------- PCA
 

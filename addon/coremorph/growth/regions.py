@@ -9,11 +9,9 @@ from typing import List, NamedTuple, Optional
 
 import numpy as np
 
-from . import _native
-from .morph import DEFAULT_TIMING, TIMINGS, _as_points, _check_choice, _times
-
-
-FILL_RULES = _native.FILL_RULES
+from .. import _native
+from .inputs import as_points, as_times, check_choice, positive_length
+from .options import DEFAULT_TIMING, FILL_RULES, TIMINGS
 
 
 class Region(NamedTuple):
@@ -39,13 +37,13 @@ def as_region(value, name: str = "region") -> Region:
     """A Region from a Region, a list of (N,2) contours, one (N,2) array, or a dict
     {"contours": [...]} (as the CLI's JSON). Raises ValueError naming the bad contour."""
     if isinstance(value, Region):
-        _check_choice(f"{name} fill rule", value.fill_rule, FILL_RULES)
+        check_choice(f"{name} fill rule", value.fill_rule, FILL_RULES)
         return value
     fill_rule = "evenodd"
     if isinstance(value, dict):
         if "contours" not in value:
             raise ValueError(f'{name}: a dict region needs a "contours" key')
-        fill_rule = _check_choice(f"{name} fill rule", value.get("fill_rule", "evenodd"), FILL_RULES)
+        fill_rule = check_choice(f"{name} fill rule", value.get("fill_rule", "evenodd"), FILL_RULES)
         value = value["contours"]
     if isinstance(value, np.ndarray) and value.ndim == 2:
         value = [value]
@@ -55,7 +53,7 @@ def as_region(value, name: str = "region") -> Region:
         raise ValueError(f"{name} must be a list of (N, 2) contours or one (N, 2) array") from None
     if items and np.ndim(items[0]) == 1:  # one contour given as a list of points
         items = [items]
-    contours = [_as_points(f"{name} contour {k}", c, 2) for k, c in enumerate(items)]
+    contours = [as_points(f"{name} contour {k}", c, 2) for k, c in enumerate(items)]
     if not contours:
         raise ValueError(f"{name} is empty: it has no contours")
     return Region(contours, fill_rule)
@@ -96,7 +94,7 @@ class RegionFrames:
 
     def sample(self, times) -> np.ndarray:
         """Vertex positions at the given times: (T, V, 2)."""
-        return self._native.sample(_times(times))
+        return self._native.sample(as_times(times))
 
     def shown(self, vertices: np.ndarray, tol: float = 0.0) -> np.ndarray:
         """The triangles with area above tol in a frame's vertices: (F', 3)."""
@@ -117,12 +115,9 @@ def morph_regions(source, target, timing: str = DEFAULT_TIMING, max_edge: Option
     Even-odd contours that cross are filled by the nonzero rule instead, listed in `.repairs`.
     Raises ValueError naming the problem for bad input.
     """
-    _check_choice("timing", timing, TIMINGS)
+    check_choice("timing", timing, TIMINGS)
     a = as_region(source, "source")
     b = as_region(target, "target")
-    if max_edge is not None:
-        max_edge = float(max_edge)
-        if not np.isfinite(max_edge) or max_edge <= 0:
-            raise ValueError(f"max_edge must be a positive number, got {max_edge}")
+    max_edge = positive_length("max_edge", max_edge)
     return RegionFrames(_native.morph_regions(a.contours, b.contours, timing, max_edge or 0.0, a.fill_rule, b.fill_rule),
                         timing)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import face_render, synthetic
+from . import render, synthetic
 
 BACKGROUNDS = ((92, 104, 118), (150, 145, 135), (60, 62, 70), (180, 186, 190))
 
@@ -152,11 +152,11 @@ def test_photo(seed: int, size: int = 384, yaw: float = 0.0, pitch: float = 0.0,
     face = painted_face(seed) if face is None else face
     rng = np.random.default_rng(20_000 + seed)
     rot = rotation(yaw, pitch, roll)
-    view = face_render.framing(face["vertices"], rot, size, size, fill)
+    view = render.framing(face["vertices"], rot, size, size, fill)
     view.origin = (view.origin[0] + rng.normal(0, 0.04) * size, view.origin[1] + rng.normal(0, 0.04) * size)
     light = np.asarray(light, float) / np.linalg.norm(light)
     background = BACKGROUNDS[seed % len(BACKGROUNDS)]
-    image, _ = face_render.render(face["vertices"], face["triangles"], face["uvs"], face["image"], view, size, size,
+    image, _ = render.render(face["vertices"], face["triangles"], face["uvs"], face["image"], view, size, size,
                                   light=light, ambient=ambient, background=background)
     truth = view.project(np.array([face["landmarks"][f"p{k:02d}"] for k in range(68)]))[:, :2]
     return TestPhoto(image, truth, seed, yaw, pitch, roll)

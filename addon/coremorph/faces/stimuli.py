@@ -18,7 +18,7 @@ from typing import Dict, List, Optional, Sequence
 
 # View name → yaw of the camera about the face's up axis, in degrees.
 VIEWS = {"front": 0.0, "left30": 30.0, "right30": -30.0, "profile": 90.0, "left45": 45.0, "right45": -45.0}
-RENDER_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "blender", "stimulus_render.py")
+RENDER_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "blender", "stimulus_render.py")
 
 
 def _safe(label: str) -> str:

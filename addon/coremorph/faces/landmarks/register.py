@@ -21,9 +21,9 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from . import photo_composite
-from .landmark_detect import read_photo
-from .photo_composite import apply_2d, similarity_2d
+from .. import photos
+from .detect import read_photo
+from ..photos import apply_2d, similarity_2d
 
 FRAME = 256  # side of the square frame the flow runs in (pixels)
 EYES = 64.0  # the mean shape's pupil distance in that frame (pixels)
@@ -61,14 +61,14 @@ def register_to_group(images: Sequence[np.ndarray], points: Sequence[np.ndarray]
     to_frame = _frame_similarities(pts)
     framed = [_into_frame(read_photo(im), s) for im, s in zip(images, to_frame)]
     framed_pts = [apply_2d(s, p) for s, p in zip(to_frame, pts)]
-    group = photo_composite.composite_images(framed, framed_pts)
+    group = photos.composite_images(framed, framed_pts)
     shifts = _shifts(group.warped, group.landmarks, move)
     out = []
     for p, q, s, d, m in zip(pts, framed_pts, to_frame, shifts, move):
         if not m:
             out.append(p.copy())
             continue
-        moved = apply_2d(_inverse(s), photo_composite.source_points(q, group.landmarks, FRAME, FRAME, group.landmarks + d))
+        moved = apply_2d(_inverse(s), photos.source_points(q, group.landmarks, FRAME, FRAME, group.landmarks + d))
         out.append(p + _limited(moved - p, MAX_SHIFT * pupil_distance(p)))
     return out
 

@@ -10,8 +10,9 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-from . import face_render, landmark_detect
-from .face_templates import IBUG68_TEMPLATE
+from .. import render
+from . import detect
+from ..templates import IBUG68_TEMPLATE
 
 # Facings tried by facing="auto": (the direction the face looks, its up), in mesh axes.
 FACINGS = {"+z": ((0, 0, 1), (0, 1, 0)), "-y": ((0, -1, 0), (0, 0, 1)), "+y": ((0, 1, 0), (0, 0, 1)),
@@ -33,7 +34,7 @@ class MeshLandmarks:
     facing: str
     image: np.ndarray
     points_2d: np.ndarray
-    view: face_render.View = field(repr=False)
+    view: render.View = field(repr=False)
 
 
 def facing_rotation(facing) -> np.ndarray:
@@ -53,15 +54,15 @@ def facing_rotation(facing) -> np.ndarray:
 
 def front_render(vertices, triangles, uvs, image, rotation, size: int = DEFAULT_SIZE):
     """(image, view): the mesh through its texture, the face filling 80 % of a square image."""
-    view = face_render.framing(vertices, rotation, size, size, fill=0.8)
+    view = render.framing(vertices, rotation, size, size, fill=0.8)
     light = np.array([0.0, 0.0, 1.0])
-    picture, _ = face_render.render(vertices, triangles, uvs, image, view, size, size, light=light,
+    picture, _ = render.render(vertices, triangles, uvs, image, view, size, size, light=light,
                                     ambient=LIGHT_AMBIENT, background=(110, 110, 110))
     return picture, view
 
 
 def detect_mesh_landmarks(vertices, triangles, uvs, image, facing="auto", size: int = DEFAULT_SIZE,
-                          detector: Optional[landmark_detect.Detector] = None) -> MeshLandmarks:
+                          detector: Optional[detect.Detector] = None) -> MeshLandmarks:
     """iBUG 68 landmarks on a textured mesh. vertices (V, 3), triangles (F, 3), uvs (V, 2) or
     (F, 3, 2), image (H, W, 3|4) uint8. facing: where the face looks in mesh axes ("+z", "-y",
     …, or a (direction, up) pair); "auto" tries each axis and keeps the most confident face.
@@ -74,7 +75,7 @@ def detect_mesh_landmarks(vertices, triangles, uvs, image, facing="auto", size: 
         raise ValueError("the mesh has no texture image: the detector looks at the textured face")
     names = list(FACINGS) if isinstance(facing, str) and facing == "auto" else [facing]
     own = detector is None
-    detector = detector or landmark_detect.Detector()
+    detector = detector or detect.Detector()
     try:
         best, inside = None, []
         for name in names:
@@ -101,19 +102,19 @@ def detect_mesh_landmarks(vertices, triangles, uvs, image, facing="auto", size: 
                          str(name), picture, face.points, view)
 
 
-def nose_in_front(view: face_render.View, points: np.ndarray) -> bool:
+def nose_in_front(view: render.View, points: np.ndarray) -> bool:
     """Whether the lifted nose tip (p30) is nearer the camera than the inner eye corners (p39,
     p42), as on a face seen from the front; seen from behind, it is farther."""
     depth = view.project(points[[30, 39, 42]])[:, 2]
     return bool(depth[0] > 0.5 * (depth[1] + depth[2]))
 
 
-def lift(vertices, triangles, view: face_render.View, pixels: np.ndarray):
+def lift(vertices, triangles, view: render.View, pixels: np.ndarray):
     """The surface points under 2D points: a ray along the view from each. A ray that misses
     takes the vertex nearest to it. Returns ((N, 3) points, indices of the rays that missed)."""
     near = float(view.project(vertices)[:, 2].max()) + 1.0
     origins, direction = view.unproject(pixels, near)
-    points, hit = face_render.cast_rays(vertices, triangles, origins, direction)
+    points, hit = render.cast_rays(vertices, triangles, origins, direction)
     missed = np.flatnonzero(hit < 0)
     used = np.unique(np.asarray(triangles, np.int64))
     for k in missed:

@@ -9,6 +9,8 @@ from typing import List, NamedTuple, Optional, Tuple
 
 import numpy as np
 
+from .. import _native
+
 
 class Plane(NamedTuple):
     origin: np.ndarray  # (3,)
@@ -167,8 +169,6 @@ def silhouette(vertices, triangles, view: str = "front", resolution: int = 512, 
     -x (z, y), top along -y (x, z). The projected triangles are rasterised with `resolution`
     cells on the longer side, traced, and simplified to within `tolerance` cells; holes are
     ignored and the largest outer outline is kept. Useful as a 2D shape for morph_polygons."""
-    from . import _native
-
     if view not in VIEWS:
         raise ValueError(f"unknown view {view!r} (expected one of {', '.join(VIEWS)})")
     v = np.asarray(vertices, dtype=np.float64)

@@ -2,7 +2,7 @@
 // 68-point net (iBUG 68 landmarks) on TensorFlow.js's WASM backend, driven by
 // coremorph/landmark_detect.py over stdin/stdout, one process for many images.
 //
-//   node landmark_server.js NODE_MODULES_DIR
+//   node server.js NODE_MODULES_DIR
 //
 // Requests are JSON lines; an "image" request is followed by width*height*3 RGB bytes.
 //   {"op":"image","width":W,"height":H}         -> {"ok":true}
@@ -20,7 +20,7 @@ const path = require('path');
 
 const modules = process.argv[2];
 if (!modules) {
-  process.stdout.write(JSON.stringify({ error: 'usage: node landmark_server.js NODE_MODULES_DIR' }) + '\n');
+  process.stdout.write(JSON.stringify({ error: 'usage: node server.js NODE_MODULES_DIR' }) + '\n');
   process.exit(2);
 }
 const need = (name) => require(require.resolve(name, { paths: [modules] }));
