@@ -71,6 +71,46 @@ def broken_links(page: Path) -> list:
     return broken
 
 
+# Code paths the pages name in backticks: from the checkout's root, or short forms rooted in the
+# package (blender/compat.py), native/src (detail/parallel.hpp) or anywhere under native/ (x.cpp).
+FULL_PATH = re.compile(r"`((?:addon|native|scripts|tests|blender_tests|docs)/[A-Za-z0-9_./-]+)`")
+SHORT_PATH = re.compile(r"`((?:blender|growth|faces|io|cli|testing)/[A-Za-z0-9_./-]+\.(?:py|js)"
+                        r"|detail/[A-Za-z0-9_.-]+\.[ch]pp|[A-Za-z0-9_]+\.[ch]pp)`")
+
+
+def missing_paths(page: Path, root: Path = ROOT) -> list:
+    """The files and folders a page names in backticks that the checkout does not have."""
+    text = page.read_text(encoding="utf-8")
+    native_names = {p.name for p in (root / "native").rglob("*") if p.is_file()}
+    missing = [path for path in FULL_PATH.findall(text) if not (root / path).exists()]
+    for path in SHORT_PATH.findall(text):
+        if path.startswith("detail/"):
+            found = (root / "native" / "src" / path).exists()
+        elif "/" in path:
+            found = (root / "addon" / "coremorph" / path).exists()
+        else:
+            found = path in native_names
+        if not found:
+            missing.append(path)
+    return missing
+
+
+@pytest.mark.parametrize("page", PAGES, ids=[str(p.relative_to(ROOT)) for p in PAGES])
+def test_code_paths_named_exist(page):
+    assert missing_paths(page) == []
+
+
+def test_a_missing_code_path_is_caught(tmp_path):
+    (tmp_path / "native" / "src" / "detail").mkdir(parents=True)
+    (tmp_path / "native" / "src" / "detail" / "parallel.hpp").write_text("", encoding="utf-8")
+    (tmp_path / "addon" / "coremorph" / "blender").mkdir(parents=True)
+    (tmp_path / "addon" / "coremorph" / "blender" / "compat.py").write_text("", encoding="utf-8")
+    page = tmp_path / "page.md"
+    page.write_text("`detail/parallel.hpp` `blender/compat.py` `parallel.hpp` `native/src/detail/`\n"
+                    "`detail/gone.cpp` `growth/planar.py` `scripts/gone.sh` `gone.hpp`\n", encoding="utf-8")
+    assert sorted(missing_paths(page, tmp_path)) == ["detail/gone.cpp", "gone.hpp", "growth/planar.py", "scripts/gone.sh"]
+
+
 def test_slugs_follow_github():
     assert slug("Install in Blender") == "install-in-blender"
     assert slug("2D fronts (`scripts/bench.py fronts`)") == "2d-fronts-scriptsbenchpy-fronts"
