@@ -22,7 +22,7 @@ void RegionTracks::evaluate(double t, double* out) const {
   double* const corner_out = out + 2 * emitted.size();
   double* const edge_out = corner_out + 2 * corners.size();
   for (std::size_t p = 0; p < clocks.size(); ++p) {
-    const detail::Level s = detail::level_of(clocks[p].level(t));
+    const detail::Level s = clocks[p].shown_level(t);
     for (std::size_t i = std::size_t(edge_start[p]); i < std::size_t(edge_start[p + 1]); ++i) {
       const EdgePoint& e = edges[i];
       const Vec2 q = along(e.pa, e.pb, e.la, e.lb, s);

@@ -74,6 +74,17 @@ inline double level_at(double a, double b, double r) {
 }
 /// The logit half-way in u between levels a and b.
 inline double level_between(double a, double b) { return level_at(a, b, 0.5); }
+/// The level at fraction r (in u) from level a to level b, with its u and 1 − u taken from the
+/// interpolation itself (no exponentials): level_at's logit, and within an ulp or two of
+/// level_of of it.
+inline Level level_at(const Level& a, const Level& b, double r) {
+  if (std::min(a.l, b.l) >= 0) {
+    const double w = (1 - r) * a.w + r * b.w;
+    return {std::log1p(-w) - std::log(w), 1 - w, w};
+  }
+  const double u = (1 - r) * a.u + r * b.u;
+  return {std::log(u) - std::log1p(-u), u, 1 - u};
+}
 
 /// A triangle's corner levels (ascending) with the reciprocals of their differences in u and in
 /// 1 − u, so that the share of it below a level is a few products.
@@ -101,14 +112,16 @@ class SublevelMeasure {
   struct Order {
     std::vector<std::size_t> by_start, by_end;
     std::vector<std::array<Level, N>> at;
-    explicit Order(const std::vector<std::array<double, N>>& corners)
+    // values: the distinct corner values, ascending; levels: theirs.
+    Order(const std::vector<std::array<double, N>>& corners, const std::vector<double>& values, const std::vector<Level>& levels)
         : by_start(corners.size()), by_end(corners.size()), at(corners.size()) {
       const std::size_t n = corners.size();
       for (std::size_t t = 0; t < n; ++t) by_start[t] = by_end[t] = t;
       std::sort(by_start.begin(), by_start.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
       std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
       for (std::size_t t = 0; t < n; ++t)
-        for (std::size_t k = 0; k < N; ++k) at[t][k] = level_of(corners[t][k]);
+        for (std::size_t k = 0; k < N; ++k)
+          at[t][k] = levels[std::size_t(std::lower_bound(values.begin(), values.end(), corners[t][k]) - values.begin())];
     }
   };
 
@@ -139,11 +152,22 @@ class SublevelMeasure {
         if (state_[t] == 0) state_[t] = 1, slot_[t] = active_.size(), active_.push_back({t, areas_[t], at_[t]});
       }
     }
-    double measure(double s) const {
-      const Level level = level_of(s);
-      double sum = whole_;
-      for (const Active& a : active_) sum += a.size * share_below(a.at, level);
-      return sum;
+    /// Whether advance(y, inclusive) would leave the sweep as it is.
+    bool still(double y, bool inclusive) const {
+      const std::size_t n = corners_.size();
+      auto below = [&](double c) { return inclusive ? c <= y : c < y; };
+      return !(next_end_ < n && below(corners_[by_end_[next_end_]][kLast])) &&
+             !(next_start_ < n && below(corners_[by_start_[next_start_]][0]));
+    }
+    /// The measure at each of `count` levels at which the sweep stands still, in one
+    /// pass over the crossed simplices: the same sums, in the same order, as one pass per level.
+    static constexpr std::size_t kBatch = 8;  ///< levels per pass at most
+    void measure(const Level* const* level, std::size_t count, double* const* out) const {
+      std::array<double, kBatch> sum;
+      for (std::size_t j = 0; j < count; ++j) sum[j] = whole_;
+      for (const Active& a : active_)
+        for (std::size_t j = 0; j < count; ++j) sum[j] += a.size * share_below(a.at, *level[j]);
+      for (std::size_t j = 0; j < count; ++j) *out[j] = sum[j];
     }
 
    private:
@@ -173,33 +197,75 @@ class SublevelMeasure {
   SublevelMeasure(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas,
                   std::size_t max_knots = 0) {
     const std::size_t n = corners.size();
+    std::vector<double> values;  // the distinct corner values, and their levels (each made once)
+    values.reserve(N * n);
     for (std::size_t t = 0; t < n; ++t) {
       total_ += areas[t];
-      for (double u : corners[t]) knots_.push_back(u);
+      for (double u : corners[t]) values.push_back(u);
     }
-    std::sort(knots_.begin(), knots_.end());
-    knots_.erase(std::unique(knots_.begin(), knots_.end()), knots_.end());
-    if (max_knots >= 2 && knots_.size() > max_knots) {
-      std::vector<double> kept;
-      for (std::size_t i = 0; i < max_knots; ++i) kept.push_back(knots_[i * (knots_.size() - 1) / (max_knots - 1)]);
-      knots_ = std::move(kept);
+    std::sort(values.begin(), values.end());
+    values.erase(std::unique(values.begin(), values.end()), values.end());
+    std::vector<Level> levels(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) levels[i] = level_of(values[i]);
+    if (max_knots >= 2 && values.size() > max_knots) {
+      for (std::size_t i = 0; i < max_knots; ++i) {
+        const std::size_t k = i * (values.size() - 1) / (max_knots - 1);
+        knots_.push_back(values[k]), knot_levels_.push_back(levels[k]);
+      }
+    } else {
+      knots_ = values, knot_levels_ = levels;
     }
+    sweep_values(corners, areas, Order(corners, values, levels));
+  }
+
+  double total() const { return total_; }
+
+  /// Size of {u ≤ s} (s a logit).
+  double at(double s) const {
+    auto it = std::upper_bound(knots_.begin(), knots_.end(), s);
+    if (it == knots_.begin()) return 0.0;
+    const std::size_t k = std::size_t(it - knots_.begin()) - 1;
+    if (k + 1 == knots_.size()) return total_;
+    return piece(k, s);
+  }
+
+  /// The least level s whose sublevel set holds `share` of the total (share in (0,1)).
+  double level_for(double share) const { return level_for_share(share).l; }
+  /// The same with its u and 1 − u.
+  Level level_for_share(double share) const {
+    const double want = share * total_;
+    if (knots_.empty()) return level_of(0.0);
+    // The first knot whose value (at it) reaches `want`; the level is at it or in the piece before.
+    std::size_t lo = 0, hi = knots_.size() - 1;
+    if (values_[hi][1] < want) return knot_levels_[hi];
+    while (lo < hi) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (values_[mid][1] >= want) hi = mid;
+      else lo = mid + 1;
+    }
+    if (lo == 0 || values_[lo][0] < want) return knot_levels_[lo];  // reached by the jump at the knot
+    return level_at(knot_levels_[lo - 1], knot_levels_[lo], fraction_for(lo - 1, want));
+  }
+
+ private:
+  // The table's values at the knots (and their left limits) and at the points inside each piece.
+  void sweep_values(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas, const Order& order) {
+    const std::size_t n = corners.size();
     // Evaluation points in order: knot 0, the points inside piece 0, knot 1, …; each knot's
     // value is taken at it, and its left limit is that less the simplices flat at it (the only
     // ones whose share jumps there).
     struct Task {
-      double y;
-      bool inclusive;
+      Level s;
       double* out;
     };
     values_.resize(knots_.size());
     std::vector<Task> tasks;
     tasks.reserve((N - 1) * knots_.size());
     for (std::size_t k = 0; k < knots_.size(); ++k) {
-      tasks.push_back({knots_[k], true, &values_[k][1]});
+      tasks.push_back({knot_levels_[k], &values_[k][1]});
       if (k + 1 < knots_.size())
         for (std::size_t i = 1; i + 1 < N; ++i)
-          tasks.push_back({level_at(knots_[k], knots_[k + 1], double(i) / double(N - 1)), true, &values_[k][1 + i]});
+          tasks.push_back({level_at(knot_levels_[k], knot_levels_[k + 1], double(i) / double(N - 1)), &values_[k][1 + i]});
     }
     // Large tables are swept in contiguous runs of points on several threads, each run with
     // its own sweep from the lowest level; small ones on the calling thread. A run's sums
@@ -207,12 +273,18 @@ class SublevelMeasure {
     // them), so the runs are fixed by the size alone, never by the thread count.
     constexpr std::size_t kRuns = 16;
     const std::size_t runs = n < 20000 ? 1 : std::min(kRuns, tasks.size());
-    const Order order(corners);
     parallel_for(runs, 1, [&](std::size_t r) {
       Sweep sweep(order, corners, areas);
-      for (std::size_t i = r * tasks.size() / runs, end = (r + 1) * tasks.size() / runs; i < end; ++i) {
-        sweep.advance(tasks[i].y, tasks[i].inclusive);
-        *tasks[i].out = sweep.measure(tasks[i].y);
+      std::array<const Level*, Sweep::kBatch> levels;
+      std::array<double*, Sweep::kBatch> outs;
+      for (std::size_t i = r * tasks.size() / runs, end = (r + 1) * tasks.size() / runs; i < end;) {
+        sweep.advance(tasks[i].s.l, true);
+        // The points up to the next corner value share this sweep's crossed simplices: a knot and
+        // the points inside its piece, when every corner value is a knot.
+        std::size_t count = 0;
+        for (; i < end && count < levels.size() && (count == 0 || sweep.still(tasks[i].s.l, true)); ++i, ++count)
+          levels[count] = &tasks[i].s, outs[count] = tasks[i].out;
+        sweep.measure(levels.data(), count, outs.data());
       }
     });
     for (auto& v : values_) v[0] = v[1];
@@ -228,34 +300,6 @@ class SublevelMeasure {
       for (std::size_t i = 1; i + 1 < N; ++i) values_.back()[1 + i] = values_.back()[1];
   }
 
-  double total() const { return total_; }
-
-  /// Size of {u ≤ s} (s a logit).
-  double at(double s) const {
-    auto it = std::upper_bound(knots_.begin(), knots_.end(), s);
-    if (it == knots_.begin()) return 0.0;
-    const std::size_t k = std::size_t(it - knots_.begin()) - 1;
-    if (k + 1 == knots_.size()) return total_;
-    return piece(k, s);
-  }
-
-  /// The least level s whose sublevel set holds `share` of the total (share in (0,1)).
-  double level_for(double share) const {
-    const double want = share * total_;
-    if (knots_.empty()) return 0.0;
-    // The first knot whose value (at it) reaches `want`; the level is at it or in the piece before.
-    std::size_t lo = 0, hi = knots_.size() - 1;
-    if (values_[hi][1] < want) return knots_[hi];
-    while (lo < hi) {
-      const std::size_t mid = (lo + hi) / 2;
-      if (values_[mid][1] >= want) hi = mid;
-      else lo = mid + 1;
-    }
-    if (lo == 0 || values_[lo][0] < want) return knots_[lo];  // reached by the jump at the knot
-    return level_at(knots_[lo - 1], knots_[lo], fraction_for(lo - 1, want));
-  }
-
- private:
   // The share of a simplex below level s. A triangle: the triangle v0, P1, P3 (fractions along
   // 01 and 02) up to λ1, the whole less the one at v2 above. A tetrahedron: the corner
   // tetrahedron at v0 up to λ1, the whole less the one at v3 from λ2, and between them the prism
@@ -266,19 +310,19 @@ class SublevelMeasure {
     const auto& c = t.at;
     if (s.l <= c[0].l) return 0.0;
     if (s.l >= c[2].l) return 1.0;
-    auto pair = [](std::size_t i, std::size_t j) { return i + j == 1 ? 0 : i + j == 3 ? 1 : 2; };
-    auto up = [&](std::size_t i, std::size_t j) {
-      const std::size_t k = std::size_t(pair(i, j));
-      const double f = std::min({c[i].l, c[j].l, s.l}) >= 0 ? (c[i].w - s.w) * t.inv_w[k] : (s.u - c[i].u) * t.inv_u[k];
-      return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : (s.l >= c[j].l ? 1.0 : 0.0);
-    };
-    auto down = [&](std::size_t j, std::size_t i) {
-      const std::size_t k = std::size_t(pair(i, j));
-      const double f = std::min({c[i].l, c[j].l, s.l}) >= 0 ? (s.w - c[j].w) * t.inv_w[k] : (c[j].u - s.u) * t.inv_u[k];
-      return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : (s.l >= c[i].l ? 1.0 : 0.0);
-    };
-    const double v = s.l <= c[1].l ? (c[1].l > c[0].l ? up(0, 1) * up(0, 2) : 0.0) : 1.0 - down(2, 1) * down(2, 0);
-    return std::clamp(v, 0.0, 1.0);
+    // With c0 < s < c2 the least of the three levels each fraction compares is known: c0 for
+    // those from or to corner 0, c1 for the one from 2 down to 1.
+    auto clamped = [](double f, bool reached) { return std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : (reached ? 1.0 : 0.0); };
+    if (s.l <= c[1].l) {
+      if (!(c[1].l > c[0].l)) return 0.0;
+      const bool by_w = c[0].l >= 0;
+      const double f01 = by_w ? (c[0].w - s.w) * t.inv_w[0] : (s.u - c[0].u) * t.inv_u[0];
+      const double f02 = by_w ? (c[0].w - s.w) * t.inv_w[2] : (s.u - c[0].u) * t.inv_u[2];
+      return std::clamp(clamped(f01, s.l >= c[1].l) * clamped(f02, s.l >= c[2].l), 0.0, 1.0);
+    }
+    const double f21 = c[1].l >= 0 ? (s.w - c[2].w) * t.inv_w[1] : (c[2].u - s.u) * t.inv_u[1];
+    const double f20 = c[0].l >= 0 ? (s.w - c[2].w) * t.inv_w[2] : (c[2].u - s.u) * t.inv_u[2];
+    return std::clamp(1.0 - clamped(f21, s.l >= c[1].l) * clamped(f20, s.l >= c[0].l), 0.0, 1.0);
   }
   static double share_below(const std::array<Level, N>& c, const Level& s) {
     if (s.l <= c[0].l) return 0.0;
@@ -340,6 +384,7 @@ class SublevelMeasure {
   }
 
   std::vector<double> knots_;
+  std::vector<Level> knot_levels_;
   std::vector<std::array<double, N>> values_;  ///< per knot: left limit, value, values inside the piece to the next
   double total_ = 0;
 };
@@ -359,6 +404,13 @@ struct PartClock {
     if (share <= 0) return -2 * kLogitBound;  // exact ends: nothing of the part, or all of it
     if (share >= 1) return 2 * kLogitBound;
     return timing == HarmonicTiming::Level ? logit(share) : measure.level_for(share);
+  }
+  /// The same with its u and 1 − u (interpolated with the table's, not made again from the logit).
+  Level shown_level(double t) const {
+    const double share = absorbed ? 1.0 - t : t;
+    if (share <= 0) return level_of(-2 * kLogitBound);  // exact ends: nothing of the part, or all of it
+    if (share >= 1) return level_of(2 * kLogitBound);
+    return timing == HarmonicTiming::Level ? level_of(logit(share)) : measure.level_for_share(share);
   }
 };
 
