@@ -88,7 +88,7 @@ TEST(HarmonicGrowth3D, FramesAreClosedNestedAndEndExactly) {
     }
     // Even volume: vol(A) = 1 and vol(B) = 1.296 here, so the shown volume rises evenly.
     const double v = volume(xyz, growth.faces());
-    EXPECT_NEAR(v, 1.0 + 0.296 * t, 0.02) << t;
+    EXPECT_NEAR(v, 1.0 + 0.296 * t, 1e-4) << t;
     EXPECT_GT(v, previous);
     previous = v;
   }
