@@ -188,8 +188,8 @@ def test_even_timing_as_shown():
                     assert abs((shown & part).sum() / part.sum() - share) < 0.05, (a, b, t)
             # ...and exactly, by the triangles' areas.
             area = triangle_areas(f, m.triangles)
-            assert abs(area[m.pieces == 2].sum() - t * whole[0]) <= 1e-6 * whole[0]
-            assert abs(area[m.pieces == 1].sum() - (1 - t) * whole[1]) <= 1e-6 * whole[1]
+            assert abs(area[m.pieces == 2].sum() - t * whole[0]) <= 1e-9 * whole[0]
+            assert abs(area[m.pieces == 1].sum() - (1 - t) * whole[1]) <= 1e-9 * whole[1]
 
 
 def test_the_raster_measure_sees_broken_frames():
