@@ -68,7 +68,7 @@ def test_pieces_swap_halfway_and_meet_at_the_chains():
     assert [len(morph.visible_pieces(t)) for t in (0.0, 0.3, 0.5, 0.7, 1.0)] == [1, 1, 2, 1, 1]
     # at t=½ both pieces are collapsed: every moved vertex sits on a chain vertex of both
     chain = set(map(tuple, np.round(morph.pieces[0].at(0.5), 12))) & set(map(tuple, np.round(morph.pieces[1].at(0.5), 12)))
-    assert len(chain) >= morph.info.chain_vertices * 0.9
+    assert len(chain) >= morph.info.chain_vertices
     # the sphere part away from the horn is shared and never moves
     p0 = morph.pieces[0]
     still = np.all(p0.at(0.0) == p0.at(0.5), axis=1)
