@@ -234,6 +234,6 @@ def test_harmonic_renders_a_closed_shape_at_the_middle_frame(make_source):
     q = lo + (hi - lo) * rng.random((20000, 3))
     core = q[measure.points_inside(a, q) & measure.points_inside(b, q)][:400]
     assert len(core) > 100
-    assert np.mean(measure.winding_numbers(v, f, core) > 0.5) >= 0.995
+    assert np.mean(measure.winding_numbers(v, f, core) > 0.5) == 1.0
     far = np.array([[hi[0] + 10.0, 0.0, 0.0]])
     assert abs(measure.winding_numbers(v, f, far)[0]) < 1e-6

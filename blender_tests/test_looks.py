@@ -213,7 +213,7 @@ def test_harmonic_fronts_take_the_cap_material_and_uvs_without_tears():
             if v in seen[1] and all(0.05 < k[0] < 0.95 for k in seen[1][v])]
     evaluated.to_mesh_clear()
     assert len(gaps) > 10
-    assert np.median(gaps) < 1e-4 and np.percentile(gaps, 95) < 1e-2, (np.median(gaps), max(gaps))
+    assert np.median(gaps) < 1e-4 and np.percentile(gaps, 95) < 1e-4, (np.median(gaps), max(gaps))
 
 
 def test_a_harmonic_growth_renders_in_its_inputs_colours_at_every_frame():
