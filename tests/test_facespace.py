@@ -136,7 +136,7 @@ def test_uv_fields_interpolate_vertex_values_and_leave_the_outside_empty():
     tri = np.array([[0, 1, 2]])
     uvs = np.array([[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]])
     values = np.array([[0.0, 1.0], [1.0, 1.0], [0.0, 3.0]])  # u, and 1 + 2v: linear on the triangle
-    f = _native.vertex_field_in_uv(tri, uvs, values, 16, 8)
+    f = _native.vertex_field_in_uv(tri, uvs, values, width=16, height=8)
     assert f.shape == (8, 16, 2) and f.dtype == np.float32
     ys, xs = np.nonzero(~np.isnan(f[..., 0]))
     u, v = (xs + 0.5) / 16, 1 - (ys + 0.5) / 8  # texel centres, top row first
@@ -145,11 +145,11 @@ def test_uv_fields_interpolate_vertex_values_and_leave_the_outside_empty():
     np.testing.assert_allclose(f[ys, xs, 1], 1 + 2 * v, atol=1e-6)
     assert np.isnan(f[0, 15, 0])  # the top-right corner lies outside
     with pytest.raises(ValueError, match="refers to vertex 3"):
-        _native.vertex_field_in_uv(np.array([[0, 1, 3]]), uvs, values, 16, 8)
+        _native.vertex_field_in_uv(np.array([[0, 1, 3]]), uvs, values, width=16, height=8)
     with pytest.raises(ValueError, match="size"):
-        _native.vertex_field_in_uv(tri, uvs, values, 0, 8)
+        _native.vertex_field_in_uv(tri, uvs, values, width=0, height=8)
     with pytest.raises(ValueError, match="not finite"):
-        _native.vertex_field_in_uv(tri, np.full((1, 3, 2), np.nan), values, 16, 8)
+        _native.vertex_field_in_uv(tri, np.full((1, 3, 2), np.nan), values, width=16, height=8)
 
 
 @pytest.fixture(scope="module")

@@ -57,7 +57,7 @@ def similarity_aligned_mean(images, marks, target):
 
     frame = np.array([(0, 0), (511, 0), (0, 511), (511, 511)], float)
     moved = [_native.warp_image_triangles(im, photo_composite.apply_2d(photo_composite.similarity_2d(target, m), frame),
-                                          frame, np.array([[0, 1, 2], [1, 3, 2]]), 512, 512) for im, m in zip(images, marks)]
+                                          frame, np.array([[0, 1, 2], [1, 3, 2]]), width=512, height=512) for im, m in zip(images, marks)]
     return np.mean(np.stack(moved).astype(float), axis=0)
 
 
@@ -128,8 +128,9 @@ def test_the_adaptive_beier_neely_field_matches_the_exact_one(photos):
     (_, a), (_, b) = photos[0], photos[1]
     src = [(*a[i] / 2, *a[j] / 2) for i, j in segs]  # the 512² landmarks on a 256² picture
     dst = [(*b[i] / 2, *b[j] / 2) for i, j in segs]
-    exact = _native.warp_image(coords, src, dst, 256, 256, photo_composite.DEFAULT_WARP, 1).astype(float)
-    adaptive = _native.warp_image(coords, src, dst, 256, 256, photo_composite.DEFAULT_WARP).astype(float)
+    exact = _native.warp_image(coords, src, dst, width=256, height=256, warp=photo_composite.DEFAULT_WARP,
+                               field_step=1).astype(float)
+    adaptive = _native.warp_image(coords, src, dst, width=256, height=256, warp=photo_composite.DEFAULT_WARP).astype(float)
     inside = np.all((exact[..., :2] > 1) & (exact[..., :2] < 254), axis=2)  # not clamped at the border
     error = np.hypot(*(adaptive - exact)[..., :2].transpose(2, 0, 1))[inside]
     assert error.max() <= 1.5 and error.mean() <= 0.1, (error.max(), error.mean())  # px, through 8-bit rounding

@@ -50,14 +50,14 @@ def test_nearest_neighbours_match_a_kd_tree():
     rng = np.random.default_rng(4)
     sites, queries = rng.normal(size=(4000, 3)), rng.normal(size=(2500, 3))
     for k in (1, 3):
-        d, i = _native.nearest_neighbours(sites, queries, k)
+        d, i = _native.nearest_neighbours(sites, queries, k=k)
         ds, js = cKDTree(sites).query(queries, k=k)
         np.testing.assert_array_equal(i, np.reshape(js, (-1, k)))
         np.testing.assert_allclose(d, np.reshape(ds, (-1, k)), rtol=1e-12)
     with pytest.raises(ValueError, match="k = 4 must be between 1 and the 3 sites"):
-        _native.nearest_neighbours(sites[:3], queries, 4)
+        _native.nearest_neighbours(sites[:3], queries, k=4)
     with pytest.raises(ValueError, match="no sites"):
-        _native.nearest_neighbours(np.zeros((0, 3)), queries, 1)
+        _native.nearest_neighbours(np.zeros((0, 3)), queries, k=1)
 
 
 def test_nearest_set_pixels_match_the_exact_distance_transform():

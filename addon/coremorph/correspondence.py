@@ -67,5 +67,5 @@ def morph_similar(a, b, landmarks=None, names=("A", "B")) -> SimilarMorph:
         pa, pb = np.array([la[n] for n in shared], float), np.array([lb[n] for n in shared], float)
     else:
         pa = pb = np.zeros((0, 3))
-    r = _native.remesh_similar((va, fa), (vb, fb), pa, pb, *names)
+    r = _native.remesh_similar((va, fa), (vb, fb), pa, pb, name_a=names[0], name_b=names[1])
     return SimilarMorph(va, r["vertices"], fa, bool(r["by_landmarks"]), int(r["flipped"]), float(r["distortion"]))

@@ -129,7 +129,7 @@ class CompositeResult:
 
 
 # Beier–Neely (a, b, p); a is relative to the landmarks' extent (native WarpParams' defaults).
-DEFAULT_WARP = (0.001, 2.0, 0.5)
+DEFAULT_WARP = _native.CompositeOptions().warp
 
 
 def composite(
@@ -189,8 +189,11 @@ def composite(
     native_super = None if supermesh is None else _native_face(supermesh, template, "supermesh", False)
     view = None if view_direction is None else tuple(float(x) for x in view_direction)
     size = _texture_size(texture_size)
-    raw = _native.composite(native_faces, template.segment_indices(), native_super, int(reference), list(w / w.sum()),
-                            tuple(float(x) for x in warp), view, bool(texture), progress, size)
+    options = _native.CompositeOptions(reference=int(reference), weights=list(w / w.sum()),
+                                       warp=tuple(float(x) for x in warp), view_direction=view, texture=bool(texture),
+                                       texture_size=size)
+    raw = _native.composite(native_faces, template.segment_indices(), supermesh=native_super, options=options,
+                            progress=progress)
     if names is not None and len(names) != len(faces):
         raise ValueError(f"names: one per face is needed ({len(faces)}), got {len(names)}")
     return CompositeResult(raw, template, w / w.sum(), names)

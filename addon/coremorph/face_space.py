@@ -40,7 +40,7 @@ def pca(samples, components: Optional[int] = None) -> FaceSpace:
     if k < 1 or k > len(x) - 1:
         raise ValueError(f"PCA asked for {k} components, but {len(x)} faces allow 1 to {len(x) - 1}")
     data = x if x.dtype == np.float32 else np.ascontiguousarray(x, dtype=np.float64)
-    mean, comps, stddev, explained = _native.pca(data, k)
+    mean, comps, stddev, explained = _native.pca(data, components=k)
     return FaceSpace(mean, comps, stddev, explained)
 
 
@@ -177,7 +177,7 @@ def region_masks(result: CompositeResult, falloff: float = 0.5, shape: Optional[
     weights = region_weights(result, falloff)
     names = list(weights)
     field = _native.vertex_field_in_uv(result.triangles, result.uvs, np.stack([weights[n] for n in names], axis=1),
-                                       int(shape[1]), int(shape[0]))
+                                       width=int(shape[1]), height=int(shape[0]))
     outside = np.isnan(field[..., 0])
     if outside.all():
         raise ValueError("the composite's UVs cover no texel of the texture")
@@ -333,7 +333,7 @@ def mirror_map(result: CompositeResult, tol: float = 1e-6):
     result.template.needs("mirror_pairs", "symmetry")
     plane = mirror_plane(_landmarks_on(result, rest), result.template.mirror_pairs)
     for _ in range(3):
-        j = _native.nearest_neighbours(rest, reflect(rest, plane), 1)[1][:, 0]
+        j = _native.nearest_neighbours(rest, reflect(rest, plane), k=1)[1][:, 0]
         gap = rest - rest[j]
         far = np.linalg.norm(gap, axis=1) > 1e-3 * size
         if far.sum() < 3:
@@ -342,7 +342,7 @@ def mirror_map(result: CompositeResult, tol: float = 1e-6):
         dirs *= np.sign(dirs @ plane[1])[:, None]
         n = dirs.mean(0)
         plane = ((rest + rest[j]).mean(0) / 2, n / np.linalg.norm(n))
-    d, i = _native.nearest_neighbours(rest, reflect(rest, plane), min(3, len(rest)))
+    d, i = _native.nearest_neighbours(rest, reflect(rest, plane), k=min(3, len(rest)))
     if np.all(d[:, 0] <= tol * size) and np.array_equal(i[:, 0][i[:, 0]], np.arange(len(rest))):
         return i[:, :1], np.ones((len(rest), 1)), True
     w = 1.0 / np.maximum(d, 1e-12 * size)

@@ -82,8 +82,9 @@ def space_of(plan: StreamPlan):
             spec = plan.supermesh
             raw = spec if isinstance(spec, dict) else read_supermesh_file(spec)
             sup = _native_face(raw, plan.template, "supermesh", False)
-        space = _native.CompositeSpace(ref, plan.template.segment_indices(), sup, plan.reference_index, plan.warp,
-                                       plan.view, plan.texture, plan.texture_size)
+        options = _native.CompositeOptions(reference=plan.reference_index, warp=plan.warp, view_direction=plan.view,
+                                           texture=plan.texture, texture_size=plan.texture_size)
+        space = _native.CompositeSpace(ref, plan.template.segment_indices(), supermesh=sup, options=options)
         _SPACES[plan.token] = space
         while len(_SPACES) > 2:
             _SPACES.popitem(last=False)
@@ -201,7 +202,7 @@ class TexelSum:
 
     def average(self, space) -> np.ndarray:
         """The average in the reference's UV space (texels no face covers inpainted)."""
-        return space.average_texture(self.sum, self.texel_weight, self.weight)
+        return space.average_texture(self.sum, self.texel_weight, weight=self.weight)
 
 
 def with_holes_filled(warped: np.ndarray, coverage: Optional[np.ndarray], average: np.ndarray) -> np.ndarray:
@@ -261,7 +262,7 @@ def run_faces(plan: StreamPlan, items: Sequence[tuple], progress: Optional[Calla
         try:
             face = _native_face(load_face(spec), plan.template, name, plan.texture)
             is_reference = index == plan.reference_index
-            done = space.face(face, is_reference, plan.texture)
+            done = space.face(face, is_reference=is_reference, texture=plan.texture)
         except Exception as exc:  # noqa: BLE001 -- any face's failure is its own, reported by name
             sums.failed[index] = (name, _failure(exc))
         else:

@@ -91,7 +91,7 @@ class PolygonMorph:
 
     def sample(self, times) -> np.ndarray:
         """Frames at the given times: (T, K, 2). Each vertex moves at constant speed on its path."""
-        return self._native.sample(_times(times), self.interpolation)
+        return self._native.sample(_times(times), interpolation=self.interpolation)
 
     def __repr__(self) -> str:
         return f"<PolygonMorph {self.method} K={self.vertex_count} {self.info}>"
@@ -125,7 +125,7 @@ def morph_polygons(
         spacing = float(spacing)
         if not np.isfinite(spacing) or spacing <= 0:
             raise ValueError(f"spacing must be a positive number, got {spacing}")
-    return PolygonMorph(_native.morph_polygons(a, b, method, spacing, timing), method, interpolation)
+    return PolygonMorph(_native.morph_polygons(a, b, method=method, spacing=spacing, timing=timing), method, interpolation)
 
 
 def _as_mesh(name: str, mesh):
@@ -180,7 +180,7 @@ class MeshPiece:
 
     def sample(self, times) -> np.ndarray:
         """Vertex positions at the given times: (T, K, 3)."""
-        return self._native.sample(_times(times), self.interpolation)
+        return self._native.sample(_times(times), interpolation=self.interpolation)
 
     def is_visible(self, t: float) -> bool:
         return self.visible[0] <= t <= self.visible[1]
@@ -260,7 +260,8 @@ def morph_meshes(
         if not np.isfinite(cell_size) or cell_size <= 0:
             raise ValueError(f"cell_size must be a positive number, got {cell_size}")
     try:
-        native = _native.morph_meshes(a, b, method, edge_length, progress, timing, cell_size)
+        native = _native.morph_meshes(a, b, method=method, edge_length=edge_length, progress=progress, timing=timing,
+                                      cell_size=cell_size)
     except MemoryError:
         raise MemoryError(f"morph_meshes ran out of memory on {len(a[1])} + {len(b[1])} triangles; nothing was "
                           f"kept (try a coarser mesh, or free memory)") from None

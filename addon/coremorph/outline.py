@@ -175,4 +175,5 @@ def silhouette(vertices, triangles, view: str = "front", resolution: int = 512, 
     if v.ndim != 2 or v.shape[1] != 3:
         raise ValueError(f"vertices must be a (V, 3) array, got shape {v.shape}")
     h, w = VIEWS[view]
-    return _native.silhouette(np.ascontiguousarray(v[:, [h, w]]), np.asarray(triangles), int(resolution), float(tolerance))
+    return _native.silhouette(np.ascontiguousarray(v[:, [h, w]]), np.asarray(triangles),
+                            resolution=int(resolution), tolerance=float(tolerance))

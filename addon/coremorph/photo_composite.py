@@ -117,14 +117,15 @@ def _warp(image, source, target, width, height, warp, template, constants, trian
         segs = template.segment_indices()
         src = [(*source[a], *source[b]) for a, b in segs]
         dst = [(*target[a], *target[b]) for a, b in segs]
-        return _native.warp_image(image, src, dst, width, height, tuple(float(c) for c in constants))
+        return _native.warp_image(image, src, dst, width=width, height=height,
+                                  warp=tuple(float(c) for c in constants))
     if triangles is None:
         triangles = _frame_triangulation(target, width, height)
     # The frame goes back to the image by the similarity of the landmarks.
     frame = _frame(width, height)
     src = np.vstack([source, apply_2d(similarity_2d(target, source), frame)])
     dst = np.vstack([target, frame])
-    return _native.warp_image_triangles(image, src, dst, triangles, int(width), int(height))
+    return _native.warp_image_triangles(image, src, dst, triangles, width=int(width), height=int(height))
 
 
 def source_points(source: np.ndarray, target: np.ndarray, width: int, height: int, points) -> np.ndarray:

@@ -124,5 +124,6 @@ def morph_regions(source, target, timing: str = DEFAULT_TIMING, max_edge: Option
         max_edge = float(max_edge)
         if not np.isfinite(max_edge) or max_edge <= 0:
             raise ValueError(f"max_edge must be a positive number, got {max_edge}")
-    return RegionFrames(_native.morph_regions(a.contours, b.contours, timing, max_edge or 0.0, a.fill_rule, b.fill_rule),
-                        timing)
+    native = _native.morph_regions(a.contours, b.contours, timing=timing, max_edge=max_edge or 0.0,
+                                   source_fill=a.fill_rule, target_fill=b.fill_rule)
+    return RegionFrames(native, timing)

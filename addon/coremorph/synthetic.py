@@ -193,7 +193,7 @@ def punch_holes(face_data: dict, holes) -> dict:
     image = face_data["image"].copy()
     if gone.any():
         h, w = image.shape[:2]
-        texels = _native.vertex_field_in_uv(tri[gone], uv[tri[gone]], np.ones(len(v)), w, h)
+        texels = _native.vertex_field_in_uv(tri[gone], uv[tri[gone]], np.ones(len(v)), width=w, height=h)
         image[~np.isnan(texels)] = 0
     kept = tri[~gone]
     used = np.unique(kept)

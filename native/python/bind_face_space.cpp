@@ -31,7 +31,7 @@ void bind_face_space(py::module_& m) {
     if (samples.dtype().is(py::dtype::of<float>()))
       return run<float>(samples.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>(), k);
     return run<double>(samples.cast<DoubleArray>(), k);
-  }, py::arg("samples"), py::arg("components"),
+  }, py::arg("samples"), py::kw_only(), py::arg("components"),
      "PCA of (n, d) samples: (mean (d,), components (k, d), stddev (k,), explained (k,)).");
 }
 

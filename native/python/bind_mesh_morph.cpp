@@ -55,7 +55,8 @@ void bind_mesh_morph(py::module_& m) {
       })
       .def("sample", [](const MeshPiece& p, const DoubleArray& times, const std::string& interp) {
         return sample_frames(p, times, interp, 3);
-      }, py::arg("times"), py::arg("interpolation") = name(kDefaultInterpolation));
+      }, py::arg("times"), py::kw_only(), py::arg("interpolation") = name(kDefaultInterpolation),
+         "Positions at the given times: (T, K, 3).");
 
   std::vector<std::string> methods_3d;
   for (GrowthMethod g : kMeshGrowthMethods) methods_3d.push_back(name(g));
@@ -94,7 +95,7 @@ void bind_mesh_morph(py::module_& m) {
     MeshMorph result;
     bridge.run([&] { result = morph_meshes(a, b, opt); });
     return result;
-  }, py::arg("source"), py::arg("target"), py::arg("method") = name(MeshMorphOptions{}.method), py::arg("edge_length") = py::none(),
+  }, py::arg("source"), py::arg("target"), py::kw_only(), py::arg("method") = name(MeshMorphOptions{}.method), py::arg("edge_length") = py::none(),
      py::arg("progress") = py::none(), py::arg("timing") = name(MeshMorphOptions{}.timing),
      py::arg("cell_size") = py::none(), "Growth morph between closed triangle meshes (V,F) pairs.");
 
@@ -164,7 +165,7 @@ void bind_mesh_morph(py::module_& m) {
 
   m.def("closed_genus", [](const py::tuple& mesh, const std::string& what) {
     return closed_genus(to_mesh(mesh, what), what);
-  }, py::arg("mesh"), py::arg("what") = "mesh", "The genus of a closed, connected surface; ValueError otherwise.");
+  }, py::arg("mesh"), py::kw_only(), py::arg("what") = "mesh", "The genus of a closed, connected surface; ValueError otherwise.");
 
   m.def("sphere_map", [](const py::tuple& mesh, const std::string& what) {
     TriangleMesh tm = to_mesh(mesh, what);
@@ -179,7 +180,7 @@ void bind_mesh_morph(py::module_& m) {
     out["worst_area_distortion"] = map.worst_area_distortion;
     out["iterations"] = map.iterations;
     return out;
-  }, py::arg("mesh"), py::arg("what") = "mesh",
+  }, py::arg("mesh"), py::kw_only(), py::arg("what") = "mesh",
      "Conformal map of a closed genus-0 mesh onto the unit sphere: {points (V,3), flipped, worst_area_distortion, iterations}.");
 
   m.def("remesh_similar", [](const py::tuple& a, const py::tuple& b, const DoubleArray& landmarks_a,
@@ -200,7 +201,7 @@ void bind_mesh_morph(py::module_& m) {
     out["flipped"] = r.flipped;
     out["distortion"] = r.distortion;
     return out;
-  }, py::arg("a"), py::arg("b"), py::arg("landmarks_a"), py::arg("landmarks_b"), py::arg("name_a") = "A",
+  }, py::arg("a"), py::arg("b"), py::arg("landmarks_a"), py::arg("landmarks_b"), py::kw_only(), py::arg("name_a") = "A",
      py::arg("name_b") = "B",
      "B remeshed onto A's connectivity through the sphere domain: {vertices (V_A,3), by_landmarks, flipped, distortion}.");
 

@@ -31,7 +31,7 @@ void bind_point_queries(py::module_& m) {
     std::memcpy(dist.mutable_data(), n.distance.data(), n.distance.size() * sizeof(double));
     for (std::size_t i = 0; i < n.index.size(); ++i) index.mutable_data()[i] = n.index[i];
     return py::make_tuple(dist, index);
-  }, py::arg("sites"), py::arg("queries"), py::arg("k") = 1,
+  }, py::arg("sites"), py::arg("queries"), py::kw_only(), py::arg("k") = 1,
      "The k nearest of (N, 3) sites to each of (Q, 3) queries: (distances (Q, k), indices (Q, k)), nearest first.");
 
   m.def("nearest_set_pixels", [](const py::array_t<bool, py::array::c_style | py::array::forcecast>& mask) {

@@ -38,7 +38,7 @@ void bind_polygon_morph(py::module_& m) {
       out = silhouette(pts, t, resolution, tolerance);
     }
     return from_vec2(out);
-  }, py::arg("points"), py::arg("triangles"), py::arg("resolution") = 512, py::arg("tolerance") = 0.5,
+  }, py::arg("points"), py::arg("triangles"), py::kw_only(), py::arg("resolution") = 512, py::arg("tolerance") = 0.5,
      "Largest outer outline (N, 2), counter-clockwise, of the union of 2D triangles.");
 
   RecordBinder<PolygonMorphInfo>(m, "PolygonMorphInfo", "What the 2D decomposition found.")
@@ -56,7 +56,7 @@ void bind_polygon_morph(py::module_& m) {
       .def_property_readonly("info", &PolygonMorph::info)
       .def("sample", [](const PolygonMorph& pm, const DoubleArray& times, const std::string& interp) {
         return sample_frames(pm, times, interp, 2);
-      }, py::arg("times"), py::arg("interpolation") = name(kDefaultInterpolation),
+      }, py::arg("times"), py::kw_only(), py::arg("interpolation") = name(kDefaultInterpolation),
          "Frames at the given times: (T, K, 2).")
       .def("paths", [](const PolygonMorph& pm) {
         std::vector<std::int64_t> offsets;
@@ -80,7 +80,7 @@ void bind_polygon_morph(py::module_& m) {
     std::vector<Vec2> a = to_vec2(source, "source"), b = to_vec2(target, "target");
     py::gil_scoped_release release;
     return morph_polygons(a, b, opt);
-  }, py::arg("source"), py::arg("target"), py::arg("method") = name(PolygonMorphOptions{}.method),
+  }, py::arg("source"), py::arg("target"), py::kw_only(), py::arg("method") = name(PolygonMorphOptions{}.method),
      py::arg("spacing") = py::none(), py::arg("timing") = name(PolygonMorphOptions{}.harmonic_timing),
      "Growth morph from polygon source (N,2) to polygon target (M,2).");
 }

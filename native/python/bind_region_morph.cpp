@@ -16,9 +16,14 @@ Region to_region(const std::vector<DoubleArray>& contours, const std::string& wh
   return r;
 }
 
+// The fill rules' names, in enum order; FILL_RULES exports them.
+constexpr const char* kFillNames[] = {"evenodd", "nonzero"};
+
+const char* fill_name(FillRule rule) { return kFillNames[static_cast<int>(rule)]; }
+
 FillRule parse_fill(const std::string& name, const std::string& which) {
-  if (name == "evenodd") return FillRule::EvenOdd;
-  if (name == "nonzero") return FillRule::NonZero;
+  if (name == kFillNames[0]) return FillRule::EvenOdd;
+  if (name == kFillNames[1]) return FillRule::NonZero;
   throw InputError("unknown " + which + " fill rule '" + name + "' (expected one of: evenodd, nonzero)");
 }
 
@@ -68,7 +73,8 @@ void bind_region_morph(py::module_& m) {
         return out;
       }, py::arg("times"), "Vertex positions at the given times: (T, V, 2).");
 
-  m.attr("FILL_RULES") = py::make_tuple("evenodd", "nonzero");
+  m.attr("FILL_RULES") = py::make_tuple(kFillNames[0], kFillNames[1]);
+  const RegionMorphOptions defaults;
   m.def("morph_regions", [](const std::vector<DoubleArray>& source, const std::vector<DoubleArray>& target,
                             const std::string& timing, double max_edge, const std::string& source_fill,
                             const std::string& target_fill) {
@@ -80,8 +86,10 @@ void bind_region_morph(py::module_& m) {
     Region a = to_region(source, "source"), b = to_region(target, "target");
     py::gil_scoped_release release;
     return morph_regions(a, b, opt);
-  }, py::arg("source"), py::arg("target"), py::arg("timing") = name(RegionMorphOptions{}.timing),
-     py::arg("max_edge") = 0.0, py::arg("source_fill") = "evenodd", py::arg("target_fill") = "evenodd", "Growth from region source (list of (N,2) contours, even-odd) to region target.");
+  }, py::arg("source"), py::arg("target"), py::kw_only(), py::arg("timing") = name(defaults.timing),
+     py::arg("max_edge") = defaults.max_edge, py::arg("source_fill") = fill_name(defaults.source_fill),
+     py::arg("target_fill") = fill_name(defaults.target_fill),
+     "Growth from region source (list of (N,2) contours) to region target, each filled by its rule.");
 }
 
 }  // namespace coremorph

@@ -88,10 +88,10 @@ class RecordBinder {
           py::dict d = to_dict(self);
           if (!d.contains(key)) throw py::key_error(key);
           return d[py::str(key)];
-        })
+        }, py::arg("key"))
         .def("__eq__", [to_dict](const py::object& a, const py::object& b) {
           return py::isinstance<T>(b) && to_dict(a).equal(to_dict(b));
-        })
+        }, py::arg("other"))
         .def("__repr__", [to_dict](const py::object& self) {
           std::string out = std::string(py::str(py::type::handle_of(self).attr("__name__"))) + "(";
           bool first = true;
