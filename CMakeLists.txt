@@ -98,7 +98,8 @@ if(COREMORPH_PYTHON)
     native/python/bind_mesh_morph.cpp
     native/python/bind_face_composite.cpp
     native/python/bind_face_space.cpp
-    native/python/bind_point_queries.cpp)
+    native/python/bind_point_queries.cpp
+    native/python/keyword_check.cpp)
   target_link_libraries(_native PRIVATE coremorph_core)
   # The sanitizer build puts its module elsewhere, so that it never replaces the add-on's.
   set(COREMORPH_MODULE_DIR ${CMAKE_SOURCE_DIR}/addon/coremorph CACHE PATH "Where _native is written")

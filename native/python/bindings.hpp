@@ -114,5 +114,9 @@ void bind_mesh_morph(py::module_& m);
 void bind_face_composite(py::module_& m);
 void bind_face_space(py::module_& m);
 void bind_point_queries(py::module_& m);
+/// Wraps every public function, method and constructor of `m` (its submodules too) so that a
+/// misspelled keyword, or a keyword-only argument given by position, raises a TypeError that
+/// names it. Called last, once everything is bound.
+void name_wrong_arguments(py::module_& m);
 
 }  // namespace coremorph

@@ -42,4 +42,5 @@ PYBIND11_MODULE(_native, m) {
   coremorph::bind_face_composite(m);
   coremorph::bind_face_space(m);
   coremorph::bind_point_queries(m);
+  coremorph::name_wrong_arguments(m);
 }
