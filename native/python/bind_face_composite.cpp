@@ -153,77 +153,8 @@ py::dict space_face(const CompositeSpace& space, const py::dict& face, bool is_r
   return out;
 }
 
-}  // namespace
-
-void bind_face_composite(py::module_& m) {
-  bind_composite_options(m);
-  using Segments = std::vector<std::pair<int, int>>;
-  m.def("composite", [](const py::list& faces, const Segments& segments, std::optional<py::dict> supermesh,
-                        CompositeOptions options, std::optional<py::function> progress) {
-    std::vector<FaceScan> scans;
-    for (std::size_t i = 0; i < faces.size(); ++i) scans.push_back(to_face(faces[i].cast<py::dict>(), "face " + std::to_string(i)));
-    std::optional<FaceScan> super;
-    if (supermesh) super = to_face(*supermesh, "supermesh");
-    ProgressBridge bridge(std::move(progress));
-    options.progress = bridge.callback();
-    CompositeResult r;
-    bridge.run([&] { r = composite(scans, segments, super ? &*super : nullptr, options); });
-    return composite_dict(std::move(r), options.texture);
-  }, py::arg("faces"), py::arg("segments"), py::kw_only(), py::arg("supermesh") = py::none(),
-     py::arg_v("options", CompositeOptions{}, "CompositeOptions()"), py::arg("progress") = py::none(),
-     "The weighted average of face dicts in the supermesh's topology (default: the reference's), as a dict.");
-
-  // The composite's frame, for faces that stream through it one at a time (face_stream.py).
-  py::class_<CompositeSpace>(m, "CompositeSpace", "A composite's fixed frame: faces go through it one at a time.")
-      .def(py::init([](const py::dict& reference, const Segments& segments, std::optional<py::dict> supermesh,
-                       const CompositeOptions& options) {
-             FaceScan ref = to_face(reference, "face " + std::to_string(options.reference));
-             std::optional<FaceScan> super;
-             if (supermesh) super = to_face(*supermesh, "supermesh");
-             py::gil_scoped_release release;
-             return std::make_unique<CompositeSpace>(ref, segments, super ? &*super : nullptr, options);
-           }),
-           py::arg("reference"), py::arg("segments"), py::kw_only(), py::arg("supermesh") = py::none(),
-           py::arg_v("options", CompositeOptions{}, "CompositeOptions()"),
-           "The frame of the reference face dict (options.reference is its index, for messages).")
-      .def("face", &space_face, py::arg("face"), py::kw_only(), py::arg("is_reference"), py::arg("texture"),
-           "{vertices (V,3) in supermesh topology, aligned landmarks (L,3), placed and in_holes shares, "
-           "on_scan (V,) bool, warped: the image in the reference's UV space (H,W,C) uint8 or None, coverage: "
-           "(H,W) uint8 of a face with holes (0 in them) or None}.")
-      .def("average_texture", [](const CompositeSpace& space, const py::array_t<float, py::array::c_style | py::array::forcecast>& sum,
-                                 std::optional<py::array_t<float, py::array::c_style | py::array::forcecast>> texel_weight,
-                                 double weight) {
-             std::vector<float> s(sum.data(), sum.data() + sum.size()), tw;
-             if (texel_weight) tw.assign(texel_weight->data(), texel_weight->data() + texel_weight->size());
-             Image out;
-             {
-               py::gil_scoped_release release;
-               out = space.average_texture(s, tw, weight);
-             }
-             return from_image(std::move(out));
-           }, py::arg("sum"), py::arg("texel_weight"), py::kw_only(), py::arg("weight"),
-           "The average texture (H,W,C) uint8 in the reference's UV space from Σ w·c·image (H,W,C) float32 and "
-           "Σ w·c (H,W) or None (every texel weighs `weight`); texels no face covers are inpainted.")
-      .def("landmarks_on", [](const CompositeSpace& space, const DoubleArray& vertices) {
-             return from_vec3(space.landmarks_on(to_vec3(vertices, "vertices")));
-           }, py::arg("vertices"), "The template's landmarks (L,3) on supermesh-topology vertices (V,3).")
-      .def("to_composite_uv", [](const CompositeSpace& space, const U8Array& image) {
-             Image img = to_image(image, "texture");
-             Image out;
-             {
-               py::gil_scoped_release release;
-               out = space.to_composite_uv(std::move(img));
-             }
-             return from_image(std::move(out));
-           }, py::arg("image"), "An image in the reference's UV space (a warped texture or the average) carried "
-              "into the composite's, the supermesh's.")
-      .def_property_readonly("supermesh_vertices", [](const CompositeSpace& s) { return from_vec3(s.supermesh_vertices()); })
-      .def_property_readonly("triangles", [](const CompositeSpace& s) { return from_triangles(s.faces()); })
-      .def_property_readonly("corner_uvs", [](const CompositeSpace& s) { return from_corner_uvs(s.corner_uvs()); })
-      .def_property_readonly("texture_shape", [](const CompositeSpace& s) {
-        return py::make_tuple(s.texture_height(), s.texture_width(), s.texture_channels());
-      });
-
+// Warps, UV fields, similarities and image files: the pieces a composite is made of.
+void bind_image_warps(py::module_& m) {
   m.def("warp_image", [](const U8Array& img, const std::vector<std::array<double, 4>>& src,
                          const std::vector<std::array<double, 4>>& dst, int width, int height,
                          std::array<double, 3> warp, int field_step) {
@@ -302,6 +233,79 @@ void bind_face_composite(py::module_& m) {
     py::gil_scoped_release release;
     write_image(path, img);
   }, py::arg("path"), py::arg("image"), "Writes (H, W, 3|4) uint8 RGB(A) as .png, .jpg, .bmp or .tga.");
+}
+
+}  // namespace
+
+void bind_face_composite(py::module_& m) {
+  bind_composite_options(m);
+  using Segments = std::vector<std::pair<int, int>>;
+  m.def("composite", [](const py::list& faces, const Segments& segments, std::optional<py::dict> supermesh,
+                        CompositeOptions options, std::optional<py::function> progress) {
+    std::vector<FaceScan> scans;
+    for (std::size_t i = 0; i < faces.size(); ++i) scans.push_back(to_face(faces[i].cast<py::dict>(), "face " + std::to_string(i)));
+    std::optional<FaceScan> super;
+    if (supermesh) super = to_face(*supermesh, "supermesh");
+    ProgressBridge bridge(std::move(progress));
+    options.progress = bridge.callback();
+    CompositeResult r;
+    bridge.run([&] { r = composite(scans, segments, super ? &*super : nullptr, options); });
+    return composite_dict(std::move(r), options.texture);
+  }, py::arg("faces"), py::arg("segments"), py::kw_only(), py::arg("supermesh") = py::none(),
+     py::arg_v("options", CompositeOptions{}, "CompositeOptions()"), py::arg("progress") = py::none(),
+     "The weighted average of face dicts in the supermesh's topology (default: the reference's), as a dict.");
+
+  // The composite's frame, for faces that stream through it one at a time (face_stream.py).
+  py::class_<CompositeSpace>(m, "CompositeSpace", "A composite's fixed frame: faces go through it one at a time.")
+      .def(py::init([](const py::dict& reference, const Segments& segments, std::optional<py::dict> supermesh,
+                       const CompositeOptions& options) {
+             FaceScan ref = to_face(reference, "face " + std::to_string(options.reference));
+             std::optional<FaceScan> super;
+             if (supermesh) super = to_face(*supermesh, "supermesh");
+             py::gil_scoped_release release;
+             return std::make_unique<CompositeSpace>(ref, segments, super ? &*super : nullptr, options);
+           }),
+           py::arg("reference"), py::arg("segments"), py::kw_only(), py::arg("supermesh") = py::none(),
+           py::arg_v("options", CompositeOptions{}, "CompositeOptions()"),
+           "The frame of the reference face dict (options.reference is its index, for messages).")
+      .def("face", &space_face, py::arg("face"), py::kw_only(), py::arg("is_reference"), py::arg("texture"),
+           "{vertices (V,3) in supermesh topology, aligned landmarks (L,3), placed and in_holes shares, "
+           "on_scan (V,) bool, warped: the image in the reference's UV space (H,W,C) uint8 or None, coverage: "
+           "(H,W) uint8 of a face with holes (0 in them) or None}.")
+      .def("average_texture", [](const CompositeSpace& space, const py::array_t<float, py::array::c_style | py::array::forcecast>& sum,
+                                 std::optional<py::array_t<float, py::array::c_style | py::array::forcecast>> texel_weight,
+                                 double weight) {
+             std::vector<float> s(sum.data(), sum.data() + sum.size()), tw;
+             if (texel_weight) tw.assign(texel_weight->data(), texel_weight->data() + texel_weight->size());
+             Image out;
+             {
+               py::gil_scoped_release release;
+               out = space.average_texture(s, tw, weight);
+             }
+             return from_image(std::move(out));
+           }, py::arg("sum"), py::arg("texel_weight"), py::kw_only(), py::arg("weight"),
+           "The average texture (H,W,C) uint8 in the reference's UV space from Σ w·c·image (H,W,C) float32 and "
+           "Σ w·c (H,W) or None (every texel weighs `weight`); texels no face covers are inpainted.")
+      .def("landmarks_on", [](const CompositeSpace& space, const DoubleArray& vertices) {
+             return from_vec3(space.landmarks_on(to_vec3(vertices, "vertices")));
+           }, py::arg("vertices"), "The template's landmarks (L,3) on supermesh-topology vertices (V,3).")
+      .def("to_composite_uv", [](const CompositeSpace& space, const U8Array& image) {
+             Image img = to_image(image, "texture");
+             Image out;
+             {
+               py::gil_scoped_release release;
+               out = space.to_composite_uv(std::move(img));
+             }
+             return from_image(std::move(out));
+           }, py::arg("image"), "An image in the reference's UV space (a warped texture or the average) carried "
+              "into the composite's, the supermesh's.")
+      .def_property_readonly("supermesh_vertices", [](const CompositeSpace& s) { return from_vec3(s.supermesh_vertices()); })
+      .def_property_readonly("triangles", [](const CompositeSpace& s) { return from_triangles(s.faces()); })
+      .def_property_readonly("corner_uvs", [](const CompositeSpace& s) { return from_corner_uvs(s.corner_uvs()); })
+      .def_property_readonly("texture_shape", [](const CompositeSpace& s) {
+        return py::make_tuple(s.texture_height(), s.texture_width(), s.texture_channels());
+      });
+  bind_image_warps(m);
 }
 
 }  // namespace coremorph
