@@ -7,11 +7,12 @@ import os
 
 import numpy as np
 
+from .. import _native
 from ..io.face_files import read_face_file
 from .templates import TEMPLATES, FaceTemplate
 
 # Beier–Neely (a, b, p); a is relative to the landmarks' extent (native WarpParams' defaults).
-DEFAULT_WARP = (0.001, 2.0, 0.5)
+DEFAULT_WARP = _native.CompositeOptions().warp
 
 
 

@@ -54,7 +54,7 @@ class MeshPiece:
 
     def sample(self, times) -> np.ndarray:
         """Vertex positions at the given times: (T, K, 3)."""
-        return self._native.sample(as_times(times), self.interpolation)
+        return self._native.sample(as_times(times), interpolation=self.interpolation)
 
     def is_visible(self, t: float) -> bool:
         return self.visible[0] <= t <= self.visible[1]
@@ -128,7 +128,8 @@ def morph_meshes(
     edge_length = positive_length("edge_length", edge_length)
     cell_size = positive_length("cell_size", cell_size)
     try:
-        native = _native.morph_meshes(a, b, method, edge_length, progress, timing, cell_size)
+        native = _native.morph_meshes(a, b, method=method, edge_length=edge_length, progress=progress, timing=timing,
+                                      cell_size=cell_size)
     except MemoryError:
         raise MemoryError(f"morph_meshes ran out of memory on {len(a[1])} + {len(b[1])} triangles; nothing was "
                           f"kept (try a coarser mesh, or free memory)") from None

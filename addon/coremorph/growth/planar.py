@@ -53,7 +53,8 @@ def grow_planar(
         return regions.morph_regions(source, target, timing=timing, max_edge=spacing)
     a = as_points("source", source, 2)
     b = as_points("target", target, 2)
-    return PolygonMorph(_native.morph_polygons(a, b, method, spacing, timing), method, interpolation)
+    return PolygonMorph(_native.morph_polygons(a, b, method=method, spacing=spacing, timing=timing), method,
+                        interpolation)
 
 
 def morph_polygons(

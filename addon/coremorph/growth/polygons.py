@@ -55,7 +55,7 @@ class PolygonMorph:
 
     def sample(self, times) -> np.ndarray:
         """Frames at the given times: (T, K, 2). Each vertex moves at constant speed on its path."""
-        return self._native.sample(as_times(times), self.interpolation)
+        return self._native.sample(as_times(times), interpolation=self.interpolation)
 
     def __repr__(self) -> str:
         return f"<PolygonMorph {self.method} K={self.vertex_count} {self.info}>"
