@@ -19,6 +19,7 @@ COREMORPH_BUILD_DIR=$build COREMORPH_TARGET=$target CCACHE_BASEDIR=/src \
   -DCMAKE_INTERPROCEDURAL_OPTIMIZATION=OFF || exit 1
 [ "$mode" = "--build-only" ] && exit 0
 pkg=$build/addon/coremorph
+find "$pkg" -maxdepth 1 -xtype l -delete  # links to files the checkout no longer has
 for f in /src/addon/coremorph/*; do
   case "$(basename "$f")" in _native*.so|__pycache__) ;; *) ln -sfn "$f" "$pkg/$(basename "$f")" ;; esac
 done
