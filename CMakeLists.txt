@@ -33,6 +33,7 @@ find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)  # Debian: libstb-dev
 
 # The library: every source is listed by hand (no GLOB), CGAL stays inside native/src.
 add_library(coremorph_core STATIC
+  native/src/growth_options.cpp
   native/src/polygon_morph.cpp
   native/src/region_morph.cpp
   native/src/detail/region_mesh.cpp
@@ -52,7 +53,7 @@ add_library(coremorph_core STATIC
   native/src/detail/mesh_cgal.cpp
   native/src/detail/mesh_validation.cpp
   native/src/detail/piece_tracks.cpp
-  native/src/solid_growth.cpp
+  native/src/detail/solid_growth.cpp
   native/src/detail/solid_parts.cpp
   native/src/detail/skin_distance.cpp
   native/src/detail/interior_lattice.cpp
@@ -64,7 +65,7 @@ add_library(coremorph_core STATIC
   native/src/detail/supermesh_remesh.cpp
   native/src/detail/scan_holes.cpp
   native/src/detail/face_inputs.cpp
-  native/src/closed_composite.cpp
+  native/src/detail/closed_composite.cpp
   native/src/image_warp.cpp
   native/src/image_io.cpp
   native/src/silhouette.cpp

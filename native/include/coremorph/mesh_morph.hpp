@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "coremorph/polygon_morph.hpp"
+#include "coremorph/growth_options.hpp"
 #include "coremorph/types.hpp"
 
 namespace coremorph {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "coremorph/polygon_morph.hpp"
+#include "coremorph/growth_options.hpp"
 #include "detail/polyline.hpp"
 
 namespace coremorph {
