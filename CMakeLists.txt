@@ -52,6 +52,7 @@ add_library(coremorph_core STATIC
   native/src/mesh_queries.cpp
   native/src/detail/mesh_cgal.cpp
   native/src/detail/mesh_validation.cpp
+  native/src/detail/winding_number.cpp
   native/src/detail/piece_tracks.cpp
   native/src/detail/solid_growth.cpp
   native/src/detail/solid_parts.cpp

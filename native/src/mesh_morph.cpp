@@ -17,6 +17,7 @@
 #include "detail/mesh_box.hpp"
 #include "detail/mesh_cgal.hpp"
 #include "detail/piece_tracks.hpp"
+#include "detail/point_search.hpp"
 #include "detail/point_hash.hpp"
 #include "detail/principal_axes.hpp"
 #include "detail/sample_frames.hpp"

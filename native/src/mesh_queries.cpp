@@ -7,6 +7,7 @@
 
 #include "coremorph/testing.hpp"
 #include "detail/mesh_cgal.hpp"
+#include "detail/winding_number.hpp"
 
 namespace coremorph {
 

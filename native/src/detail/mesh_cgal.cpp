@@ -1,6 +1,7 @@
 // CGAL steps of the 3D morph: repair (orientation, shells, remeshing) after the soup checks
-// of mesh_validation, corefinement with chain tracking, side classification, closest points
-// and 2D nearest sites. This is the one CGAL-heavy translation unit of the 3D morph.
+// of mesh_validation, corefinement with chain tracking, side classification (by winding
+// numbers, winding_number.cpp), closest points and the mesh checks of mesh_queries. This is
+// the one CGAL-heavy translation unit of the 3D morph.
 //
 // With NDEBUG, CGAL does not check its preconditions, so these checks (check_soup, then the
 // rest of mesh_validation in prepare) guard every call:
@@ -13,7 +14,6 @@
 //                                 so that interval filters do not overflow
 //   connected_components, AABB trees, winding numbers
 //                                 any triangle mesh (after corefine)
-//   Delaunay_triangulation_2 (nearest_sites)   finite points
 // 2D: polygon_core.cpp's intersect() needs simple polygons, checked by check_simple on the
 // polygons actually passed (after resampling). Part meshes (part_mesh.cpp) use exact predicates
 // and tolerate crossing constraints; a part CGAL cannot mesh falls back to Projection.
@@ -26,11 +26,11 @@
 #include "detail/parallel.hpp"
 #include "detail/point_hash.hpp"
 #include "detail/stage_timer.hpp"
+#include "detail/winding_number.hpp"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
@@ -43,7 +43,6 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
-#include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
 #include <array>
@@ -116,24 +115,6 @@ struct CorefineVisitor : PMP::Corefinement::Default_visitor<Mesh> {
   void end_triangulating_faces() const { report(0.9); }
 };
 
-// Sum of the solid angles of the triangles seen from p, over 4π (Van Oosterom–Strackee):
-// about 1 inside a closed outward surface, 0 outside, whatever the triangles' shapes.
-double winding_number(const std::vector<std::array<double, 9>>& triangles, const Point& p) {
-  const double px = p.x(), py = p.y(), pz = p.z();
-  double sum = 0;
-  for (const auto& t : triangles) {
-    double a[3] = {t[0] - px, t[1] - py, t[2] - pz}, b[3] = {t[3] - px, t[4] - py, t[5] - pz},
-           c[3] = {t[6] - px, t[7] - py, t[8] - pz};
-    double la = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), lb = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]),
-           lc = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    double det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
-    double ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2], ac = a[0] * c[0] + a[1] * c[1] + a[2] * c[2],
-           bc = b[0] * c[0] + b[1] * c[1] + b[2] * c[2];
-    sum += 2 * std::atan2(det, la * lb * lc + ab * lc + ac * lb + bc * la);
-  }
-  return sum / (4 * M_PI);
-}
-
 std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<edge_descriptor, bool>& ecm,
                                      const Mesh& other, std::vector<int>& patch) {
   auto fcc = const_cast<Mesh&>(mesh).add_property_map<face_descriptor, std::size_t>("f:cc", 0).first;
@@ -141,10 +122,10 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
   // Inside or outside: the generalized winding number of `other` at a patch's centroid. Not
   // CGAL's Side_of_triangle_mesh, which shoots random rays until one is unambiguous: on the
   // needle triangles that corefinement makes at 1e-6 scale it never found one (fuzzing hung).
-  std::vector<std::array<double, 9>> triangles;
+  std::vector<CornerTriangle> triangles;
   triangles.reserve(other.number_of_faces());
   for (auto f : other.faces()) {
-    std::array<double, 9> t{};
+    CornerTriangle t{};
     int j = 0;
     for (auto v : CGAL::vertices_around_face(other.halfedge(f), other)) {
       const Point& q = other.point(v);
@@ -189,7 +170,7 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
     const face_descriptor f = judge[c];
     auto h = mesh.halfedge(f);
     const Point centroid = CGAL::centroid(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)), mesh.point(mesh.target(mesh.next(h))));
-    label[c] = on_other_surface(f, centroid) ? kShared : std::abs(winding_number(triangles, centroid)) > 0.5 ? kInside : kOutside;
+    label[c] = on_other_surface(f, centroid) ? kShared : std::abs(winding_number(triangles, {centroid.x(), centroid.y(), centroid.z()})) > 0.5 ? kInside : kOutside;
   }
   std::vector<FaceSide> out(mesh.number_of_faces());
   patch.assign(mesh.number_of_faces(), 0);
@@ -203,18 +184,7 @@ std::vector<FaceSide> classify_faces(const Mesh& mesh, const Mesh::Property_map<
 }
 
 Mesh prepare(const TriangleMesh& input, const std::string& which, double edge_length, std::vector<std::string>& repairs) {
-  check_soup(input, which);  // finite coordinates, index range, degenerate faces
-  TriangleMesh in = input;
-  // An open soup whose vertices repeat (STL style) is welded; a closed one is left alone, so
-  // that touching shells are not fused into a non-manifold mesh.
-  if (edge_defects(in).first > 0) {
-    TriangleMesh welded = in;
-    if (std::size_t merged = weld_identical_vertices(welded); merged > 0 && edge_defects(welded) == std::make_pair<std::size_t, std::size_t>(0, 0)) {
-      in = std::move(welded);
-      repairs.push_back(which + " mesh: merged " + counted(merged, "duplicate vertex") + " at identical positions");
-    }
-  }
-  check_topology(in, which);
+  const TriangleMesh in = checked_soup(input, which, repairs);
   std::vector<Point> pts;
   for (const Vec3& v : in.vertices) pts.emplace_back(v[0], v[1], v[2]);
   std::vector<std::vector<std::size_t>> polys;
@@ -457,40 +427,6 @@ std::size_t soup_crossing_faces(const TriangleMesh& soup) {
   };
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), test);
   return std::size_t(std::count(crossing.begin(), crossing.end(), 1));
-}
-
-std::vector<double> winding_numbers(const TriangleMesh& soup, const std::vector<Vec3>& queries) {
-  std::vector<std::array<double, 9>> triangles;
-  triangles.reserve(soup.faces.size());
-  for (const Tri& f : soup.faces) {
-    std::array<double, 9> t{};
-    for (int k = 0; k < 3; ++k)
-      for (int c = 0; c < 3; ++c) t[std::size_t(3 * k + c)] = soup.vertices[std::size_t(f[std::size_t(k)])][std::size_t(c)];
-    triangles.push_back(t);
-  }
-  std::vector<double> out(queries.size());
-  parallel_for(queries.size(), 16, [&](std::size_t q) {
-    out[q] = winding_number(triangles, Point(queries[q][0], queries[q][1], queries[q][2]));
-  });
-  return out;
-}
-
-std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector<Vec2>& queries) {
-  using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
-  using Tds = CGAL::Triangulation_data_structure_2<Vb>;
-  using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
-  std::vector<std::pair<K::Point_2, int>> pts;
-  for (std::size_t i = 0; i < sites.size(); ++i) pts.emplace_back(K::Point_2(sites[i].x, sites[i].y), int(i));
-  Delaunay dt(pts.begin(), pts.end());
-  std::vector<int> out;
-  out.reserve(queries.size());
-  Delaunay::Face_handle hint;  // queries come in mesh order, so the last answer is close by
-  for (const Vec2& q : queries) {
-    auto v = dt.nearest_vertex(K::Point_2(q.x, q.y), hint);
-    out.push_back(v == nullptr ? -1 : v->info());
-    if (v != nullptr) hint = v->face();
-  }
-  return out;
 }
 
 double boolean_operations_seconds(const TriangleMesh& A, const TriangleMesh& B) {

@@ -64,15 +64,11 @@ std::vector<MeshPoint> closest_on_triangles(const TriangleMesh& mesh, const std:
 /// See coremorph::points_inside (the mesh must be closed and prepared).
 std::vector<char> points_inside(const TriangleMesh& mesh, const std::vector<Vec3>& queries);
 
-/// See coremorph::soup_crossing_faces and coremorph::winding_numbers.
+/// See coremorph::soup_crossing_faces.
 std::size_t soup_crossing_faces(const TriangleMesh& soup);
-std::vector<double> winding_numbers(const TriangleMesh& soup, const std::vector<Vec3>& queries);
 
 /// See coremorph::self_intersecting_pairs.
 std::size_t self_intersecting_pairs(const TriangleMesh& mesh);
-
-/// For each query point, the index of the nearest site (2D Delaunay nearest_vertex).
-std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector<Vec2>& queries);
 
 /// Seconds CGAL's corefine_and_compute_boolean_operations takes on A and B (union,
 /// intersection, A−B, B−A), excluding the conversion to CGAL meshes: the benchmark baseline.

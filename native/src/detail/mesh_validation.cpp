@@ -167,4 +167,20 @@ std::size_t weld_identical_vertices(TriangleMesh& m) {
   return merged;
 }
 
+TriangleMesh checked_soup(const TriangleMesh& input, const std::string& which, std::vector<std::string>& repairs) {
+  check_soup(input, which);  // finite coordinates, index range, degenerate faces
+  TriangleMesh in = input;
+  // An open soup whose vertices repeat (STL style) is welded; a closed one is left alone, so
+  // that touching shells are not fused into a non-manifold mesh.
+  if (edge_defects(in).first > 0) {
+    TriangleMesh welded = in;
+    if (std::size_t merged = weld_identical_vertices(welded); merged > 0 && edge_defects(welded) == std::make_pair<std::size_t, std::size_t>(0, 0)) {
+      in = std::move(welded);
+      repairs.push_back(which + " mesh: merged " + counted(merged, "duplicate vertex") + " at identical positions");
+    }
+  }
+  check_topology(in, which);
+  return in;
+}
+
 }  // namespace coremorph::detail

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "coremorph/mesh_morph.hpp"
 
@@ -34,5 +35,10 @@ std::size_t shell_count(const TriangleMesh& m);
 /// Vertices with bit-identical coordinates become one and unused ones are dropped; returns
 /// how many were merged away.
 std::size_t weld_identical_vertices(TriangleMesh& m);
+
+/// The soup checks before CGAL meets a mesh: check_soup, then an open soup whose vertices
+/// repeat (STL style) welded (noted in `repairs`), then check_topology. Throws InputError
+/// naming `which`.
+TriangleMesh checked_soup(const TriangleMesh& input, const std::string& which, std::vector<std::string>& repairs);
 
 }  // namespace coremorph::detail

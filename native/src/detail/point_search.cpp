@@ -1,6 +1,7 @@
 // CGAL steps of point_queries: a 2D Delaunay triangulation with vertex indices, and a kd-tree
 // (Spatial_searching) for k nearest neighbours. Inputs are checked in point_queries.cpp:
-// finite points, at least 3 not collinear (Delaunay), 1 ≤ k ≤ #sites (kd-tree).
+// finite points, at least 3 not collinear (Delaunay), 1 ≤ k ≤ #sites (kd-tree). Also the 3D
+// morph's nearest sites (Delaunay), whose points mesh_morph.cpp has validated.
 #include "detail/point_search.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
@@ -78,6 +79,24 @@ Neighbours k_nearest(const std::vector<Vec3>& sites, const std::vector<Vec3>& qu
       out.distance[q * std::size_t(k) + std::size_t(j)] = std::sqrt(found[std::size_t(j)].first);
     }
   });
+  return out;
+}
+
+std::vector<int> nearest_sites(const std::vector<Vec2>& sites, const std::vector<Vec2>& queries) {
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+  using Tds = CGAL::Triangulation_data_structure_2<Vb>;
+  using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
+  std::vector<std::pair<K::Point_2, int>> pts;
+  for (std::size_t i = 0; i < sites.size(); ++i) pts.emplace_back(K::Point_2(sites[i].x, sites[i].y), int(i));
+  Delaunay dt(pts.begin(), pts.end());
+  std::vector<int> out;
+  out.reserve(queries.size());
+  Delaunay::Face_handle hint;  // queries come in mesh order, so the last answer is close by
+  for (const Vec2& q : queries) {
+    auto v = dt.nearest_vertex(K::Point_2(q.x, q.y), hint);
+    out.push_back(v == nullptr ? -1 : v->info());
+    if (v != nullptr) hint = v->face();
+  }
   return out;
 }
 
