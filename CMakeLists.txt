@@ -49,6 +49,8 @@ add_library(coremorph_core STATIC
   native/src/detail/chain_thinning.cpp
   native/src/mesh_morph.cpp
   native/src/mesh_io.cpp
+  native/src/detail/mesh_text.cpp
+  native/src/detail/ply_reader.cpp
   native/src/mesh_queries.cpp
   native/src/detail/mesh_cgal.cpp
   native/src/detail/mesh_validation.cpp
