@@ -65,6 +65,8 @@ add_library(coremorph_core STATIC
   native/src/detail/tet_mesher.cpp
   native/src/detail/logit_field.cpp
   native/src/face_composite.cpp
+  native/src/composite_space.cpp
+  native/src/detail/face_alignment.cpp
   native/src/detail/supermesh_remesh.cpp
   native/src/detail/scan_holes.cpp
   native/src/detail/face_inputs.cpp
