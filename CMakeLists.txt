@@ -46,6 +46,8 @@ add_library(coremorph_core STATIC
   native/src/detail/vertex_track.cpp
   native/src/detail/part_mesh.cpp
   native/src/detail/harmonic_part.cpp
+  native/src/detail/harmonic_field.cpp
+  native/src/detail/harmonic_fronts.cpp
   native/src/detail/chain_thinning.cpp
   native/src/mesh_morph.cpp
   native/src/mesh_io.cpp

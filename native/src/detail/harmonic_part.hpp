@@ -11,26 +11,13 @@
 // is monotone along every level curve, so the order along every front is that of the chains,
 // by construction, and a track whose streamline starts where ∇u vanishes (a notch, a concave
 // corner) cannot stall there. Where neighbours drift apart, tracks are added between them.
-#include <array>
 #include <vector>
 
-#include "detail/part_mesh.hpp"
+#include "coremorph/growth_options.hpp"
+#include "detail/harmonic_field.hpp"
 #include "detail/vertex_track.hpp"
 
 namespace coremorph::detail {
-
-struct HarmonicField {
-  PartMesh mesh;
-  std::vector<double> u;     ///< per mesh vertex, in [0,1]
-  std::vector<Vec2> grad;    ///< of u, per triangle (u is linear on each)
-};
-
-/// Meshes the part and solves for u (one sparse Cholesky factorisation). Throws as mesh_part.
-HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>& I);
-
-/// u at point p, by barycentric interpolation in the triangle holding it (tests; linear search).
-/// Returns -1 when p is in no triangle.
-double field_value(const HarmonicField& field, Vec2 p);
 
 /// Tracks that absorb O into I along the streamlines, as absorb_part: in order from x to y,
 /// excluding x and y, with every vertex of O a head and every vertex of I a tail. Each path
@@ -44,20 +31,5 @@ double field_value(const HarmonicField& field, Vec2 p);
 /// Throws PartNotMeshed when the part cannot be meshed or a level curve is lost.
 std::vector<Track> harmonic_part(const std::vector<Vec2>& O, const std::vector<Vec2>& I, VertexTracks& out,
                                  HarmonicTiming timing = HarmonicTiming::Level);
-
-/// Share of the part's area where u ≤ level, exactly (u is linear on each triangle), for many
-/// levels: the triangles are gathered once, in order of their highest value of u.
-class AreaShares {
- public:
-  explicit AreaShares(const HarmonicField& field);
-  double below(double level) const;
-
- private:
-  std::vector<std::array<double, 4>> tri_;  ///< sorted corner values u0 ≤ u1 ≤ u2, and area; by u2
-  std::vector<double> whole_;               ///< whole_[k]: area of tri_[0 .. k)
-};
-
-/// AreaShares(field).below(level), once.
-double area_share_below(const HarmonicField& field, double level);
 
 }  // namespace coremorph::detail

@@ -22,7 +22,7 @@
 #include <utility>
 #include <vector>
 
-#include "detail/harmonic_part.hpp"
+#include "detail/harmonic_field.hpp"
 
 namespace coremorph::detail {
 
