@@ -96,10 +96,11 @@ std::vector<int> uv_charts(const FaceScan& f) {
 
 bool is_closed(const FaceScan& face) { return boundary_loops(face).empty(); }
 
-CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceScan* supermesh, const CompositeOptions& opt) {
-  const std::vector<double> w = checked_inputs(faces, opt);
-  const int n = int(faces.size());
-  for (int i = 0; i < n; ++i) {
+namespace {
+
+// Every face closed, with at least 3 landmarks to align its sphere by; the supermesh closed.
+void check_closed_inputs(const std::vector<FaceScan>& faces, const FaceScan* supermesh) {
+  for (std::size_t i = 0; i < faces.size(); ++i) {
     check_scan(faces[i], "face " + std::to_string(i));
     if (!is_closed(faces[i]))
       throw InputError("face " + std::to_string(i) + " is open while the reference is closed: give all faces open, or all closed");
@@ -109,16 +110,116 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
     check_scan(*supermesh, "supermesh");
     if (!is_closed(*supermesh)) throw InputError("the supermesh is open while the faces are closed");
   }
+}
+
+// The meshes on their spheres: the faces', and the one whose layout the composite takes (the
+// supermesh's, or the reference's), with each face's warp of that sphere onto its own.
+struct Spheres {
+  std::vector<OnSphere> faces;
+  OnSphere supermesh;  // when it is its own
+  std::vector<SphereWarp> warps;
+  const OnSphere& layout(const FaceScan* s, int reference) const { return s ? supermesh : faces[std::size_t(reference)]; }
+};
+
+// Every supermesh vertex found on every face through the spheres (hits[i][v]), the faces in
+// supermesh topology and aligned to the reference, and their weighted average.
+std::vector<std::vector<MeshPoint>> remesh_through_spheres(const std::vector<FaceScan>& faces, const FaceScan& S,
+                                                           const Spheres& spheres, const OnSphere& s_sphere,
+                                                           const std::vector<double>& w, int reference, CompositeResult& out) {
+  const std::size_t n = faces.size(), nv = S.vertices.size();
+  const FaceScan& ref = faces[std::size_t(reference)];
+  out.remeshed.assign(n, {});
+  out.aligned_landmarks.assign(n, {});
+  std::vector<std::vector<MeshPoint>> hits(n);
+  parallel_for(n, 1, [&](std::size_t i) {
+    const FaceScan& f = faces[i];
+    const std::array<double, 12> sim = i == std::size_t(reference) ? kIdentity : similarity(f.landmarks, ref.landmarks);
+    hits[i].resize(nv);
+    out.remeshed[i].resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      hits[i][v] = spheres.faces[i].locator->closest(spheres.warps[i](s_sphere.map.points[v]));
+      out.remeshed[i][v] = transformed(sim, lift(hits[i][v], f.vertices, f.faces));
+    }
+    for (const Vec3& p : f.landmarks) out.aligned_landmarks[i].push_back(transformed(sim, p));
+  });
+  out.vertices.assign(nv, Vec3{0, 0, 0});
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t v = 0; v < nv; ++v)
+      for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[i] * out.remeshed[i][v][c];
+  for (const MeshPoint& h : s_sphere.landmark_points) out.landmarks.push_back(lift(h, out.vertices, S.faces));
+  out.placed.assign(n, 1.0);
+  out.in_holes.assign(n, 0.0);
+  out.coverage.assign(nv, 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    out.sphere_flipped.push_back(spheres.faces[i].map.flipped);
+    out.sphere_distortion.push_back(spheres.faces[i].map.worst_area_distortion);
+  }
+  return hits;
+}
+
+// Face i's texture in the supermesh's UV layout: each texel's point on the face. Inside one of
+// the face's UV charts the face's UVs at the supermesh's corners interpolate linearly; a
+// supermesh triangle whose corners land in different charts (across a seam) finds each of its
+// texels on the face's sphere.
+Image face_texture(const FaceScan& f, std::size_t i, const std::vector<MeshPoint>& hits, const FaceScan& S,
+                   const OnSphere& s_sphere, const OnSphere& sphere, const SphereWarp& warp, int W, int H, int C) {
+  if (f.image.width <= 0 || f.image.height <= 0) throw InputError("face " + std::to_string(i) + " has no image");
+  if (f.corner_uvs.size() != f.faces.size()) throw InputError("face " + std::to_string(i) + " has no UVs");
+  const Image img = to_channels(f.image, C);
+  const std::vector<int> chart = uv_charts(f);
+  std::vector<Vec2> face_uv(S.vertices.size());  // the face's UV at each supermesh vertex
+  for (std::size_t v = 0; v < face_uv.size(); ++v) face_uv[v] = corner_uv(hits[v], f.corner_uvs);
+  Image tex{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
+  auto put = [&](int x, int y, Vec2 uv) {
+    const Vec2 px = uv_to_pixel(uv, img.width, img.height);
+    for (int c = 0; c < C; ++c) tex.pixels[(std::size_t(y) * W + x) * C + c] = std::uint8_t(std::lround(bilinear(img, px, c)));
+  };
+  for (std::size_t t = 0; t < S.faces.size(); ++t) {
+    const Tri& tri = S.faces[t];
+    const Vec2 a = face_uv[std::size_t(tri[0])], b = face_uv[std::size_t(tri[1])], c = face_uv[std::size_t(tri[2])];
+    const int c0 = chart[std::size_t(hits[std::size_t(tri[0])].tri)];
+    const bool seam = chart[std::size_t(hits[std::size_t(tri[1])].tri)] != c0 || chart[std::size_t(hits[std::size_t(tri[2])].tri)] != c0;
+    auto texel = [&](int x, int y, double l0, double l1, double l2) {
+      if (!seam) return put(x, y, l0 * a + l1 * b + l2 * c);
+      const Vec3 &p0 = s_sphere.map.points[std::size_t(tri[0])], &p1 = s_sphere.map.points[std::size_t(tri[1])],
+                 &p2 = s_sphere.map.points[std::size_t(tri[2])];
+      const Vec3 q = unit({l0 * p0[0] + l1 * p1[0] + l2 * p2[0], l0 * p0[1] + l1 * p1[1] + l2 * p2[1], l0 * p0[2] + l1 * p1[2] + l2 * p2[2]});
+      put(x, y, corner_uv(sphere.locator->closest(warp(q)), f.corner_uvs));
+    };
+    // UVs past [0, 1] repeat, as renderers sample them (a head's seam triangles often do).
+    const CornerUVs& suv = S.corner_uvs[t];
+    const int u0 = int(std::floor(std::min({suv[0].x, suv[1].x, suv[2].x}))), u1 = int(std::floor(std::max({suv[0].x, suv[1].x, suv[2].x})));
+    const int v0 = int(std::floor(std::min({suv[0].y, suv[1].y, suv[2].y}))), v1 = int(std::floor(std::max({suv[0].y, suv[1].y, suv[2].y})));
+    for (int ou = std::max(u0, -2); ou <= std::min(u1, 2); ++ou)
+      for (int ov = std::max(v0, -2); ov <= std::min(v1, 2); ++ov) {
+        const Vec2 shift{double(ou), double(ov)};
+        for_each_texel(CornerUVs{suv[0] - shift, suv[1] - shift, suv[2] - shift}, W, H, texel);
+      }
+  }
+  return tex;
+}
+
+}  // namespace
+
+CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceScan* supermesh, const CompositeOptions& opt) {
+  const std::vector<double> w = checked_inputs(faces, opt);
+  const int n = int(faces.size());
+  check_closed_inputs(faces, supermesh);
   auto report = [&](double f) { if (opt.progress) opt.progress(std::clamp(f, 0.0, 1.0)); };
   // Every mesh on its sphere, side by side (the supermesh last when it is its own).
-  std::vector<OnSphere> spheres(std::size_t(n) + (supermesh ? 1 : 0));
-  parallel_for(spheres.size(), 1, [&](std::size_t i) {
-    spheres[i] = i < std::size_t(n) ? map_to_sphere(faces[i], "face " + std::to_string(i)) : map_to_sphere(*supermesh, "supermesh");
-  });
+  Spheres spheres;
+  {
+    std::vector<OnSphere> all(std::size_t(n) + (supermesh ? 1 : 0));
+    parallel_for(all.size(), 1, [&](std::size_t i) {
+      all[i] = i < std::size_t(n) ? map_to_sphere(faces[i], "face " + std::to_string(i)) : map_to_sphere(*supermesh, "supermesh");
+    });
+    if (supermesh) spheres.supermesh = std::move(all.back()), all.pop_back();
+    spheres.faces = std::move(all);
+  }
   report(0.3);
   const FaceScan& ref = faces[std::size_t(opt.reference)];
   const FaceScan& S = supermesh ? *supermesh : ref;
-  const OnSphere& s_sphere = supermesh ? spheres.back() : spheres[std::size_t(opt.reference)];
+  const OnSphere& s_sphere = spheres.layout(supermesh, opt.reference);
   if (S.landmarks.size() != ref.landmarks.size()) throw InputError("the supermesh has a different number of landmarks");
 
   CompositeResult out;
@@ -126,48 +227,17 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
   out.corner_uvs = S.corner_uvs;
   const std::array<double, 12> to_ref = supermesh ? similarity(S.landmarks, ref.landmarks) : kIdentity;
   for (const Vec3& p : S.vertices) out.supermesh_vertices.push_back(transformed(to_ref, p));
-  const std::size_t nv = S.vertices.size();
-  out.remeshed.assign(std::size_t(n), {});
-  out.aligned_landmarks.assign(std::size_t(n), {});
-  std::vector<std::vector<MeshPoint>> hits(static_cast<std::size_t>(n));
-  std::vector<SphereWarp> warps;
   for (int i = 0; i < n; ++i) {
     try {
-      warps.emplace_back(s_sphere.landmarks, spheres[std::size_t(i)].landmarks);
+      spheres.warps.emplace_back(s_sphere.landmarks, spheres.faces[std::size_t(i)].landmarks);
     } catch (const InputError& e) {
       throw InputError("face " + std::to_string(i) + ": " + e.what());
     }
   }
-  parallel_for(std::size_t(n), 1, [&](std::size_t i) {
-    const FaceScan& f = faces[i];
-    const std::array<double, 12> sim = i == std::size_t(opt.reference) ? kIdentity : similarity(f.landmarks, ref.landmarks);
-    hits[i].resize(nv);
-    out.remeshed[i].resize(nv);
-    for (std::size_t v = 0; v < nv; ++v) {
-      hits[i][v] = spheres[i].locator->closest(warps[i](s_sphere.map.points[v]));
-      out.remeshed[i][v] = transformed(sim, lift(hits[i][v], f.vertices, f.faces));
-    }
-    for (const Vec3& p : f.landmarks) out.aligned_landmarks[i].push_back(transformed(sim, p));
-  });
-  out.vertices.assign(nv, Vec3{0, 0, 0});
-  for (int i = 0; i < n; ++i)
-    for (std::size_t v = 0; v < nv; ++v)
-      for (int c = 0; c < 3; ++c) out.vertices[v][c] += w[std::size_t(i)] * out.remeshed[std::size_t(i)][v][c];
-  for (const MeshPoint& h : s_sphere.landmark_points) out.landmarks.push_back(lift(h, out.vertices, S.faces));
-  out.placed.assign(std::size_t(n), 1.0);
-  out.in_holes.assign(std::size_t(n), 0.0);
-  out.coverage.assign(nv, 1.0);
-  for (int i = 0; i < n; ++i) {
-    out.sphere_flipped.push_back(spheres[std::size_t(i)].map.flipped);
-    out.sphere_distortion.push_back(spheres[std::size_t(i)].map.worst_area_distortion);
-  }
+  const std::vector<std::vector<MeshPoint>> hits = remesh_through_spheres(faces, S, spheres, s_sphere, w, opt.reference, out);
   report(0.6);
   if (!opt.texture) return out;
 
-  // Textures in the supermesh's UV layout: each texel's point on each face. Inside one of
-  // the face's UV charts the face's UVs at the supermesh's corners interpolate linearly; a
-  // supermesh triangle whose corners land in different charts (across a seam) finds each of
-  // its texels on the face's sphere.
   if (S.corner_uvs.size() != S.faces.size()) throw InputError((supermesh ? "the supermesh" : "the reference") + std::string(" has no UVs"));
   const int W = opt.texture_width > 0 ? opt.texture_width : ref.image.width;
   const int H = opt.texture_height > 0 ? opt.texture_height : ref.image.height;
@@ -175,41 +245,7 @@ CompositeResult composite_closed(const std::vector<FaceScan>& faces, const FaceS
   if (W <= 0 || H <= 0 || C <= 0) throw InputError("face " + std::to_string(opt.reference) + " has no image");
   out.warped_textures.assign(std::size_t(n), Image{});
   parallel_for(std::size_t(n), 1, [&](std::size_t i) {
-    const FaceScan& f = faces[i];
-    if (f.image.width <= 0 || f.image.height <= 0) throw InputError("face " + std::to_string(i) + " has no image");
-    if (f.corner_uvs.size() != f.faces.size()) throw InputError("face " + std::to_string(i) + " has no UVs");
-    const Image img = to_channels(f.image, C);
-    const std::vector<int> chart = uv_charts(f);
-    std::vector<Vec2> face_uv(nv);  // the face's UV at each supermesh vertex
-    for (std::size_t v = 0; v < nv; ++v) face_uv[v] = corner_uv(hits[i][v], f.corner_uvs);
-    Image tex{W, H, C, std::vector<std::uint8_t>(std::size_t(W) * H * C, 0)};
-    auto put = [&](int x, int y, Vec2 uv) {
-      const Vec2 px = uv_to_pixel(uv, img.width, img.height);
-      for (int c = 0; c < C; ++c) tex.pixels[(std::size_t(y) * W + x) * C + c] = std::uint8_t(std::lround(bilinear(img, px, c)));
-    };
-    for (std::size_t t = 0; t < S.faces.size(); ++t) {
-      const Tri& tri = S.faces[t];
-      const Vec2 a = face_uv[std::size_t(tri[0])], b = face_uv[std::size_t(tri[1])], c = face_uv[std::size_t(tri[2])];
-      const int c0 = chart[std::size_t(hits[i][std::size_t(tri[0])].tri)];
-      const bool seam = chart[std::size_t(hits[i][std::size_t(tri[1])].tri)] != c0 || chart[std::size_t(hits[i][std::size_t(tri[2])].tri)] != c0;
-      auto texel = [&](int x, int y, double l0, double l1, double l2) {
-        if (!seam) return put(x, y, l0 * a + l1 * b + l2 * c);
-        const Vec3 &p0 = s_sphere.map.points[std::size_t(tri[0])], &p1 = s_sphere.map.points[std::size_t(tri[1])],
-                   &p2 = s_sphere.map.points[std::size_t(tri[2])];
-        const Vec3 q = unit({l0 * p0[0] + l1 * p1[0] + l2 * p2[0], l0 * p0[1] + l1 * p1[1] + l2 * p2[1], l0 * p0[2] + l1 * p1[2] + l2 * p2[2]});
-        put(x, y, corner_uv(spheres[i].locator->closest(warps[i](q)), f.corner_uvs));
-      };
-      // UVs past [0, 1] repeat, as renderers sample them (a head's seam triangles often do).
-      const CornerUVs& suv = S.corner_uvs[t];
-      const int u0 = int(std::floor(std::min({suv[0].x, suv[1].x, suv[2].x}))), u1 = int(std::floor(std::max({suv[0].x, suv[1].x, suv[2].x})));
-      const int v0 = int(std::floor(std::min({suv[0].y, suv[1].y, suv[2].y}))), v1 = int(std::floor(std::max({suv[0].y, suv[1].y, suv[2].y})));
-      for (int ou = std::max(u0, -2); ou <= std::min(u1, 2); ++ou)
-        for (int ov = std::max(v0, -2); ov <= std::min(v1, 2); ++ov) {
-          const Vec2 shift{double(ou), double(ov)};
-          for_each_texel(CornerUVs{suv[0] - shift, suv[1] - shift, suv[2] - shift}, W, H, texel);
-        }
-    }
-    out.warped_textures[i] = std::move(tex);
+    out.warped_textures[i] = face_texture(faces[i], i, hits[i], S, s_sphere, spheres.faces[i], spheres.warps[i], W, H, C);
   });
   std::vector<float> acc(std::size_t(W) * H * C, 0.0f);
   for (int i = 0; i < n; ++i)
