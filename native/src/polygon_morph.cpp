@@ -215,6 +215,54 @@ void PolygonMorph::paths(std::vector<std::int64_t>& offsets, std::vector<double>
   }
 }
 
+namespace {
+
+// The diagonal of the box round A and B.
+double bounding_diagonal(const std::vector<Vec2>& A, const std::vector<Vec2>& B) {
+  Vec2 lo = A[0], hi = A[0];
+  for (const auto* p : {&A, &B})
+    for (Vec2 v : *p) lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)}, hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+  return distance(lo, hi);
+}
+
+// Every core edge classified by the input boundaries it lies on (its midpoint decides). An
+// edge is shared only if its ends lie on both boundaries too: traced outlines touch at a
+// vertex of one that sits on the middle of an edge of the other, and that edge's far end,
+// fixed as shared, would stand off the other outline at the end of the morph.
+std::vector<EdgeSide> core_edge_sides(const std::vector<Vec2>& C, const Inputs& in) {
+  const std::size_t m = C.size();
+  std::vector<EdgeSide> side(m);
+  auto on_both = [&](Vec2 p) { return in.ga.nearest_within(p, in.tol).edge >= 0 && in.gb.nearest_within(p, in.tol).edge >= 0; };
+  for (std::size_t i = 0; i < m; ++i) {
+    Vec2 mid = lerp(C[i], C[(i + 1) % m], 0.5);
+    bool on_a = in.ga.nearest_within(mid, in.tol).edge >= 0;
+    bool on_b = in.gb.nearest_within(mid, in.tol).edge >= 0;
+    if (on_a && on_b && !(on_both(C[i]) && on_both(C[(i + 1) % m]))) on_a ? on_b = false : on_a = false;
+    side[i] = on_a && on_b ? EdgeSide::Shared : on_a ? EdgeSide::OnAOnly : EdgeSide::OnBOnly;
+  }
+  return side;
+}
+
+// The morph when one shape holds the other (the core's edges all on one side).
+PolygonMorph contained_morph(const std::vector<Vec2>& A, const std::vector<Vec2>& B, const std::vector<Vec2>& C, EdgeSide side,
+                             PolygonMorphInfo info) {
+  if (side == EdgeSide::Shared)
+    throw InputError("source and target are the same shape (to 1e-10 of their size): nothing to morph");
+  auto vt = std::make_shared<VertexTracks>();
+  info.contained = true;
+  if (side == EdgeSide::OnBOnly) {  // B inside A: A shrinks onto B
+    info.absorbed_parts = 1;
+    vt->tracks = detail::absorb_loop(A, C);
+  } else {  // A inside B: B grows out of A
+    info.grown_parts = 1;
+    for (const Track& t : detail::absorb_loop(B, C)) vt->tracks.push_back(t.reversed());
+  }
+  vt->finalize();
+  return PolygonMorph(vt, info);
+}
+
+}  // namespace
+
 PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<Vec2>& target,
                             const PolygonMorphOptions& options) {
   if (!(options.spacing >= 0) || !std::isfinite(options.spacing))
@@ -231,50 +279,16 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
     return detail::signed_area(a) < detail::signed_area(b);
   });
 
-  double diag = 0;
-  {
-    Vec2 lo = A[0], hi = A[0];
-    for (const auto* p : {&A, &B})
-      for (Vec2 v : *p) lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)}, hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
-    diag = distance(lo, hi);
-  }
-  Inputs in{A, B, SegmentGrid(A), SegmentGrid(B), 1e-10 * diag};
-
-  // Classify every core edge by the input boundaries it lies on (its midpoint decides). An
-  // edge is shared only if its ends lie on both boundaries too: traced outlines touch at a
-  // vertex of one that sits on the middle of an edge of the other, and that edge's far end,
-  // fixed as shared, would stand off the other outline at the end of the morph.
+  Inputs in{A, B, SegmentGrid(A), SegmentGrid(B), 1e-10 * bounding_diagonal(A, B)};
   const std::size_t m = C.size();
-  std::vector<EdgeSide> side(m);
-  auto on_both = [&](Vec2 p) { return in.ga.nearest_within(p, in.tol).edge >= 0 && in.gb.nearest_within(p, in.tol).edge >= 0; };
-  for (std::size_t i = 0; i < m; ++i) {
-    Vec2 mid = lerp(C[i], C[(i + 1) % m], 0.5);
-    bool on_a = in.ga.nearest_within(mid, in.tol).edge >= 0;
-    bool on_b = in.gb.nearest_within(mid, in.tol).edge >= 0;
-    if (on_a && on_b && !(on_both(C[i]) && on_both(C[(i + 1) % m]))) on_a ? on_b = false : on_a = false;
-    side[i] = on_a && on_b ? EdgeSide::Shared : on_a ? EdgeSide::OnAOnly : EdgeSide::OnBOnly;
-  }
-
-  auto vt = std::make_shared<VertexTracks>();
+  const std::vector<EdgeSide> side = core_edge_sides(C, in);
   std::size_t start = m;
   for (std::size_t i = 0; i < m; ++i)
     if (side[i] != side[(i + m - 1) % m]) { start = i; break; }
+  // No intersection vertices: one shape holds the other, or they are the same shape.
+  if (start == m) return contained_morph(A, B, C, side[0], info);
 
-  if (start == m) {
-    // No intersection vertices: one shape holds the other, or they are the same shape.
-    if (side[0] == EdgeSide::Shared)
-      throw InputError("source and target are the same shape (to 1e-10 of their size): nothing to morph");
-    info.contained = true;
-    if (side[0] == EdgeSide::OnBOnly) {  // B inside A: A shrinks onto B
-      info.absorbed_parts = 1;
-      vt->tracks = detail::absorb_loop(A, C);
-    } else {  // A inside B: B grows out of A
-      info.grown_parts = 1;
-      for (const Track& t : detail::absorb_loop(B, C)) vt->tracks.push_back(t.reversed());
-    }
-    vt->finalize();
-    return PolygonMorph(vt, info);
-  }
+  auto vt = std::make_shared<VertexTracks>();
 
   // Walk the runs of equal side, starting at a change of side.
   std::vector<HarmonicJob> jobs;
