@@ -1,5 +1,6 @@
 // The harmonic field of one part (harmonic_field.hpp): cotangent Laplacian and sparse
-// Cholesky for u, with the complement solved alongside so that u keeps its digits near 1.
+// Cholesky for u, with the complement solved alongside so that u keeps its digits near 1; the
+// area below a level measured as the region growth measures it (sublevel_area.hpp).
 #include "detail/harmonic_field.hpp"
 
 #include <Eigen/SparseCholesky>
@@ -123,44 +124,35 @@ double field_value(const HarmonicField& f, Vec2 p) {
 }
 
 namespace {
-// Share of one triangle's area where u ≤ level, u linear with sorted corner values u0 ≤ u1 ≤ u2:
-// (ℓ-u0)² / ((u1-u0)(u2-u0)) up to u1, and 1 - (u2-ℓ)² / ((u2-u1)(u2-u0)) above.
-double triangle_share_below(const double (&u)[3], double l) {
-  if (l >= u[2]) return 1.0;
-  if (l <= u[0]) return 0.0;
-  double share;
-  if (l <= u[1]) share = u[1] > u[0] ? (l - u[0]) * (l - u[0]) / ((u[1] - u[0]) * (u[2] - u[0])) : 0.0;
-  else share = 1 - (u[2] - l) * (u[2] - l) / ((u[2] - u[1]) * (u[2] - u[0]));
-  return std::clamp(share, 0.0, 1.0);
+// Knots of a large part's area table, as the region growth has them: enough for timing within
+// a fraction of a percent, at that many passes over the triangles a level crosses (with every
+// corner value a knot, the table costs a pass per vertex). A part of up to kExactTriangles
+// triangles has every corner value as a knot, and exact timing.
+constexpr std::size_t kAreaKnots = 256, kExactTriangles = 1000;
+
+// Per triangle its corners' levels as logits, ascending, and its area: the sublevel measure's input.
+SublevelArea area_table(const HarmonicField& f) {
+  std::vector<std::array<double, 3>> corners;
+  std::vector<double> areas;
+  corners.reserve(f.mesh.triangles.size());
+  areas.reserve(f.mesh.triangles.size());
+  for (const auto& t : f.mesh.triangles) {
+    const Vec2 a = f.mesh.vertices[std::size_t(t[0])], b = f.mesh.vertices[std::size_t(t[1])], c = f.mesh.vertices[std::size_t(t[2])];
+    std::array<double, 3> l{logit(f.u[std::size_t(t[0])]), logit(f.u[std::size_t(t[1])]), logit(f.u[std::size_t(t[2])])};
+    std::sort(l.begin(), l.end());
+    corners.push_back(l);
+    areas.push_back(0.5 * std::abs(cross(b - a, c - a)));
+  }
+  return SublevelArea(corners, areas, corners.size() <= kExactTriangles ? 0 : kAreaKnots);
 }
 }  // namespace
 
-AreaShares::AreaShares(const HarmonicField& f) {
-  tri_.reserve(f.mesh.triangles.size());
-  for (const auto& t : f.mesh.triangles) {
-    const Vec2 a = f.mesh.vertices[std::size_t(t[0])], b = f.mesh.vertices[std::size_t(t[1])], c = f.mesh.vertices[std::size_t(t[2])];
-    double u[3] = {f.u[std::size_t(t[0])], f.u[std::size_t(t[1])], f.u[std::size_t(t[2])]};
-    std::sort(u, u + 3);
-    tri_.push_back({u[0], u[1], u[2], 0.5 * std::abs(cross(b - a, c - a))});
-  }
-  std::sort(tri_.begin(), tri_.end(), [](const auto& x, const auto& y) { return x[2] < y[2]; });
-  whole_.assign(tri_.size() + 1, 0.0);
-  for (std::size_t k = 0; k < tri_.size(); ++k) whole_[k + 1] = whole_[k] + tri_[k][3];
-}
+AreaShares::AreaShares(const HarmonicField& f) : area_(area_table(f)) {}
 
 double AreaShares::below(double level) const {
-  const double total = whole_.back();
+  const double total = area_.total();
   if (!(total > 0)) return std::clamp(level, 0.0, 1.0);
-  // Wholly below: u2 ≤ level. Partly: the others with u0 < level.
-  const std::size_t k = std::size_t(std::upper_bound(tri_.begin(), tri_.end(), level,
-                                                     [](double l, const auto& t) { return l < t[2]; }) - tri_.begin());
-  double below = whole_[k];
-  for (std::size_t i = k; i < tri_.size(); ++i)
-    if (tri_[i][0] < level) {
-      const double u[3] = {tri_[i][0], tri_[i][1], tri_[i][2]};
-      below += tri_[i][3] * triangle_share_below(u, level);
-    }
-  return std::clamp(below / total, 0.0, 1.0);
+  return std::clamp(area_.at(logit(level)) / total, 0.0, 1.0);
 }
 
 double area_share_below(const HarmonicField& f, double level) { return AreaShares(f).below(level); }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "detail/part_mesh.hpp"
+#include "detail/sublevel_area.hpp"
 
 namespace coremorph::detail {
 
@@ -22,16 +23,16 @@ HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>
 /// Returns -1 when p is in no triangle.
 double field_value(const HarmonicField& field, Vec2 p);
 
-/// Share of the part's area where u ≤ level, exactly (u is linear on each triangle), for many
-/// levels: the triangles are gathered once, in order of their highest value of u.
+/// Share of the part's area where u ≤ level (u is linear on each triangle), for many levels:
+/// the region growth's sublevel measure (sublevel_area.hpp) on the logits of u, exact on parts
+/// of up to 1000 triangles and within a fraction of a percent on larger ones.
 class AreaShares {
  public:
   explicit AreaShares(const HarmonicField& field);
   double below(double level) const;
 
  private:
-  std::vector<std::array<double, 4>> tri_;  ///< sorted corner values u0 ≤ u1 ≤ u2, and area; by u2
-  std::vector<double> whole_;               ///< whole_[k]: area of tri_[0 .. k)
+  SublevelArea area_;
 };
 
 /// AreaShares(field).below(level), once.
