@@ -33,6 +33,7 @@ find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)  # Debian: libstb-dev
 
 # The library: every source is listed by hand (no GLOB), CGAL stays inside native/src.
 add_library(coremorph_core STATIC
+  native/src/growth_options.cpp
   native/src/polygon_morph.cpp
   native/src/region_morph.cpp
   native/src/detail/region_mesh.cpp
@@ -45,14 +46,19 @@ add_library(coremorph_core STATIC
   native/src/detail/vertex_track.cpp
   native/src/detail/part_mesh.cpp
   native/src/detail/harmonic_part.cpp
+  native/src/detail/harmonic_field.cpp
+  native/src/detail/harmonic_fronts.cpp
   native/src/detail/chain_thinning.cpp
   native/src/mesh_morph.cpp
   native/src/mesh_io.cpp
+  native/src/detail/mesh_text.cpp
+  native/src/detail/ply_reader.cpp
   native/src/mesh_queries.cpp
   native/src/detail/mesh_cgal.cpp
   native/src/detail/mesh_validation.cpp
+  native/src/detail/winding_number.cpp
   native/src/detail/piece_tracks.cpp
-  native/src/solid_growth.cpp
+  native/src/detail/solid_growth.cpp
   native/src/detail/solid_parts.cpp
   native/src/detail/skin_distance.cpp
   native/src/detail/interior_lattice.cpp
@@ -61,10 +67,12 @@ add_library(coremorph_core STATIC
   native/src/detail/tet_mesher.cpp
   native/src/detail/logit_field.cpp
   native/src/face_composite.cpp
+  native/src/composite_space.cpp
+  native/src/detail/face_alignment.cpp
   native/src/detail/supermesh_remesh.cpp
   native/src/detail/scan_holes.cpp
   native/src/detail/face_inputs.cpp
-  native/src/closed_composite.cpp
+  native/src/detail/closed_composite.cpp
   native/src/image_warp.cpp
   native/src/image_io.cpp
   native/src/silhouette.cpp

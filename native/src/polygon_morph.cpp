@@ -182,38 +182,10 @@ struct Inputs {
 
 }  // namespace
 
-const char* name(GrowthMethod method) { return kGrowthMethodNames[int(method)]; }
-const char* name(Interpolation interpolation) { return kInterpolationNames[int(interpolation)]; }
-const char* name(HarmonicTiming timing) { return kHarmonicTimingNames[int(timing)]; }
-
-namespace {
-// The enum value named `name` in `names`, or InputError listing them all.
-template <class Enum, std::size_t N>
-Enum parse_name(const std::string& name, const char* const (&names)[N], const char* what) {
-  for (std::size_t k = 0; k < N; ++k)
-    if (name == names[k]) return Enum(k);
-  std::string expected;
-  for (std::size_t k = 0; k < N; ++k) expected += std::string(k == 0 ? "" : k + 1 == N ? " or " : ", ") + names[k];
-  throw InputError("unknown " + std::string(what) + " '" + name + "' (expected " + expected + ")");
-}
-}  // namespace
-
-GrowthMethod parse_growth_method(const std::string& name) {
-  return parse_name<GrowthMethod>(name, kGrowthMethodNames, "growth method");
-}
-
-HarmonicTiming parse_harmonic_timing(const std::string& name) {
-  return parse_name<HarmonicTiming>(name, kHarmonicTimingNames, "harmonic timing");
-}
-
 const char* harmonic_fallback_name(HarmonicFallback reason) {
   static const char* const names[kHarmonicFallbackReasons] = {
       "degenerate", "sliver", "tiny_feature", "chains_cross", "refinement_cap", "boundary_lost", "solver", "streamline"};
   return names[int(reason)];
-}
-
-Interpolation parse_interpolation(const std::string& name) {
-  return parse_name<Interpolation>(name, kInterpolationNames, "interpolation");
 }
 
 PolygonMorph::PolygonMorph(std::shared_ptr<const VertexTracks> tracks, PolygonMorphInfo info)
@@ -243,6 +215,54 @@ void PolygonMorph::paths(std::vector<std::int64_t>& offsets, std::vector<double>
   }
 }
 
+namespace {
+
+// The diagonal of the box round A and B.
+double bounding_diagonal(const std::vector<Vec2>& A, const std::vector<Vec2>& B) {
+  Vec2 lo = A[0], hi = A[0];
+  for (const auto* p : {&A, &B})
+    for (Vec2 v : *p) lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)}, hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
+  return distance(lo, hi);
+}
+
+// Every core edge classified by the input boundaries it lies on (its midpoint decides). An
+// edge is shared only if its ends lie on both boundaries too: traced outlines touch at a
+// vertex of one that sits on the middle of an edge of the other, and that edge's far end,
+// fixed as shared, would stand off the other outline at the end of the morph.
+std::vector<EdgeSide> core_edge_sides(const std::vector<Vec2>& C, const Inputs& in) {
+  const std::size_t m = C.size();
+  std::vector<EdgeSide> side(m);
+  auto on_both = [&](Vec2 p) { return in.ga.nearest_within(p, in.tol).edge >= 0 && in.gb.nearest_within(p, in.tol).edge >= 0; };
+  for (std::size_t i = 0; i < m; ++i) {
+    Vec2 mid = lerp(C[i], C[(i + 1) % m], 0.5);
+    bool on_a = in.ga.nearest_within(mid, in.tol).edge >= 0;
+    bool on_b = in.gb.nearest_within(mid, in.tol).edge >= 0;
+    if (on_a && on_b && !(on_both(C[i]) && on_both(C[(i + 1) % m]))) on_a ? on_b = false : on_a = false;
+    side[i] = on_a && on_b ? EdgeSide::Shared : on_a ? EdgeSide::OnAOnly : EdgeSide::OnBOnly;
+  }
+  return side;
+}
+
+// The morph when one shape holds the other (the core's edges all on one side).
+PolygonMorph contained_morph(const std::vector<Vec2>& A, const std::vector<Vec2>& B, const std::vector<Vec2>& C, EdgeSide side,
+                             PolygonMorphInfo info) {
+  if (side == EdgeSide::Shared)
+    throw InputError("source and target are the same shape (to 1e-10 of their size): nothing to morph");
+  auto vt = std::make_shared<VertexTracks>();
+  info.contained = true;
+  if (side == EdgeSide::OnBOnly) {  // B inside A: A shrinks onto B
+    info.absorbed_parts = 1;
+    vt->tracks = detail::absorb_loop(A, C);
+  } else {  // A inside B: B grows out of A
+    info.grown_parts = 1;
+    for (const Track& t : detail::absorb_loop(B, C)) vt->tracks.push_back(t.reversed());
+  }
+  vt->finalize();
+  return PolygonMorph(vt, info);
+}
+
+}  // namespace
+
 PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<Vec2>& target,
                             const PolygonMorphOptions& options) {
   if (!(options.spacing >= 0) || !std::isfinite(options.spacing))
@@ -259,50 +279,16 @@ PolygonMorph morph_polygons(const std::vector<Vec2>& source, const std::vector<V
     return detail::signed_area(a) < detail::signed_area(b);
   });
 
-  double diag = 0;
-  {
-    Vec2 lo = A[0], hi = A[0];
-    for (const auto* p : {&A, &B})
-      for (Vec2 v : *p) lo = {std::min(lo.x, v.x), std::min(lo.y, v.y)}, hi = {std::max(hi.x, v.x), std::max(hi.y, v.y)};
-    diag = distance(lo, hi);
-  }
-  Inputs in{A, B, SegmentGrid(A), SegmentGrid(B), 1e-10 * diag};
-
-  // Classify every core edge by the input boundaries it lies on (its midpoint decides). An
-  // edge is shared only if its ends lie on both boundaries too: traced outlines touch at a
-  // vertex of one that sits on the middle of an edge of the other, and that edge's far end,
-  // fixed as shared, would stand off the other outline at the end of the morph.
+  Inputs in{A, B, SegmentGrid(A), SegmentGrid(B), 1e-10 * bounding_diagonal(A, B)};
   const std::size_t m = C.size();
-  std::vector<EdgeSide> side(m);
-  auto on_both = [&](Vec2 p) { return in.ga.nearest_within(p, in.tol).edge >= 0 && in.gb.nearest_within(p, in.tol).edge >= 0; };
-  for (std::size_t i = 0; i < m; ++i) {
-    Vec2 mid = lerp(C[i], C[(i + 1) % m], 0.5);
-    bool on_a = in.ga.nearest_within(mid, in.tol).edge >= 0;
-    bool on_b = in.gb.nearest_within(mid, in.tol).edge >= 0;
-    if (on_a && on_b && !(on_both(C[i]) && on_both(C[(i + 1) % m]))) on_a ? on_b = false : on_a = false;
-    side[i] = on_a && on_b ? EdgeSide::Shared : on_a ? EdgeSide::OnAOnly : EdgeSide::OnBOnly;
-  }
-
-  auto vt = std::make_shared<VertexTracks>();
+  const std::vector<EdgeSide> side = core_edge_sides(C, in);
   std::size_t start = m;
   for (std::size_t i = 0; i < m; ++i)
     if (side[i] != side[(i + m - 1) % m]) { start = i; break; }
+  // No intersection vertices: one shape holds the other, or they are the same shape.
+  if (start == m) return contained_morph(A, B, C, side[0], info);
 
-  if (start == m) {
-    // No intersection vertices: one shape holds the other, or they are the same shape.
-    if (side[0] == EdgeSide::Shared)
-      throw InputError("source and target are the same shape (to 1e-10 of their size): nothing to morph");
-    info.contained = true;
-    if (side[0] == EdgeSide::OnBOnly) {  // B inside A: A shrinks onto B
-      info.absorbed_parts = 1;
-      vt->tracks = detail::absorb_loop(A, C);
-    } else {  // A inside B: B grows out of A
-      info.grown_parts = 1;
-      for (const Track& t : detail::absorb_loop(B, C)) vt->tracks.push_back(t.reversed());
-    }
-    vt->finalize();
-    return PolygonMorph(vt, info);
-  }
+  auto vt = std::make_shared<VertexTracks>();
 
   // Walk the runs of equal side, starting at a change of side.
   std::vector<HarmonicJob> jobs;
