@@ -36,7 +36,7 @@
 #include <string>
 #include <vector>
 
-#include "coremorph/polygon_morph.hpp"
+#include "coremorph/growth_options.hpp"
 #include "coremorph/vec2.hpp"
 
 namespace coremorph {
