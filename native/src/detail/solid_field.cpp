@@ -245,6 +245,8 @@ std::array<double, 6> stiffness(const std::vector<Vec3>& p, const std::array<int
   const std::array<Eigen::Vector3d, 4> g{-(G.col(0) + G.col(1) + G.col(2)), G.col(0), G.col(1), G.col(2)};
   const double vol = std::abs(det) / 6.0;
   for (std::size_t e = 0; e < 6; ++e) w[e] = -vol * g[std::size_t(kTetEdges[e][0])].dot(g[std::size_t(kTetEdges[e][1])]);
+  // A near-flat tetrahedron (a sliver of TetGen's) whose inverse overflows: no weight, as a flat one.
+  if (!std::all_of(w.begin(), w.end(), [](double x) { return std::isfinite(x); })) return {};
   return w;
 }
 
