@@ -124,35 +124,36 @@ double field_value(const HarmonicField& f, Vec2 p) {
 }
 
 namespace {
-// Knots of a large part's area table, as the region growth has them: enough for timing within
-// a fraction of a percent, at that many passes over the triangles a level crosses (with every
-// corner value a knot, the table costs a pass per vertex). A part of up to kExactTriangles
-// triangles has every corner value as a knot, and exact timing.
-constexpr std::size_t kAreaKnots = 256, kExactTriangles = 1000;
-
-// Per triangle its corners' levels as logits, ascending, and its area: the sublevel measure's input.
-SublevelArea area_table(const HarmonicField& f) {
-  std::vector<std::array<double, 3>> corners;
-  std::vector<double> areas;
-  corners.reserve(f.mesh.triangles.size());
-  areas.reserve(f.mesh.triangles.size());
-  for (const auto& t : f.mesh.triangles) {
-    const Vec2 a = f.mesh.vertices[std::size_t(t[0])], b = f.mesh.vertices[std::size_t(t[1])], c = f.mesh.vertices[std::size_t(t[2])];
-    std::array<double, 3> l{logit(f.u[std::size_t(t[0])]), logit(f.u[std::size_t(t[1])]), logit(f.u[std::size_t(t[2])])};
-    std::sort(l.begin(), l.end());
-    corners.push_back(l);
-    areas.push_back(0.5 * std::abs(cross(b - a, c - a)));
-  }
-  return SublevelArea(corners, areas, corners.size() <= kExactTriangles ? 0 : kAreaKnots);
-}
+// A level of u three ways, without a round trip through the logit for u and 1 − u.
+Level level_of_u(double u) { return {logit(u), u, 1.0 - u}; }
 }  // namespace
 
-AreaShares::AreaShares(const HarmonicField& f) : area_(area_table(f)) {}
+AreaShares::AreaShares(const HarmonicField& f) {
+  std::vector<Level> levels(f.u.size());
+  for (std::size_t v = 0; v < f.u.size(); ++v) levels[v] = level_of_u(f.u[v]);
+  tri_.reserve(f.mesh.triangles.size());
+  for (const auto& t : f.mesh.triangles) {
+    const Vec2 a = f.mesh.vertices[std::size_t(t[0])], b = f.mesh.vertices[std::size_t(t[1])], c = f.mesh.vertices[std::size_t(t[2])];
+    std::array<Level, 3> l{levels[std::size_t(t[0])], levels[std::size_t(t[1])], levels[std::size_t(t[2])]};
+    std::sort(l.begin(), l.end(), [](const Level& x, const Level& y) { return x.u < y.u; });
+    tri_.push_back({TriangleLevels(l), 0.5 * std::abs(cross(b - a, c - a))});
+  }
+  std::sort(tri_.begin(), tri_.end(), [](const Corners& x, const Corners& y) { return x.at.at[2].u < y.at.at[2].u; });
+  whole_.assign(tri_.size() + 1, 0.0);
+  for (std::size_t k = 0; k < tri_.size(); ++k) whole_[k + 1] = whole_[k] + tri_[k].area;
+}
 
 double AreaShares::below(double level) const {
-  const double total = area_.total();
+  const double total = whole_.back();
   if (!(total > 0)) return std::clamp(level, 0.0, 1.0);
-  return std::clamp(area_.at(logit(level)) / total, 0.0, 1.0);
+  // Wholly below: u2 ≤ level. Partly: the others with u0 < level.
+  const std::size_t k = std::size_t(std::upper_bound(tri_.begin(), tri_.end(), level,
+                                                     [](double l, const Corners& t) { return l < t.at.at[2].u; }) - tri_.begin());
+  const Level s = level_of_u(level);
+  double below = whole_[k];
+  for (std::size_t i = k; i < tri_.size(); ++i)
+    if (tri_[i].at.at[0].u < level) below += tri_[i].area * SublevelArea::simplex_share_below(tri_[i].at, s);
+  return std::clamp(below / total, 0.0, 1.0);
 }
 
 double area_share_below(const HarmonicField& f, double level) { return AreaShares(f).below(level); }

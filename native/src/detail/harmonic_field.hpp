@@ -23,16 +23,21 @@ HarmonicField solve_harmonic(const std::vector<Vec2>& O, const std::vector<Vec2>
 /// Returns -1 when p is in no triangle.
 double field_value(const HarmonicField& field, Vec2 p);
 
-/// Share of the part's area where u ≤ level (u is linear on each triangle), for many levels:
-/// the region growth's sublevel measure (sublevel_area.hpp) on the logits of u, exact on parts
-/// of up to 1000 triangles and within a fraction of a percent on larger ones.
+/// Share of the part's area where u ≤ level, exactly (u is linear on each triangle), for many
+/// levels: the triangles are gathered once, in order of their highest value of u, and each one
+/// partly below a level is measured by the region growth's formula (sublevel_area.hpp).
 class AreaShares {
  public:
   explicit AreaShares(const HarmonicField& field);
   double below(double level) const;
 
  private:
-  SublevelArea area_;
+  struct Corners {
+    TriangleLevels at;  ///< the corners' levels, ascending
+    double area;
+  };
+  std::vector<Corners> tri_;  ///< by their highest level
+  std::vector<double> whole_;  ///< whole_[k]: area of tri_[0 .. k)
 };
 
 /// AreaShares(field).below(level), once.

@@ -189,6 +189,11 @@ class SublevelMeasure {
   };
 
  public:
+  /// The share of one simplex below level s, its corner levels ascending: the one formula the
+  /// tables and a direct sum over simplices (the outline engine's AreaShares) both use.
+  static double simplex_share_below(const std::array<Level, N>& corners, const Level& s) { return share_below(corners, s); }
+  static double simplex_share_below(const TriangleLevels& corners, const Level& s) { return share_below(corners, s); }
+
   /// corners: per simplex its levels (logits, sorted ascending); sizes: per simplex. With
   /// max_knots > 0, at most that many of the corner values (evenly spread in rank, the first and
   /// last kept) are knots: the measure is exact at them and interpolated between, and the sweep
