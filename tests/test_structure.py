@@ -6,9 +6,13 @@ from __future__ import annotations
 
 import ast
 import os
+import sys
 import textwrap
 
 import pytest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts"))
+import check_includes  # noqa: E402  (the C++ include check's circle finder)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PACKAGE = os.path.join(ROOT, "addon", "coremorph")
@@ -72,34 +76,8 @@ def test_every_import_inside_the_package_names_a_module_that_exists():
 
 
 def cycles(graph: dict) -> list:
-    """Every strongly connected component of more than one module (Tarjan), sorted."""
-    index, low, stack, on_stack, found = {}, {}, [], set(), []
-
-    def visit(v):
-        index[v] = low[v] = len(index)
-        stack.append(v)
-        on_stack.add(v)
-        for w in sorted(graph[v]):
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on_stack:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            component = []
-            while True:
-                w = stack.pop()
-                on_stack.discard(w)
-                component.append(w)
-                if w == v:
-                    break
-            if len(component) > 1:
-                found.append(sorted(component))
-
-    for v in sorted(graph):
-        if v not in index:
-            visit(v)
-    return sorted(found)
+    """One circle through each set of modules that import one another (check_includes' Tarjan)."""
+    return check_includes.cycles({m: sorted(e) for m, e in graph.items()})
 
 
 def test_the_package_has_no_import_circle():
@@ -120,7 +98,7 @@ def test_a_circle_behind_a_function_level_import_is_found(tmp_path):
             return a
         """))
     (pkg / "c.py").write_text("from . import a\n")
-    assert cycles(import_graph(str(pkg), "pkg")) == [["pkg.a", "pkg.sub.b"]]
+    assert cycles(import_graph(str(pkg), "pkg")) == [["pkg.a", "pkg.sub.b", "pkg.a"]]
 
 
 def _logic_files():
