@@ -60,6 +60,7 @@ add_library(coremorph_core STATIC
   native/src/detail/piece_tracks.cpp
   native/src/detail/solid_growth.cpp
   native/src/detail/solid_parts.cpp
+  native/src/detail/close_points.cpp
   native/src/detail/skin_distance.cpp
   native/src/detail/interior_lattice.cpp
   native/src/detail/solid_field.cpp

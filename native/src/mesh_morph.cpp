@@ -153,24 +153,16 @@ PartMatch match_part(const std::vector<Vec3>& outer, const std::vector<Vec3>& in
   return m;
 }
 
-// Projection growing. Every moving vertex of A and of B gets a partner vertex on the other
-// mesh through its part's correspondence. A single supermesh with one path per vertex cannot
-// show C_in exactly at the ends (a C_out vertex reaches one C_in vertex only; measured 2–18 %
-// of the diagonal on the test pairs), so the pieces meet halfway instead: piece 0 (A) moves
-// each vertex halfway to its partner during [0, ½], piece 1 (B) comes from halfway during [½, 1].
-void projection_partners(const CorefinedPair& cp, std::vector<Vec3>& partner_a, std::vector<Vec3>& partner_b,
-                         std::vector<char>& moves_a, std::vector<char>& moves_b) {
+// A part joins the patches that meet at its chains: A-outside with B-inside (absorbed), or
+// B-outside with A-inside (grown); with each part (by its root patch), its chain points.
+// Chain points are bit-identical in A and B. Patches of B are numbered from na.
+struct ProjectionParts {
+  detail::UnionFind parts;
+  std::unordered_map<int, std::vector<Vec3>> chain_of;
+};
+ProjectionParts projection_parts(const CorefinedPair& cp, const std::vector<FaceSide>& patch_side, int na) {
   const TriangleMesh &A = cp.A, &B = cp.B;
-  int na = 0, nb = 0;
-  for (int p : cp.patch_a) na = std::max(na, p + 1);
-  for (int p : cp.patch_b) nb = std::max(nb, p + 1);
-  std::vector<FaceSide> patch_side(na + nb, detail::kShared);
-  for (std::size_t f = 0; f < A.faces.size(); ++f) patch_side[cp.patch_a[f]] = cp.side_a[f];
-  for (std::size_t f = 0; f < B.faces.size(); ++f) patch_side[na + cp.patch_b[f]] = cp.side_b[f];
-
-  // A part joins the patches that meet at its chains: A-outside with B-inside (absorbed), or
-  // B-outside with A-inside (grown). Chain points are bit-identical in A and B.
-  detail::UnionFind parts(std::size_t(na + nb));
+  detail::UnionFind parts(patch_side.size());
   std::unordered_map<Vec3, std::vector<int>, detail::ExactPointHash, detail::ExactPointEqual> chain_patches;
   auto note_chain = [&](const TriangleMesh& m, const std::vector<char>& chain, const std::vector<int>& patch, int offset) {
     for (std::size_t f = 0; f < m.faces.size(); ++f)
@@ -195,6 +187,27 @@ void projection_partners(const CorefinedPair& cp, std::vector<Vec3>& partner_a, 
         auto& c = chain_of[parts.find(p)];
         if (c.empty() || c.back() != pt) c.push_back(pt);
       }
+  return {std::move(parts), std::move(chain_of)};
+}
+
+// Projection growing. Every moving vertex of A and of B gets a partner vertex on the other
+// mesh through its part's correspondence. A single supermesh with one path per vertex cannot
+// show C_in exactly at the ends (a C_out vertex reaches one C_in vertex only; measured 2–18 %
+// of the diagonal on the test pairs), so the pieces meet halfway instead: piece 0 (A) moves
+// each vertex halfway to its partner during [0, ½], piece 1 (B) comes from halfway during [½, 1].
+void projection_partners(const CorefinedPair& cp, std::vector<Vec3>& partner_a, std::vector<Vec3>& partner_b,
+                         std::vector<char>& moves_a, std::vector<char>& moves_b) {
+  const TriangleMesh &A = cp.A, &B = cp.B;
+  int na = 0, nb = 0;
+  for (int p : cp.patch_a) na = std::max(na, p + 1);
+  for (int p : cp.patch_b) nb = std::max(nb, p + 1);
+  std::vector<FaceSide> patch_side(na + nb, detail::kShared);
+  for (std::size_t f = 0; f < A.faces.size(); ++f) patch_side[cp.patch_a[f]] = cp.side_a[f];
+  for (std::size_t f = 0; f < B.faces.size(); ++f) patch_side[na + cp.patch_b[f]] = cp.side_b[f];
+
+  ProjectionParts grouped = projection_parts(cp, patch_side, na);
+  detail::UnionFind& parts = grouped.parts;
+  auto& chain_of = grouped.chain_of;
 
   // Each part's C_out (the outside patch vertices) and C_in (the inside patch vertices).
   struct Side { std::vector<Vec3> pts; std::vector<std::pair<int, int>> owner; };  // (mesh 0/1, vertex)

@@ -162,6 +162,40 @@ int closed_genus(const TriangleMesh& mesh, const std::string& which) {
   return int((2 - chi) / 2);
 }
 
+namespace {
+// Möbius normalisation: move the centre of the original areas, placed on the sphere, to the
+// origin. Damped steps; a handful suffice.
+void centre_areas(std::vector<V3>& x, const std::vector<Tri>& faces, const std::vector<double>& original_area,
+                  double total_area) {
+  for (int it = 0; it < 100; ++it) {
+    V3 c = V3::Zero();
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      const V3 centre = (x[std::size_t(faces[f][0])] + x[std::size_t(faces[f][1])] + x[std::size_t(faces[f][2])]).normalized();
+      c += original_area[f] * centre;
+    }
+    c /= total_area;
+    if (c.norm() < 1e-6) break;
+    for (V3& p : x) p = mobius(p, 0.5 * c).normalized();
+  }
+}
+
+// The map's flipped triangles and its worst |ln area ratio| against the input's shares.
+void measure_distortion(const std::vector<V3>& x, const std::vector<Tri>& faces, const std::vector<double>& original_area,
+                        double total_area, double orientation, SphereMap& out) {
+  double sphere_total = 0;
+  std::vector<double> sphere_area(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const V3 &a = x[std::size_t(faces[f][0])], &b = x[std::size_t(faces[f][1])], &c = x[std::size_t(faces[f][2])];
+    sphere_total += sphere_area[f] = area(a, b, c);
+    if (orientation * a.dot(b.cross(c)) <= 0) ++out.flipped;
+  }
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    if (original_area[f] > 1e-12 * total_area && sphere_area[f] > 0)
+      out.worst_area_distortion =
+          std::max(out.worst_area_distortion, std::abs(std::log((sphere_area[f] / sphere_total) / (original_area[f] / total_area))));
+}
+}  // namespace
+
 SphereMap sphere_map(const TriangleMesh& mesh, const std::string& which) {
   for (std::size_t k = 0; k < mesh.vertices.size(); ++k)
     for (double c : mesh.vertices[k])
@@ -220,31 +254,10 @@ SphereMap sphere_map(const TriangleMesh& mesh, const std::string& which) {
   }
   for (V3& p : x) p.normalize();
   untangle(x, mesh.faces, orientation);
-  // Möbius normalisation: move the centre of the original areas, placed on the sphere, to the
-  // origin. Damped steps; a handful suffice.
-  for (int it = 0; it < 100; ++it) {
-    V3 c = V3::Zero();
-    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-      const V3 centre = (x[std::size_t(mesh.faces[f][0])] + x[std::size_t(mesh.faces[f][1])] + x[std::size_t(mesh.faces[f][2])]).normalized();
-      c += original_area[f] * centre;
-    }
-    c /= total_area;
-    if (c.norm() < 1e-6) break;
-    for (V3& p : x) p = mobius(p, 0.5 * c).normalized();
-  }
+  centre_areas(x, mesh.faces, original_area, total_area);
   out.points.resize(n);
   for (std::size_t v = 0; v < n; ++v) out.points[v] = vec(x[v]);
-  double sphere_total = 0;
-  std::vector<double> sphere_area(mesh.faces.size());
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    const V3 &a = x[std::size_t(mesh.faces[f][0])], &b = x[std::size_t(mesh.faces[f][1])], &c = x[std::size_t(mesh.faces[f][2])];
-    sphere_total += sphere_area[f] = area(a, b, c);
-    if (orientation * a.dot(b.cross(c)) <= 0) ++out.flipped;
-  }
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
-    if (original_area[f] > 1e-12 * total_area && sphere_area[f] > 0)
-      out.worst_area_distortion =
-          std::max(out.worst_area_distortion, std::abs(std::log((sphere_area[f] / sphere_total) / (original_area[f] / total_area))));
+  measure_distortion(x, mesh.faces, original_area, total_area, orientation, out);
   return out;
 }
 

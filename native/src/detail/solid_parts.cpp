@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "coremorph/errors.hpp"
+#include "detail/close_points.hpp"
 #include "detail/mesh_box.hpp"
 #include "detail/parallel.hpp"
 #include "detail/skin_distance.hpp"
@@ -285,45 +286,6 @@ std::vector<std::pair<int, double>> skin_values(const std::vector<Vec3>& points,
 }
 
 
-// Per point, the lowest point within `eps` of it (transitively): corefinement rounds its
-// intersection points to doubles, and two of them, or one and a vertex, can land within a few
-// ulps or on each other, which TetGen cannot mesh. Points of one cell are found on a grid.
-std::vector<int> close_points(const std::vector<Vec3>& p, double eps) {
-  if (p.empty()) return {};
-  UnionFind uf(p.size());
-  Vec3 lo = p[0];
-  for (const Vec3& v : p)
-    for (std::size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]);
-  auto cell = [&](const Vec3& v, std::size_t k) { return std::int64_t(std::floor((v[k] - lo[k]) / eps)); };
-  struct CellHash {
-    std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
-      return std::size_t(c[0] * 73856093) ^ std::size_t(c[1] * 19349663) ^ std::size_t(c[2] * 83492791);
-    }
-  };
-  std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, CellHash> grid;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const std::array<std::int64_t, 3> c{cell(p[i], 0), cell(p[i], 1), cell(p[i], 2)};
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == grid.end()) continue;
-          for (int j : it->second) {
-            const Vec3 &a = p[i], &b = p[std::size_t(j)];
-            if (std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) <= eps) uf.join(int(i), j);
-          }
-        }
-    grid[c].push_back(int(i));
-  }
-  std::vector<int> lowest(p.size(), -1), out(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    int& l = lowest[std::size_t(uf.find(int(i)))];
-    if (l < 0) l = int(i);
-    out[i] = l;
-  }
-  return out;
-}
-
 // A skin face whose three corners lie on chains (a sliver that corefinement leaves between two
 // runs of a chain) would be revealed whole at the start, a flake of B's skin on A: it is split
 // at its centroid, a skin point whose distance the skin's measure gives.
@@ -348,10 +310,9 @@ void split_chain_skin_faces(SolidParts& out) {
   }
 }
 
-}  // namespace
-
-SolidParts solid_parts(const CorefinedPair& cp) {
-  SolidParts out;
+// Welds A's and B's vertices into out.points (chain points are bit-identical in both, and
+// corefinement leaves near-duplicates within kWeldDistance): A's ids are returned, B's kept.
+std::vector<int> weld_inputs(const CorefinedPair& cp, SolidParts& out) {
   std::vector<Vec3> all = cp.A.vertices;
   all.insert(all.end(), cp.B.vertices.begin(), cp.B.vertices.end());
   const std::vector<int> rep = close_points(all, kWeldDistance * bounding_box({&cp.A, &cp.B}).diagonal());
@@ -361,8 +322,13 @@ SolidParts solid_parts(const CorefinedPair& cp) {
     if (r < 0) r = int(out.points.size()), out.points.push_back(all[std::size_t(rep[i])]);
     id[i] = r;
   }
-  std::vector<int> of_a(id.begin(), id.begin() + std::ptrdiff_t(cp.A.vertices.size()));
   out.of_b.assign(id.begin() + std::ptrdiff_t(cp.A.vertices.size()), id.end());
+  return std::vector<int>(id.begin(), id.begin() + std::ptrdiff_t(cp.A.vertices.size()));
+}
+
+// Every welded face of A and B into the boundary of the absorbed or grown parts, or into the
+// fixed faces (the shared ones that bound both the core and A∪B).
+void sort_faces(const CorefinedPair& cp, const std::vector<int>& of_a, SolidParts& out, Boundary& absorbed, Boundary& grown) {
   auto welded_a = [&](const Tri& f) { return Tri{of_a[std::size_t(f[0])], of_a[std::size_t(f[1])], of_a[std::size_t(f[2])]}; };
   auto welded_b = [&](const Tri& f) { return Tri{out.of_b[std::size_t(f[0])], out.of_b[std::size_t(f[1])], out.of_b[std::size_t(f[2])]}; };
   auto collapsed = [](const Tri& f) { return f[0] == f[1] || f[1] == f[2] || f[0] == f[2]; };
@@ -376,8 +342,6 @@ SolidParts solid_parts(const CorefinedPair& cp) {
       std::sort(t.begin(), t.end());
       shared_b.emplace(t, int(f));
     }
-  Boundary absorbed, grown;
-  std::vector<char> b_done(cp.B.faces.size(), 0);
   for (std::size_t f = 0; f < cp.A.faces.size(); ++f) {
     const Tri t = welded_a(cp.A.faces[f]);
     if (collapsed(t)) continue;
@@ -395,7 +359,6 @@ SolidParts solid_parts(const CorefinedPair& cp) {
         } else {
           out.fixed_faces.push_back(t), out.fixed_source.push_back(int(f));
         }
-        if (it != shared_b.end()) b_done[std::size_t(it->second)] = 1;
         break;
       }
     }
@@ -408,17 +371,11 @@ SolidParts solid_parts(const CorefinedPair& cp) {
     // A shared face of B without an exact twin in A lies in a coplanar overlap that the two
     // meshes triangulate apart: A's faces show it.
   }
-  const double volume_a = signed_volume(cp.A.vertices, cp.A.faces);
-  const double tiny = 1e-12 * std::max(volume_a, signed_volume(cp.B.vertices, cp.B.faces));
-  out.parts = group_parts(out.points, absorbed, true, tiny);
-  std::vector<SolidPart> more = group_parts(out.points, grown, false, tiny);
-  out.parts.insert(out.parts.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
-  double absorbed_volume = 0, grown_volume = 0;
-  for (const SolidPart& p : out.parts) (p.absorbed ? absorbed_volume : grown_volume) += p.volume;
-  out.core_volume = volume_a - absorbed_volume;
-  out.union_volume = volume_a + grown_volume;
-  if (!(out.core_volume > 1e-9 * out.union_volume)) throw InputError("source and target do not overlap: they have no common volume");
+}
 
+// The growth field's values on the parts' boundaries: 0 on chains and inner faces, and on the
+// skin the measured distance from the chains (skin_values), the lesser where two skins touch.
+void set_boundary_values(SolidParts& out) {
   out.value.assign(out.points.size(), std::numeric_limits<double>::quiet_NaN());
   for (const SolidPart& p : out.parts)
     for (std::size_t f = 0; f < p.faces.size(); ++f)
@@ -440,6 +397,25 @@ SolidParts solid_parts(const CorefinedPair& cp) {
       x = set[std::size_t(v)] ? std::min(x, g) : g, set[std::size_t(v)] = 1;
     }
   }
+}
+}  // namespace
+
+SolidParts solid_parts(const CorefinedPair& cp) {
+  SolidParts out;
+  const std::vector<int> of_a = weld_inputs(cp, out);
+  Boundary absorbed, grown;
+  sort_faces(cp, of_a, out, absorbed, grown);
+  const double volume_a = signed_volume(cp.A.vertices, cp.A.faces);
+  const double tiny = 1e-12 * std::max(volume_a, signed_volume(cp.B.vertices, cp.B.faces));
+  out.parts = group_parts(out.points, absorbed, true, tiny);
+  std::vector<SolidPart> more = group_parts(out.points, grown, false, tiny);
+  out.parts.insert(out.parts.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+  double absorbed_volume = 0, grown_volume = 0;
+  for (const SolidPart& p : out.parts) (p.absorbed ? absorbed_volume : grown_volume) += p.volume;
+  out.core_volume = volume_a - absorbed_volume;
+  out.union_volume = volume_a + grown_volume;
+  if (!(out.core_volume > 1e-9 * out.union_volume)) throw InputError("source and target do not overlap: they have no common volume");
+  set_boundary_values(out);
   return out;
 }
 
