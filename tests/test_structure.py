@@ -1,6 +1,6 @@
 """The layout rules a newcomer relies on: no import circle in the Python package (imports inside
 functions count: they hide circles, they do not remove them), no file of logic over 450 lines,
-and no Python function over 80 lines."""
+and no function over 80 lines (Python or C++)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ import textwrap
 import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts"))
+import check_function_lengths  # noqa: E402
 import check_includes  # noqa: E402  (the C++ include check's circle finder)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -130,6 +131,37 @@ def test_no_python_function_is_over_80_lines():
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and node.end_lineno - node.lineno >= MAX_FUNCTION_LINES:
                 long[f"{os.path.relpath(path, ROOT)}:{node.name}"] = node.end_lineno - node.lineno + 1
     assert long == {}
+
+
+def test_no_cpp_function_is_over_80_lines():
+    sources = [p for p in _logic_files() if p.endswith((".cpp", ".hpp", ".h"))]
+    assert len(sources) > 100, "too few C++ files found: the walk is broken"
+    long = {}
+    for path in sources:
+        with open(path, encoding="utf-8") as fh:
+            for n, first, name in check_function_lengths.function_lengths(fh.read()):
+                if n > MAX_FUNCTION_LINES:
+                    long[f"{os.path.relpath(path, ROOT)}:{first}:{name}"] = n
+    assert long == {}
+
+
+def test_the_cpp_function_counter_sees_bodies_not_namespaces_or_classes():
+    body = "\n".join(f"  x += {k};  // a {{ brace in a comment" for k in range(90))
+    text = f"""#include "a.hpp"
+namespace n {{
+struct S {{
+  int f() const {{ return '{{'; }}
+}};
+int long_one(int x,
+             int y) {{
+{body}
+  const char* s = "}}";
+  return x + y;
+}}
+}}  // namespace n
+"""
+    lengths = {name: n for n, _, name in check_function_lengths.function_lengths(text)}
+    assert lengths == {"f": 1, "long_one": 95}  # from its signature to its closing brace
 
 
 @pytest.mark.parametrize("name", ["morph", "regions", "face_composite", "face_stream", "face_space", "api", "facespace"])
