@@ -19,24 +19,28 @@ def add_parsers(sub) -> None:
     _add_facespace(sub)
 
 
+def _add_scan_inputs(parser) -> None:
+    """The face scans and their landmarks, as `composite` and `facespace` both take them."""
+    parser.add_argument("faces", nargs="+", metavar="FACE.obj")
+    parser.add_argument("--out", required=True, help="output directory")
+    parser.add_argument("--landmarks", nargs="+", default=None, help="one landmark file (JSON, .pp or .pts) per face")
+    parser.add_argument("--reference", type=int, default=0)
+    parser.add_argument("--template", default=None,
+                        help='"default", "ibug68" (68 points p00–p67, as .pts files number them) or a JSON file '
+                             '{"landmarks": [...], "segments": [[a, b], ...]}')
+
+
 def _add_composite(sub) -> None:
     cp = sub.add_parser("composite", help="average face of textured face scans",
                         description="Average face mesh and texture of FACE.obj files with UVs and a .mtl "
                         "texture (report ch. 7). Landmarks come from --landmarks or FACE.landmarks.json. "
                         "Writes DIR/composite.obj/.mtl/.png and DIR/remeshed_XX.obj (streamed: with --keep-remeshed).")
-    cp.add_argument("faces", nargs="+", metavar="FACE.obj")
-    cp.add_argument("--out", required=True, help="output directory")
-    cp.add_argument("--landmarks", nargs="+", default=None, help="one landmark file (JSON, .pp or .pts) per face")
-    cp.add_argument("--reference", type=int, default=0)
+    _add_scan_inputs(cp)
     cp.add_argument("--weights", default=None, help="comma-separated weights, one per face")
-    cp.add_argument("--template", default=None,
-                    help='"default", "ibug68" (68 points p00–p67, as .pts files number them) or a JSON file '
-                         '{"landmarks": [...], "segments": [[a, b], ...]}')
     cp.add_argument("--supermesh", default=None, help="OBJ with UVs (and a .landmarks.json beside it)")
     cp.add_argument("--keep-remeshed", action="store_true", help="streaming: also write remeshed_XX.obj")
     _add_stream_options(cp)
     cp.set_defaults(run=_composite)
-
 
 
 def _add_composite2d(sub) -> None:
@@ -58,7 +62,6 @@ def _add_composite2d(sub) -> None:
     c2.set_defaults(run=_composite2d)
 
 
-
 def _add_facespace(sub) -> None:
     fs = sub.add_parser("facespace", help="PCA, trait groups or symmetry over face scans",
                         description="Builds the composite of FACE.obj files (as `composite` does), then: "
@@ -66,11 +69,7 @@ def _add_facespace(sub) -> None:
                         "writes the high and low group composites of each trait in --scores; symmetrize "
                         "writes the composite (or --face I) averaged with its mirror image.")
     fs.add_argument("action", choices=["pca", "traits", "symmetrize"])
-    fs.add_argument("faces", nargs="+", metavar="FACE.obj")
-    fs.add_argument("--out", required=True)
-    fs.add_argument("--landmarks", nargs="+", default=None)
-    fs.add_argument("--reference", type=int, default=0)
-    fs.add_argument("--template", default=None, help='"default", "ibug68" or a JSON file, as for composite')
+    _add_scan_inputs(fs)
     fs.add_argument("--components", type=int, default=None, help="pca: number of components (default faces − 1)")
     fs.add_argument("--scores", default=None, help="traits: CSV with a face column (file stems) and trait columns")
     fs.add_argument("--k", type=int, default=None, help="traits: faces per group (default a third)")

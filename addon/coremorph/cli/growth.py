@@ -43,7 +43,6 @@ def _add_grow2d(sub) -> None:
     g2.set_defaults(run=_grow2d)
 
 
-
 def _add_grow3d(sub) -> None:
     g3 = sub.add_parser("grow3d", help="3D growth morph between two closed triangle meshes",
                         description="Grow closed mesh SOURCE into closed mesh TARGET (OBJ, OFF, PLY or STL). "
@@ -60,7 +59,6 @@ def _add_grow3d(sub) -> None:
     g3.add_argument("--cell-size", type=float, default=None,
                     help="harmonic: the spacing of the parts' interior points (default: a 40th of the diagonal)")
     g3.set_defaults(run=_grow3d)
-
 
 
 def _grow2d(args) -> int:
