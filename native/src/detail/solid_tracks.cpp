@@ -2,6 +2,7 @@
 #include "detail/solid_tracks.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <initializer_list>
 #include <unordered_map>
 
@@ -9,6 +10,21 @@
 
 namespace coremorph::detail {
 namespace {
+
+// x in [0, 1] where the monotone cubic h with h(0) = 0, h(1) = 1, h'(0) = m0, h'(1) = m1 takes
+// the value r: Newton steps held in a shrinking bracket, a fixed number, so that the result is
+// the same wherever it is computed.
+double inverse_hermite(double m0, double m1, double r) {
+  const double c2 = 3 - 2 * m0 - m1, c3 = m0 + m1 - 2;
+  double lo = 0, hi = 1, x = r;
+  for (int i = 0; i < 12; ++i) {
+    const double h = ((c3 * x + c2) * x + m0) * x - r, dh = (3 * c3 * x + 2 * c2) * x + m0;
+    (h < 0 ? lo : hi) = x;
+    const double next = dh > 0 ? x - h / dh : 0.5 * (lo + hi);
+    x = next > lo && next < hi ? next : 0.5 * (lo + hi);
+  }
+  return std::clamp(x, 0.0, 1.0);
+}
 
 // What the growth surface is evaluated from. Output vertices: the mesh points that a face
 // polygon uses as its fixed corner, then one per path. A path is a chain of mesh points
@@ -26,6 +42,7 @@ class SolidTracks : public PieceMotion {
   std::vector<int> emitted;
   std::vector<Path> paths;
   std::vector<SolidClock> clocks;
+  std::vector<Vec3> gradient;  // per point: its part's recovered ∇u (zero on points of several parts)
 
   std::size_t vertex_count() const override { return emitted.size() + paths.size(); }
 
@@ -46,16 +63,48 @@ class SolidTracks : public PieceMotion {
   }
 
  private:
+  // Rises in u below this keep the linear crossing: the gradients have no digits left there.
+  static constexpr double kLeastRise = 1e-9;
+
+  EdgeFraction smooth_crossing(int a, int b, EdgeFraction f) const;
+
   // The point at level s on edge a → b (u(a) ≤ u(b)); equal values: at a until s reaches
   // them, then at b.
   Vec3 on_edge(int a, int b, const Level& s) const {
     const Level &la = level[std::size_t(a)], &lb = level[std::size_t(b)];
     if (s.l >= lb.l) return points[std::size_t(b)];
-    const EdgeFraction f = s.l <= la.l || !(lb.l > la.l) ? EdgeFraction{} : level_fractions(la, lb, s);
     const Vec3 &p = points[std::size_t(a)], &q = points[std::size_t(b)];
+    const EdgeFraction f = s.l <= la.l || !(lb.l > la.l) ? EdgeFraction{} : smooth_crossing(a, b, level_fractions(la, lb, s));
     return {f.at(p[0], q[0]), f.at(p[1], q[1]), f.at(p[2], q[2])};
   }
 };
+
+// Where a level crosses edge a → b, from the linear fraction f of the level between the ends'
+// values: on the cubic (Hermite) in u along the edge with the ends' recovered gradients as its
+// slopes, held monotone (Fritsch–Carlson), instead of on the line. The linear field's level
+// surface bends at every tetrahedron face; the cubic follows the smooth field that the
+// gradients describe, so caps are smooth at the mesh's own resolution. Monotone in f, and
+// computed alike for every face and tetrahedron round the edge: the surface stays watertight
+// and nested, and its ends are the edge's ends.
+EdgeFraction SolidTracks::smooth_crossing(int a, int b, EdgeFraction f) const {
+  const double rise = from_logit(level[std::size_t(b)].l) - from_logit(level[std::size_t(a)].l);
+  if (!(f.from_a > 0 && f.from_b > 0) || !(rise > kLeastRise)) return f;
+  const Vec3 &p = points[std::size_t(a)], &q = points[std::size_t(b)];
+  const Vec3 e{q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+  // From u = 0 (C_in, chains, contacts: where every front starts at once) the crossing leaves no
+  // faster than on the line; elsewhere the slopes are the gradients'.
+  auto slope = [&](int v) {
+    const Vec3& g = gradient[std::size_t(v)];
+    return std::max(level[std::size_t(v)].l <= -kLogitBound ? 1.0 : 0.0, (g[0] * e[0] + g[1] * e[1] + g[2] * e[2]) / rise);
+  };
+  double ma = slope(a), mb = slope(b);
+  if (!std::isfinite(ma + mb)) return f;
+  if (const double r = std::hypot(ma, mb); r > 3) ma *= 3 / r, mb *= 3 / r;
+  // Solved from the nearer end, so that the fraction keeps its digits there.
+  const bool near_a = f.from_a <= 0.5;
+  const double x = inverse_hermite(near_a ? ma : mb, near_a ? mb : ma, near_a ? f.from_a : f.from_b);
+  return near_a ? EdgeFraction{x, 1 - x} : EdgeFraction{1 - x, x};
+}
 
 // Sorts corners by level (ties by index); returns whether the permutation is odd.
 template <std::size_t N>
@@ -147,6 +196,28 @@ class SurfaceBuilder {
   std::size_t surface_points_;                        // mesh points before this lie on the parts' surfaces
 };
 
+// Per point: the volume-weighted mean of ∇u over its tetrahedra; zero where tetrahedra of more
+// than one part meet (their fields differ; such points carry u = 0, a flat start).
+std::vector<Vec3> recovered_gradients(const SolidMesh& mesh) {
+  std::vector<Vec3> sum(mesh.points.size(), Vec3{0, 0, 0});
+  std::vector<double> weight(mesh.points.size(), 0.0);
+  std::vector<int> part(mesh.points.size(), -1);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const auto& tet = mesh.tets[t];
+    const Vec3 g = field_gradient(mesh, tet);
+    const double w = std::abs(tet_volume(mesh.points, tet));
+    for (int v : tet) {
+      int& owner = part[std::size_t(v)];
+      owner = owner == -1 || owner == mesh.part_of[t] ? mesh.part_of[t] : -2;
+      for (std::size_t k = 0; k < 3; ++k) sum[std::size_t(v)][k] += w * g[k];
+      weight[std::size_t(v)] += w;
+    }
+  }
+  for (std::size_t v = 0; v < sum.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) sum[v][k] = part[v] >= 0 && weight[v] > 0 ? sum[v][k] / weight[v] : 0.0;
+  return sum;
+}
+
 }  // namespace
 
 GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std::vector<SolidClock> clocks) {
@@ -154,6 +225,7 @@ GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std
   tracks->points = mesh.points;
   for (double l : mesh.logit) tracks->level.push_back(level_of(l));
   tracks->clocks = std::move(clocks);
+  tracks->gradient = recovered_gradients(mesh);
   GrowthSurface out;
   SurfaceBuilder build(mesh, parts.points.size(), *tracks, out);
   for (std::size_t i = 0; i < parts.fixed_faces.size(); ++i) {
