@@ -42,7 +42,7 @@ class SolidTracks : public PieceMotion {
   std::vector<int> emitted;
   std::vector<Path> paths;
   std::vector<SolidClock> clocks;
-  std::vector<Vec3> gradient;  // per point: its part's recovered ∇u (zero on points of several parts)
+  std::vector<Vec3> gradient;  // per point: its part's recovered ∇u (zero on points of several parts); none: linear crossings
 
   std::size_t vertex_count() const override { return emitted.size() + paths.size(); }
 
@@ -88,7 +88,7 @@ class SolidTracks : public PieceMotion {
 // and nested, and its ends are the edge's ends.
 EdgeFraction SolidTracks::smooth_crossing(int a, int b, EdgeFraction f) const {
   const double rise = from_logit(level[std::size_t(b)].l) - from_logit(level[std::size_t(a)].l);
-  if (!(f.from_a > 0 && f.from_b > 0) || !(rise > kLeastRise)) return f;
+  if (gradient.empty() || !(f.from_a > 0 && f.from_b > 0) || !(rise > kLeastRise)) return f;
   const Vec3 &p = points[std::size_t(a)], &q = points[std::size_t(b)];
   const Vec3 e{q[0] - p[0], q[1] - p[1], q[2] - p[2]};
   // From u = 0 (C_in, chains, contacts: where every front starts at once) the crossing leaves no
@@ -225,7 +225,9 @@ GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std
   tracks->points = mesh.points;
   for (double l : mesh.logit) tracks->level.push_back(level_of(l));
   tracks->clocks = std::move(clocks);
-  tracks->gradient = recovered_gradients(mesh);
+  // Even Area follows the linear field's exact volume table, which the cubic would leave.
+  const bool by_volume = std::any_of(tracks->clocks.begin(), tracks->clocks.end(), [](const SolidClock& c) { return c.timing == HarmonicTiming::Area; });
+  if (!by_volume) tracks->gradient = recovered_gradients(mesh);
   GrowthSurface out;
   SurfaceBuilder build(mesh, parts.points.size(), *tracks, out);
   for (std::size_t i = 0; i < parts.fixed_faces.size(); ++i) {

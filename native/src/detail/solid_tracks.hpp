@@ -7,11 +7,12 @@
 // every skin face its sublevel polygon (the input's own triangle, cut along the level line);
 // and the faces where A and B coincide. A corner crosses its edge where a monotone cubic in u,
 // whose slopes are the ends' recovered gradients, takes the level, not where the line does: the
-// caps follow a smooth field rather than bending at every tetrahedron face. Corners on the same
-// edge at the same level are computed alike and move one way along their edges, so the surface
-// is watertight, nested in s, never crosses itself and stays within A∪B; unreached corners
-// collapse. At s = 0 a grown part's level surface lies on its
-// C_in, at s = 1 its skin is whole: frame 0 is A and frame 1 is B, face for face.
+// caps follow a smooth field rather than bending at every tetrahedron face (on the line under
+// Area timing, whose volume table is the linear field's). Corners on the same edge at the same
+// level are computed alike and move one way along their edges, so the surface is watertight,
+// nested in s, never crosses itself and stays within A∪B; unreached corners collapse. At s = 0 a
+// grown part's level surface lies on its C_in, at s = 1 its skin is whole: frame 0 is A and
+// frame 1 is B, face for face.
 #include <memory>
 #include <optional>
 #include <vector>
