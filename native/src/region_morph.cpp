@@ -29,9 +29,8 @@ const std::vector<std::int32_t>& RegionMorph::parts() const { return tracks_->pa
 void RegionMorph::evaluate(double t, double* out) const { tracks_->evaluate(t, out); }
 void RegionMorph::sample(const double* times, std::size_t count, double* out) const {
   const std::size_t stride = 2 * vertex_count();
-  // Threads only for blocks of a few milliseconds: starting one costs more than a small frame
-  // set, and far more on a busy machine.
-  const std::size_t grain = std::max<std::size_t>(8, 500000 / std::max<std::size_t>(1, vertex_count()));
+  // Blocks of some tens of microseconds: waking a pool thread costs about that much.
+  const std::size_t grain = std::max<std::size_t>(1, 32768 / std::max<std::size_t>(1, vertex_count()));
   detail::parallel_for(count, grain, [&](std::size_t k) { tracks_->evaluate(times[k], out + k * stride); });
 }
 

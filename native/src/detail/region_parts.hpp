@@ -23,11 +23,11 @@ struct RegionParts {
 };
 
 /// Parts per block of a parallel loop over them: all on the calling thread unless they hold
-/// enough triangles for a thread to pay.
+/// enough triangles (some tens of microseconds of work) for waking a pool thread to pay.
 inline std::size_t part_grain(const RegionParts& P) {
   std::size_t triangles = 0;
   for (const auto& t : P.triangles) triangles += t.size();
-  return triangles >= 20000 ? 1 : std::max<std::size_t>(1, std::size_t(P.count));
+  return triangles >= 400 ? 1 : std::max<std::size_t>(1, std::size_t(P.count));
 }
 
 /// The parts of a mesh, with the values of their fields' boundaries: 0 and 1.
