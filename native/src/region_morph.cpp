@@ -193,16 +193,25 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   if (!(area_a > 0)) throw InputError("source region is empty: its contours enclose no area under its fill rule");
   if (!(area_b > 0)) throw InputError("target region is empty: its contours enclose no area under its fill rule");
 
-  std::vector<detail::PartField> fields(std::size_t(parts.count));
-  detail::parallel_for(std::size_t(parts.count), detail::part_grain(parts), [&](std::size_t p) {
+  // Each part's field, area table and tracks in one task, the largest parts first: a large part
+  // then runs on one thread while the others take the small ones.
+  const std::size_t count = std::size_t(parts.count);
+  std::vector<std::size_t> order(count);
+  for (std::size_t p = 0; p < count; ++p) order[p] = p;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return parts.triangles[a].size() > parts.triangles[b].size(); });
+  std::vector<detail::PartField> fields(count);
+  std::vector<detail::PartFrames> frames(count);
+  detail::parallel_for(count, detail::part_grain(parts), [&](std::size_t k) {
+    const std::size_t p = order[k];
     detail::grade_outer_values(mesh, parts, int(p));
     fields[p] = solve_part(mesh, parts.corners[p], parts.vertices[p], parts.value[p]);
+    frames[p] = detail::part_frames(mesh, parts, fields[p], p);
   });
-  const double t_solve = timer.lap();
-  auto tracks = std::make_shared<RegionTracks>(detail::build_tracks(mesh, parts, fields, options.timing, info));
-  timer.report("regions: checks %.2f ms, triangulation %.2f ms, parts and insertions %.2f ms, fields %.2f ms, "
+  const double t_parts = timer.lap();
+  auto tracks = std::make_shared<RegionTracks>(detail::build_tracks(mesh, parts, fields, std::move(frames), options.timing, info));
+  timer.report("regions: checks %.2f ms, triangulation %.2f ms, parts and insertions %.2f ms, fields and tables %.2f ms, "
                "tracks %.2f ms (%zu triangles, %d parts, %d points added)\n", 1e3 * t_checks, 1e3 * t_triangulate,
-               1e3 * t_mesh, 1e3 * t_solve, 1e3 * timer.lap(), mesh.triangles.size(), parts.count, added);
+               1e3 * t_mesh, 1e3 * t_parts, 1e3 * timer.lap(), mesh.triangles.size(), parts.count, added);
   info.core_components = parts.core_components;
   info.mesh_vertices = int(mesh.vertices.size());
   info.mesh_triangles = int(mesh.triangles.size());

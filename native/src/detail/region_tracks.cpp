@@ -3,7 +3,6 @@
 
 #include <algorithm>
 
-#include "detail/parallel.hpp"
 
 namespace coremorph {
 
@@ -66,20 +65,8 @@ SublevelArea area_table(const RegionMesh& m, const RegionParts& parts, const Par
   return SublevelArea(corners, areas, corners.size() <= kExactTriangles ? 0 : kAreaKnots);
 }
 
-// One part's edge points and corners, and per part triangle its quad v0, P1, P2, P3: the mesh
-// vertex v0, its corner P2, and its edge points P1 (on 01) and P3 (on 02), numbered in the part.
-struct PartTracks {
-  std::vector<RegionTracks::EdgePoint> edges;
-  std::vector<RegionTracks::Corner> corners;
-  struct Quad {
-    std::int32_t v0, e01, e02;
-    bool flipped;  // its corners sorted by the part's order are clockwise
-  };
-  std::vector<Quad> quads;
-};
-
-PartTracks part_tracks(const RegionMesh& m, const RegionParts& parts, const PartField& f, std::size_t p) {
-  PartTracks out;
+// Part p's edge points, corners and quads (into out).
+void part_tracks(const RegionMesh& m, const RegionParts& parts, const PartField& f, std::size_t p, PartFrames& out) {
   std::vector<Level> level(f.u.size());
   for (std::size_t i = 0; i < f.u.size(); ++i) level[i] = level_of(f.u[i]);
   // The part's edge points so far, listed from their lower end: (upper end, index), chained.
@@ -118,19 +105,18 @@ PartTracks part_tracks(const RegionMesh& m, const RegionParts& parts, const Part
                            m.vertices[std::size_t(v[2])], e01});
     out.quads.push_back({v[0], e01, e02, flipped});
   }
-  return out;
 }
 
 // Appends part p's tracks, and its quads as two triangles each, counter-clockwise, with mesh
 // vertices for the fixed corner and c0 + corner, e0 + edge point for the moving ones.
-void append_part(PartTracks&& part, std::int32_t p, RegionPiece piece, std::int32_t c0, std::int32_t e0, RegionTracks& tr) {
+void append_part(PartFrames&& part, std::int32_t p, RegionPiece piece, std::int32_t c0, std::int32_t e0, RegionTracks& tr) {
   const std::int32_t first_edge = std::int32_t(tr.edges.size()), first_corner = std::int32_t(tr.corners.size());
   tr.edge_start.push_back(first_edge);
   tr.corner_start.push_back(first_corner);
   tr.edges.insert(tr.edges.end(), part.edges.begin(), part.edges.end());
   for (RegionTracks::Corner& c : part.corners) c.edge01 += first_edge, tr.corners.push_back(c);
   for (std::size_t k = 0; k < part.quads.size(); ++k) {
-    const PartTracks::Quad& q = part.quads[k];
+    const PartFrames::Quad& q = part.quads[k];
     const std::int32_t corner = c0 + first_corner + std::int32_t(k), p1 = e0 + first_edge + q.e01, p3 = e0 + first_edge + q.e02;
     const std::array<std::int32_t, 6> quad = q.flipped ? std::array<std::int32_t, 6>{q.v0, corner, p1, q.v0, p3, corner}
                                                        : std::array<std::int32_t, 6>{q.v0, p1, corner, q.v0, corner, p3};
@@ -158,17 +144,18 @@ void drop_unused_vertices(std::size_t mesh_vertices, RegionTracks& tr) {
 
 }  // namespace
 
+PartFrames part_frames(const RegionMesh& mesh, const RegionParts& parts, const PartField& field, std::size_t p) {
+  PartFrames out;
+  out.table = area_table(mesh, parts, field, p);
+  part_tracks(mesh, parts, field, p, out);
+  return out;
+}
+
 RegionTracks build_tracks(const RegionMesh& mesh, const RegionParts& parts, const std::vector<PartField>& fields,
-                          HarmonicTiming timing, RegionMorphInfo& info) {
+                          std::vector<PartFrames>&& frames, HarmonicTiming timing, RegionMorphInfo& info) {
   RegionTracks tr;
   tr.fixed = mesh.vertices;
   const std::size_t count = std::size_t(parts.count);
-  std::vector<SublevelArea> tables(count);
-  std::vector<PartTracks> tracks(count);
-  parallel_for(count, part_grain(parts), [&](std::size_t p) {
-    tables[p] = area_table(mesh, parts, fields[p], p);
-    tracks[p] = part_tracks(mesh, parts, fields[p], p);
-  });
   double total = 0;  // area(A) + area(B)
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     total += std::abs(area_of(mesh, mesh.triangles[t])) * (mesh.kind[t] == RegionPiece::Core ? 2 : 1);
@@ -181,9 +168,9 @@ RegionTracks build_tracks(const RegionMesh& mesh, const RegionParts& parts, cons
     info.seeded_parts += fields[p].seed >= 0;
     info.topology_events += (fields[p].seed >= 0) + fields[p].saddles;
     // Slivers of rounding (where outlines coincide) are parts too, but not counted as such.
-    if (tables[p].total() > 1e-12 * total) (parts.absorbed[p] ? info.absorbed_parts : info.grown_parts) += 1;
-    tr.clocks.push_back({bool(parts.absorbed[p]), timing, std::move(tables[p])});
-    append_part(std::move(tracks[p]), std::int32_t(p), parts.absorbed[p] ? RegionPiece::Absorbed : RegionPiece::Grown, c0, e0, tr);
+    if (frames[p].table.total() > 1e-12 * total) (parts.absorbed[p] ? info.absorbed_parts : info.grown_parts) += 1;
+    tr.clocks.push_back({bool(parts.absorbed[p]), timing, std::move(frames[p].table)});
+    append_part(std::move(frames[p]), std::int32_t(p), parts.absorbed[p] ? RegionPiece::Absorbed : RegionPiece::Grown, c0, e0, tr);
   }
   tr.edge_start.push_back(std::int32_t(tr.edges.size()));
   tr.corner_start.push_back(std::int32_t(tr.corners.size()));

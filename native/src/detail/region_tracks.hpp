@@ -55,10 +55,28 @@ struct PartField {
   int saddles = 0;
 };
 
-/// The tracks of a growth, and the part counts of its info (absorbed, grown and seeded parts,
-/// topology events). Parts' area tables are built in parallel.
+/// What the frames take from one part, made from its field alone (so that parts are made in
+/// parallel): its area table; its edge points and corners; and per part triangle its quad v0, P1,
+/// P2, P3: the mesh vertex v0, its corner P2, and its edge points P1 (on 01) and P3 (on 02),
+/// numbered in the part.
+struct PartFrames {
+  SublevelArea table;
+  std::vector<RegionTracks::EdgePoint> edges;
+  std::vector<RegionTracks::Corner> corners;
+  struct Quad {
+    std::int32_t v0, e01, e02;
+    bool flipped;  // its corners sorted by the part's order are clockwise
+  };
+  std::vector<Quad> quads;
+};
+
+/// Part p's frames, from its field.
+PartFrames part_frames(const RegionMesh& mesh, const RegionParts& parts, const PartField& field, std::size_t p);
+
+/// The tracks of a growth from its parts' fields and frames (consumed), and the part counts of
+/// its info (absorbed, grown and seeded parts, topology events).
 RegionTracks build_tracks(const RegionMesh& mesh, const RegionParts& parts, const std::vector<PartField>& fields,
-                          HarmonicTiming timing, RegionMorphInfo& info);
+                          std::vector<PartFrames>&& frames, HarmonicTiming timing, RegionMorphInfo& info);
 
 }  // namespace detail
 }  // namespace coremorph
