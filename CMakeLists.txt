@@ -39,6 +39,7 @@ add_library(coremorph_core STATIC
   native/src/detail/region_mesh.cpp
   native/src/detail/region_parts.cpp
   native/src/detail/region_tracks.cpp
+  native/src/detail/thread_pool.cpp
   native/src/detail/marching_distance.cpp
   native/src/detail/polygon_core.cpp
   native/src/detail/segment_grid.cpp
@@ -127,6 +128,7 @@ if(COREMORPH_TESTS)
     native/tests/test_sphere_domain.cpp
     native/tests/test_harmonic.cpp
     native/tests/test_region_morph.cpp
+    native/tests/test_parallel.cpp
     native/tests/test_solid_growth.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   target_include_directories(coremorph_tests PRIVATE native/src native/testing)  # detail headers; test inputs

@@ -168,6 +168,8 @@ detail::PartField solve_part(const RegionMesh& m, const std::vector<std::array<i
 RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMorphOptions& options) {
   RegionMorphInfo info;
   detail::StageTimer timer;
+  // The parts are solved on the pool after a serial millisecond or so of meshing: keep it awake.
+  if (detail::thread_count() > 1) detail::expect_parallel_loop();
   if (options.timing == HarmonicTiming::Speed) throw InputError("speed timing is for 3D growth; 2D takes area or level");
   const Region A = validated(A_in, "source"), B = validated(B_in, "target");
   const FillRule fill_a = fill_rule(A, options.source_fill, "source", info.repairs);

@@ -1,0 +1,124 @@
+// The thread pool (thread_pool.hpp). Helpers sleep on a condition variable between loops, and
+// spin for a short while after a loop and when one is announced, as OpenMP's and TBB's
+// workers do: waking a sleeping thread costs tens of microseconds, more on a virtual machine.
+#include "detail/thread_pool.hpp"
+
+#include <pthread.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+
+namespace coremorph::detail {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr auto kSpinAfterLoop = std::chrono::microseconds(300);  // the next loop often follows at once
+constexpr auto kSpinWhenAnnounced = std::chrono::milliseconds(5);
+
+class Pool {
+ public:
+  // Never destroyed: its threads wait until the process ends. A forked child gets a new one
+  // (the parent's threads are not in the child).
+  static Pool& get() {
+    static const bool registered = [] { return ::pthread_atfork(nullptr, nullptr, [] { instance() = new Pool; }) == 0; }();
+    (void)registered;
+    return *instance();
+  }
+
+  void run(std::size_t helpers, const std::function<void()>& work) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (job_ != nullptr) {  // another loop has the pool
+      lock.unlock();
+      work();
+      return;
+    }
+    while (threads_ < helpers && start_thread()) {
+    }
+    Job job{&work, std::min(helpers, threads_)};
+    job_ = &job;
+    published_.store(++generation_, std::memory_order_release);
+    lock.unlock();
+    wake_.notify_all();
+    work();
+    lock.lock();
+    job_ = nullptr;  // no helper joins any more
+    done_.wait(lock, [&] { return job.active == 0; });
+  }
+
+  void announce() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (threads_ == 0) return;
+      ++announced_;
+    }
+    wake_.notify_all();
+  }
+
+ private:
+  struct Job {
+    const std::function<void()>* work;
+    std::size_t wanted, joined = 0, active = 0;
+  };
+  static Pool*& instance() {
+    static Pool* pool = new Pool;
+    return pool;
+  }
+  bool start_thread() {
+    try {
+      std::thread(&Pool::serve, this).detach();
+    } catch (...) {
+      return false;
+    }
+    ++threads_;
+    return true;
+  }
+  bool joinable(std::uint64_t seen) const { return job_ != nullptr && generation_ != seen && job_->joined < job_->wanted; }
+  void serve() {
+    std::uint64_t seen = 0, announced = 0;
+    Clock::time_point spin_until{};
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      if (joinable(seen)) {
+        seen = generation_;
+        Job& job = *job_;
+        ++job.joined, ++job.active;
+        lock.unlock();
+        (*job.work)();
+        lock.lock();
+        if (--job.active == 0) done_.notify_all();
+        spin_until = Clock::now() + kSpinAfterLoop;
+        continue;
+      }
+      if (announced_ != announced) announced = announced_, spin_until = Clock::now() + kSpinWhenAnnounced;
+      if (Clock::now() < spin_until) {
+        lock.unlock();
+        for (int i = 0; published_.load(std::memory_order_acquire) == seen; ++i) {
+          if (i % 64 == 0 && Clock::now() >= spin_until) break;
+          std::this_thread::yield();
+        }
+        lock.lock();
+        if (!joinable(seen)) spin_until = Clock::time_point{};
+        continue;
+      }
+      wake_.wait(lock, [&] { return joinable(seen) || announced_ != announced; });
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  Job* job_ = nullptr;
+  std::uint64_t generation_ = 0, announced_ = 0;
+  std::atomic<std::uint64_t> published_{0};  // generation_, read without the lock by spinning helpers
+  std::size_t threads_ = 0;
+};
+
+}  // namespace
+
+void run_on_pool(std::size_t helpers, const std::function<void()>& work) { Pool::get().run(helpers, work); }
+void expect_parallel_loop() { Pool::get().announce(); }
+
+}  // namespace coremorph::detail
