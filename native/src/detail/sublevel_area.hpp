@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -112,16 +113,16 @@ class SublevelMeasure {
   struct Order {
     std::vector<std::size_t> by_start, by_end;
     std::vector<std::array<Level, N>> at;
-    // values: the distinct corner values, ascending; levels: theirs.
-    Order(const std::vector<std::array<double, N>>& corners, const std::vector<double>& values, const std::vector<Level>& levels)
+    // levels: those of the distinct corner values, ascending; rank: per corner (simplex t,
+    // corner k at N·t + k) the index of its value among them.
+    Order(const std::vector<std::array<double, N>>& corners, const std::vector<Level>& levels, const std::vector<std::uint32_t>& rank)
         : by_start(corners.size()), by_end(corners.size()), at(corners.size()) {
       const std::size_t n = corners.size();
       for (std::size_t t = 0; t < n; ++t) by_start[t] = by_end[t] = t;
       std::sort(by_start.begin(), by_start.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
       std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
       for (std::size_t t = 0; t < n; ++t)
-        for (std::size_t k = 0; k < N; ++k)
-          at[t][k] = levels[std::size_t(std::lower_bound(values.begin(), values.end(), corners[t][k]) - values.begin())];
+        for (std::size_t k = 0; k < N; ++k) at[t][k] = levels[rank[N * t + k]];
     }
   };
 
@@ -202,14 +203,20 @@ class SublevelMeasure {
   SublevelMeasure(const std::vector<std::array<double, N>>& corners, const std::vector<double>& areas,
                   std::size_t max_knots = 0) {
     const std::size_t n = corners.size();
-    std::vector<double> values;  // the distinct corner values, and their levels (each made once)
-    values.reserve(N * n);
+    // The distinct corner values, and their levels (each made once), from one sort of the
+    // corners, which also ranks each corner among them.
+    std::vector<std::pair<double, std::uint32_t>> sorted(N * n);
     for (std::size_t t = 0; t < n; ++t) {
       total_ += areas[t];
-      for (double u : corners[t]) values.push_back(u);
+      for (std::size_t k = 0; k < N; ++k) sorted[N * t + k] = {corners[t][k], std::uint32_t(N * t + k)};
     }
-    std::sort(values.begin(), values.end());
-    values.erase(std::unique(values.begin(), values.end()), values.end());
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<double> values;
+    std::vector<std::uint32_t> rank(N * n);
+    for (const auto& [value, slot] : sorted) {
+      if (values.empty() || value != values.back()) values.push_back(value);
+      rank[slot] = std::uint32_t(values.size() - 1);
+    }
     std::vector<Level> levels(values.size());
     for (std::size_t i = 0; i < values.size(); ++i) levels[i] = level_of(values[i]);
     if (max_knots >= 2 && values.size() > max_knots) {
@@ -220,7 +227,7 @@ class SublevelMeasure {
     } else {
       knots_ = values, knot_levels_ = levels;
     }
-    sweep_values(corners, areas, Order(corners, values, levels));
+    sweep_values(corners, areas, Order(corners, levels, rank));
   }
 
   double total() const { return total_; }
