@@ -125,11 +125,16 @@ def bench_regions(repeat):
     for a, b in pairs.values():
         ours.append(best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3)
         verts.append(coremorph.morph_regions([a], [b]).vertex_count)
+    threads = os.environ.get("COREMORPH_THREADS") or str(os.cpu_count())
+    os.environ["COREMORPH_THREADS"] = "1"  # read by every parallel loop: the same pairs on one thread
+    alone = [best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3 for a, b in pairs.values()]
+    os.environ["COREMORPH_THREADS"] = threads
     theirs, version = _flubber_ms(list(pairs.values()), repeat, FLUBBER_ARRAYS, 61)
     print(f"regions: {len(pairs)} single-contour pairs (traced silhouettes and glyphs of tests/real_outlines.py), "
           f"one morph + 61 frames, best of {repeat}")
     print(f"region growth: median {np.median(ours):.2f} ms (quartiles {np.percentile(ours, 25):.2f} … "
-          f"{np.percentile(ours, 75):.2f}, slowest {max(ours):.1f}), {np.median(verts):.0f} vertices per morph (median), "
+          f"{np.percentile(ours, 75):.2f}, slowest {max(ours):.1f}) on {threads} threads, "
+          f"{np.median(alone):.2f} ms on one; {np.median(verts):.0f} vertices per morph (median), "
           f"{np.median(ours) / 2:.2f}x of the 2 ms target")
     if theirs is None:
         print("flubber: not measured (needs node and `npm install --prefix out/flubber flubber`)")
