@@ -79,7 +79,7 @@ class Pool {
   }
   bool joinable(std::uint64_t seen) const { return job_ != nullptr && generation_ != seen && job_->joined < job_->wanted; }
   void serve() {
-    std::uint64_t seen = 0, announced = 0;
+    std::uint64_t seen = 0, announced = 0;  // the last loop and announcement this helper saw
     Clock::time_point spin_until{};
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
@@ -94,6 +94,8 @@ class Pool {
         spin_until = Clock::now() + kSpinAfterLoop;
         continue;
       }
+      // A loop that ended before this helper came, or an announced one: more may follow soon.
+      if (generation_ != seen) seen = generation_, spin_until = Clock::now() + kSpinAfterLoop;
       if (announced_ != announced) announced = announced_, spin_until = Clock::now() + kSpinWhenAnnounced;
       if (Clock::now() < spin_until) {
         lock.unlock();
@@ -102,10 +104,9 @@ class Pool {
           std::this_thread::yield();
         }
         lock.lock();
-        if (!joinable(seen)) spin_until = Clock::time_point{};
         continue;
       }
-      wake_.wait(lock, [&] { return joinable(seen) || announced_ != announced; });
+      wake_.wait(lock, [&] { return generation_ != seen || announced_ != announced; });
     }
   }
   std::mutex mutex_;
