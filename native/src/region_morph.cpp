@@ -29,9 +29,8 @@ const std::vector<std::int32_t>& RegionMorph::parts() const { return tracks_->pa
 void RegionMorph::evaluate(double t, double* out) const { tracks_->evaluate(t, out); }
 void RegionMorph::sample(const double* times, std::size_t count, double* out) const {
   const std::size_t stride = 2 * vertex_count();
-  // Threads only for blocks of a few milliseconds: starting one costs more than a small frame
-  // set, and far more on a busy machine.
-  const std::size_t grain = std::max<std::size_t>(8, 500000 / std::max<std::size_t>(1, vertex_count()));
+  // Blocks of some tens of microseconds: waking a pool thread costs about that much.
+  const std::size_t grain = std::max<std::size_t>(1, 32768 / std::max<std::size_t>(1, vertex_count()));
   detail::parallel_for(count, grain, [&](std::size_t k) { tracks_->evaluate(times[k], out + k * stride); });
 }
 
@@ -169,6 +168,8 @@ detail::PartField solve_part(const RegionMesh& m, const std::vector<std::array<i
 RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMorphOptions& options) {
   RegionMorphInfo info;
   detail::StageTimer timer;
+  // The parts are solved on the pool after a serial millisecond or so of meshing: keep it awake.
+  if (detail::thread_count() > 1) detail::expect_parallel_loop();
   if (options.timing == HarmonicTiming::Speed) throw InputError("speed timing is for 3D growth; 2D takes area or level");
   const Region A = validated(A_in, "source"), B = validated(B_in, "target");
   const FillRule fill_a = fill_rule(A, options.source_fill, "source", info.repairs);
@@ -194,16 +195,25 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   if (!(area_a > 0)) throw InputError("source region is empty: its contours enclose no area under its fill rule");
   if (!(area_b > 0)) throw InputError("target region is empty: its contours enclose no area under its fill rule");
 
-  std::vector<detail::PartField> fields(std::size_t(parts.count));
-  detail::parallel_for(std::size_t(parts.count), detail::part_grain(parts), [&](std::size_t p) {
+  // Each part's field, area table and tracks in one task, the largest parts first: a large part
+  // then runs on one thread while the others take the small ones.
+  const std::size_t count = std::size_t(parts.count);
+  std::vector<std::size_t> order(count);
+  for (std::size_t p = 0; p < count; ++p) order[p] = p;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return parts.triangles[a].size() > parts.triangles[b].size(); });
+  std::vector<detail::PartField> fields(count);
+  std::vector<detail::PartFrames> frames(count);
+  detail::parallel_for(count, detail::part_grain(parts), [&](std::size_t k) {
+    const std::size_t p = order[k];
     detail::grade_outer_values(mesh, parts, int(p));
     fields[p] = solve_part(mesh, parts.corners[p], parts.vertices[p], parts.value[p]);
+    frames[p] = detail::part_frames(mesh, parts, fields[p], p);
   });
-  const double t_solve = timer.lap();
-  auto tracks = std::make_shared<RegionTracks>(detail::build_tracks(mesh, parts, fields, options.timing, info));
-  timer.report("regions: checks %.2f ms, triangulation %.2f ms, parts and insertions %.2f ms, fields %.2f ms, "
+  const double t_parts = timer.lap();
+  auto tracks = std::make_shared<RegionTracks>(detail::build_tracks(mesh, parts, fields, std::move(frames), options.timing, info));
+  timer.report("regions: checks %.2f ms, triangulation %.2f ms, parts and insertions %.2f ms, fields and tables %.2f ms, "
                "tracks %.2f ms (%zu triangles, %d parts, %d points added)\n", 1e3 * t_checks, 1e3 * t_triangulate,
-               1e3 * t_mesh, 1e3 * t_solve, 1e3 * timer.lap(), mesh.triangles.size(), parts.count, added);
+               1e3 * t_mesh, 1e3 * t_parts, 1e3 * timer.lap(), mesh.triangles.size(), parts.count, added);
   info.core_components = parts.core_components;
   info.mesh_vertices = int(mesh.vertices.size());
   info.mesh_triangles = int(mesh.triangles.size());

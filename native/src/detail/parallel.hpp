@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "detail/thread_pool.hpp"
+
 namespace coremorph::detail {
 
 /// Threads a parallel loop uses: COREMORPH_THREADS when set (a cluster worker gives its own
@@ -31,7 +33,8 @@ inline thread_local bool in_region = false;
 }  // namespace parallel_internal
 
 /// fn(i) for every i in [0, n), on up to thread_count() threads, in blocks of `grain` items
-/// handed out in order from a shared counter; n ≤ grain runs on the calling thread.
+/// handed out in order from a shared counter (on the calling thread and the pool's); n ≤ grain
+/// runs on the calling thread.
 /// If items throw, the exception of the lowest such item is rethrown once every worker has
 /// finished: blocks past it are skipped, the ones before it all run, so which error surfaces
 /// does not depend on timing.
@@ -63,14 +66,7 @@ void parallel_for(std::size_t n, std::size_t grain, Fn&& fn) {
     }
     parallel_internal::in_region = outer;
   };
-  std::vector<std::thread> helpers;
-  helpers.reserve(threads - 1);
-  try {
-    for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(worker);
-  } catch (...) {  // no thread could be started: the ones that did, and this one, do the work
-  }
-  worker();
-  for (std::thread& h : helpers) h.join();
+  run_on_pool(threads - 1, worker);
   if (failure) std::rethrow_exception(failure);
 }
 
