@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <unordered_map>
+#include <utility>
 
 #include "coremorph/errors.hpp"
 #include "detail/logit_field.hpp"
@@ -18,7 +20,6 @@
 #include "detail/stage_timer.hpp"
 #include "detail/sublevel_area.hpp"
 #include "detail/tet_faces.hpp"
-#include "detail/union_find.hpp"
 
 namespace coremorph::detail {
 namespace {
@@ -51,17 +52,10 @@ struct PartMesh {
   std::vector<double> value;  // boundary values; NaN inside
   std::vector<Tri> faces;     // the part's faces, local
   std::vector<double> logit;
+  std::vector<std::pair<int, int>> face_tet;  // per face: (tetrahedron, the corner across from it)
   bool seeded = false;
   bool fanned = false;  // filled by a fan from its centroid
 };
-
-// Whether every face is a face of one of the tetrahedra.
-bool covers(const std::vector<std::array<int, 4>>& tets, const std::vector<Tri>& faces) {
-  std::unordered_map<FaceKey, char, FaceKeyHash> of_tets;
-  for (const auto& t : tets)
-    for (int i = 0; i < 4; ++i) of_tets.emplace(sorted_key(outward_face(t, i)), 1);
-  return std::all_of(faces.begin(), faces.end(), [&](const Tri& f) { return of_tets.count(sorted_key(f)) != 0; });
-}
 
 // Tetrahedra from each face to the points' centroid, positively oriented.
 TetMesh fan(const std::vector<Vec3>& points, const std::vector<Tri>& faces) {
@@ -88,34 +82,66 @@ std::uint64_t edge_key(int a, int b) {
   return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
 }
 
+// The part's faces by their corners.
+using FaceIndex = std::unordered_map<FaceKey, int, FaceKeyHash>;
+FaceIndex face_index(const std::vector<Tri>& faces) {
+  FaceIndex index(2 * faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) index.emplace(sorted_key(faces[f]), int(f));
+  return index;
+}
+
+// The part's face that is face i of tetrahedron t, or −1. Only a face whose corners are all
+// surface points (numbered first, below `surface`) can be one, which spares most lookups.
+int part_face(const FaceIndex& index, const std::array<int, 4>& t, int i, int surface) {
+  for (int k = 0; k < 4; ++k)
+    if (k != i && t[std::size_t(k)] >= surface) return -1;
+  const auto it = index.find(sorted_key(outward_face(t, i)));
+  return it == index.end() ? -1 : it->second;
+}
+
 // The tetrahedra inside the part: TetGen fills the cavities of a part with cavities too. A
 // tetrahedron that has a boundary face facing its own way is inside; so is everything reached
 // from one without crossing a boundary face.
-std::vector<std::array<int, 4>> inside_tets(const std::vector<std::array<int, 4>>& tets, const std::vector<Tri>& faces) {
-  std::unordered_map<FaceKey, Tri, FaceKeyHash> boundary;
-  for (const Tri& f : faces) boundary.emplace(sorted_key(f), f);
-  UnionFind uf(tets.size());
-  std::unordered_map<FaceKey, int, FaceKeyHash> open;
-  std::vector<char> in(tets.size(), 0);
-  for (std::size_t t = 0; t < tets.size(); ++t)
+std::vector<std::array<int, 4>> inside_tets(const TetMesh& tm, const std::vector<Tri>& faces, int surface) {
+  const FaceIndex index = face_index(faces);
+  const std::size_t n = tm.tets.size();
+  std::vector<std::array<char, 4>> wall(n);
+  std::vector<char> in(n, 0);
+  std::vector<int> todo;
+  for (std::size_t t = 0; t < n; ++t)
     for (int i = 0; i < 4; ++i) {
-      const Tri f = outward_face(tets[t], i);
-      const FaceKey key = sorted_key(f);
-      auto b = boundary.find(key);
-      if (b != boundary.end()) {
-        if (same_orientation(b->second, f)) in[t] = 1;
-        continue;
-      }
-      auto [it, fresh] = open.emplace(key, int(t));
-      if (!fresh) uf.join(int(t), it->second);
+      const int f = part_face(index, tm.tets[t], i, surface);
+      wall[t][std::size_t(i)] = f >= 0;
+      if (f >= 0 && !in[t] && same_orientation(faces[std::size_t(f)], outward_face(tm.tets[t], i))) in[t] = 1, todo.push_back(int(t));
     }
-  std::vector<char> keep(tets.size(), 0);
-  for (std::size_t t = 0; t < tets.size(); ++t)
-    if (in[t]) keep[std::size_t(uf.find(int(t)))] = 1;
+  while (!todo.empty()) {
+    const std::size_t t = std::size_t(todo.back());
+    todo.pop_back();
+    for (std::size_t i = 0; i < 4; ++i) {
+      const int next = tm.neighbours[t][i];
+      if (next >= 0 && !wall[t][i] && !in[std::size_t(next)]) in[std::size_t(next)] = 1, todo.push_back(next);
+    }
+  }
   std::vector<std::array<int, 4>> out;
-  for (std::size_t t = 0; t < tets.size(); ++t)
-    if (keep[std::size_t(uf.find(int(t)))]) out.push_back(tets[t]);
+  for (std::size_t t = 0; t < n; ++t)
+    if (in[t]) out.push_back(tm.tets[t]);
   return out;
+}
+
+// Per face of the part, the first tetrahedron that has it and the corner across from it; −1 for
+// a face none has.
+std::vector<std::pair<int, int>> locate_faces(const std::vector<std::array<int, 4>>& tets, const std::vector<Tri>& faces, int surface) {
+  const FaceIndex index = face_index(faces);
+  std::vector<std::pair<int, int>> at(faces.size(), {-1, -1});
+  for (std::size_t t = 0; t < tets.size(); ++t)
+    for (int i = 0; i < 4; ++i)
+      if (const int f = part_face(index, tets[t], i, surface); f >= 0 && at[std::size_t(f)].first < 0) at[std::size_t(f)] = {int(t), i};
+  return at;
+}
+
+InputError cannot_mesh(const SolidPart& part, const std::string& why) {
+  return InputError(std::string("harmonic growing cannot tetrahedralise a part of the ") + (part.absorbed ? "source" : "target") +
+                    " outside the other (" + why + "); try Voxel Repair, or the perimeter method");
 }
 
 // An interior face whose three corners carry one boundary value (two on C_in and one on a chain,
@@ -335,12 +361,10 @@ PartMesh mesh_part(const SolidParts& parts, const SolidPart& part, const Vec3& o
     if (spacing > 0) options.interior = interior_lattice(m.points, m.faces, origin, spacing, kMargin);
     try {
       tm = tetrahedralise_surface(m.points, m.faces, options);
-      m.tets = inside_tets(tm.tets, m.faces);
-      if (!covers(m.tets, m.faces)) throw TetMeshFailed("TetGen's tetrahedra miss faces of the surface");
     } catch (const TetMeshFailed& e) {
-      throw InputError(std::string("harmonic growing cannot tetrahedralise a part of the ") + (part.absorbed ? "source" : "target") +
-                       " outside the other (" + e.what() + "); try Voxel Repair, or the perimeter method");
+      throw cannot_mesh(part, e.what());
     }
+    m.tets = inside_tets(tm, m.faces, int(m.global.size()));
   }
   // Interior points of the cavities' tetrahedra go with them (the surface's points stay first).
   std::vector<int> keep(tm.points.size(), -1);
@@ -385,6 +409,10 @@ SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptio
     split_flat_edges(meshes[p]);
     split_flat_faces(meshes[p]);
     split_flat_tets(meshes[p]);
+    // Splits keep every face of the surface on a tetrahedron, so they are looked for once, here.
+    meshes[p].face_tet = locate_faces(meshes[p].tets, meshes[p].faces, int(meshes[p].global.size()));
+    for (const auto& at : meshes[p].face_tet)
+      if (at.first < 0) throw cannot_mesh(parts.parts[p], "TetGen's tetrahedra miss faces of the surface");
     const double split = timer.lap();
     solve_field(meshes[p]);
     timer.report("    part %zu: %zu faces, TetGen %.3f s (%zu points, %zu tetrahedra), split %.3f s, field %.3f s\n", p,
@@ -408,22 +436,15 @@ SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptio
       // Points two parts share (chains, contacts) are 0 in both.
       out.logit[std::size_t(id[i])] = m.logit[i];
     }
-    std::unordered_map<FaceKey, std::pair<int, int>, FaceKeyHash> face_of;  // the part's faces of its tetrahedra
+    const int first = int(out.tets.size());
     for (const auto& t : m.tets) {
-      std::array<int, 4> g{id[std::size_t(t[0])], id[std::size_t(t[1])], id[std::size_t(t[2])], id[std::size_t(t[3])]};
-      const int tet = int(out.tets.size());
-      out.tets.push_back(g);
       out.part_of.push_back(int(p));
-      out.part_tets[p].push_back(tet);
-      for (int i = 0; i < 4; ++i) face_of.emplace(sorted_key(outward_face(g, i)), std::pair{tet, i});
+      out.part_tets[p].push_back(int(out.tets.size()));
+      out.tets.push_back({id[std::size_t(t[0])], id[std::size_t(t[1])], id[std::size_t(t[2])], id[std::size_t(t[3])]});
     }
     const SolidPart& part = parts.parts[p];
-    for (std::size_t f = 0; f < part.faces.size(); ++f) {
-      if (part.kind[f] != PartFace::Skin) continue;
-      auto it = face_of.find(sorted_key(part.faces[f]));
-      if (it == face_of.end()) throw TetMeshFailed("a face of a part's surface is missing from its tetrahedra");
-      out.skin.push_back({it->second.first, it->second.second, part.source[f]});
-    }
+    for (std::size_t f = 0; f < part.faces.size(); ++f)
+      if (part.kind[f] == PartFace::Skin) out.skin.push_back({first + m.face_tet[f].first, m.face_tet[f].second, part.source[f]});
     out.seeded.push_back(m.seeded);
     out.fanned += m.fanned;
   }

@@ -19,6 +19,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -98,9 +99,11 @@ bool write_all(int fd, const void* data, std::size_t size) {
     }
     tetrahedralize(switches.data(), &in, &out);
     const std::int64_t counts[3] = {out.numberofpoints, out.numberoftetrahedra, out.numberofcorners};
+    const std::size_t tets = std::size_t(out.numberoftetrahedra);
     code = write_all(fd, counts, sizeof counts) &&
                    write_all(fd, out.pointlist, sizeof(REAL) * 3 * std::size_t(out.numberofpoints)) &&
-                   write_all(fd, out.tetrahedronlist, sizeof(int) * std::size_t(out.numberofcorners) * std::size_t(out.numberoftetrahedra))
+                   write_all(fd, out.tetrahedronlist, sizeof(int) * std::size_t(out.numberofcorners) * tets) &&
+                   (out.neighborlist != nullptr || tets == 0) && write_all(fd, out.neighborlist, sizeof(int) * 4 * tets)
                ? 0
                : 98;
   } catch (int error) {
@@ -162,12 +165,33 @@ std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vecto
   return data;
 }
 
+// The neighbours TetGen lists, each put at the corner it lies across from (found from the
+// corners, so that neither TetGen's order nor the orientation fix above matters).
+std::vector<std::array<int, 4>> neighbours_by_corner(const std::vector<std::array<int, 4>>& tets,
+                                                     const std::vector<std::array<int, 4>>& listed) {
+  std::vector<std::array<int, 4>> out(tets.size(), {-1, -1, -1, -1});
+  for (std::size_t t = 0; t < tets.size(); ++t)
+    for (int n : listed[t]) {
+      if (n < 0) continue;
+      if (std::size_t(n) >= tets.size()) throw TetMeshFailed("TetGen gave a malformed result");
+      const auto& other = tets[std::size_t(n)];
+      int across = -1, shared = 0;
+      for (int i = 0; i < 4; ++i) {
+        if (std::find(other.begin(), other.end(), tets[t][std::size_t(i)]) != other.end()) ++shared;
+        else across = i;
+      }
+      if (shared != 3 || out[t][std::size_t(across)] >= 0) throw TetMeshFailed("TetGen gave malformed neighbours");
+      out[t][std::size_t(across)] = n;
+    }
+  return out;
+}
+
 TetMesh parse(const std::vector<char>& data, const std::vector<Vec3>& points) {
   std::int64_t counts[3];
   if (data.size() < sizeof counts) throw TetMeshFailed("TetGen gave no result");
   std::memcpy(counts, data.data(), sizeof counts);
   const std::size_t np = std::size_t(counts[0]), nt = std::size_t(counts[1]);
-  if (counts[2] != 4 || np < points.size() || data.size() != sizeof counts + 24 * np + 16 * nt)
+  if (counts[2] != 4 || np < points.size() || data.size() != sizeof counts + 24 * np + 32 * nt)
     throw TetMeshFailed("TetGen gave a malformed result (" + std::to_string(np) + " points for " +
                         std::to_string(points.size()) + " on the surface)");
   TetMesh m;
@@ -182,6 +206,9 @@ TetMesh parse(const std::vector<char>& data, const std::vector<Vec3>& points) {
       if (v < 0 || std::size_t(v) >= np) throw TetMeshFailed("TetGen gave a malformed result");
     if (signed_volume(m.points, t) < 0) std::swap(t[2], t[3]);
   }
+  std::vector<std::array<int, 4>> listed(nt);
+  std::memcpy(listed.data(), data.data() + sizeof counts + 24 * np + 16 * nt, 16 * nt);
+  m.neighbours = neighbours_by_corner(m.tets, listed);
   return m;
 }
 
@@ -189,8 +216,9 @@ TetMesh parse(const std::vector<char>& data, const std::vector<Vec3>& points) {
 
 TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vector<Tri>& faces, const TetMeshOptions& options) {
   // p: a piecewise linear complex; Y: no Steiner point on its faces; M: merge no coplanar faces
-  // or close points (both would change the surface's triangles); z: zero-based; Q: quiet.
-  std::string switches = "pYMzQ";
+  // or close points (both would change the surface's triangles); z: zero-based; Q: quiet;
+  // n: neighbours; F: no boundary faces or edges out (they are the input's).
+  std::string switches = "pYMzQnF";
   char number[64];
   if (options.radius_edge > 0) std::snprintf(number, sizeof number, "q%.17g", options.radius_edge), switches += number;
   try {

@@ -14,6 +14,8 @@ namespace coremorph::detail {
 struct TetMesh {
   std::vector<Vec3> points;              ///< the surface's points first, in order, then interior ones
   std::vector<std::array<int, 4>> tets;  ///< positively oriented
+  /// Per tetrahedron, the tetrahedron across the face opposite each corner; −1 on the hull.
+  std::vector<std::array<int, 4>> neighbours;
 };
 
 struct TetMeshOptions {
