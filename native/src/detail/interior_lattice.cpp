@@ -8,8 +8,9 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <unordered_map>
 
-#include "detail/mesh_cgal.hpp"
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 namespace coremorph::detail {
 namespace {
@@ -44,6 +45,47 @@ struct Crossing {
   int sign;  // +1 entering the solid along +x
   bool operator<(const Crossing& o) const { return x < o.x || (x == o.x && sign < o.sign); }
 };
+
+// Cells of side h, keyed by their integer coordinates (biased to stay positive).
+std::uint64_t cell_key(long i, long j, long k) {
+  constexpr long kBias = 1l << 20;
+  return (std::uint64_t(i + kBias) << 42) | (std::uint64_t(j + kBias) << 21) | std::uint64_t(k + kBias);
+}
+
+// The points farther than r from every face. A face can only be that near a point in a cell its
+// box, grown by r, overlaps: faces are listed in the points' cells alone, so a surface far finer
+// than the lattice costs a pass over its faces and few distances (no search tree of all faces).
+std::vector<Vec3> away_from_surface(const std::vector<Vec3>& P, const std::vector<Tri>& faces, const std::vector<Vec3>& points,
+                                    const Vec3& origin, double h, double r) {
+  auto cell = [&](double x, std::size_t axis) { return long(std::floor((x - origin[axis]) / h)); };
+  std::unordered_map<std::uint64_t, std::vector<int>> near;  // cell → faces that may be within r of it
+  for (const Vec3& p : points) near.emplace(cell_key(cell(p[0], 0), cell(p[1], 1), cell(p[2], 2)), std::vector<int>{});
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    std::array<long, 3> lo{}, hi{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      double l = INFINITY, u = -INFINITY;
+      for (int v : faces[f]) l = std::min(l, P[std::size_t(v)][a]), u = std::max(u, P[std::size_t(v)][a]);
+      lo[a] = cell(l - r, a), hi[a] = cell(u + r, a);
+    }
+    for (long i = lo[0]; i <= hi[0]; ++i)
+      for (long j = lo[1]; j <= hi[1]; ++j)
+        for (long k = lo[2]; k <= hi[2]; ++k)
+          if (auto it = near.find(cell_key(i, j, k)); it != near.end()) it->second.push_back(int(f));
+  }
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  auto point = [&](const Vec3& v) { return K::Point_3(v[0], v[1], v[2]); };
+  std::vector<Vec3> out;
+  for (const Vec3& p : points) {
+    const std::vector<int>& candidates = near.at(cell_key(cell(p[0], 0), cell(p[1], 1), cell(p[2], 2)));
+    const bool clear = std::none_of(candidates.begin(), candidates.end(), [&](int f) {
+      const Tri& t = faces[std::size_t(f)];
+      const K::Triangle_3 tri(point(P[std::size_t(t[0])]), point(P[std::size_t(t[1])]), point(P[std::size_t(t[2])]));
+      return !(CGAL::squared_distance(point(p), tri) > r * r);
+    });
+    if (clear) out.push_back(p);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -90,18 +132,7 @@ std::vector<Vec3> interior_lattice(const std::vector<Vec3>& P, const std::vector
     }
   }
   if (inside.empty()) return inside;
-  // Away from the surface: a tenth of h of jitter stays inside where the margin is kept.
-  const SurfaceLocator surface(TriangleMesh{P, faces});
-  std::vector<Vec3> out;
-  for (const Vec3& p : inside) {
-    const MeshPoint c = surface.closest(p);
-    const Tri& f = faces[std::size_t(c.tri)];
-    Vec3 q{0, 0, 0};
-    for (std::size_t k = 0; k < 3; ++k)
-      for (std::size_t d = 0; d < 3; ++d) q[d] += c.bary[k] * P[std::size_t(f[k])][d];
-    if (std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]) > margin * h) out.push_back(p);
-  }
-  return out;
+  return away_from_surface(P, faces, inside, origin, h, margin * h);
 }
 
 }  // namespace coremorph::detail
