@@ -127,7 +127,8 @@ if(COREMORPH_TESTS)
     native/tests/test_sphere_domain.cpp
     native/tests/test_harmonic.cpp
     native/tests/test_region_morph.cpp
-    native/tests/test_solid_growth.cpp)
+    native/tests/test_solid_growth.cpp
+    native/tests/test_tet_mesher.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   target_include_directories(coremorph_tests PRIVATE native/src native/testing)  # detail headers; test inputs
   include(GoogleTest)

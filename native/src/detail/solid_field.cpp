@@ -337,7 +337,8 @@ void solve_field(PartMesh& m) {
 // the faces, where the surface's own points serve.
 constexpr double kMargin = 0.3;
 
-PartMesh mesh_part(const SolidParts& parts, const SolidPart& part, const Vec3& origin, double spacing, TetMeshOptions options) {
+PartMesh mesh_part(const SolidParts& parts, const SolidPart& part, const Vec3& origin, double spacing, TetMeshOptions options,
+                   TetGenChild& ending) {
   PartMesh m;
   std::unordered_map<int, int> local;
   for (const Tri& f : part.faces) {
@@ -360,7 +361,7 @@ PartMesh mesh_part(const SolidParts& parts, const SolidPart& part, const Vec3& o
   } else {
     if (spacing > 0) options.interior = interior_lattice(m.points, m.faces, origin, spacing, kMargin);
     try {
-      tm = tetrahedralise_surface(m.points, m.faces, options);
+      tm = tetrahedralise_surface(m.points, m.faces, options, &ending);
     } catch (const TetMeshFailed& e) {
       throw cannot_mesh(part, e.what());
     }
@@ -404,7 +405,8 @@ SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptio
   std::vector<PartMesh> meshes(parts.parts.size());
   parallel_for(parts.parts.size(), 1, [&](std::size_t p) {
     StageTimer timer;
-    meshes[p] = mesh_part(parts, parts.parts[p], origin, spacing, options);
+    TetGenChild ending;  // waited for after the splits and the field, which it does not hold up
+    meshes[p] = mesh_part(parts, parts.parts[p], origin, spacing, options, ending);
     const double meshed = timer.lap();
     split_flat_edges(meshes[p]);
     split_flat_faces(meshes[p]);

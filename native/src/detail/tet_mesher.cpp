@@ -61,6 +61,15 @@ bool write_all(int fd, const void* data, std::size_t size) {
   return true;
 }
 
+// Ends a result that arrived whole, so that the parent need not wait for the child's exit code.
+constexpr std::int64_t kDone = 0x656e6f4474655474;
+
+void wait_for(pid_t pid, int* status) {
+  int ignored = 0;
+  while (::waitpid(pid, status ? status : &ignored, 0) < 0 && errno == EINTR) {
+  }
+}
+
 // Exit codes of the child: 0 done, 100 + TetGen's error, 98 a write failed, 99 anything else.
 [[noreturn]] void child(int fd, const std::vector<Vec3>& points, const std::vector<Tri>& faces, const std::vector<Vec3>& interior,
                         std::string switches) {
@@ -103,9 +112,11 @@ bool write_all(int fd, const void* data, std::size_t size) {
     code = write_all(fd, counts, sizeof counts) &&
                    write_all(fd, out.pointlist, sizeof(REAL) * 3 * std::size_t(out.numberofpoints)) &&
                    write_all(fd, out.tetrahedronlist, sizeof(int) * std::size_t(out.numberofcorners) * tets) &&
-                   (out.neighborlist != nullptr || tets == 0) && write_all(fd, out.neighborlist, sizeof(int) * 4 * tets)
+                   (out.neighborlist != nullptr || tets == 0) && write_all(fd, out.neighborlist, sizeof(int) * 4 * tets) &&
+                   write_all(fd, &kDone, sizeof kDone)
                ? 0
                : 98;
+    ::close(fd);  // the parent goes on while this process frees its memory and ends
   } catch (int error) {
     code = 100 + std::min(error, 100);
   } catch (...) {
@@ -117,11 +128,21 @@ bool write_all(int fd, const void* data, std::size_t size) {
 // so that only its rare endless loops on near-degenerate faces reach it.
 std::chrono::milliseconds time_limit(std::size_t size) { return std::chrono::milliseconds(60000 + 2 * std::int64_t(size)); }
 
-// Runs TetGen in a child; returns the raw result, or throws TetMeshFailed.
+// Whether the data ends as a whole result does.
+bool whole(const std::vector<char>& data) {
+  std::int64_t tail = 0;
+  if (data.size() < 3 * sizeof tail) return false;
+  std::memcpy(&tail, data.data() + data.size() - sizeof tail, sizeof tail);
+  return tail == kDone;
+}
+
+// Runs TetGen in a child; returns the raw result (its end mark dropped), or throws
+// TetMeshFailed. A child that sent a whole result is left to `ending` when given.
 std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vector<Tri>& faces, const std::vector<Vec3>& interior,
-                               const std::string& switches) {
+                               const std::string& switches, TetGenChild* ending) {
   int fd[2];
   if (::pipe2(fd, O_CLOEXEC) != 0) throw TetMeshFailed(std::string("cannot start TetGen: ") + std::strerror(errno));
+  ::fcntl(fd[0], F_SETPIPE_SZ, 1 << 20);  // fewer round trips for a large result (a hint: may fail)
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fd[0]), ::close(fd[1]);
@@ -133,7 +154,7 @@ std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vecto
   }
   ::close(fd[1]);
   std::vector<char> data;
-  char buffer[1 << 16];
+  std::size_t size = 0;
   const auto deadline = std::chrono::steady_clock::now() + time_limit(faces.size() + interior.size());
   bool late = false;
   for (;;) {
@@ -146,23 +167,30 @@ std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vecto
       ::kill(pid, SIGKILL);
       break;
     }
-    const ssize_t n = ::read(fd[0], buffer, sizeof buffer);
+    if (data.size() - size < (1 << 20)) data.resize(std::max<std::size_t>(2 * data.size(), 1 << 21));
+    const ssize_t n = ::read(fd[0], data.data() + size, data.size() - size);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
-    data.insert(data.end(), buffer, buffer + n);
+    size += std::size_t(n);
   }
   ::close(fd[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  data.resize(size);
+  if (!late && whole(data)) {
+    data.resize(data.size() - sizeof kDone);
+    if (ending) ending->reset(pid);
+    else wait_for(pid, nullptr);
+    return data;
   }
+  int status = 0;
+  wait_for(pid, &status);
   if (late) throw TetMeshFailed("TetGen did not finish in time");
   if (WIFSIGNALED(status))
     throw TetMeshFailed(std::string("TetGen failed on the surface (") + ::strsignal(WTERMSIG(status)) + ")");
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 99;
   if (code == 101) throw std::bad_alloc();  // TetGen's out of memory: the host's MemoryError, not bad input
   if (code >= 100) throw TetMeshFailed("TetGen could not tetrahedralise the surface: " + reason(code - 100));
-  if (code != 0) throw TetMeshFailed("TetGen failed on the surface (exit " + std::to_string(code) + ")");
-  return data;
+  if (code == 0) throw TetMeshFailed("TetGen's result was cut short");
+  throw TetMeshFailed("TetGen failed on the surface (exit " + std::to_string(code) + ")");
 }
 
 // The neighbours TetGen lists, each put at the corner it lies across from (found from the
@@ -214,7 +242,13 @@ TetMesh parse(const std::vector<char>& data, const std::vector<Vec3>& points) {
 
 }  // namespace
 
-TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vector<Tri>& faces, const TetMeshOptions& options) {
+void TetGenChild::reset(int pid) {
+  if (pid_ > 0) wait_for(pid_, nullptr);
+  pid_ = pid;
+}
+
+TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vector<Tri>& faces, const TetMeshOptions& options,
+                               TetGenChild* ending) {
   // p: a piecewise linear complex; Y: no Steiner point on its faces; M: merge no coplanar faces
   // or close points (both would change the surface's triangles); z: zero-based; Q: quiet;
   // n: neighbours; F: no boundary faces or edges out (they are the input's).
@@ -222,7 +256,7 @@ TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vecto
   char number[64];
   if (options.radius_edge > 0) std::snprintf(number, sizeof number, "q%.17g", options.radius_edge), switches += number;
   try {
-    return parse(run_isolated(points, faces, options.interior, switches), points);
+    return parse(run_isolated(points, faces, options.interior, switches, ending), points);
   } catch (const TetMeshFailed&) {
     if (!(options.radius_edge > 0) && options.interior.empty()) throw;
   }
@@ -231,7 +265,7 @@ TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vecto
   TetMeshOptions simpler = options;
   if (options.radius_edge > 0) simpler.radius_edge = 0;
   else simpler.interior.clear();
-  return tetrahedralise_surface(points, faces, simpler);
+  return tetrahedralise_surface(points, faces, simpler, ending);
 }
 
 }  // namespace coremorph::detail

@@ -27,6 +27,21 @@ struct TetMeshOptions {
   std::vector<Vec3> interior;
 };
 
+/// A TetGen child that has sent its result but may still be ending (freeing a copy of the
+/// host's address space takes a while): it is waited for when this is reset or destroyed, so
+/// that the caller can work meanwhile.
+class TetGenChild {
+ public:
+  TetGenChild() = default;
+  TetGenChild(const TetGenChild&) = delete;
+  TetGenChild& operator=(const TetGenChild&) = delete;
+  ~TetGenChild() { reset(); }
+  void reset(int pid = -1);
+
+ private:
+  int pid_ = -1;
+};
+
 /// Thrown when TetGen cannot mesh a surface; what() names TetGen's reason.
 struct TetMeshFailed : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -36,8 +51,9 @@ struct TetMeshFailed : std::runtime_error {
 /// (points: #P×3, faces: #F×3). Every face is a face of exactly one tetrahedron; points may be
 /// unused by the surface but are kept. Interior points keep a distance from the surface (they
 /// are not checked). Throws TetMeshFailed when TetGen gives up (for example on a surface that
-/// intersects itself after rounding), also after a second try without refinement.
+/// intersects itself after rounding), also after a second try without refinement. With
+/// `ending`, a child that succeeded is left to it to wait for.
 TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vector<Tri>& faces,
-                               const TetMeshOptions& options = {});
+                               const TetMeshOptions& options = {}, TetGenChild* ending = nullptr);
 
 }  // namespace coremorph::detail
