@@ -208,20 +208,35 @@ def grow3d_pairs():
     return pairs
 
 
+def _wall_and_cpu(fn):
+    """(wall seconds, processor seconds of this process and of the children it reaped meanwhile)."""
+    import resource
+
+    def cpu():
+        own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+        return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+    c0, t0 = cpu(), time.perf_counter()
+    fn()
+    return time.perf_counter() - t0, cpu() - c0
+
+
 def bench_grow3d(repeat):
     from coremorph import _native
 
     pairs = grow3d_pairs()
     print(f"grow3d: harmonic morph_meshes (the 3D default) against CGAL's corefine_and_compute_boolean_operations "
           f"(4 outputs) on the same pair, alternating, best of {repeat}")
-    print("| pair | triangles | Booleans | harmonic | ratio | target |")
-    print("|---|---|---|---|---|---|")
+    print("CPU: the processor time of the best harmonic run, its TetGen children's included (the machine's other "
+          f"load inflates it less than the wall time); load average {os.getloadavg()[0]:.2f} at the start")
+    print("| pair | triangles | Booleans | harmonic | ratio | target | harmonic CPU |")
+    print("|---|---|---|---|---|---|---|")
     for name, (a, b) in pairs.items():
         booleans, harmonic = [], []
         for _ in range(repeat):  # alternating, so that other load on the machine hits both alike
             booleans.append(_native.testing.boolean_operations_seconds(a, b))
-            harmonic.append(best_of(lambda: coremorph.morph_meshes(a, b), 1))
-        base, ours = min(booleans), min(harmonic)
+            harmonic.append(_wall_and_cpu(lambda: coremorph.morph_meshes(a, b)))
+        base, (ours, cpu) = min(booleans), min(harmonic)
         if name.startswith("sphere + torus") or name.startswith("bunny"):
             target = f"≤ 4× ({'met' if ours <= 4 * base else 'missed'})"
         elif base < 0.05:
@@ -229,7 +244,8 @@ def bench_grow3d(repeat):
         else:
             target = ""
         print(f"| {name} | {len(a[1]):,} + {len(b[1]):,} | {base * 1e3:,.0f} ms | {ours * 1e3:,.0f} ms | "
-              f"{ours / base:.1f}× | {target} |", flush=True)
+              f"{ours / base:.1f}× | {target} | {cpu * 1e3:,.0f} ms |", flush=True)
+    print(f"load average {os.getloadavg()[0]:.2f} at the end")
     a, b = next(iter(pairs.values()))
     baseline = min(_native.testing.boolean_operations_seconds(a, b) for _ in range(repeat))
     for method in ("perimeter", "projection"):
