@@ -65,6 +65,7 @@ add_library(coremorph_core STATIC
   native/src/detail/interior_lattice.cpp
   native/src/detail/solid_field.cpp
   native/src/detail/solid_tracks.cpp
+  native/src/detail/tet_inside.cpp
   native/src/detail/tet_mesher.cpp
   native/src/detail/logit_field.cpp
   native/src/face_composite.cpp

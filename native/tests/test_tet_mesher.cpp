@@ -1,5 +1,6 @@
 // TetGen behind tet_mesher.hpp: the surface's faces kept, neighbours across the right corners,
-// and TetGen's failures as TetMeshFailed, whether or not a child is left to end later.
+// and TetGen's failures as TetMeshFailed, whether or not a child is left to end later; and the
+// inside of a solid with a cavity (tet_inside.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 
 #include "boxes.hpp"
 #include "detail/tet_faces.hpp"
+#include "detail/tet_inside.hpp"
 #include "detail/tet_mesher.hpp"
 
 using namespace coremorph;
@@ -72,6 +74,29 @@ TEST(TetMesher, RefusesASurfaceThatCrossesItself) {
       EXPECT_NE(std::string(e.what()).find("TetGen"), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(TetInside, DropsACavityAndFindsEveryFace) {
+  TriangleMesh solid = box(0, 0, 0, 3, 3, 3);
+  const TriangleMesh hole = box(1, 1, 1, 2, 2, 2);
+  const int base = int(solid.vertices.size());
+  solid.vertices.insert(solid.vertices.end(), hole.vertices.begin(), hole.vertices.end());
+  for (Tri f : hole.faces) solid.faces.push_back({f[0] + base, f[2] + base, f[1] + base});  // facing into the hole
+  const TetMesh m = tetrahedralise_surface(solid.vertices, solid.faces);
+  const int surface = int(solid.vertices.size());
+  const auto inside = inside_tets(m, solid.faces, surface);
+  double all = 0, kept = 0;
+  for (const auto& t : m.tets) all += tet_volume(m.points, t);
+  for (const auto& t : inside) kept += tet_volume(m.points, t);
+  EXPECT_NEAR(all, 27, 1e-9);  // TetGen fills the hole too
+  EXPECT_NEAR(kept, 26, 1e-9);
+  const auto at = locate_faces(inside, solid.faces, surface);
+  for (std::size_t f = 0; f < at.size(); ++f) {
+    ASSERT_GE(at[f].first, 0) << "face " << f;
+    const Tri g = outward_face(inside[std::size_t(at[f].first)], at[f].second);
+    EXPECT_TRUE(same_orientation(g, solid.faces[f])) << "face " << f;
+  }
+  EXPECT_EQ(locate_faces(inside, {{0, 1, base}}, surface)[0].first, -1);  // not a face of any
 }
 
 }  // namespace
