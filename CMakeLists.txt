@@ -66,6 +66,7 @@ add_library(coremorph_core STATIC
   native/src/detail/interior_lattice.cpp
   native/src/detail/solid_field.cpp
   native/src/detail/solid_tracks.cpp
+  native/src/detail/tet_inside.cpp
   native/src/detail/tet_mesher.cpp
   native/src/detail/logit_field.cpp
   native/src/face_composite.cpp
@@ -129,7 +130,8 @@ if(COREMORPH_TESTS)
     native/tests/test_harmonic.cpp
     native/tests/test_region_morph.cpp
     native/tests/test_parallel.cpp
-    native/tests/test_solid_growth.cpp)
+    native/tests/test_solid_growth.cpp
+    native/tests/test_tet_mesher.cpp)
   target_link_libraries(coremorph_tests PRIVATE coremorph_core GTest::gtest_main)
   target_include_directories(coremorph_tests PRIVATE native/src native/testing)  # detail headers; test inputs
   include(GoogleTest)

@@ -19,6 +19,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -60,6 +61,15 @@ bool write_all(int fd, const void* data, std::size_t size) {
   return true;
 }
 
+// Ends a result that arrived whole, so that the parent need not wait for the child's exit code.
+constexpr std::int64_t kDone = 0x656e6f4474655474;
+
+void wait_for(pid_t pid, int* status) {
+  int ignored = 0;
+  while (::waitpid(pid, status ? status : &ignored, 0) < 0 && errno == EINTR) {
+  }
+}
+
 // Exit codes of the child: 0 done, 100 + TetGen's error, 98 a write failed, 99 anything else.
 [[noreturn]] void child(int fd, const std::vector<Vec3>& points, const std::vector<Tri>& faces, const std::vector<Vec3>& interior,
                         std::string switches) {
@@ -98,11 +108,15 @@ bool write_all(int fd, const void* data, std::size_t size) {
     }
     tetrahedralize(switches.data(), &in, &out);
     const std::int64_t counts[3] = {out.numberofpoints, out.numberoftetrahedra, out.numberofcorners};
+    const std::size_t tets = std::size_t(out.numberoftetrahedra);
     code = write_all(fd, counts, sizeof counts) &&
                    write_all(fd, out.pointlist, sizeof(REAL) * 3 * std::size_t(out.numberofpoints)) &&
-                   write_all(fd, out.tetrahedronlist, sizeof(int) * std::size_t(out.numberofcorners) * std::size_t(out.numberoftetrahedra))
+                   write_all(fd, out.tetrahedronlist, sizeof(int) * std::size_t(out.numberofcorners) * tets) &&
+                   (out.neighborlist != nullptr || tets == 0) && write_all(fd, out.neighborlist, sizeof(int) * 4 * tets) &&
+                   write_all(fd, &kDone, sizeof kDone)
                ? 0
                : 98;
+    ::close(fd);  // the parent goes on while this process frees its memory and ends
   } catch (int error) {
     code = 100 + std::min(error, 100);
   } catch (...) {
@@ -114,11 +128,21 @@ bool write_all(int fd, const void* data, std::size_t size) {
 // so that only its rare endless loops on near-degenerate faces reach it.
 std::chrono::milliseconds time_limit(std::size_t size) { return std::chrono::milliseconds(60000 + 2 * std::int64_t(size)); }
 
-// Runs TetGen in a child; returns the raw result, or throws TetMeshFailed.
+// Whether the data ends as a whole result does.
+bool whole(const std::vector<char>& data) {
+  std::int64_t tail = 0;
+  if (data.size() < 3 * sizeof tail) return false;
+  std::memcpy(&tail, data.data() + data.size() - sizeof tail, sizeof tail);
+  return tail == kDone;
+}
+
+// Runs TetGen in a child; returns the raw result (its end mark dropped), or throws
+// TetMeshFailed. A child that sent a whole result is left to `ending` when given.
 std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vector<Tri>& faces, const std::vector<Vec3>& interior,
-                               const std::string& switches) {
+                               const std::string& switches, TetGenChild* ending) {
   int fd[2];
   if (::pipe2(fd, O_CLOEXEC) != 0) throw TetMeshFailed(std::string("cannot start TetGen: ") + std::strerror(errno));
+  ::fcntl(fd[0], F_SETPIPE_SZ, 1 << 20);  // fewer round trips for a large result (a hint: may fail)
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fd[0]), ::close(fd[1]);
@@ -130,7 +154,7 @@ std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vecto
   }
   ::close(fd[1]);
   std::vector<char> data;
-  char buffer[1 << 16];
+  std::size_t size = 0;
   const auto deadline = std::chrono::steady_clock::now() + time_limit(faces.size() + interior.size());
   bool late = false;
   for (;;) {
@@ -143,23 +167,51 @@ std::vector<char> run_isolated(const std::vector<Vec3>& points, const std::vecto
       ::kill(pid, SIGKILL);
       break;
     }
-    const ssize_t n = ::read(fd[0], buffer, sizeof buffer);
+    if (data.size() - size < (1 << 20)) data.resize(std::max<std::size_t>(2 * data.size(), 1 << 21));
+    const ssize_t n = ::read(fd[0], data.data() + size, data.size() - size);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
-    data.insert(data.end(), buffer, buffer + n);
+    size += std::size_t(n);
   }
   ::close(fd[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  data.resize(size);
+  if (!late && whole(data)) {
+    data.resize(data.size() - sizeof kDone);
+    if (ending) ending->reset(pid);
+    else wait_for(pid, nullptr);
+    return data;
   }
+  int status = 0;
+  wait_for(pid, &status);
   if (late) throw TetMeshFailed("TetGen did not finish in time");
   if (WIFSIGNALED(status))
     throw TetMeshFailed(std::string("TetGen failed on the surface (") + ::strsignal(WTERMSIG(status)) + ")");
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 99;
   if (code == 101) throw std::bad_alloc();  // TetGen's out of memory: the host's MemoryError, not bad input
   if (code >= 100) throw TetMeshFailed("TetGen could not tetrahedralise the surface: " + reason(code - 100));
-  if (code != 0) throw TetMeshFailed("TetGen failed on the surface (exit " + std::to_string(code) + ")");
-  return data;
+  if (code == 0) throw TetMeshFailed("TetGen's result was cut short");
+  throw TetMeshFailed("TetGen failed on the surface (exit " + std::to_string(code) + ")");
+}
+
+// The neighbours TetGen lists, each put at the corner it lies across from (found from the
+// corners, so that neither TetGen's order nor the orientation fix above matters).
+std::vector<std::array<int, 4>> neighbours_by_corner(const std::vector<std::array<int, 4>>& tets,
+                                                     const std::vector<std::array<int, 4>>& listed) {
+  std::vector<std::array<int, 4>> out(tets.size(), {-1, -1, -1, -1});
+  for (std::size_t t = 0; t < tets.size(); ++t)
+    for (int n : listed[t]) {
+      if (n < 0) continue;
+      if (std::size_t(n) >= tets.size()) throw TetMeshFailed("TetGen gave a malformed result");
+      const auto& other = tets[std::size_t(n)];
+      int across = -1, shared = 0;
+      for (int i = 0; i < 4; ++i) {
+        if (std::find(other.begin(), other.end(), tets[t][std::size_t(i)]) != other.end()) ++shared;
+        else across = i;
+      }
+      if (shared != 3 || out[t][std::size_t(across)] >= 0) throw TetMeshFailed("TetGen gave malformed neighbours");
+      out[t][std::size_t(across)] = n;
+    }
+  return out;
 }
 
 TetMesh parse(const std::vector<char>& data, const std::vector<Vec3>& points) {
@@ -167,7 +219,7 @@ TetMesh parse(const std::vector<char>& data, const std::vector<Vec3>& points) {
   if (data.size() < sizeof counts) throw TetMeshFailed("TetGen gave no result");
   std::memcpy(counts, data.data(), sizeof counts);
   const std::size_t np = std::size_t(counts[0]), nt = std::size_t(counts[1]);
-  if (counts[2] != 4 || np < points.size() || data.size() != sizeof counts + 24 * np + 16 * nt)
+  if (counts[2] != 4 || np < points.size() || data.size() != sizeof counts + 24 * np + 32 * nt)
     throw TetMeshFailed("TetGen gave a malformed result (" + std::to_string(np) + " points for " +
                         std::to_string(points.size()) + " on the surface)");
   TetMesh m;
@@ -182,19 +234,29 @@ TetMesh parse(const std::vector<char>& data, const std::vector<Vec3>& points) {
       if (v < 0 || std::size_t(v) >= np) throw TetMeshFailed("TetGen gave a malformed result");
     if (signed_volume(m.points, t) < 0) std::swap(t[2], t[3]);
   }
+  std::vector<std::array<int, 4>> listed(nt);
+  std::memcpy(listed.data(), data.data() + sizeof counts + 24 * np + 16 * nt, 16 * nt);
+  m.neighbours = neighbours_by_corner(m.tets, listed);
   return m;
 }
 
 }  // namespace
 
-TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vector<Tri>& faces, const TetMeshOptions& options) {
+void TetGenChild::reset(int pid) {
+  if (pid_ > 0) wait_for(pid_, nullptr);
+  pid_ = pid;
+}
+
+TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vector<Tri>& faces, const TetMeshOptions& options,
+                               TetGenChild* ending) {
   // p: a piecewise linear complex; Y: no Steiner point on its faces; M: merge no coplanar faces
-  // or close points (both would change the surface's triangles); z: zero-based; Q: quiet.
-  std::string switches = "pYMzQ";
+  // or close points (both would change the surface's triangles); z: zero-based; Q: quiet;
+  // n: neighbours; F: no boundary faces or edges out (they are the input's).
+  std::string switches = "pYMzQnF";
   char number[64];
   if (options.radius_edge > 0) std::snprintf(number, sizeof number, "q%.17g", options.radius_edge), switches += number;
   try {
-    return parse(run_isolated(points, faces, options.interior, switches), points);
+    return parse(run_isolated(points, faces, options.interior, switches, ending), points);
   } catch (const TetMeshFailed&) {
     if (!(options.radius_edge > 0) && options.interior.empty()) throw;
   }
@@ -203,7 +265,7 @@ TetMesh tetrahedralise_surface(const std::vector<Vec3>& points, const std::vecto
   TetMeshOptions simpler = options;
   if (options.radius_edge > 0) simpler.radius_edge = 0;
   else simpler.interior.clear();
-  return tetrahedralise_surface(points, faces, simpler);
+  return tetrahedralise_surface(points, faces, simpler, ending);
 }
 
 }  // namespace coremorph::detail
