@@ -23,6 +23,7 @@ import argparse
 import os
 import platform
 import re
+import resource
 import sys
 import time
 
@@ -121,13 +122,13 @@ def bench_regions(repeat):
     times = np.linspace(0, 1, 61)
     # One morph + 61 frames, best of `repeat`, on single-contour pairs: traced silhouettes and glyphs.
     pairs = {**{n: p for n, p in traced_pairs().items() if n.startswith("traced")}, **glyph_pairs()}
-    ours, verts = [], []
-    for a, b in pairs.values():
-        ours.append(best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3)
-        verts.append(coremorph.morph_regions([a], [b]).vertex_count)
+    def grown_ms(a, b):  # one morph and its frames, best of `repeat`
+        return best_of(lambda: coremorph.morph_regions(a, b).sample(times), repeat) * 1e3
+    ours = [grown_ms([a], [b]) for a, b in pairs.values()]
+    verts = [coremorph.morph_regions([a], [b]).vertex_count for a, b in pairs.values()]
     threads = os.environ.get("COREMORPH_THREADS") or str(os.cpu_count())
     os.environ["COREMORPH_THREADS"] = "1"  # read by every parallel loop: the same pairs on one thread
-    alone = [best_of(lambda: coremorph.morph_regions([a], [b]).sample(times), repeat) * 1e3 for a, b in pairs.values()]
+    alone = [grown_ms([a], [b]) for a, b in pairs.values()]
     os.environ["COREMORPH_THREADS"] = threads
     theirs, version = _flubber_ms(list(pairs.values()), repeat, FLUBBER_ARRAYS, 61)
     print(f"regions: {len(pairs)} single-contour pairs (traced silhouettes and glyphs of tests/real_outlines.py), "
@@ -143,8 +144,7 @@ def bench_regions(repeat):
               f"region growth takes {np.median(ours) / np.median(theirs):.2f}x flubber's time at the median")
     for a, b in (("CAT", "DOG"), ("hello", "world")):
         A, B = text_contours(a), text_contours(b)
-        word = best_of(lambda: coremorph.morph_regions(A, B).sample(times), repeat) * 1e3
-        m = coremorph.morph_regions(A, B)
+        word, m = grown_ms(A, B), coremorph.morph_regions(A, B)
         print(f"{a}→{b} (DejaVu Sans): {word:.2f} ms with 61 frames (best of {repeat}), {m.vertex_count} vertices, "
               f"{word / 6:.2f}x of the 6 ms target")
     a = wavy_disk(10000, 1.0, 7, 0.15, (0, 0))
@@ -215,8 +215,6 @@ def grow3d_pairs():
 
 def _wall_and_cpu(fn):
     """(wall seconds, processor seconds of this process and of the children it reaped meanwhile)."""
-    import resource
-
     def cpu():
         own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
         return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
@@ -228,7 +226,6 @@ def _wall_and_cpu(fn):
 
 def bench_grow3d(repeat):
     from coremorph import _native
-
     pairs = grow3d_pairs()
     print(f"grow3d: harmonic morph_meshes (the 3D default) against CGAL's corefine_and_compute_boolean_operations "
           f"(4 outputs) on the same pair, alternating, best of {repeat}")
@@ -367,8 +364,6 @@ print(f"{{{method!r}:>10}} {{len(a[1]) + len(b[1]):>10}} {{dt:>8.1f}} {{len(call
 
 
 def _peak_rss_mb():
-    import resource
-
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
