@@ -10,7 +10,6 @@
 #include <limits>
 #include <mutex>
 #include <thread>
-#include <vector>
 
 #include "detail/thread_pool.hpp"
 

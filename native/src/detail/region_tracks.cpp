@@ -3,7 +3,6 @@
 
 #include <algorithm>
 
-
 namespace coremorph {
 
 void RegionTracks::evaluate(double t, double* out) const {

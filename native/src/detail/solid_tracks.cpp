@@ -87,7 +87,7 @@ class SolidTracks : public PieceMotion {
 // computed alike for every face and tetrahedron round the edge: the surface stays watertight
 // and nested, and its ends are the edge's ends.
 EdgeFraction SolidTracks::smooth_crossing(int a, int b, EdgeFraction f) const {
-  const double rise = from_logit(level[std::size_t(b)].l) - from_logit(level[std::size_t(a)].l);
+  const double rise = level[std::size_t(b)].u - level[std::size_t(a)].u;  // level_of's u: from_logit of the logit
   if (gradient.empty() || !(f.from_a > 0 && f.from_b > 0) || !(rise > kLeastRise)) return f;
   const Vec3 &p = points[std::size_t(a)], &q = points[std::size_t(b)];
   const Vec3 e{q[0] - p[0], q[1] - p[1], q[2] - p[2]};

@@ -41,7 +41,7 @@ class Pool {
     }
     Job job{&work, std::min(helpers, threads_)};
     job_ = &job;
-    published_.store(++generation_, std::memory_order_release);
+    generation_.fetch_add(1, std::memory_order_release);
     lock.unlock();
     wake_.notify_all();
     work();
@@ -99,7 +99,7 @@ class Pool {
       if (announced_ != announced) announced = announced_, spin_until = Clock::now() + kSpinWhenAnnounced;
       if (Clock::now() < spin_until) {
         lock.unlock();
-        for (int i = 0; published_.load(std::memory_order_acquire) == seen; ++i) {
+        for (int i = 0; generation_.load(std::memory_order_acquire) == seen; ++i) {
           if (i % 64 == 0 && Clock::now() >= spin_until) break;
           std::this_thread::yield();
         }
@@ -112,8 +112,8 @@ class Pool {
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   Job* job_ = nullptr;
-  std::uint64_t generation_ = 0, announced_ = 0;
-  std::atomic<std::uint64_t> published_{0};  // generation_, read without the lock by spinning helpers
+  std::atomic<std::uint64_t> generation_{0};  // changed under the lock; spinning helpers read it without
+  std::uint64_t announced_ = 0;
   std::size_t threads_ = 0;
 };
 
