@@ -22,18 +22,15 @@ inline std::size_t thread_count() {
     const long n = std::strtol(env, nullptr, 10);
     if (n > 0) return std::size_t(n);
   }
-  return std::max<std::size_t>(1, std::thread::hardware_concurrency());
+  // Read once: the standard library asks the system (a file read on Linux) every time.
+  static const std::size_t hardware = std::max<std::size_t>(1, std::thread::hardware_concurrency());
+  return hardware;
 }
-
-namespace parallel_internal {
-// Set on every thread while it works for a parallel_for: a nested parallel_for then runs on
-// that thread alone instead of multiplying threads.
-inline thread_local bool in_region = false;
-}  // namespace parallel_internal
 
 /// fn(i) for every i in [0, n), on up to thread_count() threads, in blocks of `grain` items
 /// handed out in order from a shared counter (on the calling thread and the pool's); n ≤ grain
-/// runs on the calling thread.
+/// runs on the calling thread. A loop nested in another's item is shared with the pool's threads
+/// that have run out of outer items, and never starts threads beyond thread_count().
 /// If items throw, the exception of the lowest such item is rethrown once every worker has
 /// finished: blocks past it are skipped, the ones before it all run, so which error surfaces
 /// does not depend on timing.
@@ -41,7 +38,7 @@ template <class Fn>
 void parallel_for(std::size_t n, std::size_t grain, Fn&& fn) {
   grain = std::max<std::size_t>(grain, 1);
   const std::size_t blocks = n / grain + (n % grain != 0);
-  const std::size_t threads = parallel_internal::in_region ? 1 : std::min(thread_count(), blocks);
+  const std::size_t threads = blocks > 1 ? std::min(thread_count(), blocks) : 1;
   if (threads <= 1) {
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;
@@ -51,8 +48,6 @@ void parallel_for(std::size_t n, std::size_t grain, Fn&& fn) {
   std::exception_ptr failure;
   std::mutex failure_mutex;
   auto worker = [&]() noexcept {
-    const bool outer = parallel_internal::in_region;
-    parallel_internal::in_region = true;
     for (std::size_t b; (b = next++) < blocks;) {
       const std::size_t begin = b * grain, end = std::min(n, begin + grain);
       std::size_t i = begin;
@@ -63,7 +58,6 @@ void parallel_for(std::size_t n, std::size_t grain, Fn&& fn) {
         if (i < stop.load()) stop = i, failure = std::current_exception();
       }
     }
-    parallel_internal::in_region = outer;
   };
   run_on_pool(threads - 1, worker);
   if (failure) std::rethrow_exception(failure);
