@@ -1,11 +1,15 @@
 // parallel_for and the pool behind it: every item runs once, errors surface deterministically,
-// nested and concurrent loops finish, and a forked child can still run loops.
+// nested and concurrent loops finish, a thread out of outer items helps with a nested loop, and a
+// forked child can still run loops.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -54,10 +58,40 @@ TEST(ParallelFor, NestedAndConcurrentLoopsFinish) {
   auto loop = [&] {
     parallel_for(40, 1, [&](std::size_t i) { parallel_for(50, 1, [&](std::size_t j) { sum += long(i * 50 + j); }); });
   };
-  std::thread other(loop);  // one of the two loops has the pool, the other runs on its own thread
+  std::thread other(loop);  // the two loops, and the loops nested in them, share the pool
   loop();
   other.join();
   EXPECT_EQ(sum.load(), 2 * (2000L * 1999L / 2));
+}
+
+// Waits until done() holds, for at most ten seconds (a thread that long unscheduled fails the test).
+template <class Done>
+void wait_for(Done done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+}
+
+TEST(ParallelFor, AThreadOutOfOuterItemsHelpsWithANestedLoop) {
+  Threads threads("2");
+  std::atomic<int> started{0};
+  std::mutex mutex;
+  std::set<std::thread::id> nested;  // the threads that ran items of the nested loop
+  parallel_for(2, 1, [&](std::size_t i) {
+    ++started;
+    wait_for([&] { return started.load() == 2; });  // the two outer items are on two threads
+    if (i == 1) return;  // this thread is then free: it must join the loop below
+    parallel_for(8, 1, [&](std::size_t) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        nested.insert(std::this_thread::get_id());
+      }
+      wait_for([&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return nested.size() == 2;
+      });
+    });
+  });
+  EXPECT_EQ(nested.size(), 2u);
 }
 
 TEST(ParallelFor, AnnouncedLoopsAndForkedChildrenWork) {

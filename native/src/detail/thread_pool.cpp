@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace coremorph::detail {
 namespace {
@@ -32,22 +33,25 @@ class Pool {
 
   void run(std::size_t helpers, const std::function<void()>& work) {
     std::unique_lock<std::mutex> lock(mutex_);
-    if (job_ != nullptr) {  // another loop has the pool
-      lock.unlock();
-      work();
-      return;
-    }
     while (threads_ < helpers && start_thread()) {
     }
     Job job{&work, std::min(helpers, threads_)};
-    job_ = &job;
+    jobs_.push_back(&job);
     generation_.fetch_add(1, std::memory_order_release);
     lock.unlock();
     wake_.notify_all();
+    done_.notify_all();  // owners waiting for their helpers may join this loop too
     work();
     lock.lock();
-    job_ = nullptr;  // no helper joins any more
-    done_.wait(lock, [&] { return job.active == 0; });
+    // No thread joins it any more. While its helpers finish, this thread joins the loops opened
+    // since (nested in their work), so that the wait is work; not older ones, which would
+    // delay its own return.
+    const auto at = jobs_.erase(std::find(jobs_.begin(), jobs_.end(), &job));
+    const std::size_t newer = std::size_t(at - jobs_.begin());
+    while (job.active != 0) {
+      if (Job* other = open_job(newer)) join(*other, lock);
+      else done_.wait(lock);
+    }
   }
 
   void announce() {
@@ -77,20 +81,28 @@ class Pool {
     ++threads_;
     return true;
   }
-  bool joinable(std::uint64_t seen) const { return job_ != nullptr && generation_ != seen && job_->joined < job_->wanted; }
+  // The newest open loop that wants another thread: the innermost of nested loops, which the
+  // others wait for.
+  Job* open_job(std::size_t from = 0) const {
+    for (std::size_t j = jobs_.size(); j-- > from;)
+      if (jobs_[j]->joined < jobs_[j]->wanted) return jobs_[j];
+    return nullptr;
+  }
+  // Runs job's work on this thread (the lock held on entry and on return).
+  void join(Job& job, std::unique_lock<std::mutex>& lock) {
+    ++job.joined, ++job.active;
+    lock.unlock();
+    (*job.work)();
+    lock.lock();
+    if (--job.active == 0) done_.notify_all();
+  }
   void serve() {
     std::uint64_t seen = 0, announced = 0;  // the last loop and announcement this helper saw
     Clock::time_point spin_until{};
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-      if (joinable(seen)) {
-        seen = generation_;
-        Job& job = *job_;
-        ++job.joined, ++job.active;
-        lock.unlock();
-        (*job.work)();
-        lock.lock();
-        if (--job.active == 0) done_.notify_all();
+      if (Job* job = open_job()) {
+        join(*job, lock);
         spin_until = Clock::now() + kSpinAfterLoop;
         continue;
       }
@@ -111,7 +123,7 @@ class Pool {
   }
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  Job* job_ = nullptr;
+  std::vector<Job*> jobs_;  // open loops, oldest first; nested ones come after their outer loop
   std::atomic<std::uint64_t> generation_{0};  // changed under the lock; spinning helpers read it without
   std::uint64_t announced_ = 0;
   std::size_t threads_ = 0;

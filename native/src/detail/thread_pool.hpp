@@ -10,8 +10,8 @@ namespace coremorph::detail {
 /// every thread that began it has returned from it. work must not throw, and must be able to
 /// do all of the work alone: the caller waits only for helpers that joined, so a helper the
 /// system is slow to wake (a busy machine) costs nothing but its share, which the caller does.
-/// One loop at a time has the pool: one started meanwhile from another thread runs on that
-/// thread alone.
+/// Loops may nest and run concurrently: a thread free of work joins the newest loop that wants
+/// one, so the innermost of nested loops, which the others wait for, gets help first.
 void run_on_pool(std::size_t helpers, const std::function<void()>& work);
 
 /// Says that a parallel loop is coming soon (within a few milliseconds): the pool's threads
