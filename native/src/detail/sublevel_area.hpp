@@ -279,12 +279,12 @@ class SublevelMeasure {
         for (std::size_t i = 1; i + 1 < N; ++i)
           tasks.push_back({level_at(knot_levels_[k], knot_levels_[k + 1], double(i) / double(N - 1)), &values_[k][1 + i]});
     }
-    // Large tables are swept in contiguous runs of points on several threads, each run with
-    // its own sweep from the lowest level; small ones on the calling thread. A run's sums
-    // depend on where it starts (the crossed simplices are added in the order its sweep left
-    // them), so the runs are fixed by the size alone, never by the thread count.
-    constexpr std::size_t kRuns = 16;
-    const std::size_t runs = n < 20000 ? 1 : std::min(kRuns, tasks.size());
+    // Tables are swept in contiguous runs of points, on several threads when some are free,
+    // each run with its own sweep from the lowest level (advancing is cheap next to measuring).
+    // A run's sums depend on where it starts (the crossed simplices are added in the order its
+    // sweep left them), so the runs are fixed by the size alone, never by the thread count.
+    constexpr std::size_t kRuns = 16, kSimplicesPerRun = 200;
+    const std::size_t runs = std::min({kRuns, tasks.size(), std::max<std::size_t>(1, n / kSimplicesPerRun)});
     parallel_for(runs, 1, [&](std::size_t r) {
       Sweep sweep(order, corners, areas);
       std::array<const Level*, Sweep::kBatch> levels;
