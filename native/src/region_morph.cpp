@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "coremorph/errors.hpp"
@@ -176,10 +177,10 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   const FillRule fill_b = fill_rule(B, options.target_fill, "target", info.repairs);
   const double max_edge = max_edge_for(size_of(A, B), options.max_edge);
   const double t_checks = timer.lap();
-  detail::RegionTriangulation triangulation(A, fill_a, B, fill_b, max_edge);
+  std::optional<detail::RegionTriangulation> triangulation(std::in_place, A, fill_a, B, fill_b, max_edge);
   const double t_triangulate = timer.lap();
 
-  RegionMesh mesh = triangulation.mesh();
+  RegionMesh mesh = triangulation->mesh();
   detail::RegionParts parts = detail::find_parts(mesh);
   const int added = detail::split_flat_pieces(mesh, parts);
   if (added > 0) parts = detail::find_parts(mesh);
@@ -196,14 +197,16 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   if (!(area_b > 0)) throw InputError("target region is empty: its contours enclose no area under its fill rule");
 
   // Each part's field, area table and tracks in one task, the largest parts first: a large part
-  // then runs on one thread while the others take the small ones.
+  // then runs on one thread while the others take the small ones. The last task frees CGAL's
+  // triangulation (a tenth of the meshing time), on the thread that runs out of parts first.
   const std::size_t count = std::size_t(parts.count);
   std::vector<std::size_t> order(count);
   for (std::size_t p = 0; p < count; ++p) order[p] = p;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return parts.triangles[a].size() > parts.triangles[b].size(); });
   std::vector<detail::PartField> fields(count);
   std::vector<detail::PartFrames> frames(count);
-  detail::parallel_for(count, detail::part_grain(parts), [&](std::size_t k) {
+  detail::parallel_for(count + 1, detail::part_grain(parts), [&](std::size_t k) {
+    if (k == count) return triangulation.reset();
     const std::size_t p = order[k];
     detail::grade_outer_values(mesh, parts, int(p));
     fields[p] = solve_part(mesh, parts.corners[p], parts.vertices[p], parts.value[p]);
