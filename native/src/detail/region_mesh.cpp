@@ -52,9 +52,19 @@ class CDT : public CtpWithHierarchy<CDT_plus> {
     if (v.size() > 1 && v.front() != v.back()) v.push_back(v.front());
     if (v.size() < 2) return nullptr;
     const Constraint_id id = constraint_hierarchy().insert_constraint(v[0], v[1]);
-    insert_subconstraint(v[0], v[1]);
-    for (std::size_t j = 1; j + 1 < v.size(); ++j) constraint_hierarchy().append_constraint(id, v[j], v[j + 1]), insert_subconstraint(v[j], v[j + 1]);
+    constrain(v[0], v[1]);
+    for (std::size_t j = 1; j + 1 < v.size(); ++j) constraint_hierarchy().append_constraint(id, v[j], v[j + 1]), constrain(v[j], v[j + 1]);
     return id;
+  }
+
+ private:
+  // Most contour edges are edges of the triangulation already: they are only marked, as CGAL's
+  // insert_subconstraint does first, without the work list it allocates for every edge.
+  void constrain(Vertex_handle a, Vertex_handle b) {
+    Face_handle f;
+    int i;
+    if (is_edge(a, b, f, i)) mark_constraint(f, i);
+    else insert_subconstraint(a, b);
   }
 };
 
