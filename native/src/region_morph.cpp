@@ -30,8 +30,9 @@ const std::vector<std::int32_t>& RegionMorph::parts() const { return tracks_->pa
 void RegionMorph::evaluate(double t, double* out) const { tracks_->evaluate(t, out); }
 void RegionMorph::sample(const double* times, std::size_t count, double* out) const {
   const std::size_t stride = 2 * vertex_count();
-  // Blocks of some tens of microseconds: waking a pool thread costs about that much.
-  const std::size_t grain = std::max<std::size_t>(1, 32768 / std::max<std::size_t>(1, vertex_count()));
+  // Blocks of some microseconds: right after a morph the pool's threads are awake, and a block
+  // costs them one atomic increment; small blocks share the frames evenly.
+  const std::size_t grain = std::max<std::size_t>(1, 8192 / std::max<std::size_t>(1, vertex_count()));
   detail::parallel_for(count, grain, [&](std::size_t k) { tracks_->evaluate(times[k], out + k * stride); });
 }
 
