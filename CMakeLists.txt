@@ -37,6 +37,7 @@ add_library(coremorph_core STATIC
   native/src/polygon_morph.cpp
   native/src/region_morph.cpp
   native/src/detail/region_mesh.cpp
+  native/src/detail/region_lattice.cpp
   native/src/detail/region_parts.cpp
   native/src/detail/region_tracks.cpp
   native/src/detail/thread_pool.cpp
