@@ -37,6 +37,7 @@ add_library(coremorph_core STATIC
   native/src/polygon_morph.cpp
   native/src/region_morph.cpp
   native/src/detail/region_mesh.cpp
+  native/src/detail/region_cut.cpp
   native/src/detail/region_lattice.cpp
   native/src/detail/region_parts.cpp
   native/src/detail/region_tracks.cpp
@@ -130,6 +131,7 @@ if(COREMORPH_TESTS)
     native/tests/test_sphere_domain.cpp
     native/tests/test_harmonic.cpp
     native/tests/test_region_morph.cpp
+    native/tests/test_region_cut.cpp
     native/tests/test_parallel.cpp
     native/tests/test_solid_growth.cpp
     native/tests/test_tet_mesher.cpp)

@@ -20,6 +20,8 @@
 #include <unordered_map>
 
 #include "detail/cgal_compat.hpp"
+#include "detail/parallel.hpp"
+#include "detail/region_cut.hpp"
 #include "detail/region_lattice.hpp"
 
 namespace coremorph::detail {
@@ -45,12 +47,12 @@ using CDT_plus = CGAL::Constrained_triangulation_plus_2<
 // are CGAL's own protected members).
 class CDT : public CtpWithHierarchy<CDT_plus> {
  public:
-  /// The closed polyline through vertices v0, v1, …, back to v0 (consecutive repeats skipped).
-  Constraint_id insert_ring(const std::vector<Vertex_handle>& ring) {
+  /// The polyline through vertices v0, v1, … (consecutive repeats skipped), back to v0 if closed.
+  Constraint_id insert_path(const std::vector<Vertex_handle>& path, bool closed) {
     std::vector<Vertex_handle> v;
-    for (Vertex_handle h : ring)
+    for (Vertex_handle h : path)
       if (v.empty() || v.back() != h) v.push_back(h);
-    if (v.size() > 1 && v.front() != v.back()) v.push_back(v.front());
+    if (closed && v.size() > 1 && v.front() != v.back()) v.push_back(v.front());
     if (v.size() < 2) return nullptr;
     const Constraint_id id = constraint_hierarchy().insert_constraint(v[0], v[1]);
     constrain(v[0], v[1]);
@@ -119,17 +121,58 @@ std::optional<ContourCrossing> find_crossing(const Region& region) {
   return std::nullopt;
 }
 
-struct RegionTriangulation::Impl {
+// The cut between two triangulations, each of one side: its points bottom to top, and the
+// windings of A and B on each piece between them.
+struct CutLine {
+  double x;
+  std::vector<double> heights;
+  std::vector<std::array<int, 2>> winding;
+  // The piece of the line that edge e lies on, or -1.
+  int piece(const CDT::Edge& e) const {
+    const K::Point_2 &p = e.first->vertex(CDT::ccw(e.second))->point(), &q = e.first->vertex(CDT::cw(e.second))->point();
+    if (p.x() != x || q.x() != x) return -1;
+    return int(std::lower_bound(heights.begin(), heights.end(), std::min(p.y(), q.y())) - heights.begin());
+  }
+  int point(double y) const { return int(std::lower_bound(heights.begin(), heights.end(), y) - heights.begin()); }
+};
+
+// A polyline to constrain through points (indices): a contour's (side 0 A, 1 B), or the cut (-1).
+struct PointPath {
+  std::vector<std::size_t> points;
+  int side;
+  bool closed;
+};
+
+// One constrained triangulation: of all of A∪B, or of one side of the cut.
+struct Pane {
   CDT cdt;
-  FillRule fill_a, fill_b;
   std::map<CDT::Constraint_id, int> region_of;  // 0: a contour of A, 1: of B
 
-  Impl(FillRule fa, FillRule fb) : fill_a(fa), fill_b(fb) {}
+  // The points in spatial order (as CGAL's range insertion does), keeping each point's vertex,
+  // then the paths constrained through those vertices.
+  void build(const std::vector<K::Point_2>& points, const std::vector<PointPath>& paths) {
+    std::vector<std::size_t> order(points.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    CGAL::spatial_sort(order.begin(), order.end(),
+                       CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::const_type>(
+                           CGAL::make_property_map(points)));
+    std::vector<CDT::Vertex_handle> vertex(points.size());
+    CDT::Face_handle hint;
+    for (std::size_t i : order) vertex[i] = cdt.insert(points[i], hint), hint = vertex[i]->face();
+    std::vector<CDT::Vertex_handle> path;
+    for (const PointPath& p : paths) {
+      path.clear();
+      for (std::size_t i : p.points) path.push_back(vertex[i]);
+      const CDT::Constraint_id id = cdt.insert_path(path, p.closed);
+      if (p.side >= 0 && id != nullptr) region_of.emplace(id, p.side);
+    }
+  }
 
   // Winding numbers of A and B in every face's info, from the infinite faces (0) across edges:
   // an edge on a contour running a→b has the face it bounds counter-clockwise on its left, where
-  // that contour winds once more than on its right.
-  void find_windings() {
+  // that contour winds once more than on its right. On one side of a cut, the faces along the
+  // line start from its windings instead: there the infinite faces are not outside A∪B.
+  void find_windings(const CutLine* cut) {
     // How many times the contours of each side run along each constrained edge, per direction,
     // from the constraints' vertex lists (which hold the crossings CGAL made), once: asking the
     // hierarchy per edge (its contexts) searched trees at every step of the walk below.
@@ -147,10 +190,14 @@ struct RegionTriangulation::Impl {
       return it == runs.end() ? 0 : it->second[side];
     };
     std::vector<CDT::Face_handle> stack;
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
-      f->info() = FaceInfo{};
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = FaceInfo{};
+    if (cut)
+      for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+        for (int i = 0; i < 3; ++i)
+          if (const int k = cut->piece(CDT::Edge(f, i)); k >= 0)
+            f->info().winding = cut->winding[std::size_t(k)], f->info().seen = true, stack.push_back(f);
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
       if (cdt.is_infinite(f)) f->info().seen = true, stack.push_back(f);
-    }
     while (!stack.empty()) {
       const CDT::Face_handle f = stack.back();
       stack.pop_back();
@@ -166,6 +213,13 @@ struct RegionTriangulation::Impl {
       }
     }
   }
+};
+
+struct RegionTriangulation::Impl {
+  std::vector<std::unique_ptr<Pane>> panes;  // one, or the two sides of the cut
+  std::optional<CutLine> cut;
+  FillRule fill_a, fill_b;
+  Impl(FillRule fa, FillRule fb) : fill_a(fa), fill_b(fb) {}
 };
 
 namespace {
@@ -208,62 +262,131 @@ Region split_edges(const Region& r, const std::vector<EdgeKey>& shared, double h
 
 }  // namespace
 
+namespace {
+
+void add_point(std::vector<K::Point_2>& points, PointPath& path, Vec2 p) {
+  path.points.push_back(points.size()), points.push_back(point(p));
+}
+
+// A∪B in one triangulation.
+std::unique_ptr<Pane> triangulate_whole(const Region& A, const Region& B, const std::vector<Vec2>& inside) {
+  std::vector<K::Point_2> points;
+  std::vector<PointPath> paths;
+  for (int side = 0; side < 2; ++side)
+    for (const auto& c : side == 0 ? A : B) {
+      paths.push_back({{}, side, true});
+      for (Vec2 p : c) add_point(points, paths.back(), p);
+    }
+  for (Vec2 p : inside) points.push_back(point(p));
+  auto pane = std::make_unique<Pane>();
+  pane->build(points, paths);
+  return pane;
+}
+
+// Whether a side's triangulation lies on its side of the line, with exactly the line's points on
+// it: a crossing of A and B that rounding put on or past the line breaks that (then the whole is
+// triangulated at once).
+bool keeps_to_its_side(const Pane& pane, int sign, const CutLine& cut) {
+  if (pane.cdt.dimension() != 2) return false;
+  std::size_t on = 0;
+  for (auto v = pane.cdt.finite_vertices_begin(); v != pane.cdt.finite_vertices_end(); ++v) {
+    const double x = v->point().x();
+    if (x == cut.x) ++on;
+    else if ((x > cut.x) != (sign > 0)) return false;
+  }
+  return on == cut.heights.size();
+}
+
+// The two sides of the cut, triangulated at once on two threads; none if they do not join.
+std::vector<std::unique_ptr<Pane>> triangulate_sides(const Region& A, const Region& B, const std::vector<Vec2>& inside,
+                                                     const CutLine& cut, double h) {
+  std::array<std::vector<K::Point_2>, 2> points;
+  std::array<std::vector<PointPath>, 2> paths;
+  auto pane_of = [&](Vec2 p) { return p.x < cut.x ? 0 : 1; };
+  // Each contour whole on its side, or in runs between its points on the line.
+  for (int side = 0; side < 2; ++side)
+    for (const auto& c : side == 0 ? A : B) {
+      const std::size_t n = c.size();
+      std::size_t start = 0;
+      while (start < n && c[start].x != cut.x) ++start;
+      if (start == n) {
+        const int q = pane_of(c[0]);
+        paths[q].push_back({{}, side, true});
+        for (Vec2 p : c) add_point(points[q], paths[q].back(), p);
+        continue;
+      }
+      for (std::size_t i = start, end = start + n; i < end;) {
+        const int q = pane_of(c[(i + 1) % n]);
+        paths[q].push_back({{}, side, false});
+        add_point(points[q], paths[q].back(), c[i % n]);
+        do add_point(points[q], paths[q].back(), c[++i % n]);
+        while (c[i % n].x != cut.x);
+      }
+    }
+  for (int q = 0; q < 2; ++q) {
+    paths[q].push_back({{}, -1, false});
+    for (double y : cut.heights) add_point(points[q], paths[q].back(), {cut.x, y});
+  }
+  for (Vec2 p : inside)
+    if (std::abs(p.x - cut.x) >= 0.45 * h) points[pane_of(p)].push_back(point(p));
+  std::vector<std::unique_ptr<Pane>> panes;
+  panes.push_back(std::make_unique<Pane>()), panes.push_back(std::make_unique<Pane>());
+  parallel_for(2, 1, [&](std::size_t q) { panes[q]->build(points[q], paths[q]); });
+  if (!keeps_to_its_side(*panes[0], -1, cut) || !keeps_to_its_side(*panes[1], 1, cut)) return {};
+  return panes;
+}
+
+}  // namespace
+
 RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, const Region& B_in, FillRule fill_b,
                                          double max_edge)
     : impl_(std::make_unique<Impl>(fill_a, fill_b)) {
-  CDT& cdt = impl_->cdt;
   // No Delaunay refinement: between near-identical outlines it puts points without end into the
   // slivers. Edges split to the bound and a lattice inside give the field its resolution, and
   // negative cotangent weights are clamped by the solver.
-  const Region A = split_edges(A_in, edges_of(B_in), max_edge), B = split_edges(B_in, edges_of(A_in), max_edge);
-  std::vector<K::Point_2> points;
-  for (const Region* r : {&A, &B})
-    for (const auto& c : *r)
-      for (Vec2 p : c) points.push_back(point(p));
-  const std::size_t on_contours = points.size();
-  for (Vec2 p : part_lattice(A_in, B_in, fill_a, fill_b, max_edge))
-    points.push_back(point(p));
-  // All points in spatial order (as CGAL's range insertion does), keeping each contour point's
-  // vertex, then the contours constrained through those vertices.
-  std::vector<std::size_t> order(points.size());
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  CGAL::spatial_sort(order.begin(), order.end(),
-                     CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<K::Point_2>::type>(
-                         CGAL::make_property_map(points)));
-  std::vector<CDT::Vertex_handle> vertex(on_contours);
-  CDT::Face_handle hint;
-  for (std::size_t i : order) {
-    const CDT::Vertex_handle v = cdt.insert(points[i], hint);
-    hint = v->face();
-    if (i < on_contours) vertex[i] = v;
-  }
-  std::size_t next = 0;
-  for (int side = 0; side < 2; ++side)
-    for (const auto& c : side == 0 ? A : B) {
-      const std::vector<CDT::Vertex_handle> ring(vertex.begin() + std::ptrdiff_t(next), vertex.begin() + std::ptrdiff_t(next + c.size()));
-      next += c.size();
-      impl_->region_of.emplace(cdt.insert_ring(ring), side);
+  Region A = split_edges(A_in, edges_of(B_in), max_edge), B = split_edges(B_in, edges_of(A_in), max_edge);
+  const std::vector<Vec2> inside = part_lattice(A_in, B_in, fill_a, fill_b, max_edge);
+  if (const std::optional<RegionCut> cut = find_cut(A, fill_a, B, fill_b, max_edge)) {
+    const std::vector<CutCrossing> on_a = cut_contours(A, *cut), on_b = cut_contours(B, *cut);
+    CutLine line{cut->x, cut_heights(*cut, on_a, on_b, max_edge), {}};
+    line.winding = cut_windings(line.heights, on_a, on_b);
+    impl_->panes = triangulate_sides(A, B, inside, line, max_edge);
+    if (!impl_->panes.empty()) {
+      impl_->cut = std::move(line);
+      return;
     }
+  }
+  impl_->panes.push_back(triangulate_whole(A, B, inside));
 }
 
 RegionTriangulation::~RegionTriangulation() = default;
 
-RegionMesh RegionTriangulation::mesh() {
-  CDT& cdt = impl_->cdt;
-  RegionMesh out;
-  if (cdt.dimension() != 2) return out;
-  impl_->find_windings();
+namespace {
+
+// Where the two sides meet: per point on the line its output vertex, and per piece of the line
+// the triangle on each side along it (and its corner opposite the piece).
+struct Seam {
+  std::vector<int> vertex;
+  std::vector<std::array<std::array<int, 2>, 2>> along;
+};
+
+// A pane's faces in A∪B appended to out (their windings found first).
+void add_pane(Pane& pane, int q, const CutLine* cut, FillRule fill_a, FillRule fill_b, Seam& seam, RegionMesh& out) {
+  CDT& cdt = pane.cdt;
+  pane.find_windings(cut);
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = -1;
   std::vector<CDT::Face_handle> faces;
+  const std::size_t first = out.triangles.size();
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     const auto w = f->info().winding;
-    const bool in_a = filled(w[0], impl_->fill_a), in_b = filled(w[1], impl_->fill_b);
+    const bool in_a = filled(w[0], fill_a), in_b = filled(w[1], fill_b);
     if (!in_a && !in_b) continue;
     std::array<int, 3> tri;
     for (int k = 0; k < 3; ++k) {
       const CDT::Vertex_handle v = f->vertex(k);
-      if (v->info() < 0) v->info() = int(out.vertices.size()), out.vertices.push_back({v->point().x(), v->point().y()});
-      tri[std::size_t(k)] = v->info();
+      int& index = cut && v->point().x() == cut->x ? seam.vertex[std::size_t(cut->point(v->point().y()))] : v->info();
+      if (index < 0) index = int(out.vertices.size()), out.vertices.push_back({v->point().x(), v->point().y()});
+      tri[std::size_t(k)] = index;
     }
     f->info().index = int(out.triangles.size());
     faces.push_back(f);
@@ -274,8 +397,25 @@ RegionMesh RegionTriangulation::mesh() {
   for (std::size_t i = 0; i < faces.size(); ++i)
     for (int k = 0; k < 3; ++k) {
       const CDT::Face_handle g = faces[i]->neighbor(k);
-      out.neighbours[i][std::size_t(k)] = cdt.is_infinite(g) ? -1 : g->info().index;
+      out.neighbours[first + i][std::size_t(k)] = cdt.is_infinite(g) ? -1 : g->info().index;
+      if (const int piece = cut ? cut->piece(CDT::Edge(faces[i], k)) : -1; piece >= 0)
+        seam.along[std::size_t(piece)][std::size_t(q)] = {int(first + i), k};
     }
+}
+
+}  // namespace
+
+RegionMesh RegionTriangulation::mesh() {
+  RegionMesh out;
+  for (const auto& pane : impl_->panes)
+    if (pane->cdt.dimension() != 2) return out;
+  const CutLine* cut = impl_->cut ? &*impl_->cut : nullptr;
+  Seam seam;
+  if (cut) seam.vertex.assign(cut->heights.size(), -1), seam.along.assign(cut->heights.size(), {{{-1, -1}, {-1, -1}}});
+  for (std::size_t q = 0; q < impl_->panes.size(); ++q) add_pane(*impl_->panes[q], int(q), cut, impl_->fill_a, impl_->fill_b, seam, out);
+  for (const auto& [left, right] : seam.along)  // the triangles on the two sides of a piece are neighbours
+    if (left[0] >= 0 && right[0] >= 0)
+      out.neighbours[std::size_t(left[0])][std::size_t(left[1])] = right[0], out.neighbours[std::size_t(right[0])][std::size_t(right[1])] = left[0];
   return out;
 }
 

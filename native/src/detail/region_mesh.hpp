@@ -28,7 +28,10 @@ struct RegionMesh {
 
 /// A∪B triangulated with all contours as constraints (crossings become vertices), their edges
 /// split to at most max_edge and a hexagonal lattice of that spacing inside. Triangles are
-/// classified by the winding numbers of their centroids.
+/// classified by the winding numbers of their sides of the constraints. Regions of some hundreds
+/// of points or more are cut by a vertical line (region_cut.hpp) into two triangulations, made
+/// at once on two threads and joined along it; the line is chosen from the inputs alone, so the
+/// mesh is the same under any thread count.
 class RegionTriangulation {
  public:
   RegionTriangulation(const Region& A, FillRule fill_a, const Region& B, FillRule fill_b, double max_edge);
