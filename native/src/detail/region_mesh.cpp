@@ -280,6 +280,7 @@ std::unique_ptr<Pane> triangulate_whole(const Region& A, const Region& B, const 
   for (Vec2 p : inside) points.push_back(point(p));
   auto pane = std::make_unique<Pane>();
   pane->build(points, paths);
+  if (pane->cdt.dimension() == 2) pane->find_windings(nullptr);
   return pane;
 }
 
@@ -331,8 +332,13 @@ std::vector<std::unique_ptr<Pane>> triangulate_sides(const Region& A, const Regi
     if (std::abs(p.x - cut.x) >= 0.45 * h) points[pane_of(p)].push_back(point(p));
   std::vector<std::unique_ptr<Pane>> panes;
   panes.push_back(std::make_unique<Pane>()), panes.push_back(std::make_unique<Pane>());
-  parallel_for(2, 1, [&](std::size_t q) { panes[q]->build(points[q], paths[q]); });
-  if (!keeps_to_its_side(*panes[0], -1, cut) || !keeps_to_its_side(*panes[1], 1, cut)) return {};
+  std::array<bool, 2> joins{false, false};
+  parallel_for(2, 1, [&](std::size_t q) {
+    panes[q]->build(points[q], paths[q]);
+    joins[q] = keeps_to_its_side(*panes[q], q == 0 ? -1 : 1, cut);
+    if (joins[q]) panes[q]->find_windings(&cut);
+  });
+  if (!joins[0] || !joins[1]) return {};
   return panes;
 }
 
@@ -370,10 +376,9 @@ struct Seam {
   std::vector<std::array<std::array<int, 2>, 2>> along;
 };
 
-// A pane's faces in A∪B appended to out (their windings found first).
+// A pane's faces in A∪B appended to out.
 void add_pane(Pane& pane, int q, const CutLine* cut, FillRule fill_a, FillRule fill_b, Seam& seam, RegionMesh& out) {
   CDT& cdt = pane.cdt;
-  pane.find_windings(cut);
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = -1;
   std::vector<CDT::Face_handle> faces;
   const std::size_t first = out.triangles.size();
