@@ -184,7 +184,6 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   RegionMesh mesh = triangulation->mesh();
   detail::RegionParts parts = detail::find_parts(mesh);
   const int added = detail::split_flat_pieces(mesh, parts);
-  if (added > 0) parts = detail::find_parts(mesh);
   const double t_mesh = timer.lap();
   double area_a = 0, area_b = 0;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {

@@ -67,10 +67,11 @@ void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
     if (value[i] > 0.0) value[i] = std::isfinite(raised[i]) && top > 0 ? std::clamp(raised[i] / top, 1e-12, 1.0) : 1.0;
 }
 
-RegionParts find_parts(const RegionMesh& m) {
+namespace {
+
+// Per part its triangles, vertices, corners and boundary values, from P.of.
+void collect_parts(const RegionMesh& m, RegionParts& P) {
   const std::size_t nt = m.triangles.size(), nv = m.vertices.size();
-  RegionParts P;
-  label_parts(m, P);
   // Per vertex: touches core, lies on the outside of A∪B; per (part, vertex): incident count.
   std::vector<char> core(nv, 0), outside(nv, 0);
   std::vector<int> degree(nv, 0);
@@ -83,11 +84,11 @@ RegionParts find_parts(const RegionMesh& m) {
         outside[std::size_t(m.triangles[t][std::size_t((k + 1) % 3)])] = 1,
             outside[std::size_t(m.triangles[t][std::size_t((k + 2) % 3)])] = 1;
     }
-  P.vertices.resize(std::size_t(P.count));
-  P.value.resize(std::size_t(P.count));
+  P.vertices.assign(std::size_t(P.count), {});
+  P.value.assign(std::size_t(P.count), {});
   std::vector<int> local_degree(nv, 0), stamp(nv, -1), slot(nv, -1);
-  P.triangles.resize(std::size_t(P.count));
-  P.corners.resize(std::size_t(P.count));
+  P.triangles.assign(std::size_t(P.count), {});
+  P.corners.assign(std::size_t(P.count), {});
   for (std::size_t t = 0; t < nt; ++t)
     if (P.of[t] >= 0) P.triangles[std::size_t(P.of[t])].push_back(int(t));
   for (int p = 0; p < P.count; ++p) {
@@ -109,6 +110,14 @@ RegionParts find_parts(const RegionMesh& m) {
       val.push_back(interior ? NAN : core[std::size_t(v)] ? 0.0 : 1.0);
     }
   }
+}
+
+}  // namespace
+
+RegionParts find_parts(const RegionMesh& m) {
+  RegionParts P;
+  label_parts(m, P);
+  collect_parts(m, P);
   return P;
 }
 
@@ -143,13 +152,16 @@ void repoint(RegionMesh& m, int t, int k, int u) {
     if (back == t) back = u;
 }
 
-int add_triangle(RegionMesh& m, std::array<int, 3> v, RegionPiece kind) {
-  m.triangles.push_back(v), m.kind.push_back(kind), m.neighbours.push_back({-1, -1, -1});
+// A triangle split off triangle `from`: of its kind and part (part: per triangle).
+int add_triangle(RegionMesh& m, std::vector<int>& part, std::array<int, 3> v, int from) {
+  m.triangles.push_back(v), m.kind.push_back(m.kind[std::size_t(from)]), m.neighbours.push_back({-1, -1, -1});
+  const int of = part[std::size_t(from)];
+  part.push_back(of);
   return int(m.triangles.size()) - 1;
 }
 
 // The edge of triangle t opposite corner k split at its midpoint, with the triangle across it.
-void split_edge(RegionMesh& m, SplitChains& chains, int t, int k) {
+void split_edge(RegionMesh& m, std::vector<int>& part, SplitChains& chains, int t, int k) {
   const std::array<int, 3> a = m.triangles[std::size_t(t)];
   const int x = a[std::size_t(k)], u = a[std::size_t((k + 1) % 3)], v = a[std::size_t((k + 2) % 3)];
   const int n = m.neighbours[std::size_t(t)][std::size_t(k)];
@@ -160,7 +172,7 @@ void split_edge(RegionMesh& m, SplitChains& chains, int t, int k) {
   const int mid = int(m.vertices.size());
   m.vertices.push_back(0.5 * (m.vertices[std::size_t(u)] + m.vertices[std::size_t(v)]));
   const auto tn = m.neighbours[std::size_t(t)], nn = m.neighbours[std::size_t(n)];
-  const int t1 = add_triangle(m, {x, mid, v}, m.kind[std::size_t(t)]), n1 = add_triangle(m, {y, mid, u}, m.kind[std::size_t(n)]);
+  const int t1 = add_triangle(m, part, {x, mid, v}, t), n1 = add_triangle(m, part, {y, mid, u}, n);
   repoint(m, t, (k + 1) % 3, t1);  // across v → x, and for n across u → y
   repoint(m, n, (kn + 1) % 3, n1);
   m.triangles[std::size_t(t)] = {x, u, mid}, m.triangles[std::size_t(n)] = {y, v, mid};
@@ -172,12 +184,12 @@ void split_edge(RegionMesh& m, SplitChains& chains, int t, int k) {
 }
 
 // Triangle t split at its centroid into three.
-void split_triangle(RegionMesh& m, int t) {
+void split_triangle(RegionMesh& m, std::vector<int>& part, int t) {
   const std::array<int, 3> v = m.triangles[std::size_t(t)];
   const auto old = m.neighbours[std::size_t(t)];
   const int c = int(m.vertices.size());
   m.vertices.push_back((1.0 / 3.0) * (m.vertices[std::size_t(v[0])] + m.vertices[std::size_t(v[1])] + m.vertices[std::size_t(v[2])]));
-  const int t1 = add_triangle(m, {v[1], v[2], c}, m.kind[std::size_t(t)]), t2 = add_triangle(m, {v[2], v[0], c}, m.kind[std::size_t(t)]);
+  const int t1 = add_triangle(m, part, {v[1], v[2], c}, t), t2 = add_triangle(m, part, {v[2], v[0], c}, t);
   repoint(m, t, 0, t1), repoint(m, t, 1, t2);
   m.triangles[std::size_t(t)] = {v[0], v[1], c};
   m.neighbours[std::size_t(t)] = {t1, t2, old[2]};
@@ -187,7 +199,7 @@ void split_triangle(RegionMesh& m, int t) {
 
 }  // namespace
 
-int split_flat_pieces(RegionMesh& m, const RegionParts& P) {
+int split_flat_pieces(RegionMesh& m, RegionParts& P) {
   std::vector<double> value(m.vertices.size(), NAN);
   std::vector<std::array<int, 3>> chords;  // (t, u, v): the edge u → v, held by t when found
   std::vector<int> ears;
@@ -215,7 +227,7 @@ int split_flat_pieces(RegionMesh& m, const RegionParts& P) {
     touched[std::size_t(first)] = 1;
     const int n = m.neighbours[std::size_t(t)][std::size_t(k)];
     if (n >= 0 && std::size_t(n) < triangles) touched[std::size_t(n)] = 1;
-    split_edge(m, chains, t, k);
+    split_edge(m, P.of, chains, t, k);
   }
   for (int t : ears) {
     // A sliver (three points of one straight run of the outline) would split into triangles of
@@ -223,8 +235,9 @@ int split_flat_pieces(RegionMesh& m, const RegionParts& P) {
     const auto& v = m.triangles[std::size_t(t)];
     const Vec2 a = m.vertices[std::size_t(v[0])], b = m.vertices[std::size_t(v[1])], c = m.vertices[std::size_t(v[2])];
     const double longest = std::max({dot(b - a, b - a), dot(c - b, c - b), dot(a - c, a - c)});
-    if (!touched[std::size_t(t)] && cross(b - a, c - a) > 1e-3 * longest) split_triangle(m, t);
+    if (!touched[std::size_t(t)] && cross(b - a, c - a) > 1e-3 * longest) split_triangle(m, P.of, t);
   }
+  collect_parts(m, P);  // the parts are the same: each added triangle is in the part it split
   return int(m.vertices.size() - before);
 }
 

@@ -40,7 +40,7 @@ void grade_outer_values(const RegionMesh& m, RegionParts& P, int p);
 /// Splits m so that every part's field is non-constant on every triangle and edge inside it: an
 /// inner edge whose ends are boundary with one value (a chord) at its midpoint, a triangle whose
 /// corners all are (an ear) at its centroid, in place (a point inside a part moves nothing else).
-/// Returns the number of points added; P is then to be found again.
-int split_flat_pieces(RegionMesh& m, const RegionParts& P);
+/// Returns the number of points added; P is updated to the split mesh.
+int split_flat_pieces(RegionMesh& m, RegionParts& P);
 
 }  // namespace coremorph::detail
