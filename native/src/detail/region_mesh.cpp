@@ -285,8 +285,8 @@ std::unique_ptr<Pane> triangulate_whole(const Region& A, const Region& B, const 
 }
 
 // Whether a side's triangulation lies on its side of the line, with exactly the line's points on
-// it: a crossing of A and B that rounding put on or past the line breaks that (then the whole is
-// triangulated at once).
+// it, and no contour runs along the line: a crossing of A and B that rounding put on or past the
+// line, or snapped to a point on it, breaks that (then the whole is triangulated at once).
 bool keeps_to_its_side(const Pane& pane, int sign, const CutLine& cut) {
   if (pane.cdt.dimension() != 2) return false;
   std::size_t on = 0;
@@ -295,7 +295,14 @@ bool keeps_to_its_side(const Pane& pane, int sign, const CutLine& cut) {
     if (x == cut.x) ++on;
     else if ((x > cut.x) != (sign > 0)) return false;
   }
-  return on == cut.heights.size();
+  if (on != cut.heights.size()) return false;
+  for (const auto& [constraint, side] : pane.region_of) {
+    auto v = pane.cdt.vertices_in_constraint_begin(constraint);
+    const auto end = pane.cdt.vertices_in_constraint_end(constraint);
+    for (auto prev = v++; v != end; prev = v++)
+      if ((*prev)->point().x() == cut.x && (*v)->point().x() == cut.x) return false;
+  }
+  return true;
 }
 
 // The two sides of the cut, triangulated at once on two threads; none if they do not join.
