@@ -10,8 +10,6 @@
 namespace coremorph::detail {
 namespace {
 
-// Below this many contour points one triangulation takes a few tenths of a millisecond: a
-// second one, and joining the two, would not pay.
 constexpr std::size_t kMinPoints = 300;
 constexpr std::size_t kCandidates = 16;
 
@@ -52,13 +50,20 @@ double length_in_parts(std::vector<CutCrossing> a, std::vector<CutCrossing> b, F
 
 }  // namespace
 
+bool cut_pays(const Region& A, const Region& B) {
+  std::size_t points = 0;
+  for (const Region* r : {&A, &B})
+    for (const auto& c : *r) points += c.size();
+  return points >= kMinPoints;
+}
+
 std::optional<RegionCut> find_cut(const Region& A, FillRule fill_a, const Region& B, FillRule fill_b, double h) {
+  if (!cut_pays(A, B)) return std::nullopt;
   std::vector<double> xs;
   double low = INFINITY, high = -INFINITY;
   for (const Region* r : {&A, &B})
     for (const auto& c : *r)
       for (Vec2 p : c) xs.push_back(p.x), low = std::min(low, p.y), high = std::max(high, p.y);
-  if (xs.size() < kMinPoints) return std::nullopt;
   std::sort(xs.begin(), xs.end());
   // Candidates between neighbouring distinct x, at ranks spread over the middle 30 % of the points.
   std::vector<double> lines;

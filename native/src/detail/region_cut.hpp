@@ -16,9 +16,13 @@ struct RegionCut {
   double low = 0, high = 0;   ///< its ends, below and above both regions
 };
 
+/// Whether regions of this many contour points are cut: below some hundreds, one
+/// triangulation takes a few tenths of a millisecond, and a second one would not pay.
+bool cut_pays(const Region& A, const Region& B);
+
 /// The line, among some through the middle of the contour points, that runs the shortest way
-/// through the parts (A or B, not both), where its points and edges show in the frames; none for
-/// regions of too few points to pay for two meshes.
+/// through the parts (A or B, not both), where its points and edges show in the frames; none
+/// where cut_pays does not hold.
 std::optional<RegionCut> find_cut(const Region& A, FillRule fill_a, const Region& B, FillRule fill_b, double h);
 
 /// Where a contour crosses the line: the height, and +1 where it runs right (the side above

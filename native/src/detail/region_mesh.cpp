@@ -358,12 +358,25 @@ RegionTriangulation::RegionTriangulation(const Region& A_in, FillRule fill_a, co
   // slivers. Edges split to the bound and a lattice inside give the field its resolution, and
   // negative cotangent weights are clamped by the solver.
   Region A = split_edges(A_in, edges_of(B_in), max_edge), B = split_edges(B_in, edges_of(A_in), max_edge);
-  const std::vector<Vec2> inside = part_lattice(A_in, B_in, fill_a, fill_b, max_edge);
-  if (const std::optional<RegionCut> cut = find_cut(A, fill_a, B, fill_b, max_edge)) {
-    const std::vector<CutCrossing> on_a = cut_contours(A, *cut), on_b = cut_contours(B, *cut);
-    CutLine line{cut->x, cut_heights(*cut, on_a, on_b, max_edge), {}};
-    line.winding = cut_windings(line.heights, on_a, on_b);
-    impl_->panes = triangulate_sides(A, B, inside, line, max_edge);
+  std::vector<Vec2> inside;
+  std::optional<CutLine> line;
+  // The lattice needs only the inputs, so it is made while the contours are cut (on the
+  // calling thread alone for regions too small to cut).
+  const bool cut_them = cut_pays(A, B);
+  parallel_for(2, cut_them ? 1 : 2, [&](std::size_t task) {
+    if (task == 0) {
+      inside = part_lattice(A_in, B_in, fill_a, fill_b, max_edge);
+      return;
+    }
+    if (!cut_them) return;
+    if (const std::optional<RegionCut> cut = find_cut(A, fill_a, B, fill_b, max_edge)) {
+      const std::vector<CutCrossing> on_a = cut_contours(A, *cut), on_b = cut_contours(B, *cut);
+      line = CutLine{cut->x, cut_heights(*cut, on_a, on_b, max_edge), {}};
+      line->winding = cut_windings(line->heights, on_a, on_b);
+    }
+  });
+  if (line) {
+    impl_->panes = triangulate_sides(A, B, inside, *line, max_edge);
     if (!impl_->panes.empty()) {
       impl_->cut = std::move(line);
       return;
