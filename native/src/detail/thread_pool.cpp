@@ -21,12 +21,21 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kSpinAfterLoop = std::chrono::microseconds(300);  // the next loop often follows at once
 constexpr auto kSpinWhenAnnounced = std::chrono::milliseconds(5);
 
+struct Job {
+  const std::function<void()>* work;
+  std::size_t wanted, joined = 0, active = 0;
+  const Job* parent;  // the loop whose work opened this one, or none (alive while this one is open)
+};
+thread_local const Job* running = nullptr;  // the loop this thread works for
+
 class Pool {
  public:
   // Never destroyed: its threads wait until the process ends. A forked child gets a new one
   // (the parent's threads are not in the child).
   static Pool& get() {
-    static const bool registered = [] { return ::pthread_atfork(nullptr, nullptr, [] { instance() = new Pool; }) == 0; }();
+    static const bool registered = [] {
+      return ::pthread_atfork(nullptr, nullptr, [] { instance() = new Pool, running = nullptr; }) == 0;
+    }();
     (void)registered;
     return *instance();
   }
@@ -35,21 +44,19 @@ class Pool {
     std::unique_lock<std::mutex> lock(mutex_);
     while (threads_ < helpers && start_thread()) {
     }
-    Job job{&work, std::min(helpers, threads_)};
+    Job job{&work, std::min(helpers, threads_), 0, 0, running};
     jobs_.push_back(&job);
     generation_.fetch_add(1, std::memory_order_release);
     lock.unlock();
     wake_.notify_all();
     done_.notify_all();  // owners waiting for their helpers may join this loop too
-    work();
+    work_for(job);
     lock.lock();
-    // No thread joins it any more. While its helpers finish, this thread joins the loops opened
-    // since (nested in their work), so that the wait is work; not older ones, which would
-    // delay its own return.
-    const auto at = jobs_.erase(std::find(jobs_.begin(), jobs_.end(), &job));
-    const std::size_t newer = std::size_t(at - jobs_.begin());
+    // No thread joins it any more. While its helpers finish, this thread joins the loops nested
+    // in their work, so that the wait is work; not others, which would delay its own return.
+    jobs_.erase(std::find(jobs_.begin(), jobs_.end(), &job));
     while (job.active != 0) {
-      if (Job* other = open_job(newer)) join(*other, lock);
+      if (Job* nested = open_job(&job)) join(*nested, lock);
       else done_.wait(lock);
     }
   }
@@ -64,10 +71,6 @@ class Pool {
   }
 
  private:
-  struct Job {
-    const std::function<void()>* work;
-    std::size_t wanted, joined = 0, active = 0;
-  };
   static Pool*& instance() {
     static Pool* pool = new Pool;
     return pool;
@@ -81,18 +84,29 @@ class Pool {
     ++threads_;
     return true;
   }
-  // The newest open loop that wants another thread: the innermost of nested loops, which the
-  // others wait for.
-  Job* open_job(std::size_t from = 0) const {
-    for (std::size_t j = jobs_.size(); j-- > from;)
-      if (jobs_[j]->joined < jobs_[j]->wanted) return jobs_[j];
+  // The newest open loop that wants another thread (the innermost of nested loops, which the
+  // others wait for), among those nested in `within` if given.
+  Job* open_job(const Job* within = nullptr) const {
+    auto nested = [&](const Job* j) {
+      for (const Job* p = j->parent; p != nullptr; p = p->parent)
+        if (p == within) return true;
+      return false;
+    };
+    for (std::size_t j = jobs_.size(); j-- > 0;)
+      if (jobs_[j]->joined < jobs_[j]->wanted && (within == nullptr || nested(jobs_[j]))) return jobs_[j];
     return nullptr;
+  }
+  static void work_for(const Job& job) {
+    const Job* outer = running;
+    running = &job;
+    (*job.work)();
+    running = outer;
   }
   // Runs job's work on this thread (the lock held on entry and on return).
   void join(Job& job, std::unique_lock<std::mutex>& lock) {
     ++job.joined, ++job.active;
     lock.unlock();
-    (*job.work)();
+    work_for(job);
     lock.lock();
     if (--job.active == 0) done_.notify_all();
   }
