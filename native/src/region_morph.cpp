@@ -198,7 +198,8 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
 
   // Each part's field, area table and tracks in one task, the largest parts first: a large part
   // then runs on one thread while the others take the small ones. The last task frees CGAL's
-  // triangulation (a tenth of the meshing time), on the thread that runs out of parts first.
+  // triangulation (a tenth of the meshing time), on the thread that runs out of parts first:
+  // beside the parts even where they all make one block.
   const std::size_t count = std::size_t(parts.count);
   std::vector<std::size_t> order(count);
   for (std::size_t p = 0; p < count; ++p) order[p] = p;
