@@ -7,14 +7,13 @@
 #include <vector>
 
 #include "coremorph/errors.hpp"
+#include "outlines.hpp"
 
 using namespace coremorph;
 
 namespace {
 
-std::vector<Vec2> rect(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
+using test_inputs::rect;
 
 std::vector<Vec2> frame(const PolygonMorph& m, double t, Interpolation in = Interpolation::Linear) {
   std::vector<double> buf(2 * m.vertex_count());

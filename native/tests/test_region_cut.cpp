@@ -10,17 +10,13 @@
 #include "detail/polygon_area.hpp"
 #include "detail/region_cut.hpp"
 #include "detail/region_mesh.hpp"
+#include "outlines.hpp"
 
 namespace coremorph::detail {
 namespace {
 
-std::vector<Vec2> circle(double r, Vec2 c, int n) {
-  std::vector<Vec2> p;
-  for (int k = 0; k < n; ++k) p.push_back({c.x + r * std::cos(2 * M_PI * k / n), c.y + r * std::sin(2 * M_PI * k / n)});
-  return p;
-}
-
-std::vector<Vec2> rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+using test_inputs::circle;
+using test_inputs::rect;
 
 TEST(RegionCut, ALineThroughTheMiddleOffEveryContourPoint) {
   const Region A{circle(1, {0, 0}, 300)}, B{circle(1, {0.7, 0.2}, 300)};

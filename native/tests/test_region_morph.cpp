@@ -12,18 +12,14 @@
 
 #include "coremorph/errors.hpp"
 #include "detail/sublevel_area.hpp"
+#include "outlines.hpp"
 
 using namespace coremorph;
 
 namespace {
 
-std::vector<Vec2> rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
-
-std::vector<Vec2> circle(double r, Vec2 c, int n = 64) {
-  std::vector<Vec2> p;
-  for (int k = 0; k < n; ++k) p.push_back({c.x + r * std::cos(2 * M_PI * k / n), c.y + r * std::sin(2 * M_PI * k / n)});
-  return p;
-}
+using test_inputs::circle;
+using test_inputs::rect;
 
 // Areas of a frame's triangles by piece: core, absorbed, grown; and the most negative one.
 struct Areas {
