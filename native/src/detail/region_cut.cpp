@@ -33,10 +33,13 @@ void add_crossings(const Region& r, const std::vector<double>& xs, std::vector<s
     }
 }
 
+void sort_by_height(std::vector<CutCrossing>& c) {
+  std::sort(c.begin(), c.end(), [](const CutCrossing& p, const CutCrossing& q) { return p.y < q.y; });
+}
+
 // The length of the line inside exactly one of A and B, from its crossings with both.
 double length_in_parts(std::vector<CutCrossing> a, std::vector<CutCrossing> b, FillRule fill_a, FillRule fill_b) {
-  auto by_height = [](const CutCrossing& p, const CutCrossing& q) { return p.y < q.y; };
-  std::sort(a.begin(), a.end(), by_height), std::sort(b.begin(), b.end(), by_height);
+  sort_by_height(a), sort_by_height(b);
   double length = 0, last = 0;
   int wa = 0, wb = 0;
   for (std::size_t i = 0, j = 0; i < a.size() || j < b.size();) {
@@ -127,8 +130,7 @@ std::vector<double> cut_heights(const RegionCut& cut, const std::vector<CutCross
 
 std::vector<std::array<int, 2>> cut_windings(const std::vector<double>& heights, std::vector<CutCrossing> a,
                                              std::vector<CutCrossing> b) {
-  auto by_height = [](const CutCrossing& p, const CutCrossing& q) { return p.y < q.y; };
-  std::sort(a.begin(), a.end(), by_height), std::sort(b.begin(), b.end(), by_height);
+  sort_by_height(a), sort_by_height(b);
   std::vector<std::array<int, 2>> out(heights.empty() ? 0 : heights.size() - 1);
   std::array<int, 2> w{0, 0};
   std::size_t i = 0, j = 0;

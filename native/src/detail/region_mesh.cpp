@@ -130,9 +130,9 @@ struct CutLine {
   // The piece of the line that edge e lies on, or -1.
   int piece(const CDT::Edge& e) const {
     const K::Point_2 &p = e.first->vertex(CDT::ccw(e.second))->point(), &q = e.first->vertex(CDT::cw(e.second))->point();
-    if (p.x() != x || q.x() != x) return -1;
-    return int(std::lower_bound(heights.begin(), heights.end(), std::min(p.y(), q.y())) - heights.begin());
+    return p.x() == x && q.x() == x ? point(std::min(p.y(), q.y())) : -1;
   }
+  // The index of the line's point at height y.
   int point(double y) const { return int(std::lower_bound(heights.begin(), heights.end(), y) - heights.begin()); }
 };
 
@@ -190,14 +190,15 @@ struct Pane {
       return it == runs.end() ? 0 : it->second[side];
     };
     std::vector<CDT::Face_handle> stack;
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = FaceInfo{};
+    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
+      f->info() = FaceInfo{};
+      if (cdt.is_infinite(f)) f->info().seen = true, stack.push_back(f);
+    }
     if (cut)
       for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
         for (int i = 0; i < 3; ++i)
           if (const int k = cut->piece(CDT::Edge(f, i)); k >= 0)
             f->info().winding = cut->winding[std::size_t(k)], f->info().seen = true, stack.push_back(f);
-    for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
-      if (cdt.is_infinite(f)) f->info().seen = true, stack.push_back(f);
     while (!stack.empty()) {
       const CDT::Face_handle f = stack.back();
       stack.pop_back();
@@ -259,10 +260,6 @@ Region split_edges(const Region& r, const std::vector<EdgeKey>& shared, double h
   }
   return out;
 }
-
-}  // namespace
-
-namespace {
 
 void add_point(std::vector<K::Point_2>& points, PointPath& path, Vec2 p) {
   path.points.push_back(points.size()), points.push_back(point(p));
