@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <unordered_map>
 
+#include "detail/parallel.hpp"
 #include "detail/tet_faces.hpp"
 
 namespace coremorph::detail {
@@ -121,6 +122,8 @@ bool sort_by_level(std::array<int, N>& v, const std::vector<double>& u) {
 
 // Builds the faces; paths are numbered −(k + 1) until the end, then after the fixed vertices.
 class SurfaceBuilder {
+  static constexpr std::size_t kPathsPerTask = 16384;  // rest positions computed per task
+
  public:
   SurfaceBuilder(const SolidMesh& mesh, std::size_t surface_points, SolidTracks& tracks, GrowthSurface& out)
       : mesh_(mesh), tracks_(tracks), out_(out), index_(mesh.points.size(), -1), surface_points_(surface_points) {}
@@ -131,14 +134,15 @@ class SurfaceBuilder {
   }
 
   int path(std::initializer_list<int> chain, int part) {
-    const std::vector<int> c(chain);
-    if (c.size() == 2) {  // edge paths are shared by every face and tetrahedron round the edge
+    const int* c = chain.begin();
+    const std::size_t n = chain.size();
+    if (n == 2) {  // edge paths are shared by every face and tetrahedron round the edge
       const std::uint64_t key = (std::uint64_t(std::uint32_t(c[0])) << 32) | std::uint32_t(c[1]);
       auto [it, fresh] = edge_path_.emplace(key, int(tracks_.paths.size()));
       if (!fresh && tracks_.paths[std::size_t(it->second)].part == part) return -(it->second + 1);
       it->second = int(tracks_.paths.size());
     }
-    tracks_.paths.push_back({{c[0], c[1], c.size() > 2 ? c[2] : c[1], c.size() > 3 ? c[3] : c[2 % c.size()]}, int(c.size()), part});
+    tracks_.paths.push_back({{c[0], c[1], n > 2 ? c[2] : c[1], n > 3 ? c[3] : c[2 % n]}, int(n), part});
     return -int(tracks_.paths.size());
   }
 
@@ -175,16 +179,19 @@ class SurfaceBuilder {
     for (Tri& f : out_.faces)
       for (int& v : f)
         if (v < 0) v = base - v - 1;
-    for (int v : tracks_.emitted) out_.rest.push_back(mesh_.points[std::size_t(v)]);
-    for (const auto& q : tracks_.paths) {
+    const std::size_t fixed = tracks_.emitted.size();
+    out_.rest.resize(fixed + tracks_.paths.size());
+    for (std::size_t i = 0; i < fixed; ++i) out_.rest[i] = mesh_.points[std::size_t(tracks_.emitted[i])];
+    parallel_for(tracks_.paths.size(), kPathsPerTask, [&](std::size_t i) {
       // A path's rest: its last point if that lies on the surface (where a skin face's corner
       // is once the face is whole, and where a cap meeting it ends: the two take the same
       // looks there), else half-way up the chain (caps take the nearest surface's looks).
+      const auto& q = tracks_.paths[i];
       const int last = q.v[std::size_t(q.n - 1)];
       const Level lo = tracks_.level[std::size_t(q.v[0])], hi = tracks_.level[std::size_t(last)];
-      out_.rest.push_back(std::size_t(last) < surface_points_ ? mesh_.points[std::size_t(last)]
-                                                              : tracks_.along(q, level_of(level_between(lo.l, hi.l))));
-    }
+      out_.rest[fixed + i] = std::size_t(last) < surface_points_ ? mesh_.points[std::size_t(last)]
+                                                                 : tracks_.along(q, level_of(level_between(lo.l, hi.l)));
+    });
   }
 
  private:
