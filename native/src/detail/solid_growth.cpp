@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "detail/mesh_box.hpp"
+#include "detail/parallel.hpp"
 #include "detail/piece_tracks.hpp"
 #include "detail/solid_field.hpp"
 #include "detail/solid_parts.hpp"
@@ -54,7 +55,9 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
       const auto [lo, hi] = range(f);
       spans[std::size_t(m.part_of[std::size_t(s.tet)])].push_back({lo, hi, skin_speed(m, f)});
     }
-  for (std::size_t p = 0; p < clocks.size(); ++p) {
+  // Part by part on the pool's threads (each table's sweep shares them too): every clock is
+  // made from its own part alone, so the result does not depend on the thread count.
+  parallel_for(clocks.size(), 1, [&](std::size_t p) {
     clocks[p].absorbed = parts.parts[p].absorbed, clocks[p].timing = timing;
     if (timing != HarmonicTiming::Level) {
       std::vector<std::array<double, 4>> corners;
@@ -76,7 +79,7 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
       }
       clocks[p].travel = FrontTravel(spans[p]);
     }
-  }
+  });
   return clocks;
 }
 

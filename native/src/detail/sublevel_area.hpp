@@ -108,6 +108,10 @@ class SublevelMeasure {
   static constexpr std::size_t kLast = N - 1;
   using Corners = std::conditional_t<N == 3, TriangleLevels, std::array<Level, N>>;
 
+  // Simplices from which a table's sorts run side by side on the pool's threads: a smaller one
+  // would wait longer for the pool than they take.
+  static constexpr std::size_t kSideBySide = 20000;
+
   // What every sweep reads, made once: the simplices in order of their first and of their last
   // corner, and their corners as levels.
   struct Order {
@@ -119,10 +123,14 @@ class SublevelMeasure {
         : by_start(corners.size()), by_end(corners.size()), at(corners.size()) {
       const std::size_t n = corners.size();
       for (std::size_t t = 0; t < n; ++t) by_start[t] = by_end[t] = t;
-      std::sort(by_start.begin(), by_start.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
-      std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
-      for (std::size_t t = 0; t < n; ++t)
-        for (std::size_t k = 0; k < N; ++k) at[t][k] = levels[rank[N * t + k]];
+      // The two orders and the levels are independent: made side by side, each as it would be alone.
+      parallel_for(3, n >= kSideBySide ? 1 : 3, [&](std::size_t job) {
+        if (job == 0) std::sort(by_start.begin(), by_start.end(), [&](auto a, auto b) { return corners[a][0] < corners[b][0]; });
+        if (job == 1) std::sort(by_end.begin(), by_end.end(), [&](auto a, auto b) { return corners[a][kLast] < corners[b][kLast]; });
+        if (job == 2)
+          for (std::size_t t = 0; t < n; ++t)
+            for (std::size_t k = 0; k < N; ++k) at[t][k] = levels[rank[N * t + k]];
+      });
     }
   };
 
