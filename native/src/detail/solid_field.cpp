@@ -250,27 +250,30 @@ std::vector<double> solve_logits(const std::vector<double>& value, const std::ve
 }
 
 void solve_field(PartMesh& m) {
+  bool has0 = false, has_skin = false;
+  for (double v : m.value) has0 = has0 || v == 0, has_skin = has_skin || v > 0;
+  const bool seeds = !has0 || !has_skin;
+  // Only edges with an unknown end enter the system, and only tetrahedra with an unknown corner
+  // have such edges (most of a part's are on its surface); a part to be seeded needs every edge.
+  auto unknown = [&](int v) { return std::isnan(m.value[std::size_t(v)]); };
   std::unordered_map<std::uint64_t, double> weight;
   for (const auto& t : m.tets) {
+    if (!seeds && !std::any_of(t.begin(), t.end(), unknown)) continue;
     const std::array<double, 6> w = stiffness(m.points, t);
     for (std::size_t e = 0; e < 6; ++e) weight[edge_key(t[std::size_t(kTetEdges[e][0])], t[std::size_t(kTetEdges[e][1])])] += w[e];
   }
   std::vector<WeightedEdge> edges, lengths;
   edges.reserve(weight.size());
-  for (const auto& [key, w] : weight) {
-    const int a = int(key >> 32), b = int(key & 0xffffffffu);
-    const Vec3 &x = m.points[std::size_t(a)], &y = m.points[std::size_t(b)];
-    lengths.push_back({a, b, std::hypot(x[0] - y[0], x[1] - y[1], x[2] - y[2])});
-    edges.push_back({a, b, w});
-  }
+  for (const auto& [key, w] : weight) edges.push_back({int(key >> 32), int(key & 0xffffffffu), w});
   // The edges in a fixed order (the map's is not), so that the solve's rounding is too.
   auto by_ends = [](const WeightedEdge& x, const WeightedEdge& y) { return std::pair(x.a, x.b) < std::pair(y.a, y.b); };
   std::sort(edges.begin(), edges.end(), by_ends);
-  std::sort(lengths.begin(), lengths.end(), by_ends);
-  bool has0 = false, has_skin = false;
-  for (double v : m.value) has0 = has0 || v == 0, has_skin = has_skin || v > 0;
   std::vector<double> value = m.value;
-  if (!has0 || !has_skin) {
+  if (seeds) {
+    for (const WeightedEdge& e : edges) {
+      const Vec3 &x = m.points[std::size_t(e.a)], &y = m.points[std::size_t(e.b)];
+      lengths.push_back({e.a, e.b, std::hypot(x[0] - y[0], x[1] - y[1], x[2] - y[2])});
+    }
     const int seed = farthest_unvalued(value, lengths);
     if (seed >= 0) value[std::size_t(seed)] = has0 ? 1.0 : 0.0, m.seeded = true;
   }
