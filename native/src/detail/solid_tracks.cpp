@@ -126,7 +126,12 @@ class SurfaceBuilder {
 
  public:
   SurfaceBuilder(const SolidMesh& mesh, std::size_t surface_points, SolidTracks& tracks, GrowthSurface& out)
-      : mesh_(mesh), tracks_(tracks), out_(out), index_(mesh.points.size(), -1), surface_points_(surface_points) {}
+      : mesh_(mesh), tracks_(tracks), out_(out), index_(mesh.points.size(), -1), surface_points_(surface_points) {
+    // One edge path per tetrahedron (its lowest to highest corner) and two per skin face, at most.
+    edge_path_.reserve(mesh.tets.size() + 2 * mesh.skin.size());
+    tracks.paths.reserve(4 * mesh.tets.size() + 3 * mesh.skin.size());
+    out.faces.reserve(2 * (mesh.tets.size() + mesh.skin.size()));
+  }
 
   int vertex(int v) {
     if (index_[std::size_t(v)] < 0) index_[std::size_t(v)] = int(tracks_.emitted.size()), tracks_.emitted.push_back(v);
