@@ -18,7 +18,7 @@ import bpy
 
 from . import compat, growth
 from . import looks as looks_
-from .mesh_data import new_mesh
+from .mesh_data import floats, new_mesh
 
 
 def _animate(obj, frames3d: np.ndarray, times: np.ndarray, holder, rest=None) -> None:
@@ -29,12 +29,12 @@ def _animate(obj, frames3d: np.ndarray, times: np.ndarray, holder, rest=None) ->
         compat.new_shape_key(obj, "Basis")
         keyed, key_times, basis_time = frames3d[1:], times[1:], times[0]
     else:
-        compat.new_shape_key(obj, "Basis").data.foreach_set("co", np.asarray(rest, np.float64).reshape(-1))
+        compat.new_shape_key(obj, "Basis").data.foreach_set("co", floats(rest))
         keyed, key_times, basis_time = frames3d, times, None
     names = []
     for k, co in enumerate(keyed, 1):
         kb = compat.new_shape_key(obj, f"grow {k:03d}")
-        kb.data.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
+        kb.data.foreach_set("co", floats(co))
         names.append(kb.name)
     key = obj.data.shape_keys
     key.use_relative = True

@@ -8,7 +8,7 @@ import numpy as np
 
 import bpy
 
-from .mesh_data import new_mesh
+from .mesh_data import floats, new_mesh
 
 LANDMARK_PROP = "coremorph_landmark"
 
@@ -120,7 +120,7 @@ def create_face_object(name: str, face: dict, collection, landmark_size: float =
     tris = np.asarray(face["triangles"], np.int64)
     uvs = np.asarray(face["uvs"], float)
     corner = uvs[tris] if uvs.ndim == 2 else uvs
-    mesh.uv_layers.new(name="UVMap").data.foreach_set("uv", corner.reshape(-1))
+    mesh.uv_layers.new(name="UVMap").data.foreach_set("uv", floats(corner))
     mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
     if face.get("image") is not None:
         mesh.materials.append(textured_material(f"{name} material", array_to_image(f"{name} image", face["image"])))

@@ -28,6 +28,7 @@ import bpy
 from ..faces import space as face_space
 from ..faces.templates import DEFAULT_TEMPLATE
 from . import compat, drivers
+from .mesh_data import floats
 
 MAX_LIVE_TEXTURES = 32
 TEXTURE_SIZE = 512
@@ -136,7 +137,7 @@ def region_attribute(region):
 
 def _add_key(obj, name, co, vertex_group="", slider=(0.0, 1.0)):
     kb = compat.new_shape_key(obj, name)
-    kb.data.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
+    kb.data.foreach_set("co", floats(co))
     kb.slider_min, kb.slider_max = slider
     kb.vertex_group = vertex_group
     return kb
@@ -258,5 +259,5 @@ def symmetrize_key(obj, block_name):
     partner = (shape[idx] * w[..., None]).sum(1)
     sym = 0.5 * (shape + face_space.reflect(partner, plane))
     out = compat.new_shape_key(obj, f"{block_name} symmetric")
-    out.data.foreach_set("co", sym.reshape(-1))
+    out.data.foreach_set("co", floats(sym))
     return out

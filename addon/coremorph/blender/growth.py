@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import compat, drivers
+from .mesh_data import floats
 
 PROPERTY = "growth"
 PATH = f'["{PROPERTY}"]'
@@ -125,7 +126,7 @@ def _set_keys(fc, points, interpolation: str) -> None:
         fc.keyframe_points.remove(fc.keyframe_points[0], fast=True)
     fc.extrapolation = "CONSTANT"  # before the keys: setting it updates (and merges) them
     fc.keyframe_points.add(len(points))
-    fc.keyframe_points.foreach_set("co", np.asarray(points, float).reshape(-1))
+    fc.keyframe_points.foreach_set("co", floats(points))
     for kp in fc.keyframe_points:  # a few per curve, or one per frame when baked
         kp.interpolation = interpolation
     fc.update()

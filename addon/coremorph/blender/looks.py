@@ -15,6 +15,8 @@ from typing import List, NamedTuple, Optional
 
 import numpy as np
 
+from .mesh_data import floats
+
 
 class Looks(NamedTuple):
     """What an input mesh looks like, per triangle of its evaluated world-space triangulation."""
@@ -83,7 +85,7 @@ def apply(mesh, looks: Looks, faces: np.ndarray, source_faces: np.ndarray, rest:
     uv = (weights[:, :, None] * looks.corner_uvs[owner]).sum(axis=1)
     uv[~np.repeat(known, 3)] = 0.0
     layer = mesh.uv_layers.new(name=looks.uv_name or "UVMap")
-    layer.data.foreach_set("uv", uv.reshape(-1))
+    layer.data.foreach_set("uv", floats(uv))
 
 
 def _corner_uvs(looks: Looks, faces, rest, corners: np.ndarray) -> np.ndarray:
@@ -166,7 +168,7 @@ def apply_growth(mesh, looks_a: Looks, looks_b: Looks, piece, cap_material=None)
     if cap.any() and looks_b.corner_uvs is not None:
         uv[cap] = _cap_uvs(looks_b, rest[faces[cap]], cap_nearest, cap_weights)
     layer = mesh.uv_layers.new(name=looks_b.uv_name or looks_a.uv_name or "UVMap")
-    layer.data.foreach_set("uv", uv.reshape(-1))
+    layer.data.foreach_set("uv", floats(uv))
 
 
 def borrow_missing_materials(both: List[Looks]) -> List[Looks]:

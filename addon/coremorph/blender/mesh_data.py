@@ -7,13 +7,20 @@ import numpy as np
 import bpy
 
 
+def floats(values) -> np.ndarray:
+    """values as the flat float32 buffer that foreach_set copies as it is. Blender keeps
+    coordinates, UVs and keyframes in float32 and converts any other buffer item by item,
+    three times slower; the rounding is the same."""
+    return np.ascontiguousarray(values, np.float32).reshape(-1)
+
+
 def new_mesh(name: str, co: np.ndarray, triangles=None):
     """A new mesh datablock from (V,3) positions `co`: one n-gon through them (triangles=None) or the
     given (F,3) triangles. Written in bulk with foreach_set, never vertex by vertex."""
     mesh = bpy.data.meshes.new(name)
     k = len(co)
     mesh.vertices.add(k)
-    mesh.vertices.foreach_set("co", np.asarray(co, np.float64).reshape(-1))
+    mesh.vertices.foreach_set("co", floats(co))
     if triangles is None:
         loops = np.arange(k, dtype=np.int32)
         starts, totals = np.array([0], np.int32), np.array([k], np.int32)

@@ -15,7 +15,7 @@ from ..faces.composite import composite, similarity
 from ..faces.inputs import DEFAULT_WARP
 from .operator_base import ReportingOperator, active_object, selected_objects
 from . import bake, compat, face_objects, face_space_keys
-from .mesh_data import new_mesh
+from .mesh_data import floats, new_mesh
 from .recovery import recovery_copy
 
 
@@ -187,7 +187,7 @@ def build_composite_object(name, result, face_names, collection):
     obj = bpy.data.objects.new(name, mesh)
     with bake.removed_on_failure(obj) as images:
         uv = mesh.uv_layers.new(name="UVMap")
-        uv.data.foreach_set("uv", np.asarray(result.uvs, float).reshape(-1))
+        uv.data.foreach_set("uv", floats(result.uvs))
         mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
         if result.texture is not None:
             images.append(face_objects.array_to_image(f"{name} texture", result.texture))
@@ -195,7 +195,7 @@ def build_composite_object(name, result, face_names, collection):
         compat.new_shape_key(obj, "Basis")
         for face_name, co in zip(face_names, result.remeshed):
             kb = compat.new_shape_key(obj, f"face: {face_name}")
-            kb.data.foreach_set("co", np.asarray(co, float).reshape(-1))
+            kb.data.foreach_set("co", floats(co))
         obj["coremorph_faces"] = list(face_names)
         collection.objects.link(obj)
     return obj

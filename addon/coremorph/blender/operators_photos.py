@@ -15,7 +15,7 @@ from ..faces import photos as photo_composite
 from ..faces.landmarks import photos as photo_landmarks
 from ..io.landmarks import SIDECAR_ENDINGS, sidecar_path
 from . import bake, face_objects
-from .mesh_data import new_mesh
+from .mesh_data import floats, new_mesh
 from .operator_base import ReportingOperator, selected_objects
 from .face_objects import textured_material
 from .operators_faces import BUILT_IN_TEMPLATES
@@ -94,7 +94,7 @@ def photo_plane(name: str, result, collection):
     mesh = new_mesh(name, np.array([(-half_w, 0, -half_h), (half_w, 0, -half_h), (half_w, 0, half_h), (-half_w, 0, half_h)]))
     obj = bpy.data.objects.new(name, mesh)
     with bake.removed_on_failure(obj) as images:
-        mesh.uv_layers.new(name="UVMap").data.foreach_set("uv", np.array([0, 0, 1, 0, 1, 1, 0, 1], float))
+        mesh.uv_layers.new(name="UVMap").data.foreach_set("uv", floats([0, 0, 1, 0, 1, 1, 0, 1]))
         images.append(face_objects.array_to_image(f"{name} image", result.image))
         mesh.materials.append(textured_material(f"{name} material", images[-1]))
         obj["coremorph_photos"] = list(result.names)

@@ -9,6 +9,7 @@ from bpy.props import BoolProperty
 
 from ..growth import similar
 from . import compat, face_objects
+from .mesh_data import floats
 from .operator_base import ReportingOperator, active_object, selected_objects
 
 
@@ -71,7 +72,7 @@ class COREMORPH_OT_morph_similar(ReportingOperator, bpy.types.Operator):
             compat.new_shape_key(obj, "Basis")
         for target, m in zip(targets, morphs):
             kb = compat.new_shape_key(obj, f"morph: {target.name}")
-            kb.data.foreach_set("co", m.vertices.reshape(-1))
+            kb.data.foreach_set("co", floats(m.vertices))
             kb.slider_min, kb.slider_max = 0.0, 1.0
         for o in selected_objects(context):
             o.select_set(False)
