@@ -63,6 +63,27 @@ def test_pieces_show_a_at_the_start_and_b_at_the_end_in_world_space(method):
         assert np.linalg.norm(closest_points(mesh, pts) - pts, axis=1).max() < 1e-5
 
 
+def test_every_shape_key_holds_its_frame_as_float32():
+    """Each piece's keys are its frames at their times, rounded to float32 as Blender stores
+    them, also past the chunks in which frames are sampled while keys are written."""
+    from coremorph.blender import bake
+
+    morph = coremorph.morph_meshes(primitives.uv_sphere(rings=12, segments=24),
+                                   primitives.sphere_with_horn(rings=12, segments=24), method="harmonic")
+    objects = bake.bake_mesh_morph("keys", morph, 10, 1, 11, bpy.context.scene.collection)
+    for index, (obj, piece) in enumerate(zip(objects, morph.pieces)):
+        t0, t1 = piece.visible
+        frames = piece.sample(np.linspace(t0, t1, max(1, int(round(10 * (t1 - t0)))) + 1))
+        keyed = frames[1:] if index == 0 else frames  # piece 0's Basis is its first frame
+        grow = [kb for kb in obj.data.shape_keys.key_blocks if kb.name.startswith("grow ")]
+        assert len(grow) == len(keyed)
+        for kb, frame in zip(grow, keyed):
+            co = np.empty(3 * len(kb.data), np.float32)
+            kb.data.foreach_get("co", co)
+            np.testing.assert_array_equal(co, frame.astype(np.float32).reshape(-1))
+    assert len(objects[2].data.shape_keys.key_blocks) - 1 > 4  # more keys than one chunk
+
+
 def test_modifiers_are_applied_before_the_morph():
     a = mesh_object("Cube", primitives.box(divisions=2))
     b = mesh_object("Ball", primitives.uv_sphere(1.2, rings=10, segments=20))

@@ -10,6 +10,7 @@ during its time interval.
 
 from __future__ import annotations
 
+import concurrent.futures
 import contextlib
 
 import numpy as np
@@ -21,16 +22,19 @@ from . import looks as looks_
 from .mesh_data import floats, new_mesh
 
 
-def _animate(obj, frames3d: np.ndarray, times: np.ndarray, holder, rest=None) -> None:
-    """Shape keys for frames3d (T,K,3) at times (T,), driven by holder's growth. Basis is the
-    first frame, or `rest` (K,3) when given: then every frame gets a key."""
+def _animate(obj, frames3d, times: np.ndarray, holder, rest=None) -> None:
+    """Shape keys for frames3d at times (T,), driven by holder's growth: T frames (K,3), as an
+    array (T,K,3) or one by one. Basis is the first frame, or `rest` (K,3) when given: then
+    every frame gets a key."""
     times = np.asarray(times, float)
+    keyed = iter(frames3d)
     if rest is None:
         compat.new_shape_key(obj, "Basis")
-        keyed, key_times, basis_time = frames3d[1:], times[1:], times[0]
+        next(keyed)  # the mesh's own positions
+        key_times, basis_time = times[1:], times[0]
     else:
         compat.new_shape_key(obj, "Basis").data.foreach_set("co", floats(rest))
-        keyed, key_times, basis_time = frames3d, times, None
+        key_times, basis_time = times, None
     names = []
     for k, co in enumerate(keyed, 1):
         kb = compat.new_shape_key(obj, f"grow {k:03d}")
@@ -60,6 +64,19 @@ def bake_polygon_morph(name: str, frames3d: np.ndarray, times: np.ndarray, frame
     return obj
 
 
+def _sampled(piece, times: np.ndarray, chunk: int = 4):
+    """piece's frames at `times`, one by one. The next `chunk` are sampled on another thread
+    while these are written (the native sampler runs without the GIL and calls no bpy), so a
+    large growth holds two chunks of frames at once rather than all of them."""
+    with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
+        pending = pool.submit(piece.sample, times[:chunk])
+        for start in range(0, len(times), chunk):
+            frames = pending.result()
+            if start + chunk < len(times):
+                pending = pool.submit(piece.sample, times[start + chunk:start + 2 * chunk])
+            yield from frames
+
+
 def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_end: int, collection,
                     looks=(), progress=None, cap_material=None):
     """One object per piece of a 3D morph, with driven shape keys and visibility, parented to
@@ -78,9 +95,8 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
             t0, t1 = piece.visible
             count = max(1, int(round(key_count * (t1 - t0))))
             times = np.linspace(t0, t1, count + 1)
-            frames3d = piece.sample(times)
             rest_first = index == 0  # piece 0 rests as A, at its first frame; piece 1 as B, at its last
-            rest = frames3d[0] if rest_first else frames3d[-1]
+            rest = piece.at(times[0] if rest_first else times[-1])
             rests.append(rest)
             mesh = new_mesh(f"{name} {index}", rest, piece.faces)
             mesh.polygons.foreach_set("use_smooth", np.ones(len(mesh.polygons), bool))
@@ -94,7 +110,7 @@ def bake_mesh_morph(name: str, morph, key_count: int, frame_start: int, frame_en
             obj = bpy.data.objects.new(f"{name} {index}", mesh)
             objects.append(obj)
             obj.parent = holder  # both at the identity: the piece's world space is unchanged
-            _animate(obj, frames3d, times, holder, rest=None if rest_first else rest)
+            _animate(obj, _sampled(piece, times), times, holder, rest=None if rest_first else rest)
             if piece.source_inputs is not None:
                 # Harmonic growth: its faces share positions, not vertices; welding each frame (after
                 # the shape keys) joins them, drops collapsed faces and lets it shade smooth.
