@@ -310,6 +310,9 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
   return out;
 }
 
+// Closest-point queries per task on the pool's threads: each is a few microseconds.
+constexpr std::size_t kQueriesPerTask = 2048;
+
 std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>& queries) {
   // A soup of triangles, so that folded or collapsed frames can be measured too.
   std::vector<K::Triangle_3> tris;
@@ -322,13 +325,15 @@ std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>&
   if (tris.empty()) throw InputError("mesh has no non-degenerate faces to measure against");
   using Primitive = AabbTrianglePrimitive<K, std::vector<K::Triangle_3>::const_iterator>;
   CGAL::AABB_tree<AabbTraits<K, Primitive>> tree(tris.cbegin(), tris.cend());
+  tree.build();
   tree.accelerate_distance_queries();
-  std::vector<Vec3> out;
-  out.reserve(queries.size());
-  for (const Vec3& q : queries) {
-    Point p = tree.closest_point(Point(q[0], q[1], q[2]));
-    out.push_back({p.x(), p.y(), p.z()});
-  }
+  std::vector<Vec3> out(queries.size());
+  // The tree and its search tree are built: queries only read them, so threads share them.
+  parallel_for(queries.size(), kQueriesPerTask, [&](std::size_t i) {
+    const Vec3& q = queries[i];
+    const Point p = tree.closest_point(Point(q[0], q[1], q[2]));
+    out[i] = {p.x(), p.y(), p.z()};
+  });
   return out;
 }
 
@@ -370,7 +375,7 @@ MeshPoint SurfaceLocator::closest(const Vec3& q) const {
 std::vector<MeshPoint> closest_on_triangles(const TriangleMesh& m, const std::vector<Vec3>& queries) {
   const SurfaceLocator locator(m);
   std::vector<MeshPoint> out(queries.size());
-  for (std::size_t q = 0; q < queries.size(); ++q) out[q] = locator.closest(queries[q]);
+  parallel_for(queries.size(), kQueriesPerTask, [&](std::size_t q) { out[q] = locator.closest(queries[q]); });
   return out;
 }
 
