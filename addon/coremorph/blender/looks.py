@@ -149,8 +149,10 @@ def apply_growth(mesh, looks_a: Looks, looks_b: Looks, piece, cap_material=None)
     # Each front corner's nearest point on B: its face and barycentric coordinates there.
     cap_nearest, cap_weights = np.zeros(0, np.int64), np.zeros((0, 3))
     if cap.any():
-        found, cap_weights = _native.closest_on_surface((looks_b.vertices, looks_b.triangles), rest[faces[cap].reshape(-1)])
-        cap_nearest = found.astype(np.int64)
+        # Neighbouring caps share corners: each distinct corner is looked up once.
+        corners, which = np.unique(faces[cap].reshape(-1), return_inverse=True)
+        found, weights = _native.closest_on_surface((looks_b.vertices, looks_b.triangles), rest[corners])
+        cap_nearest, cap_weights = found.astype(np.int64)[which], weights[which]
     for material in list(looks_a.materials) + list(looks_b.materials) + ([cap_material] if cap_material else []):
         mesh.materials.append(material)
     if len(mesh.materials):
