@@ -313,30 +313,6 @@ CorefinedPair prepare_and_corefine(const TriangleMesh& A, const TriangleMesh& B,
 // Closest-point queries per task on the pool's threads: each is a few microseconds.
 constexpr std::size_t kQueriesPerTask = 2048;
 
-std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>& queries) {
-  // A soup of triangles, so that folded or collapsed frames can be measured too.
-  std::vector<K::Triangle_3> tris;
-  for (const Tri& f : m.faces) {
-    K::Triangle_3 t(Point(m.vertices[f[0]][0], m.vertices[f[0]][1], m.vertices[f[0]][2]),
-                    Point(m.vertices[f[1]][0], m.vertices[f[1]][1], m.vertices[f[1]][2]),
-                    Point(m.vertices[f[2]][0], m.vertices[f[2]][1], m.vertices[f[2]][2]));
-    if (!t.is_degenerate()) tris.push_back(t);
-  }
-  if (tris.empty()) throw InputError("mesh has no non-degenerate faces to measure against");
-  using Primitive = AabbTrianglePrimitive<K, std::vector<K::Triangle_3>::const_iterator>;
-  CGAL::AABB_tree<AabbTraits<K, Primitive>> tree(tris.cbegin(), tris.cend());
-  tree.build();
-  tree.accelerate_distance_queries();
-  std::vector<Vec3> out(queries.size());
-  // The tree and its search tree are built: queries only read them, so threads share them.
-  parallel_for(queries.size(), kQueriesPerTask, [&](std::size_t i) {
-    const Vec3& q = queries[i];
-    const Point p = tree.closest_point(Point(q[0], q[1], q[2]));
-    out[i] = {p.x(), p.y(), p.z()};
-  });
-  return out;
-}
-
 struct SurfaceLocator::Impl {
   using Iterator = std::vector<K::Triangle_3>::const_iterator;
   using Tree = CGAL::AABB_tree<AabbTraits<K, AabbTrianglePrimitive<K, Iterator>>>;
@@ -361,6 +337,11 @@ SurfaceLocator::SurfaceLocator(const TriangleMesh& m) : impl_(std::make_unique<I
 
 SurfaceLocator::~SurfaceLocator() = default;
 
+Vec3 SurfaceLocator::closest_point(const Vec3& q) const {
+  const Point p = impl_->tree.closest_point(Point(q[0], q[1], q[2]));
+  return {p.x(), p.y(), p.z()};
+}
+
 MeshPoint SurfaceLocator::closest(const Vec3& q) const {
   auto [p, it] = impl_->tree.closest_point_and_primitive(Point(q[0], q[1], q[2]));
   const std::size_t k = std::size_t(it - impl_->tris.cbegin());
@@ -370,6 +351,15 @@ MeshPoint SurfaceLocator::closest(const Vec3& q) const {
   const double a11 = e1 * e1, a12 = e1 * e2, a22 = e2 * e2, b1 = d * e1, b2 = d * e2, det = a11 * a22 - a12 * a12;
   const double s = std::clamp((a22 * b1 - a12 * b2) / det, 0.0, 1.0), u = std::clamp((a11 * b2 - a12 * b1) / det, 0.0, 1.0 - s);
   return {impl_->index[k], {1.0 - s - u, s, u}};
+}
+
+// The tree and its search tree are built with the locator: queries only read them, so threads
+// share them. A soup of triangles, so that folded or collapsed frames can be measured too.
+std::vector<Vec3> closest_points(const TriangleMesh& m, const std::vector<Vec3>& queries) {
+  const SurfaceLocator locator(m);
+  std::vector<Vec3> out(queries.size());
+  parallel_for(queries.size(), kQueriesPerTask, [&](std::size_t q) { out[q] = locator.closest_point(queries[q]); });
+  return out;
 }
 
 std::vector<MeshPoint> closest_on_triangles(const TriangleMesh& m, const std::vector<Vec3>& queries) {

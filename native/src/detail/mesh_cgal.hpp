@@ -52,6 +52,7 @@ class SurfaceLocator {
   explicit SurfaceLocator(const TriangleMesh& mesh);
   ~SurfaceLocator();
   MeshPoint closest(const Vec3& query) const;
+  Vec3 closest_point(const Vec3& query) const;  ///< the point itself, as CGAL's tree gives it
 
  private:
   struct Impl;
