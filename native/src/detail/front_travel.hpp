@@ -7,12 +7,91 @@
 // whole way is done, so that equal steps of time move the front by equal largest distances:
 // no jump where a part fills quickly (a fat end, a flat field), no crawl where it is thin.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "detail/logit_field.hpp"
 
 namespace coremorph::detail {
+
+// Each speed held to the median of its own and its neighbours' (`neighbours`: CSR lists).
+inline std::vector<double> median_held(const std::vector<double>& speed, const std::vector<std::size_t>& start,
+                                       const std::vector<int>& neighbours) {
+  std::vector<double> held(speed.size()), near;
+  for (std::size_t i = 0; i < speed.size(); ++i) {
+    near.assign(1, speed[i]);
+    for (std::size_t k = start[i]; k < start[i + 1]; ++k) near.push_back(speed[std::size_t(neighbours[k])]);
+    std::nth_element(near.begin(), near.begin() + std::ptrdiff_t(near.size() / 2), near.end());
+    held[i] = std::min(speed[i], near[near.size() / 2]);
+  }
+  return held;
+}
+
+// The simplices around each corner (corners are indices of one mesh), as CSR lists.
+template <std::size_t K>
+std::pair<std::vector<std::size_t>, std::vector<int>> corner_stars(const std::vector<std::array<int, K>>& simplices) {
+  int top = -1;
+  for (const auto& s : simplices)
+    for (int v : s) top = std::max(top, v);
+  std::vector<std::size_t> start(std::size_t(top + 2), 0);
+  std::vector<int> star(K * simplices.size());
+  for (const auto& s : simplices)
+    for (int v : s) ++start[std::size_t(v) + 1];
+  for (std::size_t v = 0; v + 1 < start.size(); ++v) start[v + 1] += start[v];
+  std::vector<std::size_t> at(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < simplices.size(); ++i)
+    for (int v : simplices[i]) star[at[std::size_t(v)]++] = int(i);
+  return {std::move(start), std::move(star)};
+}
+
+/// Front speeds of skin faces, each held to the median over the faces that share a corner with
+/// it; and of tetrahedra, each held to the median of its own and its face neighbours'. Where
+/// fronts meet (a ridge of the skin's distance, a sheet where two caps merge, a saddle), a
+/// simplex's corners carry nearly one value, so its speed is huge, but the front only closes a
+/// gap of its own size there, once; counted at every level such simplices cross, they made a
+/// front's way up to twice its length. A front that is fast all across (a pocket filling) is
+/// fast in its neighbours too, and keeps its speed.
+inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 3>>& faces, const std::vector<double>& speed) {
+  const auto [at, star] = corner_stars(faces);
+  std::vector<std::size_t> start{0};
+  std::vector<int> neighbours, mine;
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    mine.clear();
+    for (int v : faces[i])
+      for (std::size_t k = at[std::size_t(v)]; k < at[std::size_t(v) + 1]; ++k)
+        if (star[k] != int(i)) mine.push_back(star[k]);
+    std::sort(mine.begin(), mine.end());
+    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+    neighbours.insert(neighbours.end(), mine.begin(), mine.end());
+    start.push_back(neighbours.size());
+  }
+  return median_held(speed, start, neighbours);
+}
+
+inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 4>>& tets, const std::vector<double>& speed) {
+  const auto [at, star] = corner_stars(tets);
+  auto has = [&](int t, int v) {
+    const auto& c = tets[std::size_t(t)];
+    return c[0] == v || c[1] == v || c[2] == v || c[3] == v;
+  };
+  std::vector<std::size_t> start{0};
+  std::vector<int> neighbours;
+  for (std::size_t i = 0; i < tets.size(); ++i) {
+    // Across each face: the other tetrahedron around the face's first corner that holds all three.
+    for (std::size_t k = 0; k < 4; ++k) {
+      const int a = tets[i][(k + 1) % 4], b = tets[i][(k + 2) % 4], c = tets[i][(k + 3) % 4];
+      for (std::size_t j = at[std::size_t(a)]; j < at[std::size_t(a) + 1]; ++j)
+        if (star[j] != int(i) && has(star[j], b) && has(star[j], c)) {
+          neighbours.push_back(star[j]);
+          break;
+        }
+    }
+    start.push_back(neighbours.size());
+  }
+  return median_held(speed, start, neighbours);
+}
 
 class FrontTravel {
  public:

@@ -49,12 +49,19 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
     for (int v : corners) lo = std::min(lo, from_logit(m.logit[std::size_t(v)])), hi = std::max(hi, from_logit(m.logit[std::size_t(v)]));
     return std::pair{lo, hi};
   };
-  if (timing == HarmonicTiming::Speed)
+  if (timing == HarmonicTiming::Speed) {
+    std::vector<Tri> faces;
+    std::vector<double> speeds;
     for (const auto& s : m.skin) {
-      const Tri f = outward_face(m.tets[std::size_t(s.tet)], s.corner);
-      const auto [lo, hi] = range(f);
-      spans[std::size_t(m.part_of[std::size_t(s.tet)])].push_back({lo, hi, skin_speed(m, f)});
+      faces.push_back(outward_face(m.tets[std::size_t(s.tet)], s.corner));
+      speeds.push_back(skin_speed(m, faces.back()));
     }
+    speeds = calmed_speeds(faces, speeds);
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const auto [lo, hi] = range(faces[i]);
+      spans[std::size_t(m.part_of[std::size_t(m.skin[i].tet)])].push_back({lo, hi, speeds[i]});
+    }
+  }
   // Part by part on the pool's threads (each table's sweep shares them too): every clock is
   // made from its own part alone, so the result does not depend on the thread count.
   parallel_for(clocks.size(), 1, [&](std::size_t p) {
@@ -72,10 +79,16 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
       clocks[p].volume = SublevelVolume(corners, volumes, kVolumeKnots);
     }
     if (timing == HarmonicTiming::Speed) {
+      std::vector<std::array<int, 4>> tets;
+      std::vector<double> speeds;
       for (int t : m.part_tets[p]) {
-        const auto [lo, hi] = range(m.tets[std::size_t(t)]);
         const double g = norm(field_gradient(m, m.tets[std::size_t(t)]));
-        if (g > 0) spans[p].push_back({lo, hi, 1 / g});
+        if (g > 0) tets.push_back(m.tets[std::size_t(t)]), speeds.push_back(1 / g);
+      }
+      speeds = calmed_speeds(tets, speeds);
+      for (std::size_t i = 0; i < tets.size(); ++i) {
+        const auto [lo, hi] = range(tets[i]);
+        spans[p].push_back({lo, hi, speeds[i]});
       }
       clocks[p].travel = FrontTravel(spans[p]);
     }
