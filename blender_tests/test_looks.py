@@ -256,3 +256,13 @@ def test_harmonic_fronts_do_not_smear_textures_across_uv_islands():
     area = 0.5 * np.linalg.norm(np.cross(points[:, 1] - points[:, 0], points[:, 2] - points[:, 0]), axis=1)
     spanning = (uv_edges > 8 * scale * edges + 1e-3).any(axis=1)
     assert area[spanning].sum() < 0.01 * area.sum(), area[spanning].sum() / area.sum()
+
+
+def test_cap_corners_at_one_position_are_looked_up_once_in_their_order():
+    from coremorph.blender import looks
+
+    rows = np.array([[1.0, 2, 3], [0, 0, 1], [1, 2, 3], [-1, 5, 0], [0, 0, 1], [1, 2, 3]])
+    first, inverse = looks._distinct_rows(rows)
+    assert first.tolist() == [0, 1, 3]  # first occurrences, in the rows' order
+    assert inverse.tolist() == [0, 1, 0, 2, 1, 0]
+    assert np.array_equal(rows[first][inverse], rows)
