@@ -158,15 +158,21 @@ class SurfaceBuilder {
   }
 
   // The level surface of a part tetrahedron: corners A (edges 02, 23), B (03), C (01, 13),
-  // D (01, 12, 23) of the corners sorted by level; it faces up the field.
-  void level_quad(int t) {
+  // D (01, 12, 23) of the corners sorted by level; it faces up the field. The quad is split
+  // along AC, or along BD where `bd` (see quad_diagonals).
+  void level_quad(int t, bool bd) {
     std::array<int, 4> w = mesh_.tets[std::size_t(t)];
     const int p = mesh_.part_of[std::size_t(t)];
     const bool odd = sort_by_level(w, mesh_.logit);
     const int A = path({w[0], w[2], w[3]}, p), B = path({w[0], w[3]}, p), C = path({w[0], w[1], w[3]}, p),
               D = path({w[0], w[1], w[2], w[3]}, p);
-    add(A, B, C, odd, 1, -1);
-    add(A, C, D, odd, 1, -1);
+    if (bd) {
+      add(A, B, D, odd, 1, -1);
+      add(B, C, D, odd, 1, -1);
+    } else {
+      add(A, B, C, odd, 1, -1);
+      add(A, C, D, odd, 1, -1);
+    }
   }
 
   // A skin face's sublevel polygon w0, P1, P2, P3.
@@ -230,6 +236,32 @@ std::vector<Vec3> recovered_gradients(const SolidMesh& mesh) {
   return sum;
 }
 
+// Per tetrahedron: whether its level quad is split along BD rather than AC (level_quad's
+// corners), the shorter diagonal half-way through the quad's life (while the level lies between
+// the middle two corners). Either split meets the neighbours' quads on the same edges, and both
+// stay inside the tetrahedron; the longer diagonal folds a bent quad across its long way, and
+// such folds were a fifth of the caps' mean crease on CGAL's bear.
+std::vector<char> quad_diagonals(const SolidMesh& mesh, const SolidTracks& tracks) {
+  constexpr std::size_t kTetsPerTask = 16384;
+  std::vector<char> bd(mesh.tets.size(), 0);
+  parallel_for(mesh.tets.size(), kTetsPerTask, [&](std::size_t t) {
+    std::array<int, 4> w = mesh.tets[t];
+    sort_by_level(w, mesh.logit);
+    const Level &l1 = tracks.level[std::size_t(w[1])], &l2 = tracks.level[std::size_t(w[2])];
+    if (!(l2.l > l1.l)) return;
+    const Level mid = level_of(level_between(l1.l, l2.l));
+    const int part = mesh.part_of[t];
+    auto at = [&](std::array<int, 4> chain, int n) { return tracks.along({chain, n, part}, mid); };
+    const Vec3 a = at({w[0], w[2], w[3], w[3]}, 3), b = at({w[0], w[3], w[3], w[3]}, 2),
+               c = at({w[0], w[1], w[3], w[3]}, 3), d = at({w[0], w[1], w[2], w[3]}, 4);
+    auto dist2 = [](const Vec3& x, const Vec3& y) {
+      return (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]);
+    };
+    bd[t] = dist2(b, d) < dist2(a, c);
+  });
+  return bd;
+}
+
 }  // namespace
 
 GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std::vector<SolidClock> clocks) {
@@ -246,7 +278,8 @@ GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std
     const Tri& f = parts.fixed_faces[i];
     build.add(build.vertex(f[0]), build.vertex(f[1]), build.vertex(f[2]), false, 0, parts.fixed_source[i]);
   }
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t) build.level_quad(int(t));
+  const std::vector<char> bd = quad_diagonals(mesh, *tracks);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) build.level_quad(int(t), bd[t]);
   for (const auto& s : mesh.skin) build.skin_polygon(s, parts.parts[std::size_t(mesh.part_of[std::size_t(s.tet)])].absorbed ? 0 : 1);
   build.finish();
   out.motion = std::move(tracks);
