@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "detail/logit_field.hpp"
+#include "detail/parallel.hpp"
 
 namespace coremorph::detail {
 
@@ -71,26 +72,29 @@ inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 3>>& 
 }
 
 inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 4>>& tets, const std::vector<double>& speed) {
+  constexpr std::size_t kTetsPerTask = 8192;
   const auto [at, star] = corner_stars(tets);
   auto has = [&](int t, int v) {
     const auto& c = tets[std::size_t(t)];
     return c[0] == v || c[1] == v || c[2] == v || c[3] == v;
   };
-  std::vector<std::size_t> start{0};
-  std::vector<int> neighbours;
-  for (std::size_t i = 0; i < tets.size(); ++i) {
+  std::vector<double> held(speed.size());
+  parallel_for(tets.size(), kTetsPerTask, [&](std::size_t i) {
+    std::array<double, 5> near{speed[i]};
+    std::size_t n = 1;
     // Across each face: the other tetrahedron around the face's first corner that holds all three.
     for (std::size_t k = 0; k < 4; ++k) {
       const int a = tets[i][(k + 1) % 4], b = tets[i][(k + 2) % 4], c = tets[i][(k + 3) % 4];
       for (std::size_t j = at[std::size_t(a)]; j < at[std::size_t(a) + 1]; ++j)
         if (star[j] != int(i) && has(star[j], b) && has(star[j], c)) {
-          neighbours.push_back(star[j]);
+          near[n++] = speed[std::size_t(star[j])];
           break;
         }
     }
-    start.push_back(neighbours.size());
-  }
-  return median_held(speed, start, neighbours);
+    std::nth_element(near.begin(), near.begin() + std::ptrdiff_t(n / 2), near.begin() + std::ptrdiff_t(n));
+    held[i] = std::min(speed[i], near[n / 2]);
+  });
+  return held;
 }
 
 class FrontTravel {

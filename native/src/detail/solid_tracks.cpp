@@ -250,10 +250,13 @@ std::vector<char> quad_diagonals(const SolidMesh& mesh, const SolidTracks& track
     const Level &l1 = tracks.level[std::size_t(w[1])], &l2 = tracks.level[std::size_t(w[2])];
     if (!(l2.l > l1.l)) return;
     const Level mid = level_of(level_between(l1.l, l2.l));
-    const int part = mesh.part_of[t];
-    auto at = [&](std::array<int, 4> chain, int n) { return tracks.along({chain, n, part}, mid); };
-    const Vec3 a = at({w[0], w[2], w[3], w[3]}, 3), b = at({w[0], w[3], w[3], w[3]}, 2),
-               c = at({w[0], w[1], w[3], w[3]}, 3), d = at({w[0], w[1], w[2], w[3]}, 4);
+    // On the straight edges: the cubic moves the corners by less than the choice needs.
+    auto at = [&](int i, int j) {
+      const Vec3 &p = mesh.points[std::size_t(w[std::size_t(i)])], &q = mesh.points[std::size_t(w[std::size_t(j)])];
+      const double f = level_fraction(tracks.level[std::size_t(w[std::size_t(i)])], tracks.level[std::size_t(w[std::size_t(j)])], mid);
+      return Vec3{p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1]), p[2] + f * (q[2] - p[2])};
+    };
+    const Vec3 a = at(0, 2), b = at(0, 3), c = at(1, 3), d = at(1, 2);
     auto dist2 = [](const Vec3& x, const Vec3& y) {
       return (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]);
     };
