@@ -239,8 +239,7 @@ std::vector<Vec3> recovered_gradients(const SolidMesh& mesh) {
 // Per tetrahedron: whether its level quad is split along BD rather than AC (level_quad's
 // corners), the shorter diagonal half-way through the quad's life (while the level lies between
 // the middle two corners). Either split meets the neighbours' quads on the same edges, and both
-// stay inside the tetrahedron; the longer diagonal folds a bent quad across its long way, and
-// such folds were a fifth of the caps' mean crease on CGAL's bear.
+// stay inside the tetrahedron; the longer diagonal folds a bent quad across its long way.
 std::vector<char> quad_diagonals(const SolidMesh& mesh, const SolidTracks& tracks) {
   constexpr std::size_t kTetsPerTask = 16384;
   std::vector<char> bd(mesh.tets.size(), 0);
