@@ -17,19 +17,6 @@
 
 namespace coremorph::detail {
 
-// Each speed held to the median of its own and its neighbours' (`neighbours`: CSR lists).
-inline std::vector<double> median_held(const std::vector<double>& speed, const std::vector<std::size_t>& start,
-                                       const std::vector<int>& neighbours) {
-  std::vector<double> held(speed.size()), near;
-  for (std::size_t i = 0; i < speed.size(); ++i) {
-    near.assign(1, speed[i]);
-    for (std::size_t k = start[i]; k < start[i + 1]; ++k) near.push_back(speed[std::size_t(neighbours[k])]);
-    std::nth_element(near.begin(), near.begin() + std::ptrdiff_t(near.size() / 2), near.end());
-    held[i] = std::min(speed[i], near[near.size() / 2]);
-  }
-  return held;
-}
-
 // The simplices around each corner (corners are indices of one mesh), as CSR lists.
 template <std::size_t K>
 std::pair<std::vector<std::size_t>, std::vector<int>> corner_stars(const std::vector<std::array<int, K>>& simplices) {
@@ -56,19 +43,21 @@ std::pair<std::vector<std::size_t>, std::vector<int>> corner_stars(const std::ve
 /// fast in its neighbours too, and keeps its speed.
 inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 3>>& faces, const std::vector<double>& speed) {
   const auto [at, star] = corner_stars(faces);
-  std::vector<std::size_t> start{0};
-  std::vector<int> neighbours, mine;
+  std::vector<double> held(speed.size()), near;
+  std::vector<int> around;
   for (std::size_t i = 0; i < faces.size(); ++i) {
-    mine.clear();
+    around.clear();
     for (int v : faces[i])
       for (std::size_t k = at[std::size_t(v)]; k < at[std::size_t(v) + 1]; ++k)
-        if (star[k] != int(i)) mine.push_back(star[k]);
-    std::sort(mine.begin(), mine.end());
-    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-    neighbours.insert(neighbours.end(), mine.begin(), mine.end());
-    start.push_back(neighbours.size());
+        if (star[k] != int(i)) around.push_back(star[k]);
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    near.assign(1, speed[i]);
+    for (int j : around) near.push_back(speed[std::size_t(j)]);
+    std::nth_element(near.begin(), near.begin() + std::ptrdiff_t(near.size() / 2), near.end());
+    held[i] = std::min(speed[i], near[near.size() / 2]);
   }
-  return median_held(speed, start, neighbours);
+  return held;
 }
 
 inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 4>>& tets, const std::vector<double>& speed) {
