@@ -164,11 +164,11 @@ def apply_growth(mesh, looks_a: Looks, looks_b: Looks, piece, cap_material=None)
     cap_nearest, cap_weights = np.zeros(0, np.int64), np.zeros((0, 3))
     if cap.any():
         # Neighbouring caps share corners, and the growth's faces share positions rather than
-        # vertices: each distinct position is looked up once (a quarter of the corners).
-        corners, which = np.unique(faces[cap].reshape(-1), return_inverse=True)
-        first, where = _distinct_rows(rest[corners])
-        found, weights = _native.closest_on_surface((looks_b.vertices, looks_b.triangles), rest[corners[first]])
-        cap_nearest, cap_weights = found.astype(np.int64)[where][which], weights[where][which]
+        # vertices: each distinct position is looked up once (a seventh of the corners).
+        corners = rest[faces[cap].reshape(-1)]
+        first, where = _distinct_rows(corners)
+        found, weights = _native.closest_on_surface((looks_b.vertices, looks_b.triangles), corners[first])
+        cap_nearest, cap_weights = found.astype(np.int64)[where], weights[where]
     for material in list(looks_a.materials) + list(looks_b.materials) + ([cap_material] if cap_material else []):
         mesh.materials.append(material)
     if len(mesh.materials):
