@@ -78,8 +78,21 @@ TEST(FrontTravel, AMeetingSimplexIsHeldToItsNeighboursPace) {
   EXPECT_DOUBLE_EQ(tet_calm[0], 2.0);
   // Held speeds make the front's way the pace of the strip, not the meeting face's.
   std::vector<detail::FrontTravel::Span> spans;
-  for (std::size_t i = 0; i < chain.size(); ++i) spans.push_back({0.25 * double(i), 0.25 * double(i + 1), tet_calm[i]});
+  for (std::size_t i = 0; i < chain.size(); ++i) spans.push_back({logit(0.25 * double(i)), logit(0.25 * double(i + 1)), tet_calm[i]});
   EXPECT_NEAR(detail::FrontTravel(spans).total(), 2.0, 1e-9);
+}
+
+TEST(FrontTravel, AFrontBelowTheFirstEvenStepTakesItsShareOfTheTime) {
+  // A slot walled by u = 0 fills by u = 1e-5, a hundredth of the first of 1,024 even steps: a
+  // tenth of the way there, the rest above at an even pace.
+  const std::vector<detail::FrontTravel::Span> spans{{logit(0.0), logit(1e-5), 0.1 / 1e-5},
+                                                     {logit(1e-5), logit(1.0), 0.9 / (1 - 1e-5)}};
+  const detail::FrontTravel travel(spans);
+  EXPECT_NEAR(travel.total(), 1.0, 1e-3);
+  EXPECT_NEAR(travel.share_at(logit(1e-5)), 0.1, 0.01);
+  EXPECT_LT(travel.level_for(0.05), logit(1e-5));
+  EXPECT_GT(travel.level_for(0.05), logit(1e-7));
+  for (double share : {0.01, 0.05, 0.3, 0.7, 0.99}) EXPECT_NEAR(travel.share_at(travel.level_for(share)), share, 1e-9);
 }
 
 TEST(HarmonicGrowth3D, FramesAreClosedNestedAndEndExactly) {

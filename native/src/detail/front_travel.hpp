@@ -88,55 +88,84 @@ inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 4>>& 
 
 class FrontTravel {
  public:
-  /// A simplex the front crosses: its range of u and its front speed (1/|∇u|, length per unit u).
+  /// A simplex the front crosses: its range of levels (logits) and its front speed (1/|∇u|,
+  /// length per unit u).
   struct Span {
     double lo, hi, speed;
   };
 
   FrontTravel() = default;
-  explicit FrontTravel(const std::vector<Span>& spans, std::size_t bins = 1024) : travel_(bins + 1, 0.0) {
-    std::vector<double> step(bins, 0.0);
-    const double width = 1.0 / double(bins);
+  explicit FrontTravel(const std::vector<Span>& spans, std::size_t bins = 1024) : edges_(level_edges(bins)) {
+    const std::size_t steps = edges_.size() - 1;
+    std::vector<double> step(steps, 0.0);
+    auto bin = [&](double l) {
+      const auto above = std::upper_bound(edges_.begin(), edges_.end(), l) - edges_.begin();
+      return std::min(steps - 1, std::size_t(std::max<std::ptrdiff_t>(above, 1) - 1));
+    };
     for (const Span& s : spans) {
       if (!(s.hi > s.lo) || !std::isfinite(s.speed)) continue;
-      const std::size_t first = std::min(bins - 1, std::size_t(std::max(0.0, s.lo) * double(bins)));
-      const std::size_t last = std::min(bins - 1, std::size_t(std::max(0.0, s.hi) * double(bins)));
-      for (std::size_t b = first; b <= last; ++b) {
-        const double overlap = std::min(s.hi, double(b + 1) * width) - std::max(s.lo, double(b) * width);
+      for (std::size_t b = bin(s.lo), last = bin(s.hi); b <= last; ++b) {
+        const double overlap = rise(std::max(s.lo, edges_[b]), std::min(s.hi, edges_[b + 1]));
         if (overlap > 0) step[b] = std::max(step[b], s.speed * overlap);
       }
     }
-    for (std::size_t b = 0; b < bins; ++b) travel_[b + 1] = travel_[b] + step[b];
+    travel_.assign(steps + 1, 0.0);
+    for (std::size_t b = 0; b < steps; ++b) travel_[b + 1] = travel_[b] + step[b];
   }
 
   /// The level (a logit) at which the front has covered `share` of its way; a part whose front
   /// never moves (no span) is timed by its level.
   double level_for(double share) const {
-    const double total = travel_.empty() ? 0.0 : travel_.back();
+    const double total = this->total();
     if (!(total > 0)) return logit(share);
     const double want = share * total;
     const std::size_t b = std::size_t(std::upper_bound(travel_.begin(), travel_.end(), want) - travel_.begin());
     const std::size_t i = std::clamp<std::size_t>(b, 1, travel_.size() - 1) - 1;
-    const double rise = travel_[i + 1] - travel_[i];
-    const double f = rise > 0 ? std::clamp((want - travel_[i]) / rise, 0.0, 1.0) : 0.0;
-    return logit((double(i) + f) / double(travel_.size() - 1));
+    const double step = travel_[i + 1] - travel_[i];
+    const double f = step > 0 ? std::clamp((want - travel_[i]) / step, 0.0, 1.0) : 0.0;
+    return edges_[i] + f * (edges_[i + 1] - edges_[i]);
   }
 
   /// The share of the whole way done at level l (a logit); a front that never moves, u itself.
   double share_at(double l) const {
-    const double u = 1.0 / (1.0 + std::exp(-l));
-    const double total = travel_.empty() ? 0.0 : travel_.back();
-    if (!(total > 0)) return u;
-    const double x = std::clamp(u, 0.0, 1.0) * double(travel_.size() - 1);
-    const std::size_t i = std::min(std::size_t(x), travel_.size() - 2);
-    return (travel_[i] + (x - double(i)) * (travel_[i + 1] - travel_[i])) / total;
+    const double total = this->total();
+    if (!(total > 0)) return 1.0 / (1.0 + std::exp(-l));
+    if (!(l > edges_.front())) return 0.0;
+    if (!(l < edges_.back())) return 1.0;
+    const std::size_t i = std::size_t(std::upper_bound(edges_.begin(), edges_.end(), l) - edges_.begin()) - 1;
+    const double f = (l - edges_[i]) / (edges_[i + 1] - edges_[i]);
+    return (travel_[i] + f * (travel_[i + 1] - travel_[i])) / total;
   }
 
   /// The whole way, in lengths (the fastest point's).
   double total() const { return travel_.empty() ? 0.0 : travel_.back(); }
 
  private:
-  std::vector<double> travel_;  // at each bin edge of u
+  // Logit steps of the end bins: a quarter, so that u changes by at most 28 % of itself there.
+  static constexpr double kEndStep = 0.25;
+
+  // The level steps, as logits: `bins` steps even in u, whose first and last are cut further in
+  // even steps of the logit down to the boundary's values. A slot walled by u = 0 (two surfaces
+  // of the core that nearly touch) fills at u ~ 1e-5, deep in the first even step, which
+  // spread its time evenly in u: the slot filled within a hundredth of that step's time.
+  static std::vector<double> level_edges(std::size_t bins) {
+    const double end = logit(1.0 / double(bins));
+    std::vector<double> e;
+    for (double l = -kLogitBound; l < end; l += kEndStep) e.push_back(l);
+    const std::size_t low = e.size();
+    for (std::size_t k = 1; k < bins; ++k) e.push_back(logit(double(k) / double(bins)));
+    for (std::size_t k = low; k-- > 0;) e.push_back(-e[k]);  // the top mirrors the bottom
+    return e;
+  }
+
+  // u(b) − u(a) for logits a ≤ b, from the side where u keeps its digits.
+  static double rise(double a, double b) {
+    if (a >= 0) return 1.0 / (1.0 + std::exp(a)) - 1.0 / (1.0 + std::exp(b));
+    return 1.0 / (1.0 + std::exp(-b)) - 1.0 / (1.0 + std::exp(-a));
+  }
+
+  std::vector<double> edges_;   // the steps' ends, as logits
+  std::vector<double> travel_;  // at each edge
 };
 
 }  // namespace coremorph::detail

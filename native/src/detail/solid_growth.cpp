@@ -46,7 +46,7 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
   std::vector<std::vector<FrontTravel::Span>> spans(clocks.size());
   auto range = [&](auto corners) {
     double lo = INFINITY, hi = -INFINITY;
-    for (int v : corners) lo = std::min(lo, from_logit(m.logit[std::size_t(v)])), hi = std::max(hi, from_logit(m.logit[std::size_t(v)]));
+    for (int v : corners) lo = std::min(lo, m.logit[std::size_t(v)]), hi = std::max(hi, m.logit[std::size_t(v)]);
     return std::pair{lo, hi};
   };
   if (timing == HarmonicTiming::Speed) {
