@@ -233,7 +233,16 @@ class InnerSurface {
   Tree tree_;
 };
 
-// The values on one part's skin, as (point, value): geodesic distance from the chains (the
+// The geodesic distance's weight in a skin's measure; the rest is the straight distance to the
+// part's inner surface. The geodesic alone reveals the far side of a thick part late, though the
+// core lies just inside it, and the part's cap is then most of the frame; the straight distance
+// alone is flat where the skin runs alongside the core, and reveals it all at once. Half is the
+// least weight at which the measure never falls along a geodesic from the chains (the straight
+// distance changes by at most the way walked), so no patch of skin is revealed before the skin
+// between it and its chains.
+constexpr double kGeodesicWeight = 0.5;
+
+// The values on one part's skin, as (point, value): its measure of the way from the chains (the
 // points whose value is 0), over the part's largest.
 std::vector<std::pair<int, double>> skin_values(const std::vector<Vec3>& points, const SolidPart& part,
                                                 const std::vector<double>& value) {
@@ -263,7 +272,12 @@ std::vector<std::pair<int, double>> skin_values(const std::vector<Vec3>& points,
       faces.push_back(t);
     }
     if (std::any_of(source.begin(), source.end(), [](char s) { return s != 0; })) {
-      dist[std::size_t(c)] = geodesic_distances(p, faces, source);
+      std::vector<double>& d = dist[std::size_t(c)];
+      d = geodesic_distances(p, faces, source);
+      if (!inner.empty()) {
+        const std::vector<double> straight = inner.distances(p);
+        for (std::size_t i = 0; i < d.size(); ++i) d[i] = kGeodesicWeight * d[i] + (1 - kGeodesicWeight) * straight[i];
+      }
     } else if (!inner.empty()) {
       // No chain on this skin (it lies around the other solid): it is revealed nearest first,
       // by the straight distance to the part's inner surface.

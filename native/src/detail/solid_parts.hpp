@@ -10,11 +10,12 @@
 // coincide facing the same way, the face bounds the core and A∪B, and is always shown.
 //
 // Boundary values: 0 on C_in and contact faces (the part grows from there, or shrinks to
-// there), and on C_out the geodesic distance along the skin from the part's chains (where C_in
-// and C_out meet), divided by its largest value in the part: so a grown part's own skin is
-// revealed from its base to its tip, and an absorbed part's retracts from its tip to its base.
-// A skin component with no chain (around the other solid) takes the straight distance to the
-// part's inner surface instead, over the same largest value; an island's skin takes 1.
+// there), and on C_out the mean of the geodesic distance along the skin from the part's chains
+// (where C_in and C_out meet) and the straight distance to C_in, divided by its largest value in
+// the part: so a grown part's own skin is revealed from its base to its tip, soonest where the
+// core lies just inside it, and an absorbed part's retracts from its tip to its base. A skin
+// component with no chain (around the other solid) takes the straight distance alone, over the
+// same largest value; an island's skin takes 1.
 #include <vector>
 
 #include "coremorph/types.hpp"
