@@ -324,9 +324,13 @@ PartMesh mesh_part(const SolidParts& parts, const SolidPart& part, const Vec3& o
     if (keep[i] == -2) keep[i] = int(m.points.size()), m.points.push_back(tm.points[i]);
   for (auto& t : m.tets)
     for (int& v : t) v = keep[std::size_t(v)];
-  m.value.assign(m.points.size(), kNone);
-  for (std::size_t i = 0; i < m.global.size(); ++i) m.value[i] = parts.value[std::size_t(m.global[i])];
   return m;
+}
+
+// The part's values once the skins are measured: its boundary's, none inside.
+void take_values(PartMesh& m, const std::vector<double>& value) {
+  m.value.assign(m.points.size(), kNone);
+  for (std::size_t i = 0; i < m.global.size(); ++i) m.value[i] = value[std::size_t(m.global[i])];
 }
 
 }  // namespace
@@ -345,16 +349,26 @@ Vec3 field_gradient(const SolidMesh& m, const std::array<int, 4>& t) {
   return g.allFinite() ? Vec3{g[0], g[1], g[2]} : Vec3{0, 0, 0};
 }
 
-SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptions& options) {
+SolidMesh mesh_parts(SolidParts& parts, double spacing, const TetMeshOptions& options) {
   Vec3 origin = parts.points.empty() ? Vec3{0, 0, 0} : parts.points[0];
   for (const Vec3& p : parts.points)
     for (std::size_t k = 0; k < 3; ++k) origin[k] = std::min(origin[k], p[k]);
-  std::vector<PartMesh> meshes(parts.parts.size());
-  parallel_for(parts.parts.size(), 1, [&](std::size_t p) {
+  const std::size_t n = parts.parts.size();
+  std::vector<PartMesh> meshes(n);
+  std::vector<double> meshed(n, 0.0);
+  // Waited for after the splits and the fields, which the children's ending does not hold up.
+  std::vector<TetGenChild> endings(n);
+  // The skins are measured last, on the first thread that is done meshing: a thread that waits
+  // for its TetGen child leaves the cores to TetGen.
+  parallel_for(n + 1, 1, [&](std::size_t p) {
+    if (p == n) return measure_skins(parts);
     StageTimer timer;
-    TetGenChild ending;  // waited for after the splits and the field, which it does not hold up
-    meshes[p] = mesh_part(parts, parts.parts[p], origin, spacing, options, ending);
-    const double meshed = timer.lap();
+    meshes[p] = mesh_part(parts, parts.parts[p], origin, spacing, options, endings[p]);
+    meshed[p] = timer.lap();
+  });
+  parallel_for(n, 1, [&](std::size_t p) {
+    StageTimer timer;
+    take_values(meshes[p], parts.value);
     split_flat_edges(meshes[p]);
     split_flat_faces(meshes[p]);
     split_flat_tets(meshes[p]);
@@ -365,7 +379,7 @@ SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptio
     const double split = timer.lap();
     solve_field(meshes[p]);
     timer.report("    part %zu: %zu faces, TetGen %.3f s (%zu points, %zu tetrahedra), split %.3f s, field %.3f s\n", p,
-                 parts.parts[p].faces.size(), meshed, meshes[p].points.size(), meshes[p].tets.size(), split, timer.lap());
+                 parts.parts[p].faces.size(), meshed[p], meshes[p].points.size(), meshes[p].tets.size(), split, timer.lap());
   });
   SolidMesh out;
   out.points = parts.points;

@@ -38,8 +38,9 @@ struct SolidMesh {
 Vec3 field_gradient(const SolidMesh& mesh, const std::array<int, 4>& t);
 
 /// Meshes every part, with interior points on a lattice of the given spacing (none if 0), and
-/// solves its field. Parts are meshed and solved side by side; the result does not depend on the
+/// solves its field. The skins are measured (measure_skins) while TetGen meshes, which does not
+/// need them. Parts are meshed and solved side by side; the result does not depend on the
 /// thread count. Throws InputError if a part larger than a sliver cannot be meshed.
-SolidMesh mesh_parts(const SolidParts& parts, double spacing, const TetMeshOptions& options = {});
+SolidMesh mesh_parts(SolidParts& parts, double spacing, const TetMeshOptions& options = {});
 
 }  // namespace coremorph::detail

@@ -115,12 +115,13 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
   auto done = [&](double f) {
     if (progress) progress(f);
   };
-  const SolidParts parts = solid_parts(cp);
-  timer.report("  parts and skin distances %.3f s: %zu parts, %zu points\n", timer.lap(), parts.parts.size(), parts.points.size());
+  SolidParts parts = solid_parts(cp);
+  timer.report("  parts %.3f s: %zu parts, %zu points\n", timer.lap(), parts.parts.size(), parts.points.size());
   done(0.3);
   const double spacing = cell_size > 0 ? cell_size : kDefaultCells * bounding_box({&cp.A, &cp.B}).diagonal();
   const SolidMesh mesh = mesh_parts(parts, spacing);
-  timer.report("  tetrahedra and fields %.3f s: %zu points, %zu tetrahedra\n", timer.lap(), mesh.points.size(), mesh.tets.size());
+  timer.report("  skin distances, tetrahedra and fields %.3f s: %zu points, %zu tetrahedra\n", timer.lap(), mesh.points.size(),
+               mesh.tets.size());
   done(0.7);
   info.tetrahedra = int(mesh.tets.size());
   info.absorbed_parts = info.grown_parts = info.seeded_parts = 0;

@@ -218,12 +218,19 @@ class InnerSurface {
       const K::Triangle_3 tri(at(0), at(1), at(2));
       if (!tri.is_degenerate()) triangles_.push_back(tri);
     }
-    if (!triangles_.empty()) tree_.insert(triangles_.begin(), triangles_.end()), tree_.accelerate_distance_queries();
+    if (triangles_.empty()) return;
+    tree_.insert(triangles_.begin(), triangles_.end());
+    tree_.build();  // both trees before the queries, which run side by side
+    tree_.accelerate_distance_queries();
   }
   bool empty() const { return triangles_.empty(); }
   std::vector<double> distances(const std::vector<Vec3>& queries) const {
-    std::vector<double> out;
-    for (const Vec3& q : queries) out.push_back(std::sqrt(tree_.squared_distance(K::Point_3(q[0], q[1], q[2]))));
+    constexpr std::size_t kQueriesPerTask = 2048;
+    std::vector<double> out(queries.size());
+    parallel_for(queries.size(), kQueriesPerTask, [&](std::size_t i) {
+      const Vec3& q = queries[i];
+      out[i] = std::sqrt(tree_.squared_distance(K::Point_3(q[0], q[1], q[2])));
+    });
     return out;
   }
 
@@ -387,9 +394,9 @@ void sort_faces(const CorefinedPair& cp, const std::vector<int>& of_a, SolidPart
   }
 }
 
-// The growth field's values on the parts' boundaries: 0 on chains and inner faces, and on the
-// skin the measured distance from the chains (skin_values), the lesser where two skins touch.
-void set_boundary_values(SolidParts& out) {
+// The growth field's starts on the parts' boundaries: 0 on chains and inner faces, 1 on the
+// skin until measure_skins.
+void set_starts(SolidParts& out) {
   out.value.assign(out.points.size(), std::numeric_limits<double>::quiet_NaN());
   for (const SolidPart& p : out.parts)
     for (std::size_t f = 0; f < p.faces.size(); ++f)
@@ -400,7 +407,11 @@ void set_boundary_values(SolidParts& out) {
     for (std::size_t f = 0; f < p.faces.size(); ++f)
       if (p.kind[f] == PartFace::Skin)
         for (int v : p.faces[f])
-          if (std::isnan(out.value[std::size_t(v)])) out.value[std::size_t(v)] = 1;  // until measured
+          if (std::isnan(out.value[std::size_t(v)])) out.value[std::size_t(v)] = 1;
+}
+}  // namespace
+
+void measure_skins(SolidParts& out) {
   std::vector<std::vector<std::pair<int, double>>> skins(out.parts.size());
   parallel_for(out.parts.size(), 1, [&](std::size_t p) { skins[p] = skin_values(out.points, out.parts[p], out.value); });
   // A vertex where two parts' skins touch takes the lesser value, in part order.
@@ -412,7 +423,6 @@ void set_boundary_values(SolidParts& out) {
     }
   }
 }
-}  // namespace
 
 SolidParts solid_parts(const CorefinedPair& cp) {
   SolidParts out;
@@ -429,7 +439,7 @@ SolidParts solid_parts(const CorefinedPair& cp) {
   out.core_volume = volume_a - absorbed_volume;
   out.union_volume = volume_a + grown_volume;
   if (!(out.core_volume > 1e-9 * out.union_volume)) throw InputError("source and target do not overlap: they have no common volume");
-  set_boundary_values(out);
+  set_starts(out);
   return out;
 }
 

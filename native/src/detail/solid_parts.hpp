@@ -44,8 +44,12 @@ struct SolidParts {
   double core_volume = 0, union_volume = 0;
 };
 
-/// The parts of a corefined pair, with their boundary values. Throws InputError if the solids
-/// share no volume.
+/// The parts of a corefined pair, with their boundary values but the skins' (1 until
+/// measure_skins). Throws InputError if the solids share no volume.
 SolidParts solid_parts(const CorefinedPair& cp);
+
+/// Sets the skins' values (see above): the lesser where two parts' skins touch. Writes only
+/// `value`, so it may run while the parts' surfaces are meshed.
+void measure_skins(SolidParts& parts);
 
 }  // namespace coremorph::detail
