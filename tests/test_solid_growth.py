@@ -93,9 +93,8 @@ def test_even_pace_timing_moves_no_front_far_in_a_step(grown):
     """The default timing: no frame step of 1 % moves the surface by more than 1.2 % of the
     diagonal (each part's front at no more than 1.25 times an even pace, and no front's way
     longer than 0.75 diagonals here). The worst is ball → hand's first step: 0.96 % built on
-    Debian 12 (CGAL 5.5, GCC 12); Debian 13's build (CGAL 6.0, GCC 14) gave 1.015 % at 0.99
-    before the end steps were cut finer. The bytes are the same in every run on one system, so
-    this cannot flip by chance."""
+    Debian 12 (CGAL 5.5, GCC 12) and on Debian 13 (CGAL 6.0, GCC 14). The bytes are the same
+    in every run on one system, so this cannot flip by chance."""
     name, a, b, morph = grown
     diag = measure.bbox_diagonal(a, b)
     for t in (1e-6, 0.25, 0.5, 0.75, 0.99 - 1e-6):
