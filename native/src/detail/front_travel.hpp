@@ -14,6 +14,7 @@
 
 #include "detail/logit_field.hpp"
 #include "detail/parallel.hpp"
+#include "detail/sublevel_area.hpp"
 
 namespace coremorph::detail {
 
@@ -98,17 +99,17 @@ class FrontTravel {
   explicit FrontTravel(const std::vector<Span>& spans, std::size_t bins = 1024) : edges_(level_edges(bins)) {
     const std::size_t steps = edges_.size() - 1;
     std::vector<double> step(steps, 0.0);
-    std::vector<Value> at(edges_.size());
-    for (std::size_t e = 0; e < at.size(); ++e) at[e] = value(edges_[e]);
+    std::vector<Level> at(edges_.size());
+    for (std::size_t e = 0; e < at.size(); ++e) at[e] = level_of(edges_[e]);
     auto bin = [&](double l) {
       const auto above = std::upper_bound(edges_.begin(), edges_.end(), l) - edges_.begin();
       return std::min(steps - 1, std::size_t(std::max<std::ptrdiff_t>(above, 1) - 1));
     };
     for (const Span& s : spans) {
       if (!(s.hi > s.lo) || !std::isfinite(s.speed)) continue;
-      const Value lo = value(s.lo), hi = value(s.hi);
+      const Level lo = level_of(s.lo), hi = level_of(s.hi);
       for (std::size_t b = bin(s.lo), last = bin(s.hi); b <= last; ++b) {
-        const double overlap = rise(s.lo > edges_[b] ? lo : at[b], s.hi < edges_[b + 1] ? hi : at[b + 1]);
+        const double overlap = rise_in_u(s.lo > edges_[b] ? lo : at[b], s.hi < edges_[b + 1] ? hi : at[b + 1]);
         if (overlap > 0) step[b] = std::max(step[b], s.speed * overlap);
       }
     }
@@ -132,7 +133,7 @@ class FrontTravel {
   /// The share of the whole way done at level l (a logit); a front that never moves, u itself.
   double share_at(double l) const {
     const double total = this->total();
-    if (!(total > 0)) return 1.0 / (1.0 + std::exp(-l));
+    if (!(total > 0)) return from_logit(l);
     if (!(l > edges_.front())) return 0.0;
     if (!(l < edges_.back())) return 1.0;
     const std::size_t i = std::size_t(std::upper_bound(edges_.begin(), edges_.end(), l) - edges_.begin()) - 1;
@@ -160,14 +161,6 @@ class FrontTravel {
     for (std::size_t k = low; k-- > 0;) e.push_back(-e[k]);  // the top mirrors the bottom
     return e;
   }
-
-  // A level as its logit, u and 1 − u.
-  struct Value {
-    double l, u, rest;
-  };
-  static Value value(double l) { return {l, 1.0 / (1.0 + std::exp(-l)), 1.0 / (1.0 + std::exp(l))}; }
-  // u(b) − u(a) for a ≤ b, from the side where u keeps its digits.
-  static double rise(const Value& a, const Value& b) { return a.l >= 0 ? a.rest - b.rest : b.u - a.u; }
 
   std::vector<double> edges_;   // the steps' ends, as logits
   std::vector<double> travel_;  // at each edge

@@ -54,9 +54,11 @@ struct EdgeFraction {
   /// The coordinate at this fraction between coordinates p (at a) and q (at b).
   double at(double p, double q) const { return from_a <= 0.5 ? p + from_a * (q - p) : q + from_b * (p - q); }
 };
+/// u(b) − u(a) for levels a ≤ b, from the side where u keeps its digits.
+inline double rise_in_u(const Level& a, const Level& b) { return std::min(a.l, b.l) >= 0 ? a.w - b.w : b.u - a.u; }
+
 inline EdgeFraction level_fractions(const Level& a, const Level& b, const Level& s) {
-  auto rise = [](const Level& x, const Level& y) { return std::min(x.l, y.l) >= 0 ? x.w - y.w : y.u - x.u; };
-  const double whole = rise(a, b), up = rise(a, s) / whole, down = rise(s, b) / whole;
+  const double whole = rise_in_u(a, b), up = rise_in_u(a, s) / whole, down = rise_in_u(s, b) / whole;
   if (!(std::isfinite(up) && std::isfinite(down))) return s.l >= b.l ? EdgeFraction{1, 0} : EdgeFraction{0, 1};
   constexpr double kSnap = 1e-9;
   if (!(up > kSnap)) return {0, 1};
