@@ -8,8 +8,8 @@ own      share of the shown area on A's or B's own surface (face centroids withi
          bounding-box diagonal)
 rough    area-weighted mean angle between neighbouring face normals, over the rougher input's
 area     shown area over (1 − t)·area(A) + t·area(B)
-pop      Hausdorff distance between the frames at t and t + 0.01, worst over
-         t ∈ {0, ¼, ½, ¾, 0.99}, in % of the diagonal
+pop      Hausdorff distance between the frames at t and t + 0.01, worst over POP_TIMES (every
+         tenth, and 0.01, 0.02, 0.05, 0.95, 0.97, 0.98, 0.99), in % of the diagonal
 open, crossing, uncovered   the closed-growth bars: open edges per piece, faces crossing another
          face, core samples not enclosed (tests/solids3d.py frame_figures)
 """
@@ -28,7 +28,8 @@ import surface_looks as looks  # noqa: E402
 from coremorph.testing import measure  # noqa: E402
 
 TIMES = (0.25, 0.5, 0.75)
-POP_TIMES = (0.0, 0.25, 0.5, 0.75, 0.99)
+# Every tenth, and finer at the ends, where fronts start and close.
+POP_TIMES = (0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.97, 0.98, 0.99)
 # name: (heading, worst of the three t is the "min" or the "max", passes(value), bar as printed)
 BARS = {
     "own": ("own", min, lambda x: x >= 0.5, "≥ 50 %"),
@@ -109,7 +110,7 @@ def main():
         passed += ok
         print(line, flush=True)
     print(f"\n{passed} of {len(names)} pairs meet every bar (✗: a bar missed; worst over t = ¼, ½, ¾; "
-          f"pop over t = 0, ¼, ½, ¾, 0.99)")
+          f"pop over t = {', '.join(f'{t:g}' for t in POP_TIMES)})")
 
 
 if __name__ == "__main__":
