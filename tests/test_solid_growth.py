@@ -10,6 +10,7 @@ import coremorph
 from coremorph.testing import measure
 
 import solids3d as S
+import surface_looks as looks
 
 TIMES = np.linspace(0.1, 0.9, 5)
 
@@ -91,8 +92,8 @@ def test_even_volume_timing(grown):
 
 def test_even_pace_timing_moves_no_front_far_in_a_step(grown):
     """The default timing: no frame step of 1 % moves the surface by more than 1.2 % of the
-    diagonal (each part's front at no more than 1.25 times an even pace, and no front's way
-    longer than 0.75 diagonals here). The worst is ball → hand's first step: 0.96 % built on
+    diagonal (each part's front at no more than 1.11 times an even pace, and no front's way
+    longer than 0.75 diagonals here). The worst is ball → hand's first step: 0.80 % built on
     Debian 12 (CGAL 5.5, GCC 12) and on Debian 13 (CGAL 6.0, GCC 14). The bytes are the same
     in every run on one system, so this cannot flip by chance."""
     name, a, b, morph = grown
@@ -149,6 +150,21 @@ def test_overlap_and_parts_are_read_off_the_corefined_pair():
     assert info.contained and (info.absorbed_parts, info.grown_parts) == (0, 1)
     info = coremorph.morph_meshes(*_pairs()["offset tori"], method="harmonic").info
     assert not info.contained and info.absorbed_parts >= 1 and info.grown_parts >= 1
+
+
+def test_a_skin_at_one_distance_from_the_core_holds_the_clock_no_longer_than_its_frames_move():
+    """Ball → five-fingered blob: the ball lies inside the blob's palm, whose skin has no chain
+    and lies at nearly one distance from the ball, so the palm's cap reaches all of it at a
+    grazing angle. The clock follows the level surface's move through the part, so the fingers
+    grow from the first half on, and the frame at t = ½ shows at least 0.8 times the blended
+    area. Counted at the skin's own front speed, which is huge there while the frame hardly
+    moves, the palm took the first half: 0.74 times the blend at ½, and 42 % of the frame at ¼
+    was cap (81 % is the inputs' own surface now)."""
+    a, b = S.built_pairs()["ball → five-fingered blob (metaballs)"]
+    morph = coremorph.morph_meshes(a, b, method="harmonic")
+    diag = measure.bbox_diagonal(a, b)
+    assert looks.area(*looks.frame(morph, 0.5)) >= 0.8 * 0.5 * (looks.area(*a) + looks.area(*b))
+    assert looks.on_input_share(*looks.frame(morph, 0.25), a, b, 1e-4 * diag) >= 0.5
 
 
 def test_touching_edges_and_needles_of_corefinement_are_meshed():

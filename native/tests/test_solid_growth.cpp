@@ -58,25 +58,17 @@ TEST(SublevelVolume, MatchesTheTetrahedronAndInverts) {
 }
 
 TEST(FrontTravel, AMeetingSimplexIsHeldToItsNeighboursPace) {
-  // A strip of triangles (corners 0..9): one near-flat face where fronts meet is held to its
-  // neighbours' speed; a run of fast faces keeps its speed.
-  std::vector<std::array<int, 3>> strip;
-  for (int i = 0; i + 2 < 10; ++i) strip.push_back({i, i + 1, i + 2});
-  std::vector<double> speed(strip.size(), 1.0);
-  speed[2] = 50.0;
-  std::vector<double> calm = detail::calmed_speeds(strip, speed);
-  EXPECT_DOUBLE_EQ(calm[2], 1.0);
-  for (std::size_t i = 0; i < calm.size(); ++i) EXPECT_LE(calm[i], speed[i]);
-  std::fill(speed.begin() + 2, speed.begin() + 7, 8.0);
-  calm = detail::calmed_speeds(strip, speed);
-  EXPECT_DOUBLE_EQ(calm[4], 8.0);
   // Tetrahedra in a chain through shared faces: the middle one's outlier goes, the ends stay.
   const std::vector<std::array<int, 4>> chain{{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}, {3, 4, 5, 6}};
   const std::vector<double> tet_speed{2.0, 40.0, 2.0, 2.0};
   const std::vector<double> tet_calm = detail::calmed_speeds(chain, tet_speed);
   EXPECT_DOUBLE_EQ(tet_calm[1], 2.0);
   EXPECT_DOUBLE_EQ(tet_calm[0], 2.0);
-  // Held speeds make the front's way the pace of the strip, not the meeting face's.
+  for (std::size_t i = 0; i < tet_calm.size(); ++i) EXPECT_LE(tet_calm[i], tet_speed[i]);
+  // A run of fast tetrahedra (a pocket filling) keeps its speed.
+  const std::vector<std::array<int, 4>> run{{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}, {3, 4, 5, 6}, {4, 5, 6, 7}};
+  EXPECT_DOUBLE_EQ(detail::calmed_speeds(run, {2.0, 8.0, 8.0, 8.0, 2.0})[2], 8.0);
+  // Held speeds make the front's way the pace of the chain, not the meeting tetrahedron's.
   std::vector<detail::FrontTravel::Span> spans;
   for (std::size_t i = 0; i < chain.size(); ++i) spans.push_back({logit(0.25 * double(i)), logit(0.25 * double(i + 1)), tet_calm[i]});
   EXPECT_NEAR(detail::FrontTravel(spans).total(), 2.0, 1e-9);

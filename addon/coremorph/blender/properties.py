@@ -19,8 +19,8 @@ _LABELS = {
                              "(slower; fine detail is shown exactly only at the ends)"),
     "area": ("Even Area", "Harmonic: each front sweeps an equal share of its part (area, or volume in 3D) per frame"),
     "level": ("Level u = 1 − t", "Harmonic: the front at time t is the level curve u = 1 − t"),
-    "speed": ("Even Pace", "Harmonic 3D: each front moves at an even pace (half by the way it travels, half by "
-                           "volume), so nothing jumps"),
+    "speed": ("Even Pace", "Harmonic 3D: each front moves at an even pace (nine tenths by the way it travels, a "
+                           "tenth by volume), so nothing jumps"),
     "linear": ("Linear", "Piecewise linear along each vertex path"),
     "spline": ("Spline", "Centripetal Catmull–Rom through each vertex path"),
 }

@@ -35,32 +35,12 @@ std::pair<std::vector<std::size_t>, std::vector<int>> corner_stars(const std::ve
   return {std::move(start), std::move(star)};
 }
 
-/// Front speeds of skin faces, each held to the median over the faces that share a corner with
-/// it; and of tetrahedra, each held to the median of its own and its face neighbours'. Where
-/// fronts meet (a ridge of the skin's distance, a sheet where two caps merge, a saddle), a
-/// simplex's corners carry nearly one value, so its speed is huge, but the front only closes a
-/// gap of its own size there, once; counted at every level such simplices cross, they made a
-/// front's way up to twice its length. A front that is fast all across (a pocket filling) is
-/// fast in its neighbours too, and keeps its speed.
-inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 3>>& faces, const std::vector<double>& speed) {
-  const auto [at, star] = corner_stars(faces);
-  std::vector<double> held(speed.size()), near;
-  std::vector<int> around;
-  for (std::size_t i = 0; i < faces.size(); ++i) {
-    around.clear();
-    for (int v : faces[i])
-      for (std::size_t k = at[std::size_t(v)]; k < at[std::size_t(v) + 1]; ++k)
-        if (star[k] != int(i)) around.push_back(star[k]);
-    std::sort(around.begin(), around.end());
-    around.erase(std::unique(around.begin(), around.end()), around.end());
-    near.assign(1, speed[i]);
-    for (int j : around) near.push_back(speed[std::size_t(j)]);
-    std::nth_element(near.begin(), near.begin() + std::ptrdiff_t(near.size() / 2), near.end());
-    held[i] = std::min(speed[i], near[near.size() / 2]);
-  }
-  return held;
-}
-
+/// Front speeds of tetrahedra, each held to the median of its own and its face neighbours'.
+/// Where fronts meet (a sheet where two caps merge, a saddle), a tetrahedron's corners carry
+/// nearly one value, so its speed is huge, but the front only closes a gap of its own size
+/// there, once; counted at every level such tetrahedra cross, they made a front's way up to
+/// twice its length. A front that is fast all across (a pocket filling) is fast in its
+/// neighbours too, and keeps its speed.
 inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 4>>& tets, const std::vector<double>& speed) {
   constexpr std::size_t kTetsPerTask = 8192;
   const auto [at, star] = corner_stars(tets);

@@ -26,42 +26,13 @@ constexpr std::size_t kVolumeKnots = 256;
 
 double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-// The front speed on a skin face: 1 over the gradient of u within the face's plane.
-double skin_speed(const SolidMesh& m, const Tri& f) {
-  const Vec3 &a = m.points[std::size_t(f[0])], &b = m.points[std::size_t(f[1])], &c = m.points[std::size_t(f[2])];
-  const Vec3 e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double u0 = from_logit(m.logit[std::size_t(f[0])]), d1 = from_logit(m.logit[std::size_t(f[1])]) - u0,
-               d2 = from_logit(m.logit[std::size_t(f[2])]) - u0;
-  const double g11 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2], g12 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2],
-               g22 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
-  const double det = g11 * g22 - g12 * g12;
-  if (!(det > 0)) return 0;
-  // |∇_S u|² = dᵀ G⁻¹ d for the face's metric G and the rises d along its two edges.
-  const double grad2 = (g22 * d1 * d1 - 2 * g12 * d1 * d2 + g11 * d2 * d2) / det;
-  return grad2 > 0 ? 1 / std::sqrt(grad2) : 0;
-}
-
 std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts, HarmonicTiming timing) {
   std::vector<SolidClock> clocks(m.part_tets.size());
-  std::vector<std::vector<FrontTravel::Span>> spans(clocks.size());
   auto range = [&](auto corners) {
     double lo = INFINITY, hi = -INFINITY;
     for (int v : corners) lo = std::min(lo, m.logit[std::size_t(v)]), hi = std::max(hi, m.logit[std::size_t(v)]);
     return std::pair{lo, hi};
   };
-  if (timing == HarmonicTiming::Speed) {
-    std::vector<Tri> faces;
-    std::vector<double> speeds;
-    for (const auto& s : m.skin) {
-      faces.push_back(outward_face(m.tets[std::size_t(s.tet)], s.corner));
-      speeds.push_back(skin_speed(m, faces.back()));
-    }
-    speeds = calmed_speeds(faces, speeds);
-    for (std::size_t i = 0; i < faces.size(); ++i) {
-      const auto [lo, hi] = range(faces[i]);
-      spans[std::size_t(m.part_of[std::size_t(m.skin[i].tet)])].push_back({lo, hi, speeds[i]});
-    }
-  }
   // Part by part on the pool's threads (each table's sweep shares them too): every clock is
   // made from its own part alone, so the result does not depend on the thread count.
   parallel_for(clocks.size(), 1, [&](std::size_t p) {
@@ -79,6 +50,11 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
       clocks[p].volume = SublevelVolume(corners, volumes, kVolumeKnots);
     }
     if (timing == HarmonicTiming::Speed) {
+      // The front's travel is its level surface's move through the tetrahedra. Not the skin's:
+      // a skin face's level line runs at 1/|∇u| within the face, which exceeds the surface's
+      // move wherever a cap reaches the skin at a grazing angle (a shell filling under a skin
+      // at nearly one distance), and counting it held the clock there while the frame hardly
+      // moved.
       std::vector<std::array<int, 4>> tets;
       std::vector<double> speeds;
       for (int t : m.part_tets[p]) {
@@ -86,11 +62,12 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
         if (g > 0) tets.push_back(m.tets[std::size_t(t)]), speeds.push_back(1 / g);
       }
       speeds = calmed_speeds(tets, speeds);
+      std::vector<FrontTravel::Span> spans;
       for (std::size_t i = 0; i < tets.size(); ++i) {
         const auto [lo, hi] = range(tets[i]);
-        spans[p].push_back({lo, hi, speeds[i]});
+        spans.push_back({lo, hi, speeds[i]});
       }
-      clocks[p].travel = FrontTravel(spans[p]);
+      clocks[p].travel = FrontTravel(spans);
     }
   });
   return clocks;

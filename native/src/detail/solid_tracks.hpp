@@ -30,8 +30,9 @@ namespace coremorph::detail {
 /// show most of their skin at once mid-way (a fat middle frame), even volume alone makes thin
 /// ends jump; the mean keeps each front's step within 1 / kPaceWeight of an even pace's.
 /// The Speed timing's weight of the front's pace (the rest is volume's): at a half, the ends of
-/// fronts that travel half the diagonal or more jumped by over 1 % of it in 1 % of the time.
-constexpr double kPaceWeight = 0.8;
+/// fronts that travel half the diagonal or more jumped by over 1 % of it in 1 % of the time;
+/// at 0.8 the longest fronts still reached 1 %, and pace alone grows thin crescents too late.
+constexpr double kPaceWeight = 0.9;
 
 struct SolidClock {
   bool absorbed = false;
