@@ -110,7 +110,7 @@ def cgal_pairs():
         "homer → bunny (CGAL samples)": (fitted(cgal_mesh("homer.off"), 2.0), fitted(cgal_mesh("bunny00.off"), 2.0)),
         "triceratops → elephant (CGAL samples)": (fitted(cgal_mesh("triceratops.off"), 2.0),
                                                   fitted(cgal_mesh("elephant.off"), 2.0)),
-        # As they lie: CGAL's examples morph these two where they overlap, unscaled.
+        # As they lie: the two overlap unscaled, as the shared test data uses them.
         "blobby → eight (CGAL samples)": (cgal_mesh("blobby.off"), cgal_mesh("eight.off")),
     }
 

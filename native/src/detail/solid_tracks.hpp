@@ -26,9 +26,9 @@ namespace coremorph::detail {
 
 /// A part's level at morph time t: the share of its way done is t (grown parts) or 1 − t
 /// (absorbed), by its volume table (Area), as the level (Level), or (Speed) as a weighted mean
-/// of its front's travelled share and its volume's: an even pace alone makes both kinds of part
-/// show most of their skin at once mid-way (a fat middle frame), even volume alone makes thin
-/// ends jump; the mean keeps each front's step within 1 / kPaceWeight of an even pace's.
+/// of its front's travelled share and its volume's: an even pace alone keeps both kinds of
+/// part's caps out at once mid-way (a fat middle frame), even volume alone makes thin ends
+/// jump; the mean keeps each front's step within 1 / kPaceWeight of an even pace's.
 /// The Speed timing's weight of the front's pace (the rest is volume's): at a half, the ends of
 /// fronts that travel half the diagonal or more jumped by over 1 % of it in 1 % of the time;
 /// at 0.8 the longest fronts still reached 1 %, and pace alone grows thin crescents too late.
