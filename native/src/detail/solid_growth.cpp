@@ -28,27 +28,21 @@ double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] *
 
 std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts, HarmonicTiming timing) {
   std::vector<SolidClock> clocks(m.part_tets.size());
-  auto range = [&](auto corners) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (int v : corners) lo = std::min(lo, m.logit[std::size_t(v)]), hi = std::max(hi, m.logit[std::size_t(v)]);
-    return std::pair{lo, hi};
-  };
   // Part by part on the pool's threads (each table's sweep shares them too): every clock is
   // made from its own part alone, so the result does not depend on the thread count.
   parallel_for(clocks.size(), 1, [&](std::size_t p) {
     clocks[p].absorbed = parts.parts[p].absorbed, clocks[p].timing = timing;
-    if (timing != HarmonicTiming::Level) {
-      std::vector<std::array<double, 4>> corners;
-      std::vector<double> volumes;
-      for (int t : m.part_tets[p]) {
-        std::array<double, 4> c{};
-        for (int k = 0; k < 4; ++k) c[std::size_t(k)] = m.logit[std::size_t(m.tets[std::size_t(t)][std::size_t(k)])];
-        std::sort(c.begin(), c.end());
-        corners.push_back(c);
-        volumes.push_back(tet_volume(m.points, m.tets[std::size_t(t)]));
-      }
-      clocks[p].volume = SublevelVolume(corners, volumes, kVolumeKnots);
+    if (timing == HarmonicTiming::Level) return;
+    std::vector<std::array<double, 4>> corners;  // per tetrahedron: its corners' levels, sorted
+    std::vector<double> volumes;
+    for (int t : m.part_tets[p]) {
+      std::array<double, 4> c{};
+      for (int k = 0; k < 4; ++k) c[std::size_t(k)] = m.logit[std::size_t(m.tets[std::size_t(t)][std::size_t(k)])];
+      std::sort(c.begin(), c.end());
+      corners.push_back(c);
+      volumes.push_back(tet_volume(m.points, m.tets[std::size_t(t)]));
     }
+    clocks[p].volume = SublevelVolume(corners, volumes, kVolumeKnots);
     if (timing == HarmonicTiming::Speed) {
       // The front's travel is its level surface's move through the tetrahedra. Not the skin's:
       // a skin face's level line runs at 1/|∇u| within the face, which exceeds the surface's
@@ -57,16 +51,15 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
       // moved.
       std::vector<std::array<int, 4>> tets;
       std::vector<double> speeds;
-      for (int t : m.part_tets[p]) {
-        const double g = norm(field_gradient(m, m.tets[std::size_t(t)]));
-        if (g > 0) tets.push_back(m.tets[std::size_t(t)]), speeds.push_back(1 / g);
+      std::vector<std::size_t> of;  // per moving tetrahedron: its index in the part
+      for (std::size_t k = 0; k < m.part_tets[p].size(); ++k) {
+        const auto& t = m.tets[std::size_t(m.part_tets[p][k])];
+        const double g = norm(field_gradient(m, t));
+        if (g > 0) tets.push_back(t), speeds.push_back(1 / g), of.push_back(k);
       }
       speeds = calmed_speeds(tets, speeds);
       std::vector<FrontTravel::Span> spans;
-      for (std::size_t i = 0; i < tets.size(); ++i) {
-        const auto [lo, hi] = range(tets[i]);
-        spans.push_back({lo, hi, speeds[i]});
-      }
+      for (std::size_t i = 0; i < tets.size(); ++i) spans.push_back({corners[of[i]][0], corners[of[i]][3], speeds[i]});
       clocks[p].travel = FrontTravel(spans);
     }
   });
