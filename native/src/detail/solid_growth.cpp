@@ -25,8 +25,49 @@ constexpr double kDefaultCells = 1.0 / 40;
 constexpr std::size_t kVolumeKnots = 256;
 
 double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 
-std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts, HarmonicTiming timing) {
+// |∇u| within triangle (a, b, c) of the linear u with values ua, ub, uc: dᵀ Gram⁻¹ d for the
+// rises d along the two edges from a; 0 for a flat triangle or a flat field.
+double face_gradient_norm(const Vec3& a, const Vec3& b, const Vec3& c, double ua, double ub, double uc) {
+  const Vec3 e1 = minus(b, a), e2 = minus(c, a);
+  const double g11 = dot(e1, e1), g22 = dot(e2, e2), g12 = dot(e1, e2), det = g11 * g22 - g12 * g12;
+  const double d1 = ub - ua, d2 = uc - ua;
+  const double squared = det > 0 ? (g22 * d1 * d1 - 2 * g12 * d1 * d2 + g11 * d2 * d2) / det : 0.0;
+  return squared > 0 ? std::sqrt(squared) : 0.0;
+}
+
+// The part's skin faces where u does not fall inward, each with its level line's speed. A
+// revealed skin point's nearest point on the frame before lies in the cap beneath it, at the
+// crossed tetrahedra's speed, only where u falls inward; where it does not (a front running
+// along a thin part, whose two sides carry about one value), that point lies back along the
+// skin, and the frame moves as fast as the skin's level line. Which way u falls is read from
+// the corners' recovered gradients: the tetrahedron under a face may have all four corners on
+// a curved skin, and rise inward where the field falls.
+void add_skin_fronts(const SolidMesh& m, std::size_t part, const std::vector<Vec3>& gradient,
+                     std::vector<FrontTravel::Span>& spans) {
+  for (const auto& f : m.skin) {
+    if (m.part_of[std::size_t(f.tet)] != int(part)) continue;
+    const auto& tet = m.tets[std::size_t(f.tet)];
+    const Tri tri = outward_face(tet, f.corner);
+    const Vec3 &a = m.points[std::size_t(tri[0])], &b = m.points[std::size_t(tri[1])], &c = m.points[std::size_t(tri[2])];
+    const Vec3 e1 = minus(b, a), e2 = minus(c, a);
+    Vec3 inward{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    if (dot(inward, minus(m.points[std::size_t(tet[std::size_t(f.corner)])], a)) < 0) inward = {-inward[0], -inward[1], -inward[2]};
+    double rise_inward = 0;
+    for (int v : tri) rise_inward += dot(gradient[std::size_t(v)], inward);
+    if (rise_inward < 0) continue;
+    std::array<double, 3> l{};
+    for (std::size_t k = 0; k < 3; ++k) l[k] = m.logit[std::size_t(tri[k])];
+    const double g = face_gradient_norm(a, b, c, from_logit(l[0]), from_logit(l[1]), from_logit(l[2]));
+    const auto [lo, hi] = std::minmax({l[0], l[1], l[2]});
+    if (g > 0 && hi > lo) spans.push_back({lo, hi, 1 / g});
+  }
+}
+
+std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts, HarmonicTiming timing,
+                                    const std::vector<Vec3>& gradient) {
   std::vector<SolidClock> clocks(m.part_tets.size());
   // Part by part on the pool's threads (each table's sweep shares them too): every clock is
   // made from its own part alone, so the result does not depend on the thread count.
@@ -44,11 +85,11 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
     }
     clocks[p].volume = SublevelVolume(corners, volumes, kVolumeKnots);
     if (timing == HarmonicTiming::Speed) {
-      // The front's travel is its level surface's move through the tetrahedra. Not the skin's:
-      // a skin face's level line runs at 1/|∇u| within the face, which exceeds the surface's
-      // move wherever a cap reaches the skin at a grazing angle (a shell filling under a skin
-      // at nearly one distance), and counting it held the clock there while the frame hardly
-      // moved.
+      // The front's travel is its level surface's move through the tetrahedra, and along the
+      // skin where no cap lies beneath it (add_skin_fronts). Not along all of the skin: a skin
+      // face's level line runs at 1/|∇u| within the face, which exceeds the surface's move
+      // wherever a cap reaches the skin at a grazing angle (a shell filling under a skin at
+      // nearly one distance), and counting it held the clock there while the frame hardly moved.
       std::vector<std::array<int, 4>> tets;
       std::vector<double> speeds;
       std::vector<std::size_t> of;  // per moving tetrahedron: its index in the part
@@ -60,6 +101,7 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
       speeds = calmed_speeds(tets, speeds);
       std::vector<FrontTravel::Span> spans;
       for (std::size_t i = 0; i < tets.size(); ++i) spans.push_back({corners[of[i]][0], corners[of[i]][3], speeds[i]});
+      add_skin_fronts(m, p, gradient, spans);
       clocks[p].travel = FrontTravel(spans);
     }
   });
@@ -103,7 +145,10 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
   info.fanned_parts = mesh.fanned;
   info.chain_vertices = int(std::count(cp.chain_a.begin(), cp.chain_a.end(), 1));
 
-  GrowthSurface surface = growth_surface(mesh, parts, part_clocks(mesh, parts, timing));
+  // Even Area follows the linear field's exact volume table, which the cubic crossings would leave.
+  std::vector<Vec3> gradient = timing == HarmonicTiming::Area ? std::vector<Vec3>{} : recovered_gradients(mesh);
+  std::vector<SolidClock> clocks = part_clocks(mesh, parts, timing, gradient);
+  GrowthSurface surface = growth_surface(mesh, parts, std::move(clocks), std::move(gradient));
   timer.report("  volume tables and growth surface %.3f s: %zu vertices, %zu faces\n", timer.lap(), surface.rest.size(),
                surface.faces.size());
   done(0.9);
