@@ -155,11 +155,12 @@ def test_overlap_and_parts_are_read_off_the_corefined_pair():
 def test_a_skin_at_one_distance_from_the_core_holds_the_clock_no_longer_than_its_frames_move():
     """Ball → five-fingered blob: the ball lies inside the blob's palm, whose skin has no chain
     and lies at nearly one distance from the ball, so the palm's cap reaches all of it at a
-    grazing angle. The clock follows the level surface's move through the part, so the fingers
-    grow from the first half on, and the frame at t = ½ shows at least 0.8 times the blended
-    area. Counted at the skin's own front speed, which is huge there while the frame hardly
-    moves, the palm took the first half: 0.74 times the blend at ½, and 42 % of the frame at ¼
-    was cap (81 % is the inputs' own surface now)."""
+    grazing angle. The clock follows the level surface's move through the part (and along the
+    skin only where no cap lies beneath it), so the fingers grow from the first half on, and the
+    frame at t = ½ shows at least 0.8 times the blended area. Counted at the skin's own front
+    speed, which is huge there while the frame hardly moves, the palm took the first half: 0.74
+    times the blend at ½, and only 42 % of the frame at ¼ was the inputs' own surface (85 %
+    now)."""
     a, b = S.built_pairs()["ball → five-fingered blob (metaballs)"]
     morph = coremorph.morph_meshes(a, b, method="harmonic")
     diag = measure.bbox_diagonal(a, b)
