@@ -2,7 +2,7 @@
 """How 3D growth frames look, per pair of tests/solids3d.py, under the default method: a Markdown
 table of each pair's worst figure over t = ¼, ½, ¾ against its bar.
 
-    scripts/growth_looks_report.py [--pair NAME ...] [--samples 4000]
+    scripts/growth_looks_report.py [--pair NAME ...] [--held-out] [--samples 4000]
 
 own      share of the shown area on A's or B's own surface (face centroids within 1e-4 of the
          bounding-box diagonal)
@@ -94,9 +94,11 @@ def row(name, a, b, seconds, morph, worst):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--pair", action="append", help="a pair name of solids3d.pairs() (default: all)")
+    parser.add_argument("--held-out", action="store_true",
+                        help="solids3d.held_out_pairs() instead: creatures no setting was chosen on")
     parser.add_argument("--samples", type=int, default=4000, help="surface samples per Hausdorff distance")
     args = parser.parse_args()
-    pairs = solids3d.pairs()
+    pairs = solids3d.held_out_pairs() if args.held_out else solids3d.pairs()
     names = args.pair or list(pairs)
     headings = [h for h, *_ in BARS.values() if h]
     bars = [bar for *_, bar in BARS.values() if bar]

@@ -115,6 +115,24 @@ def cgal_pairs():
     }
 
 
+def held_out_pairs():
+    """More of CGAL's sample creatures, which no option or weight was chosen on: the looks
+    report's check that its figures hold beyond the pairs they were tuned on (empty where
+    libcgal-demo's data is not installed)."""
+    if not os.path.exists(CGAL_DATA):
+        return {}
+    mesh = {name: fitted(cgal_mesh(f"{name}.off"), 2.0)
+            for name in ("armadillo", "elephant", "triceratops", "dino", "bear", "homer", "cactus")}
+    return {
+        "armadillo → armadillo turned 25°": (mesh["armadillo"], rotated(mesh["armadillo"], 25)),
+        "elephant → elephant turned 30°": (mesh["elephant"], rotated(mesh["elephant"], 30)),
+        "triceratops → dino": (mesh["triceratops"], mesh["dino"]),
+        "dino → bear": (mesh["dino"], mesh["bear"]),
+        "homer → armadillo": (mesh["homer"], mesh["armadillo"]),
+        "cactus → cactus turned 40°": (mesh["cactus"], rotated(mesh["cactus"], 40)),
+    }
+
+
 def pairs():
     """name → (A, B): CGAL's sample meshes, marching-cubes blobs, primitives."""
     return {**cgal_pairs(), **built_pairs()}
