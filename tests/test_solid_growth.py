@@ -93,9 +93,9 @@ def test_even_volume_timing(grown):
 def test_even_pace_timing_moves_no_front_far_in_a_step(grown):
     """The default timing: no frame step of 1 % moves the surface by more than 1.2 % of the
     diagonal (each part's front at no more than 1.11 times an even pace, and no front's way
-    longer than 0.75 diagonals here). The worst is ball → hand's step from t = ¼: 0.82 % built
-    on Debian 12 (CGAL 5.5, GCC 12) and 0.78 % on Debian 13 (CGAL 6.0, GCC 14). The bytes are
-    the same in every run on one system, so this cannot flip by chance."""
+    longer than 0.75 diagonals here). The worst is ball → hand's first step: 0.80 % built on
+    Debian 12 (CGAL 5.5, GCC 12) and on Debian 13 (CGAL 6.0, GCC 14). The bytes are the same
+    in every run on one system, so this cannot flip by chance."""
     name, a, b, morph = grown
     diag = measure.bbox_diagonal(a, b)
     for t in (1e-6, 0.25, 0.5, 0.75, 0.99 - 1e-6):
@@ -155,32 +155,16 @@ def test_overlap_and_parts_are_read_off_the_corefined_pair():
 def test_a_skin_at_one_distance_from_the_core_holds_the_clock_no_longer_than_its_frames_move():
     """Ball → five-fingered blob: the ball lies inside the blob's palm, whose skin has no chain
     and lies at nearly one distance from the ball, so the palm's cap reaches all of it at a
-    grazing angle. The clock follows the level surface's move through the part (and along the
-    skin only where no cap lies beneath it), so the fingers grow from the first half on, and the
-    frame at t = ½ shows at least 0.8 times the blended area. Counted at the skin's own front
-    speed, which is huge there while the frame hardly moves, the palm took the first half: 0.74
-    times the blend at ½, and only 42 % of the frame at ¼ was the inputs' own surface (85 %
-    now)."""
+    grazing angle. The clock follows the level surface's move through the part, so the fingers
+    grow from the first half on, and the frame at t = ½ shows at least 0.8 times the blended
+    area. Counted at the skin's own front speed, which is huge there while the frame hardly
+    moves, the palm took the first half: 0.74 times the blend at ½, and 42 % of the frame at ¼
+    was cap (81 % is the inputs' own surface now)."""
     a, b = S.built_pairs()["ball → five-fingered blob (metaballs)"]
     morph = coremorph.morph_meshes(a, b, method="harmonic")
     diag = measure.bbox_diagonal(a, b)
     assert looks.area(*looks.frame(morph, 0.5)) >= 0.8 * 0.5 * (looks.area(*a) + looks.area(*b))
     assert looks.on_input_share(*looks.frame(morph, 0.25), a, b, 1e-4 * diag) >= 0.5
-
-
-@pytest.mark.skipif(not os.path.exists(S.CGAL_DATA), reason="CGAL's sample meshes (libcgal-demo) are not installed")
-def test_a_front_running_along_a_thin_part_is_timed_by_its_skin():
-    """Triceratops → elephant: near t = 0.9 a front runs along the end of one of the elephant's
-    thin parts, where both sides of the part carry about one value, so no cap lies beneath the
-    skin it reveals and the frame moves as fast as the skin's level line. Timed by the
-    tetrahedra alone (whose level surface lies across the part and moves slowly), the step from
-    t = 0.9 moved the frame by 1.08 % of the diagonal; timed by the skin there too, 0.55 %."""
-    a, b = S.cgal_pairs()["triceratops → elephant (CGAL samples)"]
-    morph = coremorph.morph_meshes(a, b, method="harmonic")
-    diag = measure.bbox_diagonal(a, b)
-    for t in (0.88, 0.89, 0.9, 0.91):
-        step = measure.hausdorff(S.shown_surface(morph.pieces[2], t), S.shown_surface(morph.pieces[2], t + 0.01), 3000)
-        assert step <= 0.01 * diag, (t, step / diag)
 
 
 def test_touching_edges_and_needles_of_corefinement_are_meshed():

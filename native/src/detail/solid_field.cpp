@@ -349,26 +349,6 @@ Vec3 field_gradient(const SolidMesh& m, const std::array<int, 4>& t) {
   return g.allFinite() ? Vec3{g[0], g[1], g[2]} : Vec3{0, 0, 0};
 }
 
-std::vector<Vec3> recovered_gradients(const SolidMesh& mesh) {
-  std::vector<Vec3> sum(mesh.points.size(), Vec3{0, 0, 0});
-  std::vector<double> weight(mesh.points.size(), 0.0);
-  std::vector<int> part(mesh.points.size(), -1);
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-    const auto& tet = mesh.tets[t];
-    const Vec3 g = field_gradient(mesh, tet);
-    const double w = std::abs(tet_volume(mesh.points, tet));
-    for (int v : tet) {
-      int& owner = part[std::size_t(v)];
-      owner = owner == -1 || owner == mesh.part_of[t] ? mesh.part_of[t] : -2;
-      for (std::size_t k = 0; k < 3; ++k) sum[std::size_t(v)][k] += w * g[k];
-      weight[std::size_t(v)] += w;
-    }
-  }
-  for (std::size_t v = 0; v < sum.size(); ++v)
-    for (std::size_t k = 0; k < 3; ++k) sum[v][k] = part[v] >= 0 && weight[v] > 0 ? sum[v][k] / weight[v] : 0.0;
-  return sum;
-}
-
 SolidMesh mesh_parts(SolidParts& parts, double spacing, const TetMeshOptions& options) {
   Vec3 origin = parts.points.empty() ? Vec3{0, 0, 0} : parts.points[0];
   for (const Vec3& p : parts.points)

@@ -37,10 +37,6 @@ struct SolidMesh {
 /// ∇u in tetrahedron t (u, not its logit); zero for a flat tetrahedron.
 Vec3 field_gradient(const SolidMesh& mesh, const std::array<int, 4>& t);
 
-/// Per point: the volume-weighted mean of ∇u over its tetrahedra; zero where tetrahedra of more
-/// than one part meet (their fields differ; such points carry u = 0, a flat start).
-std::vector<Vec3> recovered_gradients(const SolidMesh& mesh);
-
 /// Meshes every part, with interior points on a lattice of the given spacing (none if 0), and
 /// solves its field. The skins are measured (measure_skins) while TetGen meshes, which does not
 /// need them. Parts are meshed and solved side by side; the result does not depend on the

@@ -25,50 +25,9 @@ constexpr double kDefaultCells = 1.0 / 40;
 constexpr std::size_t kVolumeKnots = 256;
 
 double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 
-// |∇u| within triangle (a, b, c) of the linear u with rises d1, d2 along its edges e1, e2 from
-// a: |d1·e2 − d2·e1| / |e1 × e2| (stable on needles, where the Gram determinant loses its
-// digits); 0 for a flat triangle.
-double face_gradient_norm(const Vec3& e1, const Vec3& e2, const Vec3& normal, double d1, double d2) {
-  const double twice_area = norm(normal);
-  const Vec3 r{d1 * e2[0] - d2 * e1[0], d1 * e2[1] - d2 * e1[1], d1 * e2[2] - d2 * e1[2]};
-  return twice_area > 0 ? norm(r) / twice_area : 0.0;
-}
-
-// A part's skin faces where u rises inward from them, each with its level line's speed. A
-// revealed skin point's nearest point on the frame before lies in the cap beneath it, which the
-// tetrahedra time, only where u falls inward; where it does not (a front running along a thin
-// part, whose two sides carry about one value), it lies back along the skin, and the frame
-// moves as fast as the skin's line. Which way u falls is read from the corners' recovered
-// gradients: the tetrahedron under a face may have all four corners on a curved skin. Unlike
-// the tetrahedra's, their speeds are not held to their neighbours' median: held, the fronts
-// they time jumped again (docs/growth3d.md, Timing).
-void add_skin_fronts(const SolidMesh& m, const std::vector<int>& skin, const std::vector<Vec3>& gradient,
-                     std::vector<FrontTravel::Span>& spans) {
-  for (int s : skin) {
-    const auto& f = m.skin[std::size_t(s)];
-    const Tri tri = outward_face(m.tets[std::size_t(f.tet)], f.corner);
-    const Vec3& a = m.points[std::size_t(tri[0])];
-    const Vec3 e1 = minus(m.points[std::size_t(tri[1])], a), e2 = minus(m.points[std::size_t(tri[2])], a);
-    const Vec3 outward{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    double rise_inward = 0;
-    for (int v : tri) rise_inward -= dot(gradient[std::size_t(v)], outward);
-    if (!(rise_inward > 0)) continue;  // falls inward, or no gradient to tell (points of several parts)
-    std::array<double, 3> l{}, u{};
-    for (std::size_t k = 0; k < 3; ++k) l[k] = m.logit[std::size_t(tri[k])], u[k] = from_logit(l[k]);
-    const double g = face_gradient_norm(e1, e2, outward, u[1] - u[0], u[2] - u[0]);
-    const auto [lo, hi] = std::minmax({l[0], l[1], l[2]});
-    if (g > 0 && hi > lo) spans.push_back({lo, hi, 1 / g});
-  }
-}
-
-std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts, HarmonicTiming timing,
-                                    const std::vector<Vec3>& gradient) {
+std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts, HarmonicTiming timing) {
   std::vector<SolidClock> clocks(m.part_tets.size());
-  std::vector<std::vector<int>> skin_of(clocks.size());  // per part: its skin faces
-  for (std::size_t s = 0; s < m.skin.size(); ++s) skin_of[std::size_t(m.part_of[std::size_t(m.skin[s].tet)])].push_back(int(s));
   // Part by part on the pool's threads (each table's sweep shares them too): every clock is
   // made from its own part alone, so the result does not depend on the thread count.
   parallel_for(clocks.size(), 1, [&](std::size_t p) {
@@ -85,11 +44,11 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
     }
     clocks[p].volume = SublevelVolume(corners, volumes, kVolumeKnots);
     if (timing == HarmonicTiming::Speed) {
-      // The front's travel is its level surface's move through the tetrahedra, and along the
-      // skin where no cap lies beneath it (add_skin_fronts). Not along all of the skin: a skin
-      // face's level line runs at 1/|∇u| within the face, which exceeds the surface's move
-      // wherever a cap reaches the skin at a grazing angle (a shell filling under a skin at
-      // nearly one distance), and counting it held the clock there while the frame hardly moved.
+      // The front's travel is its level surface's move through the tetrahedra. Not the skin's:
+      // a skin face's level line runs at 1/|∇u| within the face, which exceeds the surface's
+      // move wherever a cap reaches the skin at a grazing angle (a shell filling under a skin
+      // at nearly one distance), and counting it held the clock there while the frame hardly
+      // moved.
       std::vector<std::array<int, 4>> tets;
       std::vector<double> speeds;
       std::vector<std::size_t> of;  // per moving tetrahedron: its index in the part
@@ -101,7 +60,6 @@ std::vector<SolidClock> part_clocks(const SolidMesh& m, const SolidParts& parts,
       speeds = calmed_speeds(tets, speeds);
       std::vector<FrontTravel::Span> spans;
       for (std::size_t i = 0; i < tets.size(); ++i) spans.push_back({corners[of[i]][0], corners[of[i]][3], speeds[i]});
-      add_skin_fronts(m, skin_of[p], gradient, spans);
       clocks[p].travel = FrontTravel(spans);
     }
   });
@@ -145,10 +103,7 @@ std::vector<MeshPiece> harmonic_growth(const CorefinedPair& cp, HarmonicTiming t
   info.fanned_parts = mesh.fanned;
   info.chain_vertices = int(std::count(cp.chain_a.begin(), cp.chain_a.end(), 1));
 
-  // Even Area follows the linear field's exact volume table, which the cubic crossings would leave.
-  std::vector<Vec3> gradient = timing == HarmonicTiming::Area ? std::vector<Vec3>{} : recovered_gradients(mesh);
-  std::vector<SolidClock> clocks = part_clocks(mesh, parts, timing, gradient);
-  GrowthSurface surface = growth_surface(mesh, parts, std::move(clocks), std::move(gradient));
+  GrowthSurface surface = growth_surface(mesh, parts, part_clocks(mesh, parts, timing));
   timer.report("  volume tables and growth surface %.3f s: %zu vertices, %zu faces\n", timer.lap(), surface.rest.size(),
                surface.faces.size());
   done(0.9);

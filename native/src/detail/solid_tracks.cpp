@@ -214,6 +214,28 @@ class SurfaceBuilder {
   std::size_t surface_points_;                        // mesh points before this lie on the parts' surfaces
 };
 
+// Per point: the volume-weighted mean of ∇u over its tetrahedra; zero where tetrahedra of more
+// than one part meet (their fields differ; such points carry u = 0, a flat start).
+std::vector<Vec3> recovered_gradients(const SolidMesh& mesh) {
+  std::vector<Vec3> sum(mesh.points.size(), Vec3{0, 0, 0});
+  std::vector<double> weight(mesh.points.size(), 0.0);
+  std::vector<int> part(mesh.points.size(), -1);
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    const auto& tet = mesh.tets[t];
+    const Vec3 g = field_gradient(mesh, tet);
+    const double w = std::abs(tet_volume(mesh.points, tet));
+    for (int v : tet) {
+      int& owner = part[std::size_t(v)];
+      owner = owner == -1 || owner == mesh.part_of[t] ? mesh.part_of[t] : -2;
+      for (std::size_t k = 0; k < 3; ++k) sum[std::size_t(v)][k] += w * g[k];
+      weight[std::size_t(v)] += w;
+    }
+  }
+  for (std::size_t v = 0; v < sum.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) sum[v][k] = part[v] >= 0 && weight[v] > 0 ? sum[v][k] / weight[v] : 0.0;
+  return sum;
+}
+
 // Per tetrahedron: whether its level quad is split along BD rather than AC (level_quad's
 // corners), the shorter diagonal half-way through the quad's life (while the level lies between
 // the middle two corners). Either split meets the neighbours' quads on the same edges, and both
@@ -244,13 +266,14 @@ std::vector<char> quad_diagonals(const SolidMesh& mesh, const SolidTracks& track
 
 }  // namespace
 
-GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std::vector<SolidClock> clocks,
-                             std::vector<Vec3> gradient) {
+GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std::vector<SolidClock> clocks) {
   auto tracks = std::make_shared<SolidTracks>();
   tracks->points = mesh.points;
   for (double l : mesh.logit) tracks->level.push_back(level_of(l));
   tracks->clocks = std::move(clocks);
-  tracks->gradient = std::move(gradient);
+  // Even Area follows the linear field's exact volume table, which the cubic would leave.
+  const bool by_volume = std::any_of(tracks->clocks.begin(), tracks->clocks.end(), [](const SolidClock& c) { return c.timing == HarmonicTiming::Area; });
+  if (!by_volume) tracks->gradient = recovered_gradients(mesh);
   GrowthSurface out;
   SurfaceBuilder build(mesh, parts.points.size(), *tracks, out);
   for (std::size_t i = 0; i < parts.fixed_faces.size(); ++i) {

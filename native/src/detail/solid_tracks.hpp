@@ -73,9 +73,7 @@ struct GrowthSurface {
   std::vector<Vec3> rest;                 ///< per vertex: where it lies while its face is shown whole
 };
 
-/// The growth surface of meshed parts; clocks: one per part, in part order. Caps cross their
-/// edges on a cubic with the points' recovered gradients as slopes, or (none) on the line.
-GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std::vector<SolidClock> clocks,
-                             std::vector<Vec3> gradient);
+/// The growth surface of meshed parts; clocks: one per part, in part order.
+GrowthSurface growth_surface(const SolidMesh& mesh, const SolidParts& parts, std::vector<SolidClock> clocks);
 
 }  // namespace coremorph::detail
