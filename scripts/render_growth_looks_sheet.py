@@ -7,11 +7,15 @@ t = 0, 0.1, 0.25, 0.5, 0.75, 0.9 and 1 (left to right), one row per pair:
   taking the armadillo's texture projected from its nearest surface point (the default);
 - CGAL's bear → bear_bis, textured the same way, with a cap material.
 
+With `--rows held-out` it renders the looks report's held-out pairs instead (CGAL creatures no
+setting was chosen on, `solids3d.held_out_pairs()`), each textured the same way with caps in B's
+texture, to OUT/growth_looks_held_out.png.
+
     blender -b --factory-startup --python scripts/render_growth_looks_sheet.py -- --out docs \
-        [--pixels-per-unit 90] [--samples 16]
+        [--pixels-per-unit 90] [--samples 16] [--rows report|held-out]
 
 A seam, a tear or a smear in the checkers shows a wrong UV; a jump between neighbouring frames
-shows a pop. Single frames go to OUT/frames_growth_looks.
+shows a pop. Single frames go to OUT/frames_growth_looks (OUT/frames_growth_looks_held_out).
 """
 
 import math
@@ -43,6 +47,20 @@ def smart_uvs(obj):
     bpy.ops.mesh.select_all(action="SELECT")
     bpy.ops.uv.smart_project()
     bpy.ops.object.mode_set(mode="OBJECT")
+
+
+# Checker colours of the held-out rows' inputs, A's then B's, row by row.
+HELD_OUT_COLOURS = ((0.2, 0.5, 0.9), (0.85, 0.15, 0.1), (0.1, 0.5, 0.3),
+                    (0.55, 0.3, 0.1), (0.8, 0.6, 0.1), (0.3, 0.2, 0.7))
+
+
+def held_out_rows():
+    """pair_rows' rows for solids3d.held_out_pairs(), checkers on both inputs, caps in B's texture."""
+    rows = []
+    for k, (name, (a, b)) in enumerate(solids3d.held_out_pairs().items()):
+        look = [("checker", HELD_OUT_COLOURS[(2 * k + i) % len(HELD_OUT_COLOURS)], (0.95, 0.92, 0.85)) for i in (0, 1)]
+        rows.append((name, a, b, look[0], look[1], None, True))
+    return rows
 
 
 def pair_rows():
@@ -79,11 +97,11 @@ def input_object(name, mesh, location, look):
     return obj
 
 
-def build_scene():
+def build_scene(rows):
     """The pairs grown by the operator, stacked downward from z = 0; returns (scene, lowest z)."""
     scene = render_sheet.fresh_scene(1, 1 + KEYS)
     top = 0.0
-    for name, a, b, look_a, look_b, cap, y_up in pair_rows():
+    for name, a, b, look_a, look_b, cap, y_up in rows:
         a, b = upright(a, y_up), upright(b, y_up)
         both = np.vstack([a[0], b[0]])
         location = (0, 0, top - both[:, 2].max())
@@ -111,14 +129,21 @@ def light_and_camera(scene, bottom):
 
 
 def main():
-    args, out = render_sheet.script_args(pixels_per_unit=90, samples=16)
-    scene, bottom = build_scene()
+    args, out = render_sheet.script_args(pixels_per_unit=90, samples=16, rows="report")
+    if args.rows not in ("report", "held-out"):
+        raise SystemExit(f"--rows must be report or held-out, not {args.rows!r}")
+    held_out = args.rows == "held-out"
+    rows = held_out_rows() if held_out else pair_rows()
+    if not rows:
+        raise SystemExit(f"no rows: the held-out pairs need CGAL's sample meshes ({solids3d.CGAL_DATA})")
+    scene, bottom = build_scene(rows)
+    name = "growth_looks_held_out" if held_out else "growth_looks"
     height = light_and_camera(scene, bottom)
     render_sheet.setup_cycles(scene, width=round(WIDTH * args.pixels_per_unit),
                               height=round(height * args.pixels_per_unit), samples=args.samples)
     frames = [1 + round(t * KEYS) for t in TIMES]
-    render_sheet.render_contact_sheet(scene, frames, os.path.join(out, "growth_looks.png"),
-                                      os.path.join(out, "frames_growth_looks"))
+    render_sheet.render_contact_sheet(scene, frames, os.path.join(out, f"{name}.png"),
+                                      os.path.join(out, f"frames_{name}"))
 
 
 main()
