@@ -93,7 +93,8 @@ def row(name, a, b, seconds, morph, worst):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--pair", action="append", help="a pair name of solids3d.pairs() (default: all)")
+    parser.add_argument("--pair", action="append",
+                        help="a pair name of solids3d.pairs(), or of held_out_pairs() with --held-out (default: all)")
     parser.add_argument("--held-out", action="store_true",
                         help="solids3d.held_out_pairs() instead: creatures no setting was chosen on")
     parser.add_argument("--samples", type=int, default=4000, help="surface samples per Hausdorff distance")

@@ -158,8 +158,8 @@ def test_a_skin_at_one_distance_from_the_core_holds_the_clock_no_longer_than_its
     grazing angle. The clock follows the level surface's move through the part, so the fingers
     grow from the first half on, and the frame at t = ½ shows at least 0.8 times the blended
     area. Counted at the skin's own front speed, which is huge there while the frame hardly
-    moves, the palm took the first half: 0.74 times the blend at ½, and 42 % of the frame at ¼
-    was cap (81 % is the inputs' own surface now)."""
+    moves, the palm took the first half: 0.74 times the blend at ½, and only 42 % of the frame
+    at ¼ was the inputs' own surface (85 % now)."""
     a, b = S.built_pairs()["ball → five-fingered blob (metaballs)"]
     morph = coremorph.morph_meshes(a, b, method="harmonic")
     diag = measure.bbox_diagonal(a, b)
