@@ -6,11 +6,11 @@ families, words, and outlines traced with OpenCV (tests/region_pairs.py). Every 
   simplified to 1.5 px, over the inputs' blend (1 − t)·T(A) + t·T(B);
 - specks: components and holes of at least 3 px at 600 px that neither A, B nor A∩B has.
 
-Pairs whose strokes cross (a stroke of A over one of B) cannot meet the turning bar of 2.5: every
-middle frame of a sublevel growth shows the core's crossing pieces with the stubs of both
-strokes, an X whose outline turns 6π where a stroke's turns 2π. They are listed with the pockets
-of A∪B (holes of the union that neither input has, which a frame encloses while both sides next
-to them show)."""
+Pairs whose strokes cross (a stroke of A over one of B) at several places cannot all meet the
+turning bar of 2.5: a crossing piece of the core at which parts of both sides are rooted shows
+the stubs of both strokes in every middle frame, an X whose outline turns 6π where a stroke's
+turns 2π. They are listed with the pockets of A∪B (holes of the union that neither input has,
+which a frame encloses while both sides next to them show)."""
 
 import json
 import os
@@ -27,14 +27,12 @@ TIMES = np.round(np.linspace(0.1, 0.9, 9), 2)
 TURNING_BAR = 2.5
 # Stroke crossings: the turning of their X-shaped middle frames (see above), with the bar they
 # are held to instead.
-CROSSING_STROKES = {"1→7 (LiberationSans-Regular)", "U→V (FreeSans)", "T→Y (FreeSerif)", "2→Z (FreeSans)",
-                    "K→X (LiberationSans-Regular)", "M→W (FreeSans)", "6→9 (FreeSerif)", "A→R (FreeSerif)",
-                    "e→a (FreeSans)", "g→q (FreeSerif)", "CAT→DOG (DejaVuSans)", "hello→world (DejaVuSans)",
+CROSSING_STROKES = {"K→X (LiberationSans-Regular)", "M→W (FreeSans)", "2→Z (FreeSans)", "U→V (FreeSans)",
+                    "A→R (FreeSerif)", "6→9 (FreeSerif)", "hello→world (DejaVuSans)",
                     "Alpha→Omega (LiberationSans-Regular)"}
-CROSSING_BAR = 6.5
+CROSSING_BAR = 4.5
 # Pairs whose frames enclose a pocket of A∪B: the only specks allowed, and only those.
-UNION_POCKETS = {"h→b (DejaVuSerif)", "u→n (LiberationSerif-Regular)", "2→Z (FreeSans)", "A→R (FreeSerif)",
-                 "g→q (FreeSerif)", "Alpha→Omega (LiberationSans-Regular)"}
+UNION_POCKETS = {"u→n (LiberationSerif-Regular)", "2→Z (FreeSans)", "U→V (FreeSans)", "A→R (FreeSerif)"}
 
 PAIRS = look_pairs()
 
@@ -81,7 +79,8 @@ def test_the_shown_outline_turns_at_most_two_and_a_half_times_the_inputs(table):
     over = {n: max(r["turning"]) for n, r in table.items()
             if max(r["turning"]) > (CROSSING_BAR if n in CROSSING_STROKES else TURNING_BAR)}
     assert not over, f"frames over the turning bar: {over}"
-    assert np.median([max(r["turning"]) for r in table.values()]) <= 2.0
+    assert sum(max(r["turning"]) <= TURNING_BAR for r in table.values()) >= 40
+    assert np.median([max(r["turning"]) for r in table.values()]) <= 1.85
 
 
 def test_no_specks_but_pockets_of_the_union(table):

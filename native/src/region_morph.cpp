@@ -155,13 +155,17 @@ detail::PartField solve_part(const RegionMesh& m, const std::vector<std::array<i
   // broken by index, as the frames order equal values).
   auto above = [&](int w, int v) { return f.u[std::size_t(w)] > f.u[std::size_t(v)] || (f.u[std::size_t(w)] == f.u[std::size_t(v)] && w > v); };
   std::vector<int> changes(vs.size(), 0);  // round each vertex, over the far edges of its triangles
+  // Each neighbour of an inner vertex ends two of its far edges, so their ends' XOR is 0; free
+  // core contacts are unknowns on the boundary, whose fans are open.
+  std::vector<unsigned> open(vs.size(), 0);
   for (const auto& tri : tris)
     for (int k = 0; k < 3; ++k) {
       const int v = tri[std::size_t(k)], a = tri[std::size_t((k + 1) % 3)], b = tri[std::size_t((k + 2) % 3)];
       changes[std::size_t(v)] += above(a, v) != above(b, v);
+      open[std::size_t(v)] ^= unsigned(a + 1) ^ unsigned(b + 1);
     }
   for (std::size_t v = 0; v < vs.size(); ++v)
-    if (std::isnan(value[v]) && changes[v] >= 4) f.saddles += changes[v] / 2 - 1;
+    if (std::isnan(value[v]) && open[v] == 0 && changes[v] >= 4) f.saddles += changes[v] / 2 - 1;
   return f;
 }
 

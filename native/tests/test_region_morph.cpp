@@ -80,6 +80,31 @@ TEST(RegionMorph, SeveralCoresAndSaddles) {
   EXPECT_NEAR(areas(m, 1.0).by_piece[2], 4.0, 1e-9);
 }
 
+TEST(RegionMorph, AStrokeBetweenTwoCoresGrowsOutOfItsLongerContact) {
+  // Two bars and a bridge that narrows from 2 to 1 between them: the bridge grows out of the
+  // wider contact with one front, which reaches the narrower one at the end.
+  const Region A{rect(0, 0, 1, 4), rect(3, 0, 4, 4)};
+  const Region B{{{0, 0}, {1, 0}, {1, 1}, {3, 1.5}, {3, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2.5}, {1, 3}, {1, 4}, {0, 4}}};
+  const RegionMorph m = morph_regions(A, B);
+  EXPECT_EQ(m.info().core_components, 2);
+  EXPECT_GE(m.info().topology_events, 1);  // the front joins the second bar
+  std::vector<double> v(2 * m.vertex_count());
+  const auto& tri = m.triangles();
+  for (const auto& [t, reach] : {std::pair{0.25, 1.7}, std::pair{0.5, 2.2}, std::pair{0.9, 2.95}}) {
+    m.evaluate(t, v.data());
+    double farthest = 0;
+    for (std::size_t f = 0; f < tri.size() / 3; ++f) {
+      if (m.pieces()[f] != RegionPiece::Grown) continue;
+      const Vec2 a{v[2 * tri[3 * f]], v[2 * tri[3 * f] + 1]}, b{v[2 * tri[3 * f + 1]], v[2 * tri[3 * f + 1] + 1]},
+          c{v[2 * tri[3 * f + 2]], v[2 * tri[3 * f + 2] + 1]};
+      if (std::abs(cross(b - a, c - a)) > 1e-12) farthest = std::max({farthest, a.x, b.x, c.x});
+    }
+    EXPECT_GT(farthest, 1.0) << t;
+    EXPECT_LT(farthest, reach) << t;
+  }
+  EXPECT_NEAR(areas(m, 1.0).by_piece[2], 3.0, 1e-9);
+}
+
 TEST(RegionMorph, BadInputNamesTheContour) {
   const std::vector<Vec2> sq = rect(0, 0, 1, 1);
   EXPECT_THROW(morph_regions({}, {sq}), InputError);

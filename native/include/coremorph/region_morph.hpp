@@ -7,18 +7,21 @@
 // lattice of points inside the parts (the core, whose triangles never move, gets none). Each
 // triangle is core (in A and B), absorbed (A only) or grown (B only); the triangles of each
 // class fall into parts (edge-connected components). Each part has a harmonic field u
-// (cotangent weights): u = 0 where it touches the core, and on the rest of its boundary C_out
-// the part's distance from the core (through the part, by fast marching), raised along C_out to
-// its running maximum from the nearest core contact and divided by the part's largest. So a
-// frame shows B's own outline wherever the growth has reached it (and A's wherever the
+// (cotangent weights): u = 0 on its root, the longest run of its boundary that it shares with
+// the core; on the rest of its boundary C_out, the part's distance from the root (through the
+// part, by fast marching), raised along C_out to its running maximum from the root and divided
+// by the part's largest; its other core contacts are free (u's level lines meet them square).
+// So a frame shows B's own outline wherever the growth has reached it (and A's wherever the
 // absorption has not yet left it), and only the moving front is new: a long part grows from its
-// base to its tip, an absorbed one retracts towards the core, and a sliver beside the core
-// (near-identical outlines) is swept across evenly. u is nearly linear across a stroke, so its
-// level lines are nearly straight on the mesh; its values never dip along C_out, so every piece
-// of a frame still starts at the core. A part that touches no core (an island of one side only)
-// gets u = 1 on its boundary and u = 0 at a seed, the interior vertex farthest from its
-// boundary; one bounded only by core (a hole that closes or opens) gets u = 1 there; boundary
-// loops of a part that never meet the core keep u = 1.
+// base to its tip, an absorbed one retracts into its base, a stroke between two crossings grows
+// from one to the other with one front (not two, from both), a front sweeps along a far contact
+// rather than reaching all of it at once, and a sliver beside the core (near-identical
+// outlines) is swept across evenly. u is nearly linear across a stroke, so its level lines are
+// nearly straight on the mesh; its values never dip along C_out and a free vertex is the mean of
+// its neighbours, so every piece of a frame still starts at the root. A part that touches no
+// core (an island of one side only) gets u = 1 on its boundary and u = 0 at a seed, the
+// interior vertex farthest from its boundary; one bounded only by core (a hole that closes or
+// opens) gets u = 1 there; boundary loops of a part that never meet the core keep u = 1.
 //
 // The frame at t shows the core and, in each part, the sublevel set {u ≤ s}: s = s_grown(t)
 // for grown parts and s_absorbed(1 − t) for absorbed ones, where the timing maps a share of
@@ -59,8 +62,9 @@ struct RegionMorphInfo {
   int absorbed_parts = 0;   ///< components of A∖B
   int grown_parts = 0;      ///< components of B∖A
   int seeded_parts = 0;     ///< parts that start or end at a seed: islands, holes that close or open
-  /// Changes of the shown region's topology inside parts: every seed, and every saddle of a
-  /// part's field (where two fronts meet, or one splits).
+  /// Changes of the shown region's topology inside parts: every seed, every saddle of a part's
+  /// field (where two fronts meet, or one splits), and every core contact of a part besides its
+  /// root, which its front reaches (joining another core, or closing a loop).
   int topology_events = 0;
   int mesh_vertices = 0, mesh_triangles = 0;  ///< of the triangulation of A∪B
   /// Repairs made to the input, as sentences: contours that cross were filled by the nonzero rule.

@@ -33,18 +33,56 @@ void label_parts(const RegionMesh& m, RegionParts& P) {
   }
 }
 
+// A part's root: the longest of its core contacts, the runs of its boundary vertices joined by
+// edges it shares with the core (a lone vertex where it only touches the core is a run too);
+// far_contacts counts the others.
+std::vector<char> root_contact(const RegionMesh& m, const RegionParts& P, int p, const std::vector<Vec2>& points,
+                               const std::vector<char>& contact, int& far_contacts) {
+  const auto& tris = P.triangles[std::size_t(p)];
+  UnionFind runs(points.size());
+  std::vector<double> length(points.size(), 0.0);
+  std::vector<std::pair<int, double>> edges;  // an end, and the length of a shared edge
+  for (std::size_t k = 0; k < tris.size(); ++k) {
+    const auto& c = P.corners[std::size_t(p)][k];
+    for (int e = 0; e < 3; ++e) {
+      const int n = m.neighbours[std::size_t(tris[k])][std::size_t(e)];
+      const int a = c[std::size_t((e + 1) % 3)], b = c[std::size_t((e + 2) % 3)];
+      if (n >= 0 && m.kind[std::size_t(n)] == RegionPiece::Core && contact[std::size_t(a)] && contact[std::size_t(b)])
+        runs.join(a, b), edges.push_back({a, distance(points[std::size_t(a)], points[std::size_t(b)])});
+    }
+  }
+  for (const auto& [a, l] : edges) length[std::size_t(runs.find(a))] += l;
+  int root = -1;  // ties go to the run met first, so the choice follows the mesh alone
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (contact[i] && (root < 0 || length[std::size_t(runs.find(int(i)))] > length[std::size_t(root)])) root = runs.find(int(i));
+  std::vector<char> in_root(points.size(), 0), counted(points.size(), 0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!contact[i]) continue;
+    const int r = runs.find(int(i));
+    in_root[i] = r == root;
+    far_contacts += !in_root[i] && !counted[std::size_t(r)];
+    counted[std::size_t(r)] = 1;
+  }
+  return in_root;
+}
+
 }  // namespace
 
-// C_out's values: the distance from the core through the part, raised along the boundary to its
-// running maximum from the core (a bottleneck path: the least over boundary paths from the core
+// The part grows out of its root and retracts into it (u = 0 there). Its other core contacts
+// are left free, so its level lines meet them square: a front fed from one end sweeps along a
+// far contact instead of reaching all of it at once, which left a hairline slit of the frame
+// open just before, and a stroke between two crossings grows from one of them with one front,
+// not from both with two (each front's corners turn as much as a stroke's end).
+// C_out's values: the distance from the root through the part, raised along the boundary to its
+// running maximum from the root (a bottleneck path: the least over boundary paths from the root
 // of the largest distance on them), over the part's largest (region_morph.hpp says why).
 void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
   const auto& vs = P.vertices[std::size_t(p)];
   auto& value = P.value[std::size_t(p)];
-  std::vector<char> core(vs.size());
+  std::vector<char> contact(vs.size());
   bool outer = false;
-  for (std::size_t i = 0; i < vs.size(); ++i) core[i] = value[i] == 0.0, outer = outer || value[i] > 0.0;
-  if (!outer || std::find(core.begin(), core.end(), 1) == core.end()) return;
+  for (std::size_t i = 0; i < vs.size(); ++i) contact[i] = value[i] == 0.0, outer = outer || value[i] > 0.0;
+  if (!outer || std::find(contact.begin(), contact.end(), 1) == contact.end()) return;
   std::vector<Vec2> points;
   for (int v : vs) points.push_back(m.vertices[std::size_t(v)]);
   std::vector<WeightedEdge> rim;  // the part's boundary edges
@@ -57,14 +95,17 @@ void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
       if (n < 0 || P.of[std::size_t(n)] != p) rim.push_back({a, b, 0.0});
     }
   }
-  const std::vector<double> depth = marching_distances(points, P.corners[std::size_t(p)], core);
+  const std::vector<char> root = root_contact(m, P, p, points, contact, P.far_contacts[std::size_t(p)]);
+  const std::vector<double> depth = marching_distances(points, P.corners[std::size_t(p)], root);
   const std::vector<double> raised =
-      graph_distances(vs.size(), rim, core, [&](double key, double, int to) { return std::max(key, depth[std::size_t(to)]); });
+      graph_distances(vs.size(), rim, root, [&](double key, double, int to) { return std::max(key, depth[std::size_t(to)]); });
   double top = 0;
   for (std::size_t i = 0; i < vs.size(); ++i)
     if (value[i] > 0.0 && std::isfinite(raised[i])) top = std::max(top, raised[i]);
-  for (std::size_t i = 0; i < vs.size(); ++i)
+  for (std::size_t i = 0; i < vs.size(); ++i) {
     if (value[i] > 0.0) value[i] = std::isfinite(raised[i]) && top > 0 ? std::clamp(raised[i] / top, 1e-12, 1.0) : 1.0;
+    if (contact[i] && !root[i]) value[i] = NAN;
+  }
 }
 
 namespace {
@@ -86,6 +127,7 @@ void collect_parts(const RegionMesh& m, RegionParts& P) {
     }
   P.vertices.assign(std::size_t(P.count), {});
   P.value.assign(std::size_t(P.count), {});
+  P.far_contacts.assign(std::size_t(P.count), 0);
   std::vector<int> local_degree(nv, 0), stamp(nv, -1), slot(nv, -1);
   P.triangles.assign(std::size_t(P.count), {});
   P.corners.assign(std::size_t(P.count), {});
