@@ -122,9 +122,11 @@ double max_edge_for(const Size& size, double asked) {
 
 // One part's field: logit(u) at its vertices (local order); u by cotangent weights held above a
 // small positive floor, so that the discrete maximum principle holds on any mesh. tris: the
-// part's triangles as indices into vs, its vertices.
+// part's triangles as indices into vs, its vertices; far_run and far_edges: its free core
+// contacts (RegionParts).
 detail::PartField solve_part(const RegionMesh& m, const std::vector<std::array<int, 3>>& tris, const std::vector<int>& vs,
-                 std::vector<double> value) {
+                             std::vector<double> value, const std::vector<int>& far_run,
+                             const std::vector<std::array<int, 2>>& far_edges) {
   detail::PartField f;
   bool has0 = false, has_outer = false;
   for (double v : value) has0 = has0 || v == 0.0, has_outer = has_outer || v > 0.0;
@@ -155,17 +157,22 @@ detail::PartField solve_part(const RegionMesh& m, const std::vector<std::array<i
   // broken by index, as the frames order equal values).
   auto above = [&](int w, int v) { return f.u[std::size_t(w)] > f.u[std::size_t(v)] || (f.u[std::size_t(w)] == f.u[std::size_t(v)] && w > v); };
   std::vector<int> changes(vs.size(), 0);  // round each vertex, over the far edges of its triangles
-  // Each neighbour of an inner vertex ends two of its far edges, so their ends' XOR is 0; free
-  // core contacts are unknowns on the boundary, whose fans are open.
-  std::vector<unsigned> open(vs.size(), 0);
   for (const auto& tri : tris)
     for (int k = 0; k < 3; ++k) {
       const int v = tri[std::size_t(k)], a = tri[std::size_t((k + 1) % 3)], b = tri[std::size_t((k + 2) % 3)];
       changes[std::size_t(v)] += above(a, v) != above(b, v);
-      open[std::size_t(v)] ^= unsigned(a + 1) ^ unsigned(b + 1);
     }
+  const auto free_contact = [&](std::size_t v) { return !far_run.empty() && far_run[v] >= 0; };
   for (std::size_t v = 0; v < vs.size(); ++v)
-    if (std::isnan(value[v]) && open[v] == 0 && changes[v] >= 4) f.saddles += changes[v] / 2 - 1;
+    if (std::isnan(value[v]) && !free_contact(v) && changes[v] >= 4) f.saddles += changes[v] / 2 - 1;
+  // A front first reaches a free contact at its lowest vertex, and joins the core there; at each
+  // further local minimum along it, it closes a hole against the core, which then fills.
+  std::vector<char> lowest(vs.size(), 1);
+  for (const auto& [a, b] : far_edges) lowest[std::size_t(above(a, b) ? a : b)] = 0;
+  int runs = 0, minima = 0;
+  for (std::size_t v = 0; v < vs.size(); ++v)
+    if (free_contact(v)) runs = std::max(runs, far_run[v] + 1), minima += lowest[v];
+  f.joins = 2 * minima - runs;
   return f;
 }
 
@@ -214,7 +221,7 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
     if (k == count) return triangulation.reset();
     const std::size_t p = order[k];
     detail::grade_outer_values(mesh, parts, int(p));
-    fields[p] = solve_part(mesh, parts.corners[p], parts.vertices[p], parts.value[p]);
+    fields[p] = solve_part(mesh, parts.corners[p], parts.vertices[p], parts.value[p], parts.far_run[p], parts.far_edges[p]);
     frames[p] = detail::part_frames(mesh, parts, fields[p], p);
   });
   const double t_parts = timer.lap();

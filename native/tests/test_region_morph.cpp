@@ -70,8 +70,8 @@ TEST(RegionMorph, DisjointRegionsShrinkToAndGrowFromSeeds) {
   EXPECT_NEAR(areas(m, 1.0).by_piece[1], 0.0, 0.0);
 }
 
-TEST(RegionMorph, SeveralCoresAndSaddles) {
-  // Two bars become a frame: the grown part touches both cores, and its fronts meet.
+TEST(RegionMorph, TwoBarsGrowIntoAFrame) {
+  // Two bars become a frame: each grown part grows out of one bar and joins the other.
   const Region A{rect(0, 0, 1, 4), rect(3, 0, 4, 4)}, B{rect(0, 0, 4, 4), rect(1, 1, 3, 3)};
   const RegionMorph m = morph_regions(A, B);
   EXPECT_EQ(m.info().core_components, 2);
@@ -87,7 +87,7 @@ TEST(RegionMorph, AStrokeBetweenTwoCoresGrowsOutOfItsLongerContact) {
   const Region B{{{0, 0}, {1, 0}, {1, 1}, {3, 1.5}, {3, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2.5}, {1, 3}, {1, 4}, {0, 4}}};
   const RegionMorph m = morph_regions(A, B);
   EXPECT_EQ(m.info().core_components, 2);
-  EXPECT_GE(m.info().topology_events, 1);  // the front joins the second bar
+  EXPECT_EQ(m.info().topology_events, 1);  // the front joins the second bar
   std::vector<double> v(2 * m.vertex_count());
   const auto& tri = m.triangles();
   for (const auto& [t, reach] : {std::pair{0.25, 1.7}, std::pair{0.5, 2.2}, std::pair{0.9, 2.95}}) {
@@ -103,6 +103,17 @@ TEST(RegionMorph, AStrokeBetweenTwoCoresGrowsOutOfItsLongerContact) {
     EXPECT_LT(farthest, reach) << t;
   }
   EXPECT_NEAR(areas(m, 1.0).by_piece[2], 3.0, 1e-9);
+}
+
+TEST(RegionMorph, FrontsThatMeetAboveAHoleMakeASaddle) {
+  // A bar grows into a square with a hole: its one front splits round the hole and meets itself
+  // above it, where the field has a saddle.
+  const Region A{rect(0, 0, 4, 1)}, B{rect(0, 0, 4, 4), rect(1.5, 2, 2.5, 3)};
+  const RegionMorph m = morph_regions(A, B);
+  EXPECT_EQ(m.info().grown_parts, 1);
+  EXPECT_EQ(m.info().seeded_parts, 0);
+  EXPECT_GE(m.info().topology_events, 1);
+  EXPECT_NEAR(areas(m, 1.0).by_piece[2], 11.0, 1e-9);
 }
 
 TEST(RegionMorph, BadInputNamesTheContour) {

@@ -17,8 +17,9 @@
 // from one to the other with one front (not two, from both), a front sweeps along a far contact
 // rather than reaching all of it at once, and a sliver beside the core (near-identical
 // outlines) is swept across evenly. u is nearly linear across a stroke, so its level lines are
-// nearly straight on the mesh; its values never dip along C_out and a free vertex is the mean of
-// its neighbours, so every piece of a frame still starts at the root. A part that touches no
+// nearly straight on the mesh; its values never dip along C_out from the root and a free vertex
+// is a mean of its neighbours, so every piece of a frame starts at the root, unless the solve
+// puts a far contact above the boundary just past it (docs/growth2d.md). A part that touches no
 // core (an island of one side only) gets u = 1 on its boundary and u = 0 at a seed, the
 // interior vertex farthest from its boundary; one bounded only by core (a hole that closes or
 // opens) gets u = 1 there; boundary loops of a part that never meet the core keep u = 1.

@@ -33,49 +33,69 @@ void label_parts(const RegionMesh& m, RegionParts& P) {
   }
 }
 
-// A part's root: the longest of its core contacts, the runs of its boundary vertices joined by
-// edges it shares with the core (a lone vertex where it only touches the core is a run too);
-// far_contacts counts the others.
-std::vector<char> root_contact(const RegionMesh& m, const RegionParts& P, int p, const std::vector<Vec2>& points,
-                               const std::vector<char>& contact, int& far_contacts) {
+// A part's core contacts: the runs of its boundary vertices joined by edges it shares with the
+// core (a lone vertex where it only touches the core is a run too). Per vertex its run (-1 off
+// the core); per run its length and its least point (x, then y); and the shared edges.
+struct ContactRuns {
+  std::vector<int> of;
+  std::vector<double> length;
+  std::vector<Vec2> least;
+  std::vector<std::array<int, 2>> edges;
+};
+
+ContactRuns contact_runs(const RegionMesh& m, const RegionParts& P, int p, const std::vector<Vec2>& points,
+                         const std::vector<char>& contact) {
   const auto& tris = P.triangles[std::size_t(p)];
-  UnionFind runs(points.size());
-  std::vector<double> length(points.size(), 0.0);
-  std::vector<std::pair<int, double>> edges;  // an end, and the length of a shared edge
+  ContactRuns runs{std::vector<int>(points.size(), -1), {}, {}, {}};
+  UnionFind joined(points.size());
   for (std::size_t k = 0; k < tris.size(); ++k) {
     const auto& c = P.corners[std::size_t(p)][k];
     for (int e = 0; e < 3; ++e) {
       const int n = m.neighbours[std::size_t(tris[k])][std::size_t(e)];
       const int a = c[std::size_t((e + 1) % 3)], b = c[std::size_t((e + 2) % 3)];
       if (n >= 0 && m.kind[std::size_t(n)] == RegionPiece::Core && contact[std::size_t(a)] && contact[std::size_t(b)])
-        runs.join(a, b), edges.push_back({a, distance(points[std::size_t(a)], points[std::size_t(b)])});
+        joined.join(a, b), runs.edges.push_back({a, b});
     }
   }
-  for (const auto& [a, l] : edges) length[std::size_t(runs.find(a))] += l;
-  int root = -1;  // ties go to the run met first, so the choice follows the mesh alone
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (contact[i] && (root < 0 || length[std::size_t(runs.find(int(i)))] > length[std::size_t(root)])) root = runs.find(int(i));
-  std::vector<char> in_root(points.size(), 0), counted(points.size(), 0);
+  std::vector<int> number(points.size(), -1);  // per union-find root: its run
+  auto before = [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); };
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!contact[i]) continue;
-    const int r = runs.find(int(i));
-    in_root[i] = r == root;
-    far_contacts += !in_root[i] && !counted[std::size_t(r)];
-    counted[std::size_t(r)] = 1;
+    int& r = number[std::size_t(joined.find(int(i)))];
+    if (r < 0) r = int(runs.length.size()), runs.length.push_back(0.0), runs.least.push_back(points[i]);
+    runs.of[i] = r;
+    if (before(points[i], runs.least[std::size_t(r)])) runs.least[std::size_t(r)] = points[i];
   }
-  return in_root;
+  for (const auto& [a, b] : runs.edges) runs.length[std::size_t(runs.of[std::size_t(a)])] += distance(points[std::size_t(a)], points[std::size_t(b)]);
+  return runs;
+}
+
+// The longest run; lengths within rounding of each other (a symmetric input's two contacts)
+// are told apart by their least points, so the choice follows the geometry, not the numbering.
+int longest_run(const ContactRuns& runs) {
+  int best = 0;
+  for (int r = 1; r < int(runs.length.size()); ++r) {
+    const double a = runs.length[std::size_t(r)], b = runs.length[std::size_t(best)];
+    const Vec2 x = runs.least[std::size_t(r)], y = runs.least[std::size_t(best)];
+    if (a > b * (1 + 1e-9) || (a >= b * (1 - 1e-9) && (x.x < y.x || (x.x == y.x && x.y < y.y)))) best = r;
+  }
+  return best;
 }
 
 }  // namespace
 
-// The part grows out of its root and retracts into it (u = 0 there). Its other core contacts
-// are left free, so its level lines meet them square: a front fed from one end sweeps along a
-// far contact instead of reaching all of it at once, which left a hairline slit of the frame
-// open just before, and a stroke between two crossings grows from one of them with one front,
-// not from both with two (each front's corners turn as much as a stroke's end).
+// The part grows out of its root, its longest core contact, and retracts into it (u = 0
+// there). Its other core contacts are left free, so its level lines meet them square: a front
+// fed from one end sweeps along a far contact instead of reaching all of it at once, which left
+// a hairline slit of the frame open just before, and a stroke between two crossings grows from
+// one of them with one front, not from both with two (each front's corners turn as much as a
+// stroke's end).
 // C_out's values: the distance from the root through the part, raised along the boundary to its
 // running maximum from the root (a bottleneck path: the least over boundary paths from the root
-// of the largest distance on them), over the part's largest (region_morph.hpp says why).
+// of the largest distance on them), over the part's largest (region_morph.hpp says why). The
+// paths may cross free contacts, whose values the solve sets: kept off them, the boundary
+// beyond a far contact kept 1, and a bowl between two contacts thinned along its outline into
+// a strip of pixels.
 void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
   const auto& vs = P.vertices[std::size_t(p)];
   auto& value = P.value[std::size_t(p)];
@@ -85,6 +105,10 @@ void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
   if (!outer || std::find(contact.begin(), contact.end(), 1) == contact.end()) return;
   std::vector<Vec2> points;
   for (int v : vs) points.push_back(m.vertices[std::size_t(v)]);
+  const ContactRuns runs = contact_runs(m, P, p, points, contact);
+  const int root_run = longest_run(runs);
+  std::vector<char> root(vs.size(), 0);
+  for (std::size_t i = 0; i < vs.size(); ++i) root[i] = runs.of[i] == root_run;
   std::vector<WeightedEdge> rim;  // the part's boundary edges
   const auto& tris = P.triangles[std::size_t(p)];
   for (std::size_t k = 0; k < tris.size(); ++k) {
@@ -95,17 +119,20 @@ void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
       if (n < 0 || P.of[std::size_t(n)] != p) rim.push_back({a, b, 0.0});
     }
   }
-  const std::vector<char> root = root_contact(m, P, p, points, contact, P.far_contacts[std::size_t(p)]);
   const std::vector<double> depth = marching_distances(points, P.corners[std::size_t(p)], root);
   const std::vector<double> raised =
       graph_distances(vs.size(), rim, root, [&](double key, double, int to) { return std::max(key, depth[std::size_t(to)]); });
   double top = 0;
   for (std::size_t i = 0; i < vs.size(); ++i)
     if (value[i] > 0.0 && std::isfinite(raised[i])) top = std::max(top, raised[i]);
+  auto& far = P.far_run[std::size_t(p)];
+  far.assign(vs.size(), -1);
   for (std::size_t i = 0; i < vs.size(); ++i) {
     if (value[i] > 0.0) value[i] = std::isfinite(raised[i]) && top > 0 ? std::clamp(raised[i] / top, 1e-12, 1.0) : 1.0;
-    if (contact[i] && !root[i]) value[i] = NAN;
+    if (contact[i] && !root[i]) value[i] = NAN, far[i] = runs.of[i] - (runs.of[i] > root_run);
   }
+  for (const auto& e : runs.edges)
+    if (!root[std::size_t(e[0])]) P.far_edges[std::size_t(p)].push_back(e);
 }
 
 namespace {
@@ -127,7 +154,8 @@ void collect_parts(const RegionMesh& m, RegionParts& P) {
     }
   P.vertices.assign(std::size_t(P.count), {});
   P.value.assign(std::size_t(P.count), {});
-  P.far_contacts.assign(std::size_t(P.count), 0);
+  P.far_run.assign(std::size_t(P.count), {});
+  P.far_edges.assign(std::size_t(P.count), {});
   std::vector<int> local_degree(nv, 0), stamp(nv, -1), slot(nv, -1);
   P.triangles.assign(std::size_t(P.count), {});
   P.corners.assign(std::size_t(P.count), {});

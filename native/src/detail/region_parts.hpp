@@ -16,14 +16,16 @@ struct RegionParts {
   int count = 0, core_components = 0;
   // Per part: its triangles, its vertices (mesh indices) and their values: 0 where it touches
   // the core, 1 on the rest of its boundary (in (0, 1] once graded), NaN inside (free); once
-  // graded, 0 on its root contact only and NaN on its other contacts too. And its triangles'
+  // graded, 0 on its root only and NaN on its other core contacts too. And its triangles'
   // corners as indices into its vertices.
   std::vector<std::vector<int>> triangles, vertices;
   std::vector<std::vector<std::array<int, 3>>> corners;
   std::vector<std::vector<double>> value;
-  // Per part, once graded: its core contacts besides the root, each a topology change of the
-  // frames when the part's front first reaches it (it joins another core, or closes a loop).
-  std::vector<int> far_contacts;
+  // Per part, once graded: its core contacts other than its root, which are free: a run number
+  // per vertex (-1 elsewhere; empty if the part has no root), and the edges along them that it
+  // shares with the core.
+  std::vector<std::vector<int>> far_run;
+  std::vector<std::vector<std::array<int, 2>>> far_edges;
 };
 
 /// Parts per block of a parallel loop over them: all on the calling thread unless they hold

@@ -168,7 +168,7 @@ RegionTracks build_tracks(const RegionMesh& mesh, const RegionParts& parts, cons
     info.topology_events += (fields[p].seed >= 0) + fields[p].saddles;
     // Slivers of rounding (where outlines coincide) are parts too, but not counted as such.
     if (frames[p].table.total() > 1e-12 * total)
-      (parts.absorbed[p] ? info.absorbed_parts : info.grown_parts) += 1, info.topology_events += parts.far_contacts[p];
+      (parts.absorbed[p] ? info.absorbed_parts : info.grown_parts) += 1, info.topology_events += fields[p].joins;
     tr.clocks.push_back({bool(parts.absorbed[p]), timing, std::move(frames[p].table)});
     append_part(std::move(frames[p]), std::int32_t(p), parts.absorbed[p] ? RegionPiece::Absorbed : RegionPiece::Grown, c0, e0, tr);
   }

@@ -53,6 +53,7 @@ struct PartField {
   std::vector<double> u;
   int seed = -1;
   int saddles = 0;
+  int joins = 0;  // topology changes where fronts reach free core contacts
 };
 
 /// What the frames take from one part, made from its field alone (so that parts are made in
