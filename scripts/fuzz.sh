@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs one fuzz target for SECONDS: scripts/fuzz.sh TARGET SECONDS [libFuzzer flags…]
 #   native targets (libFuzzer + ASan + UBSan, built with clang 14 in build-fuzz/):
-#     polygon_morph  mesh_morph  mesh_reader  face_warp
+#     polygon_morph  region_morph  mesh_morph  mesh_reader  face_warp
 #     polygon_pairs  mesh_pairs   (near-identical and many-sliver pairs)
 #   Python file readers (scripts/fuzz_readers.py, a mutation fuzzer on the seed files):
 #     svg  polygon_json  landmarks_json  picked_points  textured_obj
@@ -20,7 +20,7 @@ mkdir -p "$work/corpus"
 case "$target" in
   svg|polygon_json|landmarks_json|picked_points|textured_obj)
     exec /usr/bin/python3 scripts/fuzz_readers.py "$target" "$seconds" "$work" ;;
-  polygon_morph|polygon_pairs|mesh_morph|mesh_pairs|mesh_reader|face_warp) ;;
+  polygon_morph|polygon_pairs|region_morph|mesh_morph|mesh_pairs|mesh_reader|face_warp) ;;
   *) echo "fuzz: unknown target '$target'" >&2; exit 2 ;;
 esac
 

@@ -43,7 +43,10 @@ std::pair<std::vector<std::size_t>, std::vector<int>> corner_stars(const std::ve
 /// neighbours too, and keeps its speed.
 inline std::vector<double> calmed_speeds(const std::vector<std::array<int, 4>>& tets, const std::vector<double>& speed) {
   constexpr std::size_t kTetsPerTask = 8192;
-  const auto [at, star] = corner_stars(tets);
+  // Named, not bound: a C++17 lambda cannot capture a structured binding.
+  const auto stars = corner_stars(tets);
+  const std::vector<std::size_t>& at = stars.first;
+  const std::vector<int>& star = stars.second;
   auto has = [&](int t, int v) {
     const auto& c = tets[std::size_t(t)];
     return c[0] == v || c[1] == v || c[2] == v || c[3] == v;

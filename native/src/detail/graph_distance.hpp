@@ -21,7 +21,8 @@ std::vector<double> graph_distances(std::size_t count, const std::vector<Weighte
   std::vector<int> first(count + 1, 0);  // the edges at each vertex, in one array
   for (const WeightedEdge& e : edges) ++first[std::size_t(e.a) + 1], ++first[std::size_t(e.b) + 1];
   for (std::size_t i = 0; i < count; ++i) first[i + 1] += first[i];
-  std::vector<std::pair<int, double>> adj(std::size_t(first[count]));
+  const std::size_t slots = std::size_t(first[count]);  // adj(std::size_t(first[count])) would declare a function
+  std::vector<std::pair<int, double>> adj(slots);
   {
     std::vector<int> fill(first.begin(), first.end() - 1);
     for (const WeightedEdge& e : edges)
