@@ -37,8 +37,8 @@ void bind_region_morph(py::module_& m) {
       .field("seeded_parts", &RegionMorphInfo::seeded_parts,
              "Parts that start or end at a seed: islands of one side, holes that close or open.")
       .field("topology_events", &RegionMorphInfo::topology_events,
-             "Changes of the shown region's topology: seeds, saddles where fronts meet or split, and fronts "
-             "that reach a further core contact.")
+             "Changes of the shown region's topology: seeds, saddles where fronts meet or split, and what "
+             "fronts do at a part's further core contacts (they join the core, and close holes against it).")
       .field("mesh_vertices", &RegionMorphInfo::mesh_vertices, "Vertices of the triangulation of A∪B.")
       .field("mesh_triangles", &RegionMorphInfo::mesh_triangles, "Triangles of the triangulation of A∪B.")
       .field("repairs", &RegionMorphInfo::repairs, "Repairs made to the input, as sentences.")

@@ -64,8 +64,9 @@ struct RegionMorphInfo {
   int grown_parts = 0;      ///< components of B∖A
   int seeded_parts = 0;     ///< parts that start or end at a seed: islands, holes that close or open
   /// Changes of the shown region's topology inside parts: every seed, every saddle of a part's
-  /// field (where two fronts meet, or one splits), and every core contact of a part besides its
-  /// root, which its front reaches (joining another core, or closing a loop).
+  /// field (where two fronts meet, or one splits), and at each core contact of a part besides
+  /// its root, the front's first touch (joining another core, or closing a loop) and the opening
+  /// and filling of every hole it closes against that contact.
   int topology_events = 0;
   int mesh_vertices = 0, mesh_triangles = 0;  ///< of the triangulation of A∪B
   /// Repairs made to the input, as sentences: contours that cross were filled by the nonzero rule.

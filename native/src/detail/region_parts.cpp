@@ -33,9 +33,12 @@ void label_parts(const RegionMesh& m, RegionParts& P) {
   }
 }
 
+// x before y, then y: ties between contacts follow the geometry, not the mesh's numbering.
+bool lexicographically_before(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+
 // A part's core contacts: the runs of its boundary vertices joined by edges it shares with the
 // core (a lone vertex where it only touches the core is a run too). Per vertex its run (-1 off
-// the core); per run its length and its least point (x, then y); and the shared edges.
+// the core); per run its length and its least point; and the shared edges.
 struct ContactRuns {
   std::vector<int> of;
   std::vector<double> length;
@@ -43,41 +46,35 @@ struct ContactRuns {
   std::vector<std::array<int, 2>> edges;
 };
 
-ContactRuns contact_runs(const RegionMesh& m, const RegionParts& P, int p, const std::vector<Vec2>& points,
-                         const std::vector<char>& contact) {
-  const auto& tris = P.triangles[std::size_t(p)];
+// rim: the part's boundary edges; on_core: per rim edge, whether a core triangle is across it.
+ContactRuns contact_runs(const std::vector<Vec2>& points, const std::vector<char>& contact,
+                         const std::vector<WeightedEdge>& rim, const std::vector<char>& on_core) {
   ContactRuns runs{std::vector<int>(points.size(), -1), {}, {}, {}};
   UnionFind joined(points.size());
-  for (std::size_t k = 0; k < tris.size(); ++k) {
-    const auto& c = P.corners[std::size_t(p)][k];
-    for (int e = 0; e < 3; ++e) {
-      const int n = m.neighbours[std::size_t(tris[k])][std::size_t(e)];
-      const int a = c[std::size_t((e + 1) % 3)], b = c[std::size_t((e + 2) % 3)];
-      if (n >= 0 && m.kind[std::size_t(n)] == RegionPiece::Core && contact[std::size_t(a)] && contact[std::size_t(b)])
-        joined.join(a, b), runs.edges.push_back({a, b});
-    }
-  }
+  for (std::size_t k = 0; k < rim.size(); ++k)
+    if (on_core[k] && contact[std::size_t(rim[k].a)] && contact[std::size_t(rim[k].b)])
+      joined.join(rim[k].a, rim[k].b), runs.edges.push_back({rim[k].a, rim[k].b});
   std::vector<int> number(points.size(), -1);  // per union-find root: its run
-  auto before = [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); };
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!contact[i]) continue;
     int& r = number[std::size_t(joined.find(int(i)))];
     if (r < 0) r = int(runs.length.size()), runs.length.push_back(0.0), runs.least.push_back(points[i]);
     runs.of[i] = r;
-    if (before(points[i], runs.least[std::size_t(r)])) runs.least[std::size_t(r)] = points[i];
+    if (lexicographically_before(points[i], runs.least[std::size_t(r)])) runs.least[std::size_t(r)] = points[i];
   }
   for (const auto& [a, b] : runs.edges) runs.length[std::size_t(runs.of[std::size_t(a)])] += distance(points[std::size_t(a)], points[std::size_t(b)]);
   return runs;
 }
 
 // The longest run; lengths within rounding of each other (a symmetric input's two contacts)
-// are told apart by their least points, so the choice follows the geometry, not the numbering.
+// are told apart by their least points.
 int longest_run(const ContactRuns& runs) {
   int best = 0;
   for (int r = 1; r < int(runs.length.size()); ++r) {
     const double a = runs.length[std::size_t(r)], b = runs.length[std::size_t(best)];
-    const Vec2 x = runs.least[std::size_t(r)], y = runs.least[std::size_t(best)];
-    if (a > b * (1 + 1e-9) || (a >= b * (1 - 1e-9) && (x.x < y.x || (x.x == y.x && x.y < y.y)))) best = r;
+    if (a > b * (1 + 1e-9) ||
+        (a >= b * (1 - 1e-9) && lexicographically_before(runs.least[std::size_t(r)], runs.least[std::size_t(best)])))
+      best = r;
   }
   return best;
 }
@@ -105,20 +102,22 @@ void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
   if (!outer || std::find(contact.begin(), contact.end(), 1) == contact.end()) return;
   std::vector<Vec2> points;
   for (int v : vs) points.push_back(m.vertices[std::size_t(v)]);
-  const ContactRuns runs = contact_runs(m, P, p, points, contact);
-  const int root_run = longest_run(runs);
-  std::vector<char> root(vs.size(), 0);
-  for (std::size_t i = 0; i < vs.size(); ++i) root[i] = runs.of[i] == root_run;
   std::vector<WeightedEdge> rim;  // the part's boundary edges
+  std::vector<char> on_core;       // per rim edge: a core triangle across it
   const auto& tris = P.triangles[std::size_t(p)];
   for (std::size_t k = 0; k < tris.size(); ++k) {
     const auto& c = P.corners[std::size_t(p)][k];
     for (int e = 0; e < 3; ++e) {
       const int n = m.neighbours[std::size_t(tris[k])][std::size_t(e)];
       const int a = c[std::size_t((e + 1) % 3)], b = c[std::size_t((e + 2) % 3)];
-      if (n < 0 || P.of[std::size_t(n)] != p) rim.push_back({a, b, 0.0});
+      if (n < 0 || P.of[std::size_t(n)] != p)
+        rim.push_back({a, b, 0.0}), on_core.push_back(n >= 0 && m.kind[std::size_t(n)] == RegionPiece::Core);
     }
   }
+  const ContactRuns runs = contact_runs(points, contact, rim, on_core);
+  const int root_run = longest_run(runs);
+  std::vector<char> root(vs.size(), 0);
+  for (std::size_t i = 0; i < vs.size(); ++i) root[i] = runs.of[i] == root_run;
   const std::vector<double> depth = marching_distances(points, P.corners[std::size_t(p)], root);
   const std::vector<double> raised =
       graph_distances(vs.size(), rim, root, [&](double key, double, int to) { return std::max(key, depth[std::size_t(to)]); });
