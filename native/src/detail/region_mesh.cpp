@@ -17,7 +17,6 @@
 #include <cstdint>
 #include <map>
 #include <numeric>
-#include <unordered_map>
 
 #include "detail/cgal_compat.hpp"
 #include "detail/parallel.hpp"
@@ -179,15 +178,16 @@ struct Pane {
     int id = 0;
     for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) v->info() = id++;
     auto key = [](int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
-    std::unordered_map<std::uint64_t, std::array<int, 2>> runs;
+    std::vector<std::pair<std::uint64_t, int>> runs;  // (a → b, side), once per run along it; sorted, not hashed: one allocation
     for (const auto& [constraint, side] : region_of) {
       auto v = cdt.vertices_in_constraint_begin(constraint);
       const auto end = cdt.vertices_in_constraint_end(constraint);
-      for (auto prev = v++; v != end; prev = v++) runs[key((*prev)->info(), (*v)->info())][std::size_t(side)] += 1;
+      for (auto prev = v++; v != end; prev = v++) runs.push_back({key((*prev)->info(), (*v)->info()), int(side)});
     }
+    std::sort(runs.begin(), runs.end());
     auto along = [&](int a, int b, std::size_t side) {
-      const auto it = runs.find(key(a, b));
-      return it == runs.end() ? 0 : it->second[side];
+      const auto [first, last] = std::equal_range(runs.begin(), runs.end(), std::pair<std::uint64_t, int>{key(a, b), int(side)});
+      return int(last - first);
     };
     std::vector<CDT::Face_handle> stack;
     for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {

@@ -132,6 +132,8 @@ void drop_unused_vertices(std::size_t mesh_vertices, RegionTracks& tr) {
   for (std::int32_t i : tr.triangles)
     if (i < nv) used[std::size_t(i)] = 1;
   std::vector<std::int32_t> out_index(mesh_vertices, -1);
+  const std::size_t kept = std::size_t(std::count(used.begin(), used.end(), 1));
+  tr.emitted.reserve(kept), tr.emitted_xy.reserve(2 * kept);
   for (std::int32_t v = 0; v < nv; ++v)
     if (used[std::size_t(v)]) {
       out_index[std::size_t(v)] = std::int32_t(tr.emitted.size()), tr.emitted.push_back(v);
@@ -163,6 +165,11 @@ RegionTracks build_tracks(const RegionMesh& mesh, const RegionParts& parts, cons
   const std::int32_t c0 = std::int32_t(mesh.vertices.size()), e0 = c0 + std::int32_t(part_triangles);
   tr.corners.reserve(part_triangles);
   tr.edges.reserve(2 * part_triangles);
+  std::size_t out_triangles = 0;  // two per quad, and the core's
+  for (const PartFrames& f : frames) out_triangles += 2 * f.quads.size();
+  for (RegionPiece kind : mesh.kind) out_triangles += kind == RegionPiece::Core;
+  tr.triangles.reserve(3 * out_triangles), tr.part_of.reserve(out_triangles), tr.pieces.reserve(out_triangles);
+  tr.clocks.reserve(count), tr.edge_start.reserve(count + 1), tr.corner_start.reserve(count + 1);
   for (std::size_t p = 0; p < count; ++p) {
     info.seeded_parts += fields[p].seed >= 0;
     info.topology_events += (fields[p].seed >= 0) + fields[p].saddles;
