@@ -40,6 +40,7 @@ add_library(coremorph_core STATIC
   native/src/detail/region_cut.cpp
   native/src/detail/region_lattice.cpp
   native/src/detail/region_parts.cpp
+  native/src/detail/region_pockets.cpp
   native/src/detail/region_tracks.cpp
   native/src/detail/thread_pool.cpp
   native/src/detail/marching_distance.cpp

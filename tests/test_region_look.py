@@ -10,7 +10,9 @@ Pairs whose strokes cross (a stroke of A over one of B) at several places cannot
 turning bar of 2.5: a crossing piece of the core at which parts of both sides are rooted shows
 the stubs of both strokes in every middle frame, an X whose outline turns 6π where a stroke's
 turns 2π. They are listed with the pockets of A∪B (holes of the union that neither input has,
-which a frame encloses while both sides next to them show)."""
+which a frame encloses while both sides next to them show). Where rooting a part beside a pocket
+at another of its contacts opens the pocket, the part grows from there: OPENED_POCKETS are pairs
+that enclosed one with every part rooted at its longest contact."""
 
 import json
 import os
@@ -19,6 +21,7 @@ import numpy as np
 import pytest
 
 import coremorph
+from coremorph.io.glyphs import glyph_contours
 from region_metrics import FrameLook, RegionRaster, outline_turning, specks
 from region_pairs import look_pairs
 
@@ -27,12 +30,13 @@ TIMES = np.round(np.linspace(0.1, 0.9, 9), 2)
 TURNING_BAR = 2.5
 # Stroke crossings: the turning of their X-shaped middle frames (see above), with the bar they
 # are held to instead.
-CROSSING_STROKES = {"K→X (LiberationSans-Regular)", "M→W (FreeSans)", "2→Z (FreeSans)", "U→V (FreeSans)",
-                    "A→R (FreeSerif)", "6→9 (FreeSerif)", "hello→world (DejaVuSans)",
-                    "Alpha→Omega (LiberationSans-Regular)"}
+CROSSING_STROKES = {"K→X (LiberationSans-Regular)", "M→W (FreeSans)", "2→Z (FreeSans)", "A→R (FreeSerif)",
+                    "6→9 (FreeSerif)", "hello→world (DejaVuSans)", "Alpha→Omega (LiberationSans-Regular)"}
 CROSSING_BAR = 4.5
-# Pairs whose frames enclose a pocket of A∪B: the only specks allowed, and only those.
-UNION_POCKETS = {"u→n (LiberationSerif-Regular)", "2→Z (FreeSans)", "U→V (FreeSans)", "A→R (FreeSerif)"}
+# Pairs whose frames enclose a pocket of A∪B that no choice of roots opens: the only specks
+# allowed, and only those. 2→Z's is pinched between two pieces of core that nearly touch, so
+# every root of either side shows its stretch of the rim early.
+UNION_POCKETS = {"2→Z (FreeSans)", "A→R (FreeSerif)"}
 
 PAIRS = look_pairs()
 
@@ -79,8 +83,10 @@ def test_the_shown_outline_turns_at_most_two_and_a_half_times_the_inputs(table):
     over = {n: max(r["turning"]) for n, r in table.items()
             if max(r["turning"]) > (CROSSING_BAR if n in CROSSING_STROKES else TURNING_BAR)}
     assert not over, f"frames over the turning bar: {over}"
-    assert sum(max(r["turning"]) <= TURNING_BAR for r in table.values()) >= 40
-    assert np.median([max(r["turning"]) for r in table.values()]) <= 1.85
+    assert sum(max(r["turning"]) <= TURNING_BAR for r in table.values()) >= 41
+    assert np.median([max(r["turning"]) for r in table.values()]) <= 1.8
+    both = [n for n, r in table.items() if max(r["turning"]) <= TURNING_BAR and not r["pieces"] + r["holes"]]
+    assert len(both) >= 41, f"{len(both)} pairs meet the turning and the speck bars"
 
 
 def test_no_specks_but_pockets_of_the_union(table):
@@ -89,6 +95,22 @@ def test_no_specks_but_pockets_of_the_union(table):
     holes = {n: (r["holes"], r["pockets"]) for n, r in table.items()
              if r["holes"] and (n not in UNION_POCKETS or r["pockets"] < r["holes"])}
     assert not holes, f"holes that neither A, B nor A∩B has, and no pocket of A∪B: {holes}"
+
+
+# Glyph pairs whose frames enclosed a pocket of A∪B while each part grew out of its longest
+# contact: in each, rooting a part beside the pocket at another contact opens it.
+OPENED_POCKETS = [("U", "V", "FreeSans"), ("u", "n", "LiberationSerif-Regular"), ("w", "z", "LiberationSerif-Regular"),
+                  ("M", "Q", "FreeSans"), ("P", "Z", "FreeSans")]
+
+
+@pytest.mark.parametrize("a,b,font", OPENED_POCKETS)
+def test_frames_never_enclose_a_pocket_that_a_root_opens(a, b, font):
+    A, B = glyph_contours(a, font), glyph_contours(b, font)
+    morph = coremorph.morph_regions(A, B)
+    look = FrameLook(A, B, turning_res=8)
+    times = np.round(np.linspace(0.02, 0.98, 49), 2)
+    enclosed = [t for t, frame in zip(times, morph.sample(times)) if look.specks(frame, morph.triangles)["holes"]]
+    assert not enclosed, f"{a}→{b} ({font}) encloses a hole at t = {enclosed}"
 
 
 def square(x0, y0, x1, y1):

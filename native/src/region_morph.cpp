@@ -15,6 +15,7 @@
 #include "detail/polygon_area.hpp"
 #include "detail/region_mesh.hpp"
 #include "detail/region_parts.hpp"
+#include "detail/region_pockets.hpp"
 #include "detail/region_tracks.hpp"
 #include "detail/stage_timer.hpp"
 #include "detail/sublevel_area.hpp"
@@ -217,13 +218,21 @@ RegionMorph morph_regions(const Region& A_in, const Region& B_in, const RegionMo
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return parts.triangles[a].size() > parts.triangles[b].size(); });
   std::vector<detail::PartField> fields(count);
   std::vector<detail::PartFrames> frames(count);
+  // A part on a pocket of A∪B notes, as it is graded, how its root would let the frames enclose
+  // the pocket; the few parts rerooted after are solved again.
+  detail::PocketRoots roots(mesh, parts, options.timing);
+  auto solve = [&](std::size_t p) {
+    fields[p] = solve_part(mesh, parts.corners[p], parts.vertices[p], parts.value[p], parts.far_run[p], parts.far_edges[p]);
+    frames[p] = detail::part_frames(mesh, parts, fields[p], p);
+  };
   detail::parallel_for(count + 1, detail::part_grain(parts), [&](std::size_t k) {
     if (k == count) return triangulation.reset();
     const std::size_t p = order[k];
-    detail::grade_outer_values(mesh, parts, int(p));
-    fields[p] = solve_part(mesh, parts.corners[p], parts.vertices[p], parts.value[p], parts.far_run[p], parts.far_edges[p]);
-    frames[p] = detail::part_frames(mesh, parts, fields[p], p);
+    roots.grade(mesh, parts, int(p));
+    solve(p);
   });
+  const std::vector<int> rerooted = roots.open(parts);
+  detail::parallel_for(rerooted.size(), detail::part_grain(parts, &rerooted), [&](std::size_t k) { solve(std::size_t(rerooted[k])); });
   const double t_parts = timer.lap();
   auto tracks = std::make_shared<RegionTracks>(detail::build_tracks(mesh, parts, fields, std::move(frames), options.timing, info));
   timer.report("regions: checks %.2f ms, triangulation %.2f ms, parts and insertions %.2f ms, fields and tables %.2f ms, "

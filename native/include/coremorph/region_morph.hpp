@@ -8,7 +8,8 @@
 // triangle is core (in A and B), absorbed (A only) or grown (B only); the triangles of each
 // class fall into parts (edge-connected components). Each part has a harmonic field u
 // (cotangent weights): u = 0 on its root, the longest run of its boundary that it shares with
-// the core; on the rest of its boundary C_out, the part's distance from the root (through the
+// the core (or another long one, where that keeps the frames from enclosing a pocket of A∪B, a
+// hole of the union that neither input has: detail/region_pockets.hpp); on the rest of its boundary C_out, the part's distance from the root (through the
 // part, by fast marching), raised along C_out to its running maximum from the root and divided
 // by the part's largest; its other core contacts are free (u's level lines meet them square).
 // So a frame shows B's own outline wherever the growth has reached it (and A's wherever the

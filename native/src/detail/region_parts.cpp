@@ -36,17 +36,8 @@ void label_parts(const RegionMesh& m, RegionParts& P) {
 // x before y, then y: ties between contacts follow the geometry, not the mesh's numbering.
 bool lexicographically_before(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
 
-// A part's core contacts: the runs of its boundary vertices joined by edges it shares with the
-// core (a lone vertex where it only touches the core is a run too). Per vertex its run (-1 off
-// the core); per run its length and its least point; and the shared edges.
-struct ContactRuns {
-  std::vector<int> of;
-  std::vector<double> length;
-  std::vector<Vec2> least;
-  std::vector<std::array<int, 2>> edges;
-};
-
-// rim: the part's boundary edges; on_core: per rim edge, whether a core triangle is across it.
+// The runs of a part's boundary vertices joined by rim edges it shares with the core (a lone
+// vertex where it only touches the core is a run too).
 ContactRuns contact_runs(const std::vector<Vec2>& points, const std::vector<char>& contact,
                          const std::vector<WeightedEdge>& rim, const std::vector<char>& on_core) {
   ContactRuns runs{std::vector<int>(points.size(), -1), {}, {}, {}};
@@ -66,8 +57,8 @@ ContactRuns contact_runs(const std::vector<Vec2>& points, const std::vector<char
   return runs;
 }
 
-// The longest run; lengths within rounding of each other (a symmetric input's two contacts)
-// are told apart by their least points.
+}  // namespace
+
 int longest_run(const ContactRuns& runs) {
   int best = 0;
   for (int r = 1; r < int(runs.length.size()); ++r) {
@@ -79,14 +70,70 @@ int longest_run(const ContactRuns& runs) {
   return best;
 }
 
-}  // namespace
+PartBoundary part_boundary(const RegionMesh& m, const RegionParts& P, int p) {
+  const auto& vs = P.vertices[std::size_t(p)];
+  const auto& value = P.value[std::size_t(p)];
+  PartBoundary b;
+  b.contact.resize(vs.size());
+  for (std::size_t i = 0; i < vs.size(); ++i) b.contact[i] = value[i] == 0.0, b.outer = b.outer || value[i] > 0.0;
+  for (int v : vs) b.points.push_back(m.vertices[std::size_t(v)]);
+  std::vector<char> on_core;  // per rim edge: a core triangle across it
+  const auto& tris = P.triangles[std::size_t(p)];
+  for (std::size_t k = 0; k < tris.size(); ++k) {
+    const auto& c = P.corners[std::size_t(p)][k];
+    for (int e = 0; e < 3; ++e) {
+      const int n = m.neighbours[std::size_t(tris[k])][std::size_t(e)];
+      const int a = c[std::size_t((e + 1) % 3)], v = c[std::size_t((e + 2) % 3)];
+      if (n < 0 || P.of[std::size_t(n)] != p)
+        b.rim.push_back({a, v, 0.0}), on_core.push_back(n >= 0 && m.kind[std::size_t(n)] == RegionPiece::Core);
+    }
+  }
+  b.runs = contact_runs(b.points, b.contact, b.rim, on_core);
+  return b;
+}
 
-// The part grows out of its root, its longest core contact, and retracts into it (u = 0
-// there). Its other core contacts are left free, so its level lines meet them square: a front
-// fed from one end sweeps along a far contact instead of reaching all of it at once, which left
-// a hairline slit of the frame open just before, and a stroke between two crossings grows from
-// one of them with one front, not from both with two (each front's corners turn as much as a
-// stroke's end).
+std::vector<double> outer_grades(const RegionParts& P, int p, const PartBoundary& b, int root_run, std::vector<double>* reach) {
+  const auto& value = P.value[std::size_t(p)];
+  std::vector<char> root(b.points.size(), 0);
+  for (std::size_t i = 0; i < root.size(); ++i) root[i] = b.runs.of[i] == root_run;
+  const std::vector<double> depth = marching_distances(b.points, P.corners[std::size_t(p)], root);
+  const std::vector<double> raised =
+      graph_distances(root.size(), b.rim, root, [&](double key, double, int to) { return std::max(key, depth[std::size_t(to)]); });
+  double top = 0;
+  for (std::size_t i = 0; i < root.size(); ++i)
+    if (value[i] > 0.0 && std::isfinite(raised[i])) top = std::max(top, raised[i]);
+  std::vector<double> grade(root.size(), NAN);
+  for (std::size_t i = 0; i < root.size(); ++i)
+    if (value[i] > 0.0) grade[i] = std::isfinite(raised[i]) && top > 0 ? std::clamp(raised[i] / top, 1e-12, 1.0) : 1.0;
+  if (reach) {
+    reach->resize(root.size());
+    for (std::size_t i = 0; i < root.size(); ++i)
+      (*reach)[i] = value[i] > 0.0 ? grade[i] : std::isfinite(depth[i]) && top > 0 ? std::min(depth[i] / top, 1.0) : 1.0;
+  }
+  return grade;
+}
+
+void root_part_at(RegionParts& P, int p, const PartBoundary& b, int root_run, const std::vector<double>& grade) {
+  auto& value = P.value[std::size_t(p)];
+  auto& far = P.far_run[std::size_t(p)];
+  far.assign(value.size(), -1);
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    if (value[i] > 0.0) value[i] = grade[i];
+    const int run = b.runs.of[i];
+    if (run >= 0) value[i] = run == root_run ? 0.0 : NAN, far[i] = run == root_run ? -1 : run - (run > root_run);
+  }
+  auto& edges = P.far_edges[std::size_t(p)];
+  edges.clear();
+  for (const auto& e : b.runs.edges)
+    if (b.runs.of[std::size_t(e[0])] != root_run) edges.push_back(e);
+}
+
+// The part grows out of its root and retracts into it (u = 0 there): its longest core contact
+// unless a pocket of A∪B asks for another (region_pockets.hpp). Its other core contacts are
+// left free, so its level lines meet them square: a front fed from one end sweeps along a far
+// contact instead of reaching all of it at once, which left a hairline slit of the frame open
+// just before, and a stroke between two crossings grows from one of them with one front, not
+// from both with two (each front's corners turn as much as a stroke's end).
 // C_out's values: the distance from the root through the part, raised along the boundary to its
 // running maximum from the root (a bottleneck path: the least over boundary paths from the root
 // of the largest distance on them), over the part's largest (region_morph.hpp says why). The
@@ -94,44 +141,10 @@ int longest_run(const ContactRuns& runs) {
 // beyond a far contact kept 1, and a bowl between two contacts thinned along its outline into
 // a strip of pixels.
 void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
-  const auto& vs = P.vertices[std::size_t(p)];
-  auto& value = P.value[std::size_t(p)];
-  std::vector<char> contact(vs.size());
-  bool outer = false;
-  for (std::size_t i = 0; i < vs.size(); ++i) contact[i] = value[i] == 0.0, outer = outer || value[i] > 0.0;
-  if (!outer || std::find(contact.begin(), contact.end(), 1) == contact.end()) return;
-  std::vector<Vec2> points;
-  for (int v : vs) points.push_back(m.vertices[std::size_t(v)]);
-  std::vector<WeightedEdge> rim;  // the part's boundary edges
-  std::vector<char> on_core;       // per rim edge: a core triangle across it
-  const auto& tris = P.triangles[std::size_t(p)];
-  for (std::size_t k = 0; k < tris.size(); ++k) {
-    const auto& c = P.corners[std::size_t(p)][k];
-    for (int e = 0; e < 3; ++e) {
-      const int n = m.neighbours[std::size_t(tris[k])][std::size_t(e)];
-      const int a = c[std::size_t((e + 1) % 3)], b = c[std::size_t((e + 2) % 3)];
-      if (n < 0 || P.of[std::size_t(n)] != p)
-        rim.push_back({a, b, 0.0}), on_core.push_back(n >= 0 && m.kind[std::size_t(n)] == RegionPiece::Core);
-    }
-  }
-  const ContactRuns runs = contact_runs(points, contact, rim, on_core);
-  const int root_run = longest_run(runs);
-  std::vector<char> root(vs.size(), 0);
-  for (std::size_t i = 0; i < vs.size(); ++i) root[i] = runs.of[i] == root_run;
-  const std::vector<double> depth = marching_distances(points, P.corners[std::size_t(p)], root);
-  const std::vector<double> raised =
-      graph_distances(vs.size(), rim, root, [&](double key, double, int to) { return std::max(key, depth[std::size_t(to)]); });
-  double top = 0;
-  for (std::size_t i = 0; i < vs.size(); ++i)
-    if (value[i] > 0.0 && std::isfinite(raised[i])) top = std::max(top, raised[i]);
-  auto& far = P.far_run[std::size_t(p)];
-  far.assign(vs.size(), -1);
-  for (std::size_t i = 0; i < vs.size(); ++i) {
-    if (value[i] > 0.0) value[i] = std::isfinite(raised[i]) && top > 0 ? std::clamp(raised[i] / top, 1e-12, 1.0) : 1.0;
-    if (contact[i] && !root[i]) value[i] = NAN, far[i] = runs.of[i] - (runs.of[i] > root_run);
-  }
-  for (const auto& e : runs.edges)
-    if (!root[std::size_t(e[0])]) P.far_edges[std::size_t(p)].push_back(e);
+  const PartBoundary b = part_boundary(m, P, p);
+  if (!b.outer || b.runs.length.empty()) return;
+  const int root_run = longest_run(b.runs);
+  root_part_at(P, p, b, root_run, outer_grades(P, p, b, root_run));
 }
 
 namespace {
@@ -142,6 +155,7 @@ void collect_parts(const RegionMesh& m, RegionParts& P) {
   // Per vertex: touches core, lies on the outside of A∪B; per (part, vertex): incident count.
   std::vector<char> core(nv, 0), outside(nv, 0);
   std::vector<int> degree(nv, 0);
+  P.outline.clear();
   for (std::size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) {
       const int v = m.triangles[t][std::size_t(k)];
@@ -149,7 +163,7 @@ void collect_parts(const RegionMesh& m, RegionParts& P) {
       if (m.kind[t] == RegionPiece::Core) core[std::size_t(v)] = 1;
       if (m.neighbours[t][std::size_t(k)] < 0)  // the edge opposite corner k
         outside[std::size_t(m.triangles[t][std::size_t((k + 1) % 3)])] = 1,
-            outside[std::size_t(m.triangles[t][std::size_t((k + 2) % 3)])] = 1;
+            outside[std::size_t(m.triangles[t][std::size_t((k + 2) % 3)])] = 1, P.outline.push_back({int(t), k});
     }
   P.vertices.assign(std::size_t(P.count), {});
   P.value.assign(std::size_t(P.count), {});
