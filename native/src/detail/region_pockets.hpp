@@ -10,8 +10,8 @@
 // large shares on its rim, and the frames then open one side before the other closes.
 //
 // The shares are estimated before the solve, from the distances that grading computes (the
-// field's rough shape), so that choosing costs no solve; the estimate errs both ways by a few
-// percent.
+// field's rough shape), so that choosing costs no solve. The estimate can err either way: a
+// pair may be rerooted for a pocket its frames would not have enclosed.
 #include "coremorph/growth_options.hpp"
 #include "detail/region_parts.hpp"
 
