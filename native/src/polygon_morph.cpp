@@ -60,8 +60,7 @@ std::vector<Vec2> validated(const std::vector<Vec2>& in, const std::string& whic
     if (p.empty() || v.x != p.back().x || v.y != p.back().y) p.push_back(v);
   while (p.size() > 1 && p.back().x == p.front().x && p.back().y == p.front().y) p.pop_back();
   std::vector<Vec2> sorted = p;
-  auto less = [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); };
-  std::sort(sorted.begin(), sorted.end(), less);
+  std::sort(sorted.begin(), sorted.end(), lexicographically_less);
   auto same = [](Vec2 a, Vec2 b) { return a.x == b.x && a.y == b.y; };
   std::size_t distinct = std::size_t(std::unique(sorted.begin(), sorted.end(), same) - sorted.begin());
   if (distinct < 3) {

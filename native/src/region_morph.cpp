@@ -63,7 +63,7 @@ Region validated(const Region& in, const std::string& which) {
     }
     while (p.size() > 1 && p.back().x == p.front().x && p.back().y == p.front().y) p.pop_back();
     std::vector<Vec2> sorted = p;
-    std::sort(sorted.begin(), sorted.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    std::sort(sorted.begin(), sorted.end(), lexicographically_less);
     const auto distinct = std::unique(sorted.begin(), sorted.end(), [](Vec2 a, Vec2 b) { return a.x == b.x && a.y == b.y; }) - sorted.begin();
     if (distinct < 3)
       throw InputError(where() + " has fewer than 3 distinct points (" + std::to_string(distinct) + ")");

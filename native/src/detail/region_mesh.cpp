@@ -228,7 +228,7 @@ namespace {
 // Edges (unordered pairs of points, exactly) of a region's contours, sorted to be searched.
 using EdgeKey = std::array<double, 4>;
 EdgeKey edge_key(Vec2 a, Vec2 b) {
-  return a.x < b.x || (a.x == b.x && a.y < b.y) ? EdgeKey{a.x, a.y, b.x, b.y} : EdgeKey{b.x, b.y, a.x, a.y};
+  return lexicographically_less(a, b) ? EdgeKey{a.x, a.y, b.x, b.y} : EdgeKey{b.x, b.y, a.x, a.y};
 }
 std::vector<EdgeKey> edges_of(const Region& r) {
   std::vector<EdgeKey> out;

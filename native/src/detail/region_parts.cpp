@@ -33,9 +33,6 @@ void label_parts(const RegionMesh& m, RegionParts& P) {
   }
 }
 
-// x before y, then y: ties between contacts follow the geometry, not the mesh's numbering.
-bool lexicographically_before(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
-
 // The runs of a part's boundary vertices joined by rim edges it shares with the core (a lone
 // vertex where it only touches the core is a run too).
 ContactRuns contact_runs(const std::vector<Vec2>& points, const std::vector<char>& contact,
@@ -51,7 +48,7 @@ ContactRuns contact_runs(const std::vector<Vec2>& points, const std::vector<char
     int& r = number[std::size_t(joined.find(int(i)))];
     if (r < 0) r = int(runs.length.size()), runs.length.push_back(0.0), runs.least.push_back(points[i]);
     runs.of[i] = r;
-    if (lexicographically_before(points[i], runs.least[std::size_t(r)])) runs.least[std::size_t(r)] = points[i];
+    if (lexicographically_less(points[i], runs.least[std::size_t(r)])) runs.least[std::size_t(r)] = points[i];
   }
   for (const auto& [a, b] : runs.edges) runs.length[std::size_t(runs.of[std::size_t(a)])] += distance(points[std::size_t(a)], points[std::size_t(b)]);
   return runs;
@@ -64,7 +61,7 @@ int longest_run(const ContactRuns& runs) {
   for (int r = 1; r < int(runs.length.size()); ++r) {
     const double a = runs.length[std::size_t(r)], b = runs.length[std::size_t(best)];
     if (a > b * (1 + 1e-9) ||
-        (a >= b * (1 - 1e-9) && lexicographically_before(runs.least[std::size_t(r)], runs.least[std::size_t(best)])))
+        (a >= b * (1 - 1e-9) && lexicographically_less(runs.least[std::size_t(r)], runs.least[std::size_t(best)])))
       best = r;
   }
   return best;
@@ -142,7 +139,7 @@ void root_part_at(RegionParts& P, int p, const PartBoundary& b, int root_run, co
 // a strip of pixels.
 void grade_outer_values(const RegionMesh& m, RegionParts& P, int p) {
   const PartBoundary b = part_boundary(m, P, p);
-  if (!b.outer || b.runs.length.empty()) return;
+  if (!b.rooted()) return;
   const int root_run = longest_run(b.runs);
   root_part_at(P, p, b, root_run, outer_grades(P, p, b, root_run));
 }

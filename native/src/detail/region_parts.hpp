@@ -47,6 +47,8 @@ struct PartBoundary {
   bool outer = false;
   std::vector<WeightedEdge> rim;
   ContactRuns runs;
+  /// Whether the part has a root: it touches the core and has a boundary away from it.
+  bool rooted() const { return outer && !runs.length.empty(); }
 };
 
 /// Read off part p's values before grading (0 on the core, 1 on C_out).

@@ -107,7 +107,7 @@ void PocketRoots::grade(const RegionMesh& m, RegionParts& P, int p) {
   Choice& c = choice_[std::size_t(p)];
   if (c.pockets.empty()) return grade_outer_values(m, P, p);
   c.boundary = part_boundary(m, P, p);
-  if (!c.boundary.outer || c.boundary.runs.length.empty()) {  // no root: C_out keeps 1, shown at the ends only
+  if (!c.boundary.rooted()) {  // no root: C_out keeps 1, shown at the ends only
     c.runs = {-1}, c.grades = {{}}, c.shares = {std::vector<double>(c.pockets.size(), 1.0)}, c.all_roots = true;
     return;
   }
